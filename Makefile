@@ -1,0 +1,36 @@
+# The README's two commands: `make run` and `make test`. Both create .venv on first use.
+PYTHON ?= $(shell command -v python3.11 || command -v python3)
+VENV := .venv
+BIN := $(abspath $(VENV))/bin
+STAMP := $(VENV)/.installed-stamp
+
+.PHONY: run test test-fast lint dry-run clean
+
+$(STAMP): pyproject.toml
+	test -x $(BIN)/python || $(PYTHON) -m venv $(VENV)
+	$(BIN)/python -m pip install --quiet --upgrade pip
+	$(BIN)/python -m pip install --quiet -e '.[dev]'
+	touch $(STAMP)
+
+## run the whole workflow on the configured dataset (default: the built-in demo world)
+run: $(STAMP)
+	PATH="$(BIN):$$PATH" $(BIN)/snakemake --cores all
+
+## the test suite, the slow end-to-end workflow test included
+test: $(STAMP)
+	PATH="$(BIN):$$PATH" $(BIN)/pytest
+
+## the test suite without the slow end-to-end tests
+test-fast: $(STAMP)
+	PATH="$(BIN):$$PATH" $(BIN)/pytest -m "not slow"
+
+lint: $(STAMP)
+	$(BIN)/ruff check prosip tests benchmarks
+	$(BIN)/ruff format --check prosip tests benchmarks
+	$(BIN)/mypy
+
+dry-run: $(STAMP)
+	PATH="$(BIN):$$PATH" $(BIN)/snakemake -n --cores all
+
+clean:
+	rm -rf results .snakemake

@@ -1,0 +1,22 @@
+# prosip: the ProSIP chain from raw tracking exports to the dataset (see README.md).
+from snakemake.utils import min_version, validate
+
+min_version("9.0")
+
+
+configfile: "config.yaml"
+
+
+validate(config, "workflow/schemas/config.schema.yaml")
+
+
+include: "workflow/rules/common.smk"
+include: "workflow/rules/dataset.smk"
+
+
+rule all:
+    input:
+        f"{RESULTS}/dataset/features.parquet",
+        [f"{DATASET}/objects/{o}.ply" for o in OBJECTS] if GENERATED else [],
+        [f"{RESULTS}/dataset/reference_check.json"] if GENERATED else [],
+    default_target: True

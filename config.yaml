@@ -1,0 +1,37 @@
+# prosip workflow configuration (validated against workflow/schemas/config.schema.yaml, which
+# also holds every default). Override on the command line, e.g.
+#   snakemake --cores all --config dataset=data/mylab
+dataset: data/demo
+
+# The demo world: when `generate` is true, the first rule builds `dataset` with `prosip synth`
+# (a simulated lab; see README). Set it to false for a dataset of your own.
+synth:
+  generate: true
+  seed: 7
+  trials: [12, 11, 11, 11]
+  rate_hz: 240.0
+  length_units: Millimeters
+
+filter:
+  max_gap_s: 0.1
+  cutoff_hz: 12.0
+  order: 3
+  target_rate_hz: 200.0
+  min_part_s: 0.5
+
+segmentation:
+  enter: -0.0001
+  leave: 0.0001
+  min_phase_s: 0.2
+  radius: 0.02
+  spacing: 0.002
+
+projection:
+  radius: 0.02
+  spacing: 0.0015
+  band: 0.001
+  smoothing_hz: 4.0
+  tangent_window: 0.006
+
+surface:
+  radius: 5

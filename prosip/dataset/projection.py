@@ -1,0 +1,191 @@
+"""Projection of the interaction phase onto the surface (paper IV-A.4).
+
+Per sample, the contact point is where the surface comes closest to the sponge's face: the
+centroid of the face-neighbourhood hits whose gap lies within a thin band of the smallest gap,
+weighted smoothly by how deep in the band they are. On a flat patch that is the TCP's foot point;
+over a rounded edge it is the line where the face is tangent to the edge, so how far the sponge
+is tilted over the edge shows up as where on the edge the contact path runs. The contact path is
+then smoothed in time and reprojected onto the mesh, and the contact frame C is built at every
+point: z along the surface normal pointing into the object (the direction the sponge presses, so
+that a sponge lying flat on the surface has the identity pose in C), x along the path tangent.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+import pandas as pd
+from numpy.typing import NDArray
+from scipy.signal import butter, sosfiltfilt
+
+from prosip.dataset.columns import pose_columns
+from prosip.dataset.contact import FaceGaps, FacePattern, face_gaps, face_pattern
+from prosip.dataset.transform import poses_from_table, table_from_poses
+from prosip.errors import InputFormatError
+from prosip.geometry.mesh import Mesh, SurfacePoints
+
+__all__ = [
+    "ProjectionConfig",
+    "arc_length",
+    "contact_frames",
+    "contact_points",
+    "path_tangents",
+    "project",
+]
+
+FloatArray = NDArray[np.float64]
+
+
+@dataclass(frozen=True)
+class ProjectionConfig:
+    """Settings of the projection stage.
+
+    Attributes:
+        radius, spacing: the face neighbourhood [m].
+        band: gap band above the smallest gap whose hits make up the contact point [m].
+        smoothing_hz: cut-off of the zero-phase smoothing of the contact path [Hz].
+        tangent_window: arc length over which the path tangent is taken [m].
+    """
+
+    radius: float = 0.02
+    spacing: float = 0.0015
+    band: float = 0.001
+    smoothing_hz: float = 4.0
+    tangent_window: float = 0.006
+
+
+def contact_points(
+    gaps: FaceGaps, pattern: FacePattern, band: float, flat_curvature: float = 2.0
+) -> FloatArray:
+    """(n, 2) where on the face (TCP x-y plane) [m] the face is tangent to the surface.
+
+    A quadratic ``h(x) = a + b.x + x.H.x / 2`` is fitted (weighted least squares) to the gaps of
+    the face points within ``band`` of the smallest gap; the contact point is its minimum
+    ``x = -H^-1 b``, with the inverse regularised by ``flat_curvature`` [1/m] so that along a
+    direction in which the surface is flat (no minimum) it stays under the TCP. Fitting,
+    rather than averaging the closest points, keeps the result unbiased by how the disc
+    clips the band when the TCP is off the tangent line.
+
+    Raises:
+        InputFormatError: a pose has no surface under its face.
+    """
+    excess = gaps.h - gaps.distance[:, None]
+    w = np.clip(1.0 - excess / band, 0.0, None) ** 2
+    w[~np.isfinite(gaps.h)] = 0.0
+    missing = np.flatnonzero(w.sum(axis=1) <= 0)
+    if len(missing):
+        raise InputFormatError(f"sample {missing[0]} in contact has no surface under the face")
+    x, y = pattern.xy.T
+    design = np.column_stack([np.ones_like(x), x, y, x * x, x * y, y * y])
+    h = np.where(np.isfinite(gaps.h), gaps.h, 0.0)
+    normal = np.einsum("nm,mi,mj->nij", w, design, design)
+    rhs = np.einsum("nm,mi,nm->ni", w, design, h)
+    # A small ridge keeps the fit defined when the band holds fewer points than unknowns.
+    normal += 1e-12 * np.trace(normal, axis1=1, axis2=2)[:, None, None] * np.eye(6)
+    c = np.linalg.solve(normal, rhs[..., None])[..., 0]
+    b = c[:, 1:3]
+    H = np.stack([np.stack([2 * c[:, 3], c[:, 4]], -1), np.stack([c[:, 4], 2 * c[:, 5]], -1)], -2)
+    lam, vec = np.linalg.eigh(H)
+    # Tikhonov-regularised inverse: 1/lam where curved, a smooth fade to 0 where flat.
+    inv = np.clip(lam, 0.0, None) / (lam**2 + flat_curvature**2)
+    along = np.einsum("nki,nk->ni", vec, b)
+    return -np.einsum("nki,ni->nk", vec, inv * along)
+
+
+def arc_length(points: FloatArray) -> FloatArray:
+    """(n,) cumulative arc length along a polyline (n, 3) [m], starting at 0."""
+    return np.concatenate([[0.0], np.cumsum(np.linalg.norm(np.diff(points, axis=0), axis=1))])
+
+
+def path_tangents(points: FloatArray, window: float) -> FloatArray:
+    """(n, 3) unit tangents: the chord between the points half a window before and after.
+
+    Taking the chord over an arc-length window rather than neighbouring samples keeps the
+    tangent defined while the contact point stands still (the sponge being pressed in).
+
+    Raises:
+        InputFormatError: the path is shorter than the window.
+    """
+    s = arc_length(points)
+    if s[-1] < window:
+        raise InputFormatError(
+            f"the contact path is {s[-1] * 1000:.2f} mm long, shorter than the tangent window "
+            f"of {window * 1000:.2f} mm"
+        )
+    centre = np.clip(s, window / 2, s[-1] - window / 2)
+    ahead = np.column_stack([np.interp(centre + window / 2, s, points[:, k]) for k in range(3)])
+    behind = np.column_stack([np.interp(centre - window / 2, s, points[:, k]) for k in range(3)])
+    chord = ahead - behind
+    return chord / np.linalg.norm(chord, axis=1, keepdims=True)
+
+
+def contact_frames(normals: FloatArray, tangents: FloatArray) -> FloatArray:
+    """(n, 3, 3) rotations of C in O: z = -normal (into the object), x = tangent in the plane.
+
+    Args:
+        normals: (n, 3) outward unit normals.
+        tangents: (n, 3) path directions (need not lie in the tangent plane).
+    """
+    z = -normals
+    x = tangents - np.einsum("ij,ij->i", tangents, z)[:, None] * z
+    x /= np.linalg.norm(x, axis=1, keepdims=True)
+    y = np.cross(z, x)
+    return np.stack([x, y, z], axis=2)
+
+
+def _smooth(points: FloatArray, rate_hz: float, cutoff_hz: float) -> FloatArray:
+    sos = butter(2, cutoff_hz, fs=rate_hz, output="sos")
+    padlen = 3 * (2 * len(sos) + 1)
+    return sosfiltfilt(sos, points, axis=0) if len(points) > padlen else points
+
+
+def _project_phase(
+    mesh: Mesh, T_object_tool: FloatArray, rate_hz: float, config: ProjectionConfig
+) -> tuple[SurfacePoints, FloatArray]:
+    pattern = face_pattern(config.radius, config.spacing)
+    gaps = face_gaps(mesh, T_object_tool, pattern)
+    xy = contact_points(gaps, pattern, config.band)
+    # The tangent point lies on the face plane, level with the closest gap: close enough to the
+    # surface for the reprojection below to find the right point.
+    local = np.column_stack([xy, gaps.distance])
+    raw = np.einsum("nij,nj->ni", T_object_tool[:, :3, :3], local) + T_object_tool[:, :3, 3]
+    raw = mesh.closest_points(raw).points
+    surface = mesh.closest_points(_smooth(raw, rate_hz, config.smoothing_hz))
+    tangents = path_tangents(surface.points, config.tangent_window)
+    return surface, contact_frames(mesh.normals_at(surface), tangents)
+
+
+def project(
+    segmented: pd.DataFrame, mesh: Mesh, rate_hz: float, config: ProjectionConfig
+) -> pd.DataFrame:
+    """Contact path and frames of every interaction sample.
+
+    Args:
+        segmented: table with ``part, t, tool_*, phase`` (phase -1 = free motion).
+        mesh: the object.
+        rate_hz: sampling rate [Hz].
+        config: the stage settings.
+
+    Returns:
+        The interaction rows only, with ``sample`` (row in the input), ``part, phase, t,
+        tool_*``, the contact frame ``eta_px..eta_qz`` (C in O, position = contact point),
+        ``s`` (arc length along the phase's path, 0..1), ``face`` and ``bary_0..2`` (where the
+        contact point lies on the mesh).
+    """
+    rows = segmented.index[segmented["phase"] >= 0]
+    if len(rows) == 0:
+        raise InputFormatError("no interaction phase: the sponge never touches the object")
+    tables = []
+    for _, phase in segmented.loc[rows].groupby("phase", sort=True):
+        surface, R = _project_phase(mesh, poses_from_table(phase, "tool"), rate_hz, config)
+        T = np.zeros((len(phase), 4, 4))
+        T[:, :3, :3], T[:, :3, 3], T[:, 3, 3] = R, surface.points, 1.0
+        s = arc_length(surface.points)
+        out = phase[["part", "phase", "t", *pose_columns("tool")]].reset_index(names="sample")
+        out = pd.concat([out, table_from_poses(T, "eta")], axis=1)
+        out["s"] = s / s[-1]
+        out["face"] = surface.face_ids
+        out[["bary_0", "bary_1", "bary_2"]] = surface.bary
+        tables.append(out)
+    return pd.concat(tables, ignore_index=True)

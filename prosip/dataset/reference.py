@@ -1,0 +1,98 @@
+"""Comparison of a dataset with its noise-free reference (the demo world's acceptance check).
+
+The reference is the output of the same stages run on the true, noise-free tool poses; the
+dataset made from the noisy tracking exports must agree with it sample by sample, and its
+interaction phases must start and end where the simulated sponge really touched and left the
+surface.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Mapping
+
+import numpy as np
+import pandas as pd
+from numpy.typing import NDArray
+
+from prosip.dataset.columns import XI_COLUMNS
+from prosip.geometry.rotations import angle_between_quats
+
+__all__ = ["compare_with_reference", "switching_errors"]
+
+KEYS = ["series", "trial", "t_key"]
+
+
+def _keyed(table: pd.DataFrame) -> pd.DataFrame:
+    # Both tables lie on the grid k / rate; rounding makes the float timestamps join exactly.
+    return table.assign(t_key=np.round(table["t"].to_numpy() * 1e6).astype(np.int64))
+
+
+def _quats(table: pd.DataFrame, suffix: str) -> NDArray[np.float64]:
+    qv = table[[f"q_{a}{suffix}" for a in "xyz"]].to_numpy()
+    return np.column_stack([np.sqrt(np.clip(1.0 - np.sum(qv**2, axis=1), 0.0, None)), qv])
+
+
+def _summary(values: NDArray[np.float64], name: str, scale: float) -> dict[str, float]:
+    return {
+        f"{name}_median": float(np.median(values) * scale),
+        f"{name}_p95": float(np.percentile(values, 95) * scale),
+    }
+
+
+def compare_with_reference(dataset: pd.DataFrame, reference: pd.DataFrame) -> dict[str, float]:
+    """Errors of the dataset against the reference on the samples both have.
+
+    Returns:
+        ``matched`` (samples in both), ``matched_fraction`` (of the reference), and median and
+        95th percentile of the contact-point distance [mm], the xi position error [mm] and the
+        xi rotation error [deg].
+    """
+    merged = _keyed(dataset).merge(_keyed(reference), on=KEYS, suffixes=("", "_ref"))
+    eta = [f"eta_p{a}" for a in "xyz"]
+    d = list(XI_COLUMNS[:3])
+    contact = np.linalg.norm(
+        merged[eta].to_numpy() - merged[[f"{c}_ref" for c in eta]].to_numpy(), axis=1
+    )
+    position = np.linalg.norm(
+        merged[d].to_numpy() - merged[[f"{c}_ref" for c in d]].to_numpy(), axis=1
+    )
+    rotation = angle_between_quats(_quats(merged, ""), _quats(merged, "_ref"))
+    return {
+        "matched": len(merged),
+        "matched_fraction": float(len(merged) / len(reference)),
+        **_summary(contact, "contact_mm", 1e3),
+        **_summary(position, "xi_position_mm", 1e3),
+        **_summary(np.rad2deg(rotation), "xi_rotation_deg", 1.0),
+    }
+
+
+def switching_errors(
+    dataset: pd.DataFrame, truth: Mapping[tuple[str, str], tuple[float, float]], rate_hz: float
+) -> dict[str, float]:
+    """How far the detected interaction phases start and end from the true switching times.
+
+    Args:
+        dataset: the features table (interaction samples only).
+        truth: true (touch, leave) times [s] of each (series, trial) recording.
+        rate_hz: sampling rate of the dataset [Hz].
+
+    Returns:
+        ``switch_trials`` compared, and the median and maximum absolute error of the start and
+        the end of contact, in samples.
+    """
+    recording = dataset["trial"].str.replace(r"-\d+$", "", regex=True).rename("recording")
+    span = dataset.groupby([dataset["series"], recording])["t"].agg(["min", "max"]).reset_index()
+    times = pd.DataFrame(
+        [(s, r, touch, leave) for (s, r), (touch, leave) in truth.items()],
+        columns=["series", "recording", "touch", "leave"],
+    )
+    both = span.merge(times, on=["series", "recording"])
+    start = (both["min"] - both["touch"]).abs().to_numpy() * rate_hz
+    end = (both["max"] - both["leave"]).abs().to_numpy() * rate_hz
+    return {
+        "switch_trials": len(both),
+        "switch_start_median_samples": float(np.median(start)),
+        "switch_start_max_samples": float(start.max()),
+        "switch_end_median_samples": float(np.median(end)),
+        "switch_end_max_samples": float(end.max()),
+    }

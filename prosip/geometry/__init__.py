@@ -1,0 +1,1 @@
+"""Geometry layer: poses and quaternions, triangle meshes, curvature, geodesics, distortions."""

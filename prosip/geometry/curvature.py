@@ -1,0 +1,97 @@
+"""Principal curvatures and directions of a mesh, and their values at surface points.
+
+libigl's quadric-fitting ``principal_curvature`` is used: it gives both principal curvatures and
+their directions in one pass (trimesh's ball measures give one integral quantity per call and
+no directions; see ``benchmarks/bench_geometry.py`` for the timings). Sign convention: with
+outward normals, a convex edge has a positive maximum curvature ``k_max = 1 / radius``; a flat
+region has zero.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import igl
+import numpy as np
+from numpy.typing import NDArray
+
+from prosip.geometry.mesh import Mesh, SurfacePoints
+
+__all__ = [
+    "Curvature",
+    "CurvatureAt",
+    "curvature_at",
+    "normalise_curvature",
+    "principal_curvatures",
+]
+
+FloatArray = NDArray[np.float64]
+
+
+@dataclass(frozen=True)
+class Curvature:
+    """Per-vertex principal curvatures of a mesh.
+
+    Attributes:
+        k_max, k_min: (V,) maximum and minimum principal curvature [1/m], ``k_max >= k_min``.
+        d_max, d_min: (V, 3) the corresponding unit principal directions (sign arbitrary).
+    """
+
+    k_max: FloatArray
+    k_min: FloatArray
+    d_max: FloatArray
+    d_min: FloatArray
+
+    @property
+    def bounds(self) -> tuple[float, float]:
+        """The object's minimum and maximum principal curvature [1/m]: the normalisation range."""
+        return float(self.k_min.min()), float(self.k_max.max())
+
+
+@dataclass(frozen=True)
+class CurvatureAt:
+    """Principal curvatures at surface points.
+
+    Attributes:
+        k_max, k_min: (n,) principal curvatures [1/m].
+        d_max: (n, 3) unit maximum principal direction, in the tangent plane.
+    """
+
+    k_max: FloatArray
+    k_min: FloatArray
+    d_max: FloatArray
+
+
+def principal_curvatures(mesh: Mesh, radius: int = 5) -> Curvature:
+    """Principal curvatures at every vertex.
+
+    Args:
+        mesh: an outward-oriented mesh.
+        radius: fitting neighbourhood in rings of average edge length (libigl's parameter).
+    """
+    d_max, d_min, k_max, k_min, _ = igl.principal_curvature(mesh.vertices, mesh.faces, radius)
+    return Curvature(*(np.asarray(x, dtype=np.float64) for x in (k_max, k_min, d_max, d_min)))
+
+
+def curvature_at(mesh: Mesh, curvature: Curvature, surface: SurfacePoints) -> CurvatureAt:
+    """Interpolate curvatures and the maximum direction at surface points.
+
+    Directions are line fields: the three corner directions are sign-aligned before they are
+    blended, then projected into the tangent plane.
+    """
+    k_max = mesh.interpolate(curvature.k_max, surface.face_ids, surface.bary)
+    k_min = mesh.interpolate(curvature.k_min, surface.face_ids, surface.bary)
+    corners = curvature.d_max[mesh.faces[surface.face_ids]]
+    signs = np.sign(np.einsum("nkj,nj->nk", corners, corners[:, 0]))
+    signs[signs == 0] = 1.0
+    d = np.einsum("nk,nkj->nj", surface.bary * signs, corners)
+    n = mesh.normals_at(surface)
+    d -= np.einsum("ij,ij->i", d, n)[:, None] * n
+    d /= np.maximum(np.linalg.norm(d, axis=1, keepdims=True), 1e-300)
+    return CurvatureAt(k_max, k_min, d)
+
+
+def normalise_curvature(k: FloatArray, bounds: tuple[float, float]) -> FloatArray:
+    """Map curvatures [1/m] to the object-independent range [0, 1] given the object's bounds."""
+    lo, hi = bounds
+    return (np.asarray(k, dtype=float) - lo) / (hi - lo)

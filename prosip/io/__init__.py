@@ -1,0 +1,1 @@
+"""Reading and writing every file of prosip: tracking exports, tables, meshes, models."""

@@ -1,0 +1,147 @@
+"""The dataset description ``data/<ds>/dataset.yaml``: tool geometry, calibration, objects,
+series (DESIGN.md, input data contract)."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from importlib import resources
+from pathlib import Path
+from typing import Any
+
+import jsonschema
+import numpy as np
+import yaml
+from numpy.typing import NDArray
+
+from prosip.errors import ConfigError
+from prosip.geometry.rotations import pq_from_transform, transform_from_pq
+
+__all__ = ["DatasetDescription", "Series", "dict_from_pose", "pose_from_dict", "read_description"]
+
+
+def pose_from_dict(pose: dict[str, list[float]]) -> NDArray[np.float64]:
+    """(4, 4) transform from ``{position: [x, y, z], quaternion_wxyz: [w, x, y, z]}``."""
+    q = np.asarray(pose["quaternion_wxyz"], dtype=float)
+    return transform_from_pq(np.asarray(pose["position"], dtype=float), q / np.linalg.norm(q))
+
+
+def dict_from_pose(T: NDArray[np.float64]) -> dict[str, list[float]]:
+    """The YAML form of a (4, 4) transform (inverse of :func:`pose_from_dict`)."""
+    p, q = pq_from_transform(T)
+    return {
+        "position": [round(float(x), 9) for x in p],
+        "quaternion_wxyz": [round(float(x), 12) for x in q],
+    }
+
+
+@dataclass(frozen=True)
+class Series:
+    """One series of demonstrations: its object and calibration session."""
+
+    name: str
+    description: str
+    object: str
+    session: str
+
+
+@dataclass(frozen=True)
+class DatasetDescription:
+    """A parsed and checked ``dataset.yaml``.
+
+    Attributes:
+        root: the dataset folder.
+        name: short name, also the results folder name.
+        rigid_body: the sponge's rigid body in the tracking exports.
+        training_object: the object the demonstrations were made on.
+        sponge_size: (3,) sponge box size [m].
+        T_body_tool: (4, 4) TCP in the rigid body's frame.
+        sessions: (4, 4) T_object_tracking of each recording session.
+        objects: mesh path of each object.
+        series: the series by name.
+        truth: folder of noise-free poses, if the dataset is simulated.
+        raw: the YAML content as read.
+    """
+
+    root: Path
+    name: str
+    rigid_body: str
+    training_object: str
+    sponge_size: tuple[float, float, float]
+    T_body_tool: NDArray[np.float64]
+    sessions: dict[str, NDArray[np.float64]]
+    objects: dict[str, Path]
+    series: dict[str, Series]
+    truth: Path | None
+    raw: dict[str, Any]
+
+    def mesh_path(self, obj: str) -> Path:
+        """Mesh file of an object."""
+        return self.objects[obj]
+
+    def T_object_tracking(self, series: str) -> NDArray[np.float64]:
+        """(4, 4) calibration of the session a series was recorded in."""
+        return self.sessions[self.series[series].session]
+
+
+def _schema() -> dict[str, Any]:
+    text = resources.files("prosip.io").joinpath("schemas/dataset.schema.yaml").read_text()
+    schema: dict[str, Any] = yaml.safe_load(text)
+    return schema
+
+
+def _check_references(raw: dict[str, Any], path: Path) -> None:
+    if raw["training_object"] not in raw["objects"]:
+        raise ConfigError(
+            f"training_object {raw['training_object']!r} is not among the objects "
+            f"({', '.join(raw['objects'])})",
+            path=path,
+        )
+    for name, s in raw["series"].items():
+        for key, pool in (("object", raw["objects"]), ("session", raw["sessions"])):
+            if s[key] not in pool:
+                raise ConfigError(
+                    f"series {name!r} names {key} {s[key]!r}, which is not defined "
+                    f"(defined: {', '.join(pool)})",
+                    path=path,
+                )
+
+
+def read_description(path: str | Path) -> DatasetDescription:
+    """Read and validate ``dataset.yaml`` (or the folder holding it).
+
+    Raises:
+        ConfigError: missing file, invalid YAML, a schema violation (with its location), or a
+            series naming an undefined object or session.
+    """
+    path = Path(path)
+    if path.is_dir():
+        path = path / "dataset.yaml"
+    try:
+        raw = yaml.safe_load(path.read_text(encoding="utf-8"))
+    except FileNotFoundError as err:
+        raise ConfigError("dataset description not found", path=path) from err
+    except yaml.YAMLError as err:
+        raise ConfigError(f"invalid YAML: {err}", path=path) from err
+    try:
+        jsonschema.validate(raw, _schema())
+    except jsonschema.ValidationError as err:
+        where = "/".join(map(str, err.absolute_path)) or "top level"
+        raise ConfigError(f"at {where}: {err.message}", path=path) from err
+    _check_references(raw, path)
+    root = path.parent
+    return DatasetDescription(
+        root=root,
+        name=raw["name"],
+        rigid_body=raw["rigid_body"],
+        training_object=raw["training_object"],
+        sponge_size=tuple(raw["tool"]["sponge_size"]),
+        T_body_tool=pose_from_dict(raw["tool"]["T_body_tool"]),
+        sessions={k: pose_from_dict(v["T_object_tracking"]) for k, v in raw["sessions"].items()},
+        objects={k: root / v for k, v in raw["objects"].items()},
+        series={
+            k: Series(k, v.get("description", ""), v["object"], v["session"])
+            for k, v in raw["series"].items()
+        },
+        truth=root / raw["truth"] if "truth" in raw else None,
+        raw=raw,
+    )

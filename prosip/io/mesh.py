@@ -1,0 +1,181 @@
+"""Reading and writing triangle meshes (.ply, .obj, .stl).
+
+Vertex and face ids of a PLY file are kept exactly as written, both ways: paths are transferred
+between a sink and its distorted copy by id. OBJ and STL files split vertices (per texture
+coordinate or normal, or per triangle in STL), so their duplicate vertices are merged and the
+faces that collapse to zero area are dropped; their ids are therefore the reader's own.
+"""
+
+from __future__ import annotations
+
+import logging
+from pathlib import Path
+
+import numpy as np
+import trimesh
+from numpy.typing import ArrayLike, NDArray
+
+from prosip.errors import MeshError
+from prosip.io.atomic import atomic_path
+
+__all__ = ["MESH_SUFFIXES", "read_mesh", "write_mesh"]
+
+FloatArray = NDArray[np.float64]
+IntArray = NDArray[np.int64]
+
+MESH_SUFFIXES: tuple[str, ...] = (".ply", ".obj", ".stl")
+"""File name suffixes (lower case) that :func:`read_mesh` and :func:`write_mesh` accept."""
+
+# Vertices equal after rounding to this many decimals (in file units) are one vertex: OBJ and
+# STL duplicates are bitwise copies, so a fine rounding joins them without touching detail.
+_MERGE_DIGITS = 9
+# Faces with twice their area below this fraction of the squared diagonal count as zero-area.
+_ZERO_AREA = 1e-14
+
+_log = logging.getLogger(__name__)
+
+
+def read_mesh(path: str | Path) -> tuple[FloatArray, IntArray]:
+    """Read a triangle mesh; multi-part files (OBJ scenes) become one mesh.
+
+    Polygons are triangulated. PLY ids are kept as written; OBJ and STL vertices are merged
+    and zero-area faces dropped (logged as a warning).
+
+    Args:
+        path: a .ply, .obj or .stl file.
+
+    Returns:
+        vertices (V, 3) float64 in the file's units and faces (F, 3) int64 vertex ids.
+
+    Raises:
+        MeshError: if the file is missing, not a readable mesh of a supported format, has no
+            faces, a non-finite vertex or a face referring to a vertex that does not exist.
+    """
+    path = Path(path)
+    suffix = _checked_suffix(path)
+    if not path.is_file():
+        raise MeshError("mesh file not found", path=path)
+    try:
+        loaded = trimesh.load(path, file_type=suffix[1:], force="mesh", process=False)
+    except Exception as error:  # trimesh's loaders raise anything from ValueError to KeyError
+        raise MeshError(f"cannot read as a {suffix} mesh: {error}", path=path) from error
+    if not isinstance(loaded, trimesh.Trimesh) or len(loaded.faces) == 0:
+        raise MeshError(
+            f"no faces: the file is empty or not a {suffix} triangle mesh", path=path
+        )
+    vertices = np.asarray(loaded.vertices, dtype=np.float64)
+    faces = np.asarray(loaded.faces, dtype=np.int64)
+    _check_mesh(vertices, faces, path)
+    if suffix != ".ply":
+        vertices, faces = _welded(trimesh.Trimesh(vertices, faces, process=False), path)
+    return vertices, faces
+
+
+def write_mesh(path: str | Path, vertices: ArrayLike, faces: ArrayLike) -> Path:
+    """Write a triangle mesh atomically; the format follows the suffix.
+
+    PLY is written binary with double-precision vertices and keeps vertex and face ids, so a
+    PLY round trip through :func:`read_mesh` returns the same arrays exactly. OBJ and STL are
+    written by trimesh; reading them back merges vertices, and STL keeps only the triangles.
+
+    Args:
+        path: a .ply, .obj or .stl file name; missing parent folders are created.
+        vertices: (V, 3) positions.
+        faces: (F, 3) vertex ids.
+
+    Returns:
+        ``path``.
+
+    Raises:
+        MeshError: on an unsupported suffix, wrong shapes, no faces, a non-finite vertex or a
+            face id out of range.
+    """
+    path = Path(path)
+    suffix = _checked_suffix(path)
+    vertex_array = np.asarray(vertices, dtype=np.float64)
+    face_array = np.asarray(faces)
+    if vertex_array.ndim != 2 or vertex_array.shape[1] != 3:
+        raise MeshError(f"vertices must be (V, 3), got {vertex_array.shape}", path=path)
+    if face_array.ndim != 2 or face_array.shape[1] != 3 or face_array.dtype.kind not in "iu":
+        raise MeshError(
+            f"faces must be (F, 3) integers, got {face_array.shape} {face_array.dtype}", path=path
+        )
+    face_array = face_array.astype(np.int64)
+    _check_mesh(vertex_array, face_array, path)
+    with atomic_path(path) as tmp:
+        if suffix == ".ply":
+            tmp.write_bytes(_binary_ply(vertex_array, face_array))
+        else:
+            trimesh.Trimesh(vertex_array, face_array, process=False).export(
+                tmp, file_type=suffix[1:]
+            )
+    return path
+
+
+def _binary_ply(vertices: FloatArray, faces: IntArray) -> bytes:
+    """A little-endian binary PLY file of the mesh, with double-precision vertices.
+
+    Written here rather than by trimesh, whose PLY export rounds vertices to float32, so that
+    a round trip is exact.
+    """
+    header = (
+        "ply\nformat binary_little_endian 1.0\ncomment written by prosip\n"
+        f"element vertex {len(vertices)}\n"
+        "property double x\nproperty double y\nproperty double z\n"
+        f"element face {len(faces)}\nproperty list uchar int vertex_indices\nend_header\n"
+    )
+    face_records = np.empty(len(faces), dtype=[("count", "u1"), ("ids", "<i4", (3,))])
+    face_records["count"] = 3
+    face_records["ids"] = faces
+    return header.encode("ascii") + vertices.astype("<f8").tobytes() + face_records.tobytes()
+
+
+def _checked_suffix(path: Path) -> str:
+    """The lower-case suffix of ``path``; MeshError unless it is in MESH_SUFFIXES."""
+    suffix = path.suffix.lower()
+    if suffix not in MESH_SUFFIXES:
+        raise MeshError(
+            f"unsupported mesh format {path.suffix!r}; expected one of {', '.join(MESH_SUFFIXES)}",
+            path=path,
+        )
+    return suffix
+
+
+def _check_mesh(vertices: FloatArray, faces: IntArray, path: Path) -> None:
+    """MeshError naming the first fault: no faces, a non-finite vertex, a face id out of range."""
+    if len(faces) == 0:
+        raise MeshError("the mesh has no faces", path=path)
+    bad_vertex = np.flatnonzero(~np.isfinite(vertices).all(axis=1))
+    if len(bad_vertex):
+        first = int(bad_vertex[0])
+        raise MeshError(
+            f"vertex {first} is not finite: {vertices[first].tolist()} "
+            f"({len(bad_vertex)} non-finite vertices in all)",
+            path=path,
+        )
+    bad_face = np.flatnonzero(((faces < 0) | (faces >= len(vertices))).any(axis=1))
+    if len(bad_face):
+        first = int(bad_face[0])
+        raise MeshError(
+            f"face {first} refers to vertices {faces[first].tolist()}, but the valid ids are "
+            f"0..{len(vertices) - 1}",
+            path=path,
+        )
+
+
+def _welded(mesh: trimesh.Trimesh, path: Path) -> tuple[FloatArray, IntArray]:
+    """Merge duplicate vertices, then drop zero-area faces and the vertices left unused."""
+    mesh.merge_vertices(merge_tex=True, merge_norm=True, digits_vertex=_MERGE_DIGITS)
+    diagonal = float(np.linalg.norm(mesh.extents))
+    triangles = mesh.vertices[mesh.faces]
+    doubled_area = np.linalg.norm(
+        np.cross(triangles[:, 1] - triangles[:, 0], triangles[:, 2] - triangles[:, 0]), axis=1
+    )
+    keep = doubled_area > _ZERO_AREA * diagonal**2
+    if not keep.all():
+        _log.warning("%s: removed %d zero-area faces", path, int((~keep).sum()))
+        mesh.update_faces(keep)
+        mesh.remove_unreferenced_vertices()
+    if len(mesh.faces) == 0:
+        raise MeshError("the mesh has no faces of non-zero area", path=path)
+    return np.asarray(mesh.vertices, dtype=np.float64), np.asarray(mesh.faces, dtype=np.int64)

@@ -1,0 +1,64 @@
+$schema: "https://json-schema.org/draft/2020-12/schema"
+title: prosip dataset description (data/<ds>/dataset.yaml)
+type: object
+required: [name, rigid_body, training_object, tool, sessions, objects, series]
+additionalProperties: false
+$defs:
+  pose:
+    type: object
+    description: a rigid transform; quaternion scalar first
+    required: [position, quaternion_wxyz]
+    additionalProperties: false
+    properties:
+      position: {type: array, items: {type: number}, minItems: 3, maxItems: 3}
+      quaternion_wxyz: {type: array, items: {type: number}, minItems: 4, maxItems: 4}
+properties:
+  name: {type: string, pattern: "^[A-Za-z0-9_.-]+$"}
+  description: {type: string}
+  generator: {type: string, description: "set by `prosip synth`; marks a generated dataset"}
+  rigid_body: {type: string, description: name of the sponge's rigid body in the tracking exports}
+  training_object: {type: string}
+  tool:
+    type: object
+    required: [sponge_size, T_body_tool]
+    additionalProperties: false
+    properties:
+      sponge_size:
+        description: sponge box length (TCP x), width (y), thickness (z) [m]
+        type: array
+        items: {type: number, exclusiveMinimum: 0}
+        minItems: 3
+        maxItems: 3
+      T_body_tool: {$ref: "#/$defs/pose"}
+      marker_offsets:
+        type: array
+        items: {type: array, items: {type: number}, minItems: 3, maxItems: 3}
+  sessions:
+    description: calibration of each recording session
+    type: object
+    minProperties: 1
+    additionalProperties:
+      type: object
+      required: [T_object_tracking]
+      additionalProperties: false
+      properties:
+        T_object_tracking: {$ref: "#/$defs/pose"}
+  objects:
+    description: mesh file of each object, relative to the dataset folder
+    type: object
+    minProperties: 1
+    additionalProperties: {type: string}
+  series:
+    type: object
+    minProperties: 1
+    additionalProperties:
+      type: object
+      required: [object, session]
+      additionalProperties: false
+      properties:
+        description: {type: string}
+        object: {type: string}
+        session: {type: string}
+  truth:
+    description: folder of noise-free poses (the demo world only)
+    type: string

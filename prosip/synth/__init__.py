@@ -1,0 +1,1 @@
+"""Synthetic demo world: procedural objects and the simulated demonstrations on them."""

@@ -1,0 +1,143 @@
+"""The simulated demonstrator's hidden cleaning policy.
+
+The person places the sponge relative to the contact frame C as a function of the local surface
+features and the series: ``xi = pi(kappa1, kappa2, phi; series) + per-trial variation``. Over the
+rounded edge the sponge is pressed harder, pushed a few millimetres over the edge (along the
+direction of maximum curvature, across the edge) and turned a little about the normal. The
+sponge face stays tangent to the surface at the contact point (its tilt over the edge is *where*
+on the edge the contact runs, chosen by the path), so the rotation in C is about the normal
+only; an offset of the TCP along the edge, or anywhere on a flat patch, would not be observable
+from the sponge's pose, so the person makes none.
+
+This module is the ground truth of the demo world: only the synthesiser and the evaluation
+against the truth use it, never the learning code.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+from numpy.typing import ArrayLike, NDArray
+
+__all__ = ["SERIES", "SeriesStyle", "TrialVariation", "draw_variation", "edge_weight", "policy_xi"]
+
+FloatArray = NDArray[np.float64]
+
+
+@dataclass(frozen=True)
+class SeriesStyle:
+    """How one series of demonstrations is performed.
+
+    Attributes:
+        name: series name (the folder of its trials).
+        description: one line for ``dataset.yaml``.
+        direction: +1 moves along +x of the sink (left to right seen by the person), -1 back.
+        yaw: rotation of the sponge about the surface normal, relative to the path tangent
+            [rad].
+        arc: range of the contact's position across the front-edge fillet, as fractions of the
+            fillet from the deck side (0) to the wall side (1).
+    """
+
+    name: str
+    description: str
+    direction: int
+    yaw: float
+    arc: tuple[float, float]
+
+
+SERIES: tuple[SeriesStyle, ...] = (
+    SeriesStyle(
+        "front_edge_ltr", "front edge, left to right, sponge along the path", 1, 0.0, (0.05, 0.55)
+    ),
+    SeriesStyle(
+        "front_edge_rtl", "front edge, right to left, sponge along the path", -1, 0.0, (0.05, 0.55)
+    ),
+    SeriesStyle(
+        "front_edge_ltr_turned",
+        "front edge, left to right, sponge turned 15 deg",
+        1,
+        np.deg2rad(15.0),
+        (0.15, 0.7),
+    ),
+    SeriesStyle(
+        "front_edge_rtl_turned",
+        "front edge, right to left, sponge turned -15 deg",
+        -1,
+        np.deg2rad(-15.0),
+        (0.15, 0.7),
+    ),
+)
+
+
+@dataclass(frozen=True)
+class TrialVariation:
+    """Per-trial deviation from the series' policy: the latent spread ProSIP should learn.
+
+    Attributes:
+        depth: extra pressing depth [m].
+        offset: extra offset across the path [m].
+        yaw: extra rotation about the normal [rad].
+        gain: factor on the curvature-dependent part.
+    """
+
+    depth: float = 0.0
+    offset: float = 0.0
+    yaw: float = 0.0
+    gain: float = 1.0
+
+
+def draw_variation(rng: np.random.Generator) -> TrialVariation:
+    """A random per-trial variation (about 0.4 mm, 0.6 mm, 1.5 deg, 10 %)."""
+    return TrialVariation(
+        depth=float(rng.normal(0.0, 0.0004)),
+        offset=float(rng.normal(0.0, 0.0006)),
+        yaw=float(rng.normal(0.0, np.deg2rad(1.5))),
+        gain=float(rng.normal(1.0, 0.1)),
+    )
+
+
+def edge_weight(kappa1: ArrayLike, kappa2: ArrayLike) -> FloatArray:
+    """How much of an edge the person feels, 0 on flat patches to 1 on a rounded edge.
+
+    A smoothstep of the normalised mean curvature between 0.1 (the flat deck of the demo
+    sinks is at about 0.07) and 0.2 (their rounded front edges are at 0.2 to 0.3).
+    """
+    mean = 0.5 * (np.asarray(kappa1, dtype=float) + np.asarray(kappa2, dtype=float))
+    u = np.clip((mean - 0.1) / 0.1, 0.0, 1.0)
+    return u * u * (3.0 - 2.0 * u)
+
+
+def policy_xi(
+    kappa1: ArrayLike,
+    kappa2: ArrayLike,
+    across: ArrayLike,
+    style: SeriesStyle,
+    variation: TrialVariation | None = None,
+) -> FloatArray:
+    """The sponge pose in C the person chooses at each contact point.
+
+    Args:
+        kappa1, kappa2: (n,) normalised principal curvatures at the contact points.
+        across: (n, 2) the maximum principal direction in C's x-y plane, unit, oriented to
+            C's +y side: ``(cos phi, sin phi)`` up to the sign of the first entry, with phi the
+            angle between the path tangent and that direction.
+        style: the series.
+        variation: the trial's deviation (none: the series' mean behaviour).
+
+    Returns:
+        (n, 6) xi = ``d_x, d_y, d_z`` [m] and ``q_x, q_y, q_z`` (unit quaternion, w >= 0).
+    """
+    v = variation or TrialVariation()
+    edge = edge_weight(kappa1, kappa2)
+    direction = np.asarray(across, dtype=float)
+    # Crossing the edge obliquely (phi away from 90 deg) the person turns the sponge with it.
+    oblique = direction[:, 0] ** 2
+    depth = 0.002 + v.depth + v.gain * 0.003 * edge
+    offset = edge * (v.offset + v.gain * 0.004)
+    yaw = style.yaw + v.yaw + v.gain * np.deg2rad(8.0) * edge + np.deg2rad(10.0) * oblique
+    xi = np.zeros((len(edge), 6))
+    xi[:, :2] = offset[:, None] * direction
+    xi[:, 2] = depth
+    xi[:, 5] = np.sin(yaw / 2.0)
+    return xi

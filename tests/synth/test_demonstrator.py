@@ -1,0 +1,82 @@
+"""The simulated demonstrator: trial structure, determinism, and that projecting its noise-free
+motion gives back the contact path it followed."""
+
+from __future__ import annotations
+
+import numpy as np
+import pandas as pd
+import pytest
+
+from prosip.dataset.projection import ProjectionConfig, project
+from prosip.dataset.segmentation import SegmentationConfig, segment
+from prosip.geometry.curvature import principal_curvatures
+from prosip.geometry.mesh import Mesh
+from prosip.synth.demonstrator import DemoConfig, demonstrate
+from prosip.synth.objects import SINK_A
+from prosip.synth.policy import SERIES
+from prosip.synth.world import TRAINING_OBJECT, World
+
+RATE = 240.0
+
+
+def test_every_trial_starts_and_ends_in_free_space_and_touches_once(small_world: World) -> None:
+    for demo in small_world.demos:
+        contact = demo.truth["contact"].to_numpy()
+        assert not contact[:10].any() and not contact[-10:].any()
+        assert np.count_nonzero(np.diff(contact.astype(int)) != 0) == 2
+        assert 0.85 < contact.mean() < 0.97
+        assert demo.t_touch < demo.t_leave
+
+
+def test_recorded_poses_are_noisy_occluded_versions_of_the_truth(small_world: World) -> None:
+    for demo in small_world.demos:
+        rec, truth = demo.recorded, demo.truth
+        valid = rec["valid"].to_numpy()
+        assert 0.97 < valid.mean() < 1.0
+        assert rec.loc[~valid, ["px", "qw"]].isna().all().all()
+        error = (
+            rec.loc[valid, ["px", "py", "pz"]] - truth.loc[valid, ["px", "py", "pz"]]
+        ).to_numpy()
+        assert 0.0001 < error.std() < 0.0002
+
+
+def test_demonstrations_are_deterministic_for_a_seed(small_world: World) -> None:
+    mesh = Mesh(*small_world.objects[TRAINING_OBJECT])
+    curvature = principal_curvatures(mesh)
+    config = DemoConfig(trials=(1, 0, 0, 0))
+    first, second = (
+        demonstrate(mesh, curvature, SINK_A, SERIES, small_world.lab, config, seed=11)
+        for _ in range(2)
+    )
+    pd.testing.assert_frame_equal(first[0].recorded, second[0].recorded)
+    other = demonstrate(mesh, curvature, SINK_A, SERIES, small_world.lab, config, seed=12)
+    assert not np.allclose(
+        first[0].truth["tool_px"].iloc[:100], other[0].truth["tool_px"].iloc[:100]
+    )
+
+
+def test_series_differ_in_direction_and_by_tens_of_degrees_at_most() -> None:
+    directions = {s.direction for s in SERIES}
+    yaws = np.rad2deg([s.yaw for s in SERIES])
+    assert directions == {-1, 1}
+    assert len({(s.direction, s.yaw) for s in SERIES}) == 4
+    assert np.ptp(yaws) <= 30.0
+
+
+@pytest.mark.parametrize("index", range(4))
+def test_projecting_the_noise_free_motion_gives_back_the_followed_path(
+    small_world: World, index: int
+) -> None:
+    mesh = Mesh(*small_world.objects[TRAINING_OBJECT])
+    truth = small_world.demos[index].truth
+    tool = truth[["t"] + [c for c in truth.columns if c.startswith("tool_")]].assign(part=0)
+    projected = project(
+        segment(tool, mesh, RATE, SegmentationConfig()), mesh, RATE, ProjectionConfig()
+    )
+    aimed = truth.loc[projected["sample"], ["path_px", "path_py", "path_pz"]].to_numpy()
+    on_path = np.isfinite(aimed).all(axis=1)
+    found = projected[["eta_px", "eta_py", "eta_pz"]].to_numpy()
+    error = np.linalg.norm(found[on_path] - aimed[on_path], axis=1)
+    assert on_path.mean() > 0.97
+    assert np.median(error) < 0.0003
+    assert np.percentile(error, 95) < 0.001

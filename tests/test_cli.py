@@ -1,0 +1,182 @@
+"""The command line: bad input ends with a clear message naming the file, a non-zero exit and
+no output file; good input writes its table."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+import pandas as pd
+import pytest
+
+from prosip.cli import main
+from prosip.io.tables import read_table, write_table
+from prosip.io.tracking import format_motive_csv
+
+
+def _export(tmp_path: Path, n: int = 50) -> tuple[Path, list[str]]:
+    """A small valid Motive export of a still rigid body ``sponge``, and its lines."""
+    poses = pd.DataFrame(
+        {
+            "t": np.arange(n) / 100.0,
+            "px": 0.1,
+            "py": 0.2,
+            "pz": 0.3,
+            "qw": 1.0,
+            "qx": 0.0,
+            "qy": 0.0,
+            "qz": 0.0,
+        }
+    )
+    text = format_motive_csv(poses, rigid_body="sponge", rate_hz=100.0)
+    path = tmp_path / "take.csv"
+    path.write_text(text, encoding="utf-8", newline="")
+    return path, text.split("\r\n")
+
+
+def _rewrite(path: Path, lines: list[str]) -> Path:
+    path.write_text("\r\n".join(lines), encoding="utf-8", newline="")
+    return path
+
+
+def _run(argv: list[str], capsys: pytest.CaptureFixture[str]) -> tuple[int, str]:
+    code = main(argv)
+    return code, capsys.readouterr().err
+
+
+def test_read_tracking_writes_a_pose_table_with_the_rate(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    path, _ = _export(tmp_path)
+    out = tmp_path / "raw.parquet"
+    code, _ = _run(["read-tracking", str(path), "--out", str(out)], capsys)
+    table, meta = read_table(out)
+    assert code == 0
+    assert meta["rate_hz"] == 100.0
+    assert len(table) == 50 and table["valid"].all()
+
+
+def _backwards_time(lines: list[str]) -> list[str]:
+    cells = lines[20].split(",")
+    cells[1] = "0.000000"
+    return [*lines[:20], ",".join(cells), *lines[21:]]
+
+
+def _all_occluded(lines: list[str]) -> list[str]:
+    return lines[:7] + [
+        ",".join(line.split(",")[:2] + [""] * (len(line.split(",")) - 2))
+        for line in lines[7:]
+        if line
+    ]
+
+
+@pytest.mark.parametrize(
+    ("mutate", "needle"),
+    [
+        (lambda lines: ["t,x,y", *lines[8:]], "header"),
+        (_backwards_time, "row 21"),
+        (_all_occluded, "occluded"),
+    ],
+    ids=["not-motive", "non-monotonic-time", "all-occluded"],
+)
+def test_read_tracking_refuses_bad_exports_naming_the_file_and_writes_nothing(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str], mutate, needle: str
+) -> None:
+    path, lines = _export(tmp_path)
+    _rewrite(path, mutate(lines))
+    out = tmp_path / "raw.parquet"
+    code, err = _run(["read-tracking", str(path), "--out", str(out)], capsys)
+    assert code == 1
+    assert str(path) in err and needle in err
+    assert not out.exists()
+    assert list(tmp_path.iterdir()) == [path]
+
+
+def test_read_tracking_refuses_an_unknown_rigid_body_listing_the_known_ones(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    path, _ = _export(tmp_path)
+    code, err = _run(
+        ["read-tracking", str(path), "--out", str(tmp_path / "o.parquet"), "--rigid-body", "mop"],
+        capsys,
+    )
+    assert code == 1 and "mop" in err and "sponge" in err
+
+
+def test_filter_refuses_a_table_with_missing_columns(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    table = tmp_path / "raw.parquet"
+    write_table(pd.DataFrame({"t": [0.0, 0.01], "px": [0.0, 0.0]}), table, {"rate_hz": 100.0})
+    out = tmp_path / "filtered.parquet"
+    code, err = _run(["filter", str(table), "--out", str(out)], capsys)
+    assert code == 1 and str(table) in err and "py" in err
+    assert not out.exists()
+
+
+@pytest.mark.parametrize(
+    ("vertices", "faces", "needle"),
+    [
+        (np.zeros((3, 3)), np.zeros((0, 3), dtype=int), "no faces"),
+        (np.array([[0, 0, 0], [1, 0, 0], [0, np.nan, 0]]), np.array([[0, 1, 2]]), "vertex 2"),
+    ],
+    ids=["no-faces", "non-finite-vertex"],
+)
+def test_stages_refuse_a_broken_mesh_naming_it(
+    tmp_path: Path,
+    capsys: pytest.CaptureFixture[str],
+    vertices: np.ndarray,
+    faces: np.ndarray,
+    needle: str,
+) -> None:
+    mesh = tmp_path / "broken.ply"
+    header = [
+        "ply",
+        "format ascii 1.0",
+        f"element vertex {len(vertices)}",
+        *(f"property float {a}" for a in "xyz"),
+    ]
+    header += [f"element face {len(faces)}", "property list uchar int vertex_indices", "end_header"]
+    body = [" ".join(map(str, v)) for v in vertices] + [f"3 {a} {b} {c}" for a, b, c in faces]
+    mesh.write_text("\n".join(header + body) + "\n")
+    table = tmp_path / "tool.parquet"
+    columns = {c: [0.0] for c in ("tool_px", "tool_py", "tool_pz", "tool_qx", "tool_qy", "tool_qz")}
+    write_table(
+        pd.DataFrame({"part": [0], "t": [0.0], "tool_qw": [1.0], **columns}),
+        table,
+        {"rate_hz": 100.0},
+    )
+    out = tmp_path / "segmented.parquet"
+    code, err = _run(["segment", str(table), "--mesh", str(mesh), "--out", str(out)], capsys)
+    assert code == 1 and str(mesh) in err and needle in err
+    assert not out.exists()
+
+
+def test_settings_with_an_unknown_key_are_refused(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    table = tmp_path / "raw.parquet"
+    write_table(pd.DataFrame({"t": [0.0]}), table, {"rate_hz": 100.0})
+    code, err = _run(
+        [
+            "filter",
+            str(table),
+            "--out",
+            str(tmp_path / "f.parquet"),
+            "--settings",
+            '{"cutof_hz": 3}',
+        ],
+        capsys,
+    )
+    assert code == 1 and "cutof_hz" in err
+
+
+def test_synth_refuses_to_overwrite_a_folder_it_did_not_make(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    mine = tmp_path / "mylab"
+    (mine / "demos").mkdir(parents=True)
+    (mine / "demos" / "take.csv").write_text("precious")
+    code, err = _run(["synth", str(mine), "--trials", "1", "1", "1", "1"], capsys)
+    assert code == 1 and "refusing to overwrite" in err
+    assert (mine / "demos" / "take.csv").read_text() == "precious"

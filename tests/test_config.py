@@ -1,0 +1,54 @@
+"""The workflow configuration: its schema's defaults are the library's defaults."""
+
+from __future__ import annotations
+
+import dataclasses
+from pathlib import Path
+from typing import Any
+
+import jsonschema
+import pytest
+import yaml
+
+from prosip.dataset.filtering import FilterConfig
+from prosip.dataset.projection import ProjectionConfig
+from prosip.dataset.segmentation import SegmentationConfig
+from prosip.synth.demonstrator import DemoConfig
+
+ROOT = Path(__file__).resolve().parents[1]
+SCHEMA = yaml.safe_load((ROOT / "workflow/schemas/config.schema.yaml").read_text())
+
+
+def _defaults(section: str) -> dict[str, Any]:
+    return {k: v["default"] for k, v in SCHEMA["properties"][section]["properties"].items()}
+
+
+@pytest.mark.parametrize(
+    ("section", "settings"),
+    [
+        ("filter", FilterConfig),
+        ("segmentation", SegmentationConfig),
+        ("projection", ProjectionConfig),
+    ],
+)
+def test_schema_defaults_equal_the_stage_settings_defaults(section: str, settings: type) -> None:
+    assert _defaults(section) == dataclasses.asdict(settings())
+
+
+def test_schema_defaults_of_the_demo_world_equal_the_demonstrator_defaults() -> None:
+    demo = DemoConfig()
+    defaults = _defaults("synth")
+    assert defaults["trials"] == list(demo.trials)
+    assert defaults["rate_hz"] == demo.rate_hz
+
+
+def test_shipped_config_is_valid_and_spells_out_the_defaults() -> None:
+    config = yaml.safe_load((ROOT / "config.yaml").read_text())
+    jsonschema.validate(config, SCHEMA)
+    for section in ("filter", "segmentation", "projection"):
+        assert config[section] == _defaults(section)
+
+
+def test_schema_refuses_an_unknown_setting() -> None:
+    with pytest.raises(jsonschema.ValidationError, match="cutof_hz"):
+        jsonschema.validate({"filter": {"cutof_hz": 3.0}}, SCHEMA)

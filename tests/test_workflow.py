@@ -1,0 +1,98 @@
+"""The Snakemake workflow: the dry run of the default config, and a small end-to-end run."""
+
+from __future__ import annotations
+
+import json
+import os
+import subprocess
+import sys
+from pathlib import Path
+
+import pandas as pd
+import pytest
+import yaml
+
+from prosip.dataset.columns import XI_COLUMNS, pose_columns
+
+ROOT = Path(__file__).resolve().parents[1]
+REQUIRED = [
+    "series",
+    "trial",
+    "sample",
+    "s",
+    *XI_COLUMNS,
+    "kappa1",
+    "kappa2",
+    "phi",
+    *pose_columns("eta"),
+    "object",
+]
+
+
+def _snakemake(workdir: Path, *args: str) -> subprocess.CompletedProcess[str]:
+    env = {**os.environ, "PATH": f"{Path(sys.executable).parent}{os.pathsep}{os.environ['PATH']}"}
+    command = [
+        sys.executable,
+        "-m",
+        "snakemake",
+        "--snakefile",
+        str(ROOT / "Snakefile"),
+        "--directory",
+        str(workdir),
+        "--configfile",
+        str(ROOT / "config.yaml"),
+        *args,
+    ]
+    return subprocess.run(command, capture_output=True, text=True, env=env, check=False)
+
+
+def test_dry_run_of_the_default_config_plans_every_stage_for_45_trials(tmp_path: Path) -> None:
+    result = _snakemake(tmp_path, "-n", "--cores", "1")
+    assert result.returncode == 0, result.stderr
+    counts = {}
+    for line in result.stdout.splitlines():
+        parts = line.split()
+        if len(parts) == 2 and parts[1].isdigit():
+            counts[parts[0]] = int(parts[1])
+    assert counts["synth"] == 1
+    assert counts["read_tracking"] == 45
+    for stage in ("filter", "transform", "segment", "project", "features"):
+        assert counts[stage] == 90  # the tracking exports and the noise-free reference
+    assert counts["surface"] == 1
+    assert not (tmp_path / "data").exists()
+
+
+@pytest.mark.slow
+def test_workflow_turns_the_demo_world_into_a_dataset_that_matches_the_reference(
+    tmp_path: Path,
+) -> None:
+    small = tmp_path / "small.yaml"
+    small.write_text(yaml.safe_dump({"synth": {"trials": [1, 1, 1, 1]}}))
+    result = _snakemake(
+        tmp_path, "--cores", "2", "--configfile", str(ROOT / "config.yaml"), str(small)
+    )
+    assert result.returncode == 0, result.stderr[-3000:]
+
+    features = pd.read_parquet(tmp_path / "results/demo/dataset/features.parquet")
+    assert set(REQUIRED) <= set(features.columns)
+    assert features["series"].nunique() == 4
+    assert features.groupby(["series", "trial"]).ngroups == 4
+    assert features.groupby(["series", "trial"])["s"].agg(["min", "max"]).eq([0.0, 1.0]).all().all()
+    assert {p.stem for p in (tmp_path / "data/demo/objects").glob("*.ply")} == {
+        "sink_a",
+        "sink_b",
+        "sink_a_twisted",
+        "sink_b_twisted",
+        "rabbit",
+    }
+
+    check = json.loads((tmp_path / "results/demo/dataset/reference_check.json").read_text())
+    assert check["contact_mm_median"] < 1.0
+    assert check["xi_position_mm_median"] < 1.0
+    assert check["xi_rotation_deg_median"] < 1.0
+    assert check["switch_start_max_samples"] <= 3 and check["switch_end_max_samples"] <= 3
+
+    rerun = _snakemake(
+        tmp_path, "-n", "--cores", "1", "--configfile", str(ROOT / "config.yaml"), str(small)
+    )
+    assert "Nothing to be done" in rerun.stdout + rerun.stderr

@@ -1,0 +1,64 @@
+$schema: "https://json-schema.org/draft/2020-12/schema"
+title: prosip workflow configuration
+description: >
+  Settings of every stage; the defaults here are the library's defaults (a test checks that
+  they agree with the settings dataclasses).
+type: object
+additionalProperties: false
+properties:
+  dataset:
+    description: dataset folder holding dataset.yaml, objects/, demos/ (results go to results/<its name>)
+    type: string
+    default: data/demo
+  synth:
+    type: object
+    default: {}
+    additionalProperties: false
+    properties:
+      generate: {type: boolean, default: true, description: "build the dataset folder with `prosip synth`"}
+      seed: {type: integer, default: 7}
+      trials:
+        type: array
+        items: {type: integer, minimum: 1}
+        minItems: 4
+        maxItems: 4
+        default: [12, 11, 11, 11]
+        description: trials of each of the four demo series
+      rate_hz: {type: number, exclusiveMinimum: 0, default: 240.0, description: "capture rate [Hz]"}
+      length_units: {enum: [Meters, Millimeters], default: Millimeters}
+  filter:
+    type: object
+    default: {}
+    additionalProperties: false
+    properties:
+      max_gap_s: {type: number, minimum: 0, default: 0.1, description: "longest gap interpolated [s]; longer ones split the trial"}
+      cutoff_hz: {type: number, exclusiveMinimum: 0, default: 12.0, description: "Butterworth cut-off [Hz]"}
+      order: {type: integer, minimum: 1, default: 3}
+      target_rate_hz: {type: number, exclusiveMinimum: 0, default: 200.0, description: "rate after downsampling [Hz]"}
+      min_part_s: {type: number, minimum: 0, default: 0.5, description: "shorter parts are dropped [s]"}
+  segmentation:
+    type: object
+    default: {}
+    additionalProperties: false
+    properties:
+      enter: {type: number, default: -0.0001, description: "contact begins below this face-to-surface distance [m]"}
+      leave: {type: number, default: 0.0001, description: "contact ends above this distance [m]"}
+      min_phase_s: {type: number, minimum: 0, default: 0.2}
+      radius: {type: number, exclusiveMinimum: 0, default: 0.02, description: "face neighbourhood radius [m]"}
+      spacing: {type: number, exclusiveMinimum: 0, default: 0.002, description: "neighbourhood sample spacing [m]"}
+  projection:
+    type: object
+    default: {}
+    additionalProperties: false
+    properties:
+      radius: {type: number, exclusiveMinimum: 0, default: 0.02}
+      spacing: {type: number, exclusiveMinimum: 0, default: 0.0015}
+      band: {type: number, exclusiveMinimum: 0, default: 0.001, description: "gap band forming the contact point [m]"}
+      smoothing_hz: {type: number, exclusiveMinimum: 0, default: 4.0, description: "contact path smoothing cut-off [Hz]"}
+      tangent_window: {type: number, exclusiveMinimum: 0, default: 0.006, description: "arc length of the tangent chord [m]"}
+  surface:
+    type: object
+    default: {}
+    additionalProperties: false
+    properties:
+      radius: {type: integer, minimum: 1, default: 5, description: "libigl curvature fitting radius [rings]"}
