@@ -17,6 +17,7 @@ include: "workflow/rules/dataset.smk"
 rule all:
     input:
         f"{RESULTS}/dataset/features.parquet",
+        f"{RESULTS}/report/dataset.png",
         [f"{DATASET}/objects/{o}.ply" for o in OBJECTS] if GENERATED else [],
         [f"{RESULTS}/dataset/reference_check.json"] if GENERATED else [],
     default_target: True

@@ -251,6 +251,17 @@ def cmd_dataset(args: argparse.Namespace) -> None:
     )
 
 
+def cmd_figure_dataset(args: argparse.Namespace) -> None:
+    from prosip.io.atomic import write_atomic
+    from prosip.io.tables import read_table
+    from prosip.viz.dataset_figure import dataset_figure
+
+    columns = ["series", "trial", "s", "d_z", "q_z", "kappa1", "kappa2", "eta_px", "eta_py"]
+    dataset, _ = read_table(args.features, [*columns, "eta_pz"])
+    figure = dataset_figure(dataset)
+    write_atomic(args.out, lambda tmp: figure.savefig(tmp, dpi=110))
+
+
 def cmd_check_reference(args: argparse.Namespace) -> None:
     from prosip.dataset.reference import compare_with_reference, switching_errors
     from prosip.io.atomic import write_atomic
@@ -331,6 +342,10 @@ def _parser() -> argparse.ArgumentParser:
 
     p = verb("dataset", cmd_dataset, "collect the trials' features into one table")
     p.add_argument("inputs", nargs="+")
+    p.add_argument("--out", required=True)
+
+    p = verb("figure-dataset", cmd_figure_dataset, "draw the dataset's contact paths and poses")
+    p.add_argument("features")
     p.add_argument("--out", required=True)
 
     p = verb(

@@ -135,7 +135,8 @@ def policy_xi(
     oblique = direction[:, 0] ** 2
     depth = 0.002 + v.depth + v.gain * 0.003 * edge
     offset = edge * (v.offset + v.gain * 0.004)
-    yaw = style.yaw + v.yaw + v.gain * np.deg2rad(8.0) * edge + np.deg2rad(10.0) * oblique
+    # On a flat patch the principal directions are undefined, so obliqueness only counts on edges.
+    yaw = style.yaw + v.yaw + edge * (v.gain * np.deg2rad(8.0) + np.deg2rad(10.0) * oblique)
     xi = np.zeros((len(edge), 6))
     xi[:, :2] = offset[:, None] * direction
     xi[:, 2] = depth

@@ -182,3 +182,16 @@ rule check_reference:
         benchfile("check_reference", "check_reference")
     shell:
         "prosip check-reference --features {input.features} --reference {input.reference} --truth {DATASET}/truth --rate-hz {config[filter][target_rate_hz]} --out {output} > {log} 2>&1"
+
+
+rule figure_dataset:
+    input:
+        f"{RESULTS}/dataset/features.parquet",
+    output:
+        f"{RESULTS}/report/dataset.png",
+    log:
+        logfile("figure_dataset", "figure_dataset"),
+    benchmark:
+        benchfile("figure_dataset", "figure_dataset")
+    shell:
+        "prosip figure-dataset {input} --out {output} > {log} 2>&1"

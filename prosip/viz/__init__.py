@@ -1,0 +1,1 @@
+"""Visualisation layer: report figures (matplotlib) and, later, Rerun recordings."""
