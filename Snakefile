@@ -12,12 +12,15 @@ validate(config, "workflow/schemas/config.schema.yaml")
 
 include: "workflow/rules/common.smk"
 include: "workflow/rules/dataset.smk"
+include: "workflow/rules/model.smk"
 
 
 rule all:
     input:
         f"{RESULTS}/dataset/features.parquet",
         f"{RESULTS}/report/dataset.png",
+        [f"{RESULTS}/models/{m}.npz" for m in MODELS],
+        f"{RESULTS}/report/model_evaluation.csv",
         [f"{DATASET}/objects/{o}.ply" for o in OBJECTS] if GENERATED else [],
         [f"{RESULTS}/dataset/reference_check.json"] if GENERATED else [],
     default_target: True

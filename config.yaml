@@ -35,3 +35,24 @@ projection:
 
 surface:
   radius: 5
+  bounds_quantile: 0.0
+
+# The ProSIP model (paper Section V); see workflow/schemas/config.schema.yaml.
+model:
+  features: mean
+  n_basis: 8
+  width_scale: 0.5
+  k0: 1.0
+  mle_max_iter: 300
+  map_max_iter: 100
+  tol: 1.0e-06
+  eps_p: [0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0]
+  jitter: 1.0e-10
+
+# Leave-one-trial-out comparison of ProSIP with the two baselines.
+evaluation:
+  point_stride: 10
+  kernel:
+    bandwidth: 0.3
+    noise: 1.0e-08
+    max_kernel_elements: 8388608

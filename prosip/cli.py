@@ -17,7 +17,7 @@ from typing import Any, TypeVar
 
 import yaml
 
-from prosip.errors import ConfigError, ProsipError
+from prosip.errors import ConfigError, MeshError, ProsipError
 
 __all__ = ["main"]
 
@@ -209,9 +209,11 @@ def cmd_surface(args: argparse.Namespace) -> None:
 
     mesh = _mesh(args.mesh)
     start = time.perf_counter()
-    curvature = principal_curvatures(mesh, args.radius)
-    write_curvature(args.out, curvature)
+    curvature = principal_curvatures(mesh, args.radius, args.bounds_quantile)
     lo, hi = curvature.bounds
+    if not hi > lo:
+        raise MeshError(f"no curvature to normalise by: range [{lo}, {hi}] 1/m", path=args.mesh)
+    write_curvature(args.out, curvature)
     _log(
         f"{args.mesh}: {len(mesh.faces)} faces, curvature in [{lo:.2f}, {hi:.2f}] 1/m "
         f"({time.perf_counter() - start:.1f} s)"
@@ -249,6 +251,98 @@ def cmd_dataset(args: argparse.Namespace) -> None:
         f"{args.out}: {len(dataset)} samples, {dataset['series'].nunique()} series, "
         f"{dataset.groupby(['series', 'trial']).ngroups} trials"
     )
+
+
+# --- the model ------------------------------------------------------------------------
+
+
+def _model_config(text: str | None) -> Any:
+    from prosip.model.config import ModelConfig
+
+    return ModelConfig.from_dict(json.loads(text) if text else {})
+
+
+def cmd_train(args: argparse.Namespace) -> None:
+    from prosip.io.modelfile import save_submodel
+    from prosip.io.tables import read_table
+    from prosip.model.data import training_data
+    from prosip.model.prosip import ALL_SERIES, train_submodel
+
+    config = _model_config(args.settings)
+    frame, _ = read_table(args.features)
+    data = training_data(frame, config.features)
+    if args.series == ALL_SERIES:
+        index, subset = 0, data
+    elif args.series in data.series:
+        index = data.series.index(args.series) + 1
+        subset = data.select(index - 1)
+    else:
+        raise ConfigError(
+            f"series {args.series!r} is not in the table (has {', '.join(data.series)}; "
+            f"or {ALL_SERIES!r} for the combined model)",
+            path=args.features,
+        )
+    start = time.perf_counter()
+    sub = train_submodel(subset, index, args.series, config)
+    save_submodel(sub, args.out)
+    _log(
+        f"sub-model {index} ({args.series}): {subset.n_trials} trials, {subset.n_points} points, "
+        f"{len(sub.history.mle) - 1} MLE + {len(sub.history.map) - 1} MAP iterations, "
+        f"log-likelihood {sub.history.mle[-1]:.1f}, {time.perf_counter() - start:.2f} s"
+    )
+
+
+def cmd_condition(args: argparse.Namespace) -> None:
+    import numpy as np
+    import pandas as pd
+
+    from prosip.dataset.columns import XI_COLUMNS, pose_columns
+    from prosip.dataset.features import transform_from_xi
+    from prosip.dataset.transform import poses_from_table, table_from_poses
+    from prosip.io.modelfile import load_model
+    from prosip.io.tables import read_table, write_table
+    from prosip.model.aggregation import generate
+
+    model = load_model(args.models)
+    path, meta = read_table(args.path, ["kappa1", "kappa2", "phi", *pose_columns("eta")])
+    motion = generate(model, path)
+    xi = list(XI_COLUMNS)
+    k = range(len(model.submodels))
+    variances = np.diagonal(motion.cov, axis1=1, axis2=2)
+    means = motion.means.transpose(1, 0, 2).reshape(len(path), -1)
+    tool = poses_from_table(path, "eta") @ transform_from_xi(motion.xi)
+    out = pd.concat(
+        [
+            path.reset_index(drop=True),
+            pd.DataFrame(motion.xi, columns=xi),
+            pd.DataFrame(variances, columns=[f"var_{c}" for c in xi]),
+            pd.DataFrame(motion.weights, columns=[f"w_{i}" for i in k]),
+            pd.DataFrame(means, columns=[f"mean_{i}_{c}" for i in k for c in xi]),
+            table_from_poses(tool, "tool"),
+        ],
+        axis=1,
+    )
+    out = out.loc[:, ~out.columns.duplicated(keep="last")]
+    write_table(out, args.out, {**meta, "series": list(model.series)})
+    _log(f"{args.path}: motion on {len(path)} points from {len(model.submodels)} sub-models")
+
+
+def cmd_evaluate_model(args: argparse.Namespace) -> None:
+    from prosip.io.atomic import write_atomic
+    from prosip.io.tables import read_table
+    from prosip.model.baselines import KernelConfig
+    from prosip.model.evaluation import leave_one_trial_out, per_series
+
+    frame, _ = read_table(args.features)
+    table = leave_one_trial_out(
+        frame,
+        _model_config(args.settings),
+        _settings(KernelConfig, args.kernel_settings),
+        point_stride=args.point_stride,
+    )
+    summary = per_series(table)
+    write_atomic(args.out, lambda tmp: summary.to_csv(tmp, index=False, float_format="%.6g"))
+    _log(summary.to_string(index=False))
 
 
 def cmd_figure_dataset(args: argparse.Namespace) -> None:
@@ -334,6 +428,12 @@ def _parser() -> argparse.ArgumentParser:
     p.add_argument("mesh")
     p.add_argument("--out", required=True)
     p.add_argument("--radius", type=int, default=5, help="libigl fitting radius (rings)")
+    p.add_argument(
+        "--bounds-quantile",
+        type=float,
+        default=0.0,
+        help="normalise curvature by these quantiles instead of min/max (0: min/max)",
+    )
 
     p = verb("features", cmd_features, "xi, normalised curvatures and context of a projected trial")
     p.add_argument("input")
@@ -343,6 +443,24 @@ def _parser() -> argparse.ArgumentParser:
     p = verb("dataset", cmd_dataset, "collect the trials' features into one table")
     p.add_argument("inputs", nargs="+")
     p.add_argument("--out", required=True)
+
+    p = verb("train", cmd_train, "train one sub-model (a series, or 'all' for k = 0)")
+    p.add_argument("--features", required=True)
+    p.add_argument("--series", required=True)
+    p.add_argument("--out", required=True, help="model file (.npz; a .json sidecar is written)")
+    p.add_argument("--settings", help="JSON object of the model settings")
+
+    p = verb("condition", cmd_condition, "generate the tool motion on a path from the sub-models")
+    p.add_argument("--models", nargs="+", required=True)
+    p.add_argument("--path", required=True, help="path table with kappa1, kappa2, phi, eta_*")
+    p.add_argument("--out", required=True)
+
+    p = verb("evaluate-model", cmd_evaluate_model, "leave-one-trial-out scores of all methods")
+    p.add_argument("--features", required=True)
+    p.add_argument("--out", required=True, help="CSV table, a row per method and series")
+    p.add_argument("--settings", help="JSON object of the model settings")
+    p.add_argument("--kernel-settings", help="JSON object of the kernel-regression settings")
+    p.add_argument("--point-stride", type=int, default=10, help="score every k-th held-out point")
 
     p = verb("figure-dataset", cmd_figure_dataset, "draw the dataset's contact paths and poses")
     p.add_argument("features")

@@ -4,10 +4,18 @@ from __future__ import annotations
 
 from pathlib import Path
 
+import pandas as pd
 import pytest
 
+from prosip.dataset.features import trial_features
+from prosip.dataset.filtering import FilterConfig, filter_trajectory
+from prosip.dataset.projection import ProjectionConfig, project
+from prosip.dataset.segmentation import SegmentationConfig, segment
+from prosip.dataset.transform import tool_in_object
+from prosip.geometry.curvature import principal_curvatures
+from prosip.geometry.mesh import Mesh
 from prosip.synth.demonstrator import DemoConfig
-from prosip.synth.world import World, build_world
+from prosip.synth.world import TRAINING_OBJECT, World, build_world
 
 PROJECT_ROOT = Path(__file__).resolve().parents[1]
 
@@ -28,3 +36,19 @@ def realdata() -> Path:
 def small_world() -> World:
     """The demo world with one trial per series (seeded), built once per test session."""
     return build_world(DemoConfig(trials=(1, 1, 1, 1)), seed=3)
+
+
+def dataset_of(world: World, raw: dict[tuple[str, str], pd.DataFrame]) -> pd.DataFrame:
+    """The features table of recordings of ``world`` (tracking-frame pose tables at 240 Hz,
+    keyed by series and trial), through every dataset stage with the default settings."""
+    mesh = Mesh(*world.objects[TRAINING_OBJECT])
+    curvature = principal_curvatures(mesh)
+    config = FilterConfig()
+    tables = []
+    for (series, trial), table in raw.items():
+        filtered = filter_trajectory(table, world.rate_hz, config)
+        tool = tool_in_object(filtered, world.lab.T_object_tracking, world.lab.T_body_tool)
+        segmented = segment(tool, mesh, config.target_rate_hz, SegmentationConfig())
+        projected = project(segmented, mesh, config.target_rate_hz, ProjectionConfig())
+        tables.append(trial_features(projected, mesh, curvature).assign(series=series, trial=trial))
+    return pd.concat(tables, ignore_index=True)

@@ -13,6 +13,8 @@ import yaml
 from prosip.dataset.filtering import FilterConfig
 from prosip.dataset.projection import ProjectionConfig
 from prosip.dataset.segmentation import SegmentationConfig
+from prosip.model.baselines import KernelConfig
+from prosip.model.config import ModelConfig
 from prosip.synth.demonstrator import DemoConfig
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -52,3 +54,9 @@ def test_shipped_config_is_valid_and_spells_out_the_defaults() -> None:
 def test_schema_refuses_an_unknown_setting() -> None:
     with pytest.raises(jsonschema.ValidationError, match="cutof_hz"):
         jsonschema.validate({"filter": {"cutof_hz": 3.0}}, SCHEMA)
+
+
+def test_schema_defaults_of_the_model_equal_the_model_settings_defaults() -> None:
+    assert _defaults("model") == ModelConfig().to_dict()
+    kernel = SCHEMA["properties"]["evaluation"]["properties"]["kernel"]["properties"]
+    assert {k: v["default"] for k, v in kernel.items()} == dataclasses.asdict(KernelConfig())

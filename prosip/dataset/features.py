@@ -18,9 +18,15 @@ from prosip.dataset.columns import XI_COLUMNS
 from prosip.dataset.transform import poses_from_table
 from prosip.geometry.curvature import Curvature, curvature_at, normalise_curvature
 from prosip.geometry.mesh import Mesh, SurfacePoints
-from prosip.geometry.rotations import invert_transform, pq_from_transform
+from prosip.geometry.rotations import invert_transform, pq_from_transform, transform_from_pq
 
-__all__ = ["context_angle", "surface_features", "tool_in_contact", "trial_features"]
+__all__ = [
+    "context_angle",
+    "surface_features",
+    "tool_in_contact",
+    "transform_from_xi",
+    "trial_features",
+]
 
 FloatArray = NDArray[np.float64]
 
@@ -29,6 +35,14 @@ def tool_in_contact(T_object_contact: FloatArray, T_object_tool: FloatArray) -> 
     """(n, 6) xi: TCP position [m] and quaternion vector part in C, from (n, 4, 4) poses in O."""
     d, q = pq_from_transform(invert_transform(T_object_contact) @ T_object_tool)
     return np.hstack([d, q[:, 1:]])
+
+
+def transform_from_xi(xi: FloatArray) -> FloatArray:
+    """(n, 4, 4) T_contact_tool from xi (n, 6); the quaternion's w is rebuilt as
+    ``sqrt(1 - |q_vec|^2)`` (``|q_vec|`` clipped to 1)."""
+    q_vec = np.asarray(xi, dtype=float)[:, 3:]
+    w = np.sqrt(np.clip(1.0 - np.sum(q_vec**2, axis=1), 0.0, None))
+    return transform_from_pq(np.asarray(xi, dtype=float)[:, :3], np.column_stack([w, q_vec]))
 
 
 def context_angle(tangents: FloatArray, d_max: FloatArray) -> FloatArray:

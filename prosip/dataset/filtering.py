@@ -23,7 +23,7 @@ from prosip.dataset.columns import pose_columns
 from prosip.errors import InputFormatError
 from prosip.geometry.rotations import continuous_quats
 
-__all__ = ["FilterConfig", "filter_trajectory", "split_at_gaps"]
+__all__ = ["FilterConfig", "filter_trajectory", "lowpass", "split_at_gaps"]
 
 POSITION = ["px", "py", "pz"]
 QUAT = ["qw", "qx", "qy", "qz"]
@@ -82,13 +82,18 @@ def _fill(
     return p_out, continuous_quats(q_out)
 
 
-def _lowpass(x: NDArray[np.float64], rate_hz: float, config: FilterConfig) -> NDArray[np.float64]:
-    sos = butter(config.order, config.cutoff_hz, fs=rate_hz, output="sos")
-    # sosfiltfilt needs a few filter lengths of data; shorter parts are returned unfiltered.
-    padlen = 3 * (2 * len(sos) + 1)
-    if len(x) <= padlen:
-        return x
-    return sosfiltfilt(sos, x, axis=0)
+def lowpass(
+    x: NDArray[np.float64], rate_hz: float, cutoff_hz: float, order: int
+) -> NDArray[np.float64]:
+    """Zero-phase Butterworth low-pass along axis 0 of x (n, ...).
+
+    The signal is extended at both ends by odd reflection over about ten time constants of the
+    filter (or as far as it goes), so that a uniform motion passes unchanged to its very ends;
+    scipy's default extension of a few samples lets the ends drift by millimetres.
+    """
+    sos = butter(order, cutoff_hz, fs=rate_hz, output="sos")
+    padlen = min(len(x) - 1, int(np.ceil(10.0 * rate_hz / cutoff_hz)))
+    return sosfiltfilt(sos, x, axis=0, padlen=padlen) if padlen > 0 else x
 
 
 def _resample(
@@ -106,7 +111,7 @@ def _filter_part(part: pd.DataFrame, rate_hz: float, config: FilterConfig) -> pd
     valid = part["valid"].to_numpy(dtype=bool)
     p, q = _fill(t, part[POSITION].to_numpy(dtype=float), part[QUAT].to_numpy(dtype=float), valid)
     q = continuous_quats(q)
-    x = _lowpass(np.hstack([p, q]), rate_hz, config)
+    x = lowpass(np.hstack([p, q]), rate_hz, config.cutoff_hz, config.order)
     grid, x = _resample(t, x, config.target_rate_hz)
     x[:, 3:] /= np.linalg.norm(x[:, 3:], axis=1, keepdims=True)
     out = pd.DataFrame(x, columns=pose_columns())

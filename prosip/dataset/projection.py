@@ -17,10 +17,10 @@ from dataclasses import dataclass
 import numpy as np
 import pandas as pd
 from numpy.typing import NDArray
-from scipy.signal import butter, sosfiltfilt
 
 from prosip.dataset.columns import pose_columns
 from prosip.dataset.contact import FaceGaps, FacePattern, face_gaps, face_pattern
+from prosip.dataset.filtering import lowpass
 from prosip.dataset.transform import poses_from_table, table_from_poses
 from prosip.errors import InputFormatError
 from prosip.geometry.mesh import Mesh, SurfacePoints
@@ -70,19 +70,20 @@ def contact_points(
     Raises:
         InputFormatError: a pose has no surface under its face.
     """
-    excess = gaps.h - gaps.distance[:, None]
-    w = np.clip(1.0 - excess / band, 0.0, None) ** 2
-    w[~np.isfinite(gaps.h)] = 0.0
-    missing = np.flatnonzero(w.sum(axis=1) <= 0)
+    hit = np.isfinite(gaps.h)
+    missing = np.flatnonzero(~hit.any(axis=1))
     if len(missing):
         raise InputFormatError(f"sample {missing[0]} in contact has no surface under the face")
+    h = np.where(hit, gaps.h, 0.0)
+    excess = h - gaps.distance[:, None]
+    w = np.where(hit, np.clip(1.0 - excess / band, 0.0, None) ** 2, 0.0)
     x, y = pattern.xy.T
     design = np.column_stack([np.ones_like(x), x, y, x * x, x * y, y * y])
-    h = np.where(np.isfinite(gaps.h), gaps.h, 0.0)
     normal = np.einsum("nm,mi,mj->nij", w, design, design)
     rhs = np.einsum("nm,mi,nm->ni", w, design, h)
-    # A small ridge keeps the fit defined when the band holds fewer points than unknowns.
-    normal += 1e-12 * np.trace(normal, axis1=1, axis2=2)[:, None, None] * np.eye(6)
+    # A ridge relative to each unknown's own scale keeps the fit defined when the band holds
+    # fewer points than unknowns, without biasing the well-determined ones.
+    normal += 1e-10 * np.einsum("nii->ni", normal)[:, :, None] * np.eye(6)
     c = np.linalg.solve(normal, rhs[..., None])[..., 0]
     b = c[:, 1:3]
     H = np.stack([np.stack([2 * c[:, 3], c[:, 4]], -1), np.stack([c[:, 4], 2 * c[:, 5]], -1)], -2)
@@ -134,12 +135,6 @@ def contact_frames(normals: FloatArray, tangents: FloatArray) -> FloatArray:
     return np.stack([x, y, z], axis=2)
 
 
-def _smooth(points: FloatArray, rate_hz: float, cutoff_hz: float) -> FloatArray:
-    sos = butter(2, cutoff_hz, fs=rate_hz, output="sos")
-    padlen = 3 * (2 * len(sos) + 1)
-    return sosfiltfilt(sos, points, axis=0) if len(points) > padlen else points
-
-
 def _project_phase(
     mesh: Mesh, T_object_tool: FloatArray, rate_hz: float, config: ProjectionConfig
 ) -> tuple[SurfacePoints, FloatArray]:
@@ -151,7 +146,7 @@ def _project_phase(
     local = np.column_stack([xy, gaps.distance])
     raw = np.einsum("nij,nj->ni", T_object_tool[:, :3, :3], local) + T_object_tool[:, :3, 3]
     raw = mesh.closest_points(raw).points
-    surface = mesh.closest_points(_smooth(raw, rate_hz, config.smoothing_hz))
+    surface = mesh.closest_points(lowpass(raw, rate_hz, config.smoothing_hz, order=2))
     tangents = path_tangents(surface.points, config.tangent_window)
     return surface, contact_frames(mesh.normals_at(surface), tangents)
 

@@ -15,6 +15,7 @@ import igl
 import numpy as np
 from numpy.typing import NDArray
 
+from prosip.errors import MeshError
 from prosip.geometry.mesh import Mesh, SurfacePoints
 
 __all__ = [
@@ -35,17 +36,31 @@ class Curvature:
     Attributes:
         k_max, k_min: (V,) maximum and minimum principal curvature [1/m], ``k_max >= k_min``.
         d_max, d_min: (V, 3) the corresponding unit principal directions (sign arbitrary).
+        quantile: the normalisation range runs from this quantile of ``k_min`` to the
+            ``1 - quantile`` quantile of ``k_max``; 0 (the paper's choice) takes the minimum and
+            maximum. A small positive value ignores the few vertices on sharp creases or open
+            boundaries, whose estimates are unstable.
     """
 
     k_max: FloatArray
     k_min: FloatArray
     d_max: FloatArray
     d_min: FloatArray
+    quantile: float = 0.0
+
+    def __post_init__(self) -> None:
+        if not 0.0 <= self.quantile < 0.5:
+            raise MeshError(
+                f"the curvature bounds quantile must lie in [0, 0.5), got {self.quantile}"
+            )
 
     @property
     def bounds(self) -> tuple[float, float]:
-        """The object's minimum and maximum principal curvature [1/m]: the normalisation range."""
-        return float(self.k_min.min()), float(self.k_max.max())
+        """The object's normalisation range [1/m]: its minimum and maximum principal curvature
+        (or the quantiles set by ``quantile``)."""
+        lo = float(np.quantile(self.k_min, self.quantile))
+        hi = float(np.quantile(self.k_max, 1.0 - self.quantile))
+        return lo, hi
 
 
 @dataclass(frozen=True)
@@ -62,15 +77,19 @@ class CurvatureAt:
     d_max: FloatArray
 
 
-def principal_curvatures(mesh: Mesh, radius: int = 5) -> Curvature:
+def principal_curvatures(mesh: Mesh, radius: int = 5, quantile: float = 0.0) -> Curvature:
     """Principal curvatures at every vertex.
 
     Args:
         mesh: an outward-oriented mesh.
         radius: fitting neighbourhood in rings of average edge length (libigl's parameter).
+        quantile: of the normalisation range, see :class:`Curvature`.
     """
     d_max, d_min, k_max, k_min, _ = igl.principal_curvature(mesh.vertices, mesh.faces, radius)
-    return Curvature(*(np.asarray(x, dtype=np.float64) for x in (k_max, k_min, d_max, d_min)))
+    k_max, k_min, d_max, d_min = (
+        np.asarray(x, dtype=np.float64) for x in (k_max, k_min, d_max, d_min)
+    )
+    return Curvature(k_max, k_min, d_max, d_min, quantile=quantile)
 
 
 def curvature_at(mesh: Mesh, curvature: Curvature, surface: SurfacePoints) -> CurvatureAt:
@@ -92,6 +111,12 @@ def curvature_at(mesh: Mesh, curvature: Curvature, surface: SurfacePoints) -> Cu
 
 
 def normalise_curvature(k: FloatArray, bounds: tuple[float, float]) -> FloatArray:
-    """Map curvatures [1/m] to the object-independent range [0, 1] given the object's bounds."""
+    """Map curvatures [1/m] to the object-independent range [0, 1] given the object's bounds.
+
+    Raises:
+        MeshError: the bounds are empty.
+    """
     lo, hi = bounds
+    if not hi > lo:
+        raise MeshError(f"curvature bounds [{lo}, {hi}] 1/m are empty: nothing to normalise by")
     return (np.asarray(k, dtype=float) - lo) / (hi - lo)

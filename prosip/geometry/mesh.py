@@ -126,6 +126,19 @@ class Mesh:
         return scene
 
     @cached_property
+    def face_neighbours(self) -> IntArray:
+        """(F, K) every face sharing a vertex with each face (padded with the face itself)."""
+        order = np.argsort(self.faces.ravel(), kind="stable")
+        vertex_of = self.faces.ravel()[order]
+        counts = np.bincount(vertex_of, minlength=len(self.vertices))
+        rank = np.arange(len(order)) - np.repeat(np.cumsum(counts) - counts, counts)
+        faces_of = np.full((len(self.vertices), counts.max()), -1, dtype=np.int64)
+        faces_of[vertex_of, rank] = order // 3
+        neighbours = faces_of[self.faces].reshape(len(self.faces), -1)
+        own = np.arange(len(self.faces))[:, None]
+        return np.where(neighbours < 0, own, neighbours)
+
+    @cached_property
     def extent(self) -> float:
         """Length of the bounding-box diagonal [m]."""
         return float(np.linalg.norm(self.vertices.max(axis=0) - self.vertices.min(axis=0)))
@@ -141,7 +154,26 @@ class Mesh:
         face_ids = result["primitive_ids"].numpy().astype(np.int64)
         c = self.corners[face_ids]
         p, bary = closest_points_on_triangles(q, c[:, 0], c[:, 1], c[:, 2])
+        # Open3D picks the triangle in float32: next to an edge or a vertex it may pick a
+        # neighbour of the right one, so those points are decided again in float64.
+        near_edge = np.flatnonzero(bary.min(axis=1) < 1e-3)
+        if len(near_edge):
+            face_ids[near_edge], p[near_edge], bary[near_edge] = self._closest_among_neighbours(
+                q[near_edge], face_ids[near_edge]
+            )
         return SurfacePoints(p, face_ids, bary)
+
+    def _closest_among_neighbours(
+        self, q: FloatArray, face_ids: IntArray
+    ) -> tuple[IntArray, FloatArray, FloatArray]:
+        """Closest points (m, 3) to q (m, 3) over each face in ``face_ids`` and its neighbours."""
+        candidates = self.face_neighbours[face_ids]
+        m, k = candidates.shape
+        c = self.corners[candidates.ravel()]
+        p, bary = closest_points_on_triangles(np.repeat(q, k, axis=0), c[:, 0], c[:, 1], c[:, 2])
+        distance = np.linalg.norm(p - np.repeat(q, k, axis=0), axis=1).reshape(m, k)
+        best = np.arange(m) * k + distance.argmin(axis=1)
+        return candidates.ravel()[best], p[best], bary[best]
 
     def cast_rays(self, origins: ArrayLike, directions: ArrayLike) -> tuple[FloatArray, IntArray]:
         """First hit of each ray with the surface.

@@ -18,7 +18,11 @@ _FIELDS = ("k_max", "k_min", "d_max", "d_min")
 def write_curvature(path: str | Path, curvature: Curvature) -> None:
     """Write the four per-vertex arrays of ``curvature`` atomically."""
     with atomic_path(path) as tmp, tmp.open("wb") as fh:
-        np.savez(fh, **{name: getattr(curvature, name) for name in _FIELDS})
+        np.savez(
+            fh,
+            quantile=curvature.quantile,
+            **{name: getattr(curvature, name) for name in _FIELDS},
+        )
 
 
 def read_curvature(path: str | Path, n_vertices: int) -> Curvature:
@@ -31,6 +35,7 @@ def read_curvature(path: str | Path, n_vertices: int) -> Curvature:
     try:
         with np.load(path) as data:
             arrays = {name: np.asarray(data[name], dtype=np.float64) for name in _FIELDS}
+            quantile = float(data["quantile"])
     except (OSError, KeyError, ValueError) as err:
         raise MeshError(f"not a curvature file ({err})", path=path) from err
     if any(len(a) != n_vertices for a in arrays.values()):
@@ -39,4 +44,4 @@ def read_curvature(path: str | Path, n_vertices: int) -> Curvature:
             "recompute it for this mesh",
             path=path,
         )
-    return Curvature(**arrays)
+    return Curvature(**arrays, quantile=quantile)

@@ -60,9 +60,7 @@ def read_mesh(path: str | Path) -> tuple[FloatArray, IntArray]:
     except Exception as error:  # trimesh's loaders raise anything from ValueError to KeyError
         raise MeshError(f"cannot read as a {suffix} mesh: {error}", path=path) from error
     if not isinstance(loaded, trimesh.Trimesh) or len(loaded.faces) == 0:
-        raise MeshError(
-            f"no faces: the file is empty or not a {suffix} triangle mesh", path=path
-        )
+        raise MeshError(f"no faces: the file is empty or not a {suffix} triangle mesh", path=path)
     vertices = np.asarray(loaded.vertices, dtype=np.float64)
     faces = np.asarray(loaded.faces, dtype=np.int64)
     _check_mesh(vertices, faces, path)

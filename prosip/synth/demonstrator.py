@@ -16,18 +16,18 @@ from dataclasses import dataclass, field
 import numpy as np
 import pandas as pd
 from numpy.typing import NDArray
-from scipy.signal import butter, sosfiltfilt
 from scipy.spatial.transform import Rotation
 
 from prosip.dataset.columns import pose_columns
-from prosip.dataset.features import surface_features
+from prosip.dataset.features import surface_features, transform_from_xi
+from prosip.dataset.filtering import lowpass
 from prosip.dataset.projection import arc_length, contact_frames, path_tangents
 from prosip.dataset.transform import table_from_poses
 from prosip.geometry.curvature import Curvature, curvature_at
 from prosip.geometry.mesh import Mesh, SurfacePoints
-from prosip.geometry.rotations import invert_transform, transform_from_pq
+from prosip.geometry.rotations import invert_transform
 from prosip.synth.objects import SinkSpec, sink_profile, sink_surface_point
-from prosip.synth.policy import SeriesStyle, TrialVariation, draw_variation, policy_xi
+from prosip.synth.policy import MIN_DEPTH, SeriesStyle, TrialVariation, draw_variation, policy_xi
 
 __all__ = ["DemoConfig", "Demonstration", "Lab", "demonstrate", "trial_motion", "trial_name"]
 
@@ -163,15 +163,10 @@ def _jitter(
     n: int, rate_hz: float, bandwidth_hz: float, sigma: float, rng: np.random.Generator
 ) -> FloatArray:
     """(n,) slow random motion of standard deviation ``sigma``."""
-    white = rng.normal(size=n + 200)
-    slow = sosfiltfilt(butter(2, bandwidth_hz, fs=rate_hz, output="sos"), white)[100:-100]
+    # Filtered noise is pinned to its raw samples at the ends: draw a margin and drop it.
+    margin = int(np.ceil(2.0 * rate_hz / bandwidth_hz))
+    slow = lowpass(rng.normal(size=n + 2 * margin), rate_hz, bandwidth_hz, order=2)[margin:-margin]
     return sigma * slow / slow.std()
-
-
-def _pose_from_xi(xi: FloatArray) -> FloatArray:
-    qv = xi[:, 3:]
-    w = np.sqrt(np.clip(1.0 - np.sum(qv**2, axis=1), 0.0, None))
-    return transform_from_pq(xi[:, :3], np.column_stack([w, qv]))
 
 
 def _contact_path(
@@ -218,14 +213,17 @@ def trial_motion(
     )
     n = len(times)
     xi[:, 1] += _jitter(n, config.rate_hz, config.jitter_hz, config.jitter_position, rng)
-    xi[:, 2] += _jitter(n, config.rate_hz, config.jitter_hz, config.jitter_position, rng)
+    xi[:, 2] = np.maximum(
+        xi[:, 2] + _jitter(n, config.rate_hz, config.jitter_hz, config.jitter_position, rng),
+        MIN_DEPTH,
+    )
     yaw = 2 * np.arcsin(xi[:, 5]) + _jitter(
         n, config.rate_hz, config.jitter_hz, config.jitter_yaw, rng
     )
     xi[:, 5] = np.sin(yaw / 2)
     T_oc = np.tile(np.eye(4), (n, 1, 1))
     T_oc[:, :3, :3], T_oc[:, :3, 3] = R_oc, surface.points
-    path = T_oc @ _pose_from_xi(xi)
+    path = T_oc @ transform_from_xi(xi)
     approach, t_touch = _free_motion(path[0], R_oc[0, :, 2], xi[0, 2], config, arriving=True)
     retreat, t_leave = _free_motion(path[-1], R_oc[-1, :, 2], xi[-1, 2], config, arriving=False)
     T = np.concatenate([approach, path, retreat])

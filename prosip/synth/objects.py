@@ -99,16 +99,30 @@ class SinkSpec:
     coarse_spacing: float = 0.005
 
     def __post_init__(self) -> None:
-        lengths = (self.a, self.b, self.B, self.D, self.z_top, self.r_in, self.R_edge,
-                   self.r_bottom, self.fine_spacing, self.coarse_spacing)
+        lengths = (
+            self.a,
+            self.b,
+            self.B,
+            self.D,
+            self.z_top,
+            self.r_in,
+            self.R_edge,
+            self.r_bottom,
+            self.fine_spacing,
+            self.coarse_spacing,
+        )
         checks = (
             (min(lengths) > 0.0, "every length must be positive"),
-            (self.D > self.r_in, "the bowl depth D must exceed the inner-rim radius r_in"),
+            (self.r_in < self.D, "the bowl depth D must exceed the inner-rim radius r_in"),
             (self.z_top > self.D, "the drain must lie above the underside: z_top > D"),
-            (self.b + self.r_in < self.B - self.R_edge,
-             "the deck must have a positive width: b + r_in < B - R_edge"),
-            (self.z_top - self.R_edge > self.r_bottom,
-             "the outer wall must have a positive height: z_top - R_edge > r_bottom"),
+            (
+                self.b + self.r_in < self.B - self.R_edge,
+                "the deck must have a positive width: b + r_in < B - R_edge",
+            ),
+            (
+                self.z_top - self.R_edge > self.r_bottom,
+                "the outer wall must have a positive height: z_top - R_edge > r_bottom",
+            ),
             (self.n_out >= 2.0, "n_out must be >= 2 so that the plan stays convex"),
             (self.n_theta >= 8, "n_theta must be >= 8"),
         )
@@ -186,8 +200,10 @@ class _Line:
 
     def at(self, s: FloatArray) -> tuple[FloatArray, FloatArray]:
         t = s / self.length
-        return (self.start[0] + t * (self.end[0] - self.start[0]),
-                self.start[1] + t * (self.end[1] - self.start[1]))
+        return (
+            self.start[0] + t * (self.end[0] - self.start[0]),
+            self.start[1] + t * (self.end[1] - self.start[1]),
+        )
 
 
 @dataclass(frozen=True)
@@ -205,8 +221,10 @@ class _Arc:
 
     def at(self, s: FloatArray) -> tuple[FloatArray, FloatArray]:
         angle = self.start_angle - s / self.radius
-        return (self.centre[0] + self.radius * np.cos(angle),
-                self.centre[1] + self.radius * np.sin(angle))
+        return (
+            self.centre[0] + self.radius * np.cos(angle),
+            self.centre[1] + self.radius * np.sin(angle),
+        )
 
 
 class _QuarterEllipse:
@@ -325,7 +343,7 @@ def sink_profile(spec: SinkSpec) -> SinkProfile:
     for k, (curve, spacing) in enumerate(zip(profile.curves, profile.spacings, strict=True)):
         count = max(1, math.ceil(curve.length / spacing - 1e-9))
         # Each part keeps its end points exactly; the shared start is taken from the previous part.
-        s = np.linspace(0.0, curve.length, count + 1)[(k > 0):]
+        s = np.linspace(0.0, curve.length, count + 1)[(k > 0) :]
         pieces.append(profile.starts[k] + s)
     v = np.concatenate(pieces)
     r, z = profile.at(v)
@@ -377,10 +395,12 @@ def _sweep_faces(n_rings: int, n_theta: int) -> IntArray:
     nxt = np.roll(ring, -1, axis=1)
     here, there = ring[:-1], ring[1:]
     here_next, there_next = nxt[:-1], nxt[1:]
-    quads = np.concatenate([
-        np.stack([here, there, there_next], axis=-1).reshape(-1, 3),
-        np.stack([here, there_next, here_next], axis=-1).reshape(-1, 3),
-    ])
+    quads = np.concatenate(
+        [
+            np.stack([here, there, there_next], axis=-1).reshape(-1, 3),
+            np.stack([here, there_next, here_next], axis=-1).reshape(-1, 3),
+        ]
+    )
     first_pole = np.zeros(n_theta, dtype=np.int64)
     last_pole = np.full(n_theta, 1 + n_rings * n_theta, dtype=np.int64)
     first_fan = np.stack([first_pole, ring[0], nxt[0]], axis=-1)

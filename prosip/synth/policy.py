@@ -20,9 +20,21 @@ from dataclasses import dataclass
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-__all__ = ["SERIES", "SeriesStyle", "TrialVariation", "draw_variation", "edge_weight", "policy_xi"]
+__all__ = [
+    "MIN_DEPTH",
+    "SERIES",
+    "SeriesStyle",
+    "TrialVariation",
+    "draw_variation",
+    "edge_weight",
+    "policy_xi",
+]
 
 FloatArray = NDArray[np.float64]
+
+
+MIN_DEPTH = 0.0005
+"""The sponge is always pressed a little [m]: in contact its face is never above the surface."""
 
 
 @dataclass(frozen=True)
@@ -133,7 +145,7 @@ def policy_xi(
     direction = np.asarray(across, dtype=float)
     # Crossing the edge obliquely (phi away from 90 deg) the person turns the sponge with it.
     oblique = direction[:, 0] ** 2
-    depth = 0.002 + v.depth + v.gain * 0.003 * edge
+    depth = np.maximum(0.002 + v.depth + v.gain * 0.003 * edge, MIN_DEPTH)
     offset = edge * (v.offset + v.gain * 0.004)
     # On a flat patch the principal directions are undefined, so obliqueness only counts on edges.
     yaw = style.yaw + v.yaw + edge * (v.gain * np.deg2rad(8.0) + np.deg2rad(10.0) * oblique)

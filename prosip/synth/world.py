@@ -47,11 +47,13 @@ class World:
         objects: (vertices (V, 3) [m], faces (F, 3)) of each object by name.
         demos: the simulated trials.
         lab: the tool and calibration used.
+        rate_hz: capture rate of the recordings [Hz].
     """
 
     objects: dict[str, tuple[NDArray[np.float64], NDArray[np.int64]]]
     demos: list[Demonstration]
     lab: Lab
+    rate_hz: float
 
 
 SINKS = {"sink_a": SINK_A, "sink_b": SINK_B}
@@ -75,7 +77,7 @@ def build_world(config: DemoConfig, seed: int) -> World:
     mesh = Mesh(*objects[TRAINING_OBJECT])
     lab = Lab()
     demos = demonstrate(mesh, principal_curvatures(mesh), SINK_A, SERIES, lab, config, seed)
-    return World(objects, demos, lab)
+    return World(objects, demos, lab, config.rate_hz)
 
 
 def describe(world: World) -> dict[str, Any]:

@@ -6,28 +6,13 @@ import numpy as np
 import pandas as pd
 import pytest
 
-from prosip.dataset.features import trial_features
-from prosip.dataset.filtering import FilterConfig, filter_trajectory
-from prosip.dataset.projection import ProjectionConfig, project
+from prosip.dataset.filtering import FilterConfig
 from prosip.dataset.reference import compare_with_reference, switching_errors
-from prosip.dataset.segmentation import SegmentationConfig, segment
-from prosip.dataset.transform import tool_in_object
-from prosip.geometry.curvature import principal_curvatures
-from prosip.geometry.mesh import Mesh
 from prosip.io.tracking import format_motive_csv, read_tracking
-from prosip.synth.world import TRAINING_OBJECT, World
+from prosip.synth.world import World
+from tests.conftest import dataset_of
 
 FILTER = FilterConfig()
-
-
-def _features(raw: pd.DataFrame, world: World, mesh: Mesh, series: str, trial: str) -> pd.DataFrame:
-    lab = world.lab
-    filtered = filter_trajectory(raw, 240.0, FILTER)
-    tool = tool_in_object(filtered, lab.T_object_tracking, lab.T_body_tool)
-    segmented = segment(tool, mesh, FILTER.target_rate_hz, SegmentationConfig())
-    projected = project(segmented, mesh, FILTER.target_rate_hz, ProjectionConfig())
-    table = trial_features(projected, mesh, principal_curvatures(mesh))
-    return table.assign(series=series, trial=trial)
 
 
 @pytest.fixture(scope="module")
@@ -35,18 +20,17 @@ def both(
     small_world: World, tmp_path_factory: pytest.TempPathFactory
 ) -> tuple[pd.DataFrame, pd.DataFrame]:
     """Features from the Motive exports (written and read back) and from the truth."""
-    mesh = Mesh(*small_world.objects[TRAINING_OBJECT])
     folder = tmp_path_factory.mktemp("exports")
-    noisy, reference = [], []
+    recorded = {}
     for demo in small_world.demos:
         csv = folder / f"{demo.series}.csv"
         text = format_motive_csv(
             demo.recorded, rigid_body="sponge", rate_hz=240.0, length_units="Millimeters"
         )
         csv.write_text(text, encoding="utf-8", newline="")
-        noisy.append(_features(read_tracking(csv), small_world, mesh, demo.series, demo.trial))
-        reference.append(_features(demo.truth, small_world, mesh, demo.series, demo.trial))
-    return pd.concat(noisy, ignore_index=True), pd.concat(reference, ignore_index=True)
+        recorded[(demo.series, demo.trial)] = read_tracking(csv)
+    truth = {(d.series, d.trial): d.truth for d in small_world.demos}
+    return dataset_of(small_world, recorded), dataset_of(small_world, truth)
 
 
 def test_noisy_dataset_matches_the_reference_within_a_millimetre_and_a_degree(

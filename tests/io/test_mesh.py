@@ -68,7 +68,7 @@ def test_ply_ids_are_kept_as_written(meshes: Path) -> None:
     path = meshes / "trimesh_bunny.ply"
     vertices, faces = read_mesh(path)
     lines = path.read_text().splitlines()
-    body = lines[lines.index("end_header") + 1:]
+    body = lines[lines.index("end_header") + 1 :]
     np.testing.assert_allclose(vertices[0], [float(x) for x in body[0].split()[:3]], rtol=1e-6)
     np.testing.assert_array_equal(faces[0], [int(x) for x in body[8171].split()[1:]])
     np.testing.assert_array_equal(faces[-1], [int(x) for x in body[8171 + 16300].split()[1:]])

@@ -77,6 +77,6 @@ def test_projecting_the_noise_free_motion_gives_back_the_followed_path(
     on_path = np.isfinite(aimed).all(axis=1)
     found = projected[["eta_px", "eta_py", "eta_pz"]].to_numpy()
     error = np.linalg.norm(found[on_path] - aimed[on_path], axis=1)
-    assert on_path.mean() > 0.97
+    assert on_path.mean() > 0.95  # the rest is pressing in and lifting off
     assert np.median(error) < 0.0003
     assert np.percentile(error, 95) < 0.001

@@ -131,7 +131,8 @@ def test_front_edge_runs_from_deck_to_outer_wall(sink: tuple[SinkSpec, Mesh]) ->
     start, end = sink_profile(spec).parts["front_edge"]
     points = sink_surface_point(spec, FRONT, [start, end])
     np.testing.assert_allclose(
-        points, [[0, -(spec.B - spec.R_edge), spec.z_top], [0, -spec.B, spec.z_top - spec.R_edge]],
+        points,
+        [[0, -(spec.B - spec.R_edge), spec.z_top], [0, -spec.B, spec.z_top - spec.R_edge]],
         atol=1e-12,
     )
     middle = sink_surface_point(spec, FRONT, 0.5 * (start + end))[0]
@@ -187,8 +188,8 @@ def test_deck_is_flat(
 def test_presets_differ_in_size_and_edge_radius() -> None:
     assert (SINK_A.A, SINK_A.B) != (SINK_B.A, SINK_B.B)
     assert SINK_A.R_edge != SINK_B.R_edge
-    assert (SINK_A.A, SINK_A.B) == pytest.approx((0.275, 0.225))
-    assert (SINK_B.A, SINK_B.B) == pytest.approx((0.31, 0.24))
+    assert pytest.approx((0.275, 0.225)) == (SINK_A.A, SINK_A.B)
+    assert pytest.approx((0.31, 0.24)) == (SINK_B.A, SINK_B.B)
 
 
 def test_sink_generation_is_fast_and_deterministic() -> None:

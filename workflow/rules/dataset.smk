@@ -119,7 +119,7 @@ rule surface:
     benchmark:
         benchfile("surface", "{object}")
     shell:
-        "prosip surface {input} --out {output} --radius {config[surface][radius]} > {log} 2>&1"
+        "prosip surface {input} --out {output} --radius {config[surface][radius]} --bounds-quantile {config[surface][bounds_quantile]} > {log} 2>&1"
 
 
 rule features:

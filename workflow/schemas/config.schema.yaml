@@ -62,3 +62,38 @@ properties:
     additionalProperties: false
     properties:
       radius: {type: integer, minimum: 1, default: 5, description: "libigl curvature fitting radius [rings]"}
+      bounds_quantile: {type: number, minimum: 0, exclusiveMaximum: 0.5, default: 0.0, description: "normalise curvature by these quantiles of the object instead of its min and max (0, the paper's choice)"}
+  model:
+    type: object
+    default: {}
+    additionalProperties: false
+    properties:
+      features: {enum: [mean, k1k2, phase], default: mean, description: "basis input: mean curvature (paper), [kappa1, kappa2], or normalised time (the ProMP baseline)"}
+      n_basis: {type: integer, minimum: 1, default: 8, description: "RBFs per output dimension"}
+      width_scale: {type: number, exclusiveMinimum: 0, default: 0.5, description: "RBF width in standard deviations of the feature"}
+      k0: {type: number, exclusiveMinimum: 0, default: 1.0, description: "strength of the normal-inverse-Wishart prior"}
+      mle_max_iter: {type: integer, minimum: 1, default: 300}
+      map_max_iter: {type: integer, minimum: 0, default: 100}
+      tol: {type: number, minimum: 0, default: 1.0e-06, description: "stop when the objective gains less than this per point [nats]"}
+      eps_p:
+        type: array
+        items: {type: number}
+        minItems: 7
+        maxItems: 7
+        default: [0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0]
+        description: "path uncertainty vector of eq. 10 [m, m, m, -, -, -, rad]"
+      jitter: {type: number, minimum: 0, default: 1.0e-10}
+  evaluation:
+    type: object
+    default: {}
+    additionalProperties: false
+    properties:
+      point_stride: {type: integer, minimum: 1, default: 10, description: "score every k-th point of a held-out trial"}
+      kernel:
+        type: object
+        default: {}
+        additionalProperties: false
+        properties:
+          bandwidth: {type: number, exclusiveMinimum: 0, default: 0.3}
+          noise: {type: number, minimum: 0, default: 1.0e-08}
+          max_kernel_elements: {type: integer, minimum: 1, default: 8388608}

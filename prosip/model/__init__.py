@@ -1,0 +1,14 @@
+"""The ProSIP model (paper Section V): RBF features, EM training, conditioning, aggregation.
+
+Modules: ``config`` (settings), ``data`` (feature table to arrays), ``basis`` (RBFs),
+``latent`` (layout of z), ``linalg`` (SPD helpers), ``em`` (E/M steps, likelihood, NIW prior,
+schedule), ``prosip`` (the N + 1 sub-models), ``conditioning`` (eqs. 9-10), ``aggregation``
+(eq. 12), ``baselines`` (time-indexed ProMP, kernel regression), ``evaluation`` (held-out
+scores).
+"""
+
+from prosip.model.aggregation import Motion, generate
+from prosip.model.config import ModelConfig
+from prosip.model.prosip import ProSIPModel, SubModel, train
+
+__all__ = ["ModelConfig", "Motion", "ProSIPModel", "SubModel", "generate", "train"]

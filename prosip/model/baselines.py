@@ -1,0 +1,173 @@
+"""Baselines fitted on the same trials, predicting xi on a path like ProSIP does.
+
+(a) The classical time-indexed ProMP: the same basis and EM code with the phase (normalised
+    time of each demonstration) as the feature, so it is ProSIP with ``features="phase"``,
+    including the N + 1 sub-models and their likelihood weighting; only the feature differs.
+(b) Kernel regression on the whole training set: Nadaraya-Watson with a Gaussian kernel on
+    the standardised [features, phi]. Its cost is the real one of database methods (KMP, GPR):
+    it keeps all n training points and every prediction weighs all of them, O(N_p n) time,
+    with the kernel evaluated in blocks of bounded size so that memory stays O(n). Exact GPR
+    would need O(n^2) work per conjugate-gradient iteration (4e10 kernel values for the
+    paper's 202 306 points), inducing points would change the method; Nadaraya-Watson is the
+    exact zero-order kernel regression and also gives a local predictive covariance.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+from dataclasses import dataclass
+
+import numpy as np
+import pandas as pd
+from numpy.typing import NDArray
+from scipy.special import softmax
+
+from prosip.errors import ConfigError, ModelError
+from prosip.model.config import FeatureKind, ModelConfig
+from prosip.model.data import CONTEXT_COLUMNS, N_XI, path_features, path_observation, training_data
+from prosip.model.prosip import ProSIPModel, train
+
+__all__ = [
+    "KernelConfig",
+    "KernelRegression",
+    "Prediction",
+    "fit_kernel_regression",
+    "fit_promp",
+    "predict_kernel_regression",
+]
+
+FloatArray = NDArray[np.float64]
+
+_PAIRS = np.triu_indices(N_XI)
+
+
+@dataclass(frozen=True)
+class KernelConfig:
+    """Settings of the kernel-regression baseline.
+
+    Attributes:
+        bandwidth: width of the Gaussian kernel in standard deviations of each input.
+        noise: variance added to the diagonal of the predictive covariance [m^2, -].
+        max_kernel_elements: kernel values evaluated at once (8 bytes each); bounds memory.
+    """
+
+    bandwidth: float = 0.3
+    noise: float = 1e-8
+    max_kernel_elements: int = 2**23
+
+    def __post_init__(self) -> None:
+        if not self.bandwidth > 0 or not self.noise >= 0 or self.max_kernel_elements < 1:
+            raise ConfigError(
+                f"kernel settings bandwidth={self.bandwidth}, noise={self.noise}, "
+                f"max_kernel_elements={self.max_kernel_elements}; need bandwidth > 0, "
+                "noise >= 0, max_kernel_elements >= 1"
+            )
+
+
+@dataclass(frozen=True)
+class KernelRegression:
+    """The kernel-regression database.
+
+    Attributes:
+        inputs: (n, H + 1) standardised training inputs [features, phi].
+        outputs: (n, 6) training xi [m, -].
+        offset: (H + 1,) input means used for the standardisation.
+        scale: (H + 1,) input standard deviations used for the standardisation.
+        features: the feature kind of the inputs.
+        config: kernel settings.
+    """
+
+    inputs: FloatArray
+    outputs: FloatArray
+    offset: FloatArray
+    scale: FloatArray
+    features: FeatureKind
+    config: KernelConfig
+
+
+@dataclass(frozen=True)
+class Prediction:
+    """Predicted xi along a path of N_p points.
+
+    Attributes:
+        xi: (N_p, 6) mean [m, -].
+        cov: (N_p, 6, 6) predictive covariance.
+    """
+
+    xi: FloatArray
+    cov: FloatArray
+
+
+def fit_promp(frame: pd.DataFrame, config: ModelConfig | None = None) -> ProSIPModel:
+    """The time-indexed ProMP: ProSIP's sub-models with the phase as the only feature.
+
+    Predict with :func:`prosip.model.aggregation.generate`; on a path the phase is its arc
+    length ``s``.
+    """
+    return train(frame, dataclasses.replace(config or ModelConfig(), features="phase"))
+
+
+def fit_kernel_regression(
+    frame: pd.DataFrame, features: FeatureKind = "mean", config: KernelConfig | None = None
+) -> KernelRegression:
+    """Store the standardised training set.
+
+    Raises:
+        ModelError: bad table (as :func:`prosip.model.prosip.train`) or a constant input.
+    """
+    data = training_data(frame, features)
+    raw = np.concatenate([data.x, data.y[:, N_XI:]], axis=1)
+    offset, scale = raw.mean(axis=0), raw.std(axis=0)
+    flat = scale <= 1e-12 * np.maximum(1.0, np.abs(offset))
+    if flat.any():
+        name = (*data.feature_names, *CONTEXT_COLUMNS)[int(np.argmax(flat))]
+        raise ModelError(
+            f"kernel-regression input '{name}' is constant in the training data; the kernel "
+            "needs inputs that vary"
+        )
+    return KernelRegression(
+        inputs=(raw - offset) / scale,
+        outputs=data.y[:, :N_XI],
+        offset=offset,
+        scale=scale,
+        features=features,
+        config=config or KernelConfig(),
+    )
+
+
+def predict_kernel_regression(model: KernelRegression, path: pd.DataFrame) -> Prediction:
+    """Kernel-weighted mean and covariance of the training xi at each path point.
+
+    The weights are normalised in log space, so a point far from all training data takes the
+    nearest training points instead of dividing zero by zero.
+    """
+    raw = np.concatenate(
+        [path_features(path, model.features), path_observation(path)[:, N_XI:]], axis=1
+    )
+    queries = (raw - model.offset) / model.scale
+    centre = model.outputs.mean(axis=0)
+    outputs = model.outputs - centre
+    products = outputs[:, _PAIRS[0]] * outputs[:, _PAIRS[1]]
+    norms = np.sum(model.inputs**2, axis=1)
+    block = max(1, model.config.max_kernel_elements // len(model.inputs))
+    means, seconds = [], []
+    for start in range(0, len(queries), block):
+        weights = _kernel_weights(model, norms, queries[start : start + block])
+        means.append(weights @ outputs)
+        seconds.append(weights @ products)
+    mean = np.concatenate(means)
+    second = np.zeros((len(mean), N_XI, N_XI))
+    second[:, _PAIRS[0], _PAIRS[1]] = np.concatenate(seconds)
+    second[:, _PAIRS[1], _PAIRS[0]] = second[:, _PAIRS[0], _PAIRS[1]]
+    cov = second - mean[:, :, None] * mean[:, None, :] + model.config.noise * np.eye(N_XI)
+    return Prediction(xi=mean + centre, cov=cov)
+
+
+def _kernel_weights(model: KernelRegression, norms: FloatArray, queries: FloatArray) -> FloatArray:
+    """(m, n) normalised Gaussian kernel weights of the n training points for queries (m, H + 1);
+    norms: (n,) squared norms of the training inputs."""
+    squared = np.sum(queries**2, axis=1)[:, None] + norms[None, :] - 2.0 * queries @ model.inputs.T
+    weights: FloatArray = softmax(
+        -0.5 * np.maximum(squared, 0.0) / model.config.bandwidth**2, axis=1
+    )
+    return weights

@@ -1,0 +1,222 @@
+"""The feature table as model arrays: observations y, features x and trial segments.
+
+The table has one row per sample with columns ``series``, ``trial``, xi = ``d_x, d_y, d_z``
+[m] and ``q_x, q_y, q_z`` (vector part of a unit quaternion, w >= 0), the context ``phi``
+[rad], the normalised principal curvatures ``kappa1, kappa2`` and the time ``t`` [s] since the
+trial's first sample. A path table has ``kappa1, kappa2, phi`` per point and optionally its arc
+length ``s`` (0..1).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+import pandas as pd
+from numpy.typing import NDArray
+
+from prosip.dataset.columns import XI_COLUMNS
+from prosip.errors import ModelError
+from prosip.model.config import FeatureKind
+
+__all__ = [
+    "CONTEXT_COLUMNS",
+    "FEATURE_NAMES",
+    "N_XI",
+    "XI_COLUMNS",
+    "Y_COLUMNS",
+    "TrainingData",
+    "context_mask",
+    "path_features",
+    "path_observation",
+    "training_data",
+]
+
+CONTEXT_COLUMNS: tuple[str, ...] = ("phi",)
+Y_COLUMNS: tuple[str, ...] = XI_COLUMNS + CONTEXT_COLUMNS
+N_XI = len(XI_COLUMNS)
+
+FEATURE_NAMES: dict[str, tuple[str, ...]] = {
+    "mean": ("mean curvature",),
+    "k1k2": ("kappa1", "kappa2"),
+    "phase": ("phase",),
+}
+_CURVATURES = ["kappa1", "kappa2"]
+
+FloatArray = NDArray[np.float64]
+IntArray = NDArray[np.intp]
+
+
+@dataclass(frozen=True)
+class TrainingData:
+    """Trials as arrays; rows are grouped by series, then by trial.
+
+    Attributes:
+        x: (n, H) features of every point.
+        y: (n, 7) observations [d (m), q_vec (-), phi (rad)].
+        starts: (J,) first row of each trial.
+        trial_series: (J,) index into ``series`` of each trial.
+        series: (N,) series names, sorted.
+        trials: (J,) trial names.
+        feature_names: (H,) names of the columns of x.
+    """
+
+    x: FloatArray
+    y: FloatArray
+    starts: IntArray
+    trial_series: IntArray
+    series: tuple[str, ...]
+    trials: tuple[str, ...]
+    feature_names: tuple[str, ...]
+
+    @property
+    def n_points(self) -> int:
+        """Number of data points n."""
+        return len(self.y)
+
+    @property
+    def n_trials(self) -> int:
+        """Number of trials J."""
+        return len(self.starts)
+
+    def select(self, series_index: int) -> TrainingData:
+        """The trials of one series (its rows are contiguous)."""
+        chosen = np.flatnonzero(self.trial_series == series_index)
+        ends = np.append(self.starts[1:], self.n_points)
+        first, last = self.starts[chosen[0]], ends[chosen[-1]]
+        return TrainingData(
+            x=self.x[first:last],
+            y=self.y[first:last],
+            starts=self.starts[chosen] - first,
+            trial_series=np.zeros(len(chosen), dtype=np.intp),
+            series=(self.series[series_index],),
+            trials=tuple(self.trials[j] for j in chosen),
+            feature_names=self.feature_names,
+        )
+
+
+def training_data(frame: pd.DataFrame, kind: FeatureKind) -> TrainingData:
+    """Validate the feature table and turn it into arrays for ``kind`` features.
+
+    Raises:
+        ModelError: a column is missing, a value is not finite, the table is empty, a series
+            has fewer than 2 trials, or (phase) a trial has no duration.
+    """
+    sources = ["t"] if kind == "phase" else _CURVATURES
+    _require_columns(frame, ["series", "trial", *Y_COLUMNS, *sources], "feature table")
+    if frame.empty:
+        raise ModelError("the feature table has no rows; training needs at least 2 trials")
+    _require_finite(frame, [*Y_COLUMNS, *sources], "feature table")
+    series_codes, series_names = pd.factorize(frame["series"].astype(str), sort=True)
+    trial_codes, trial_names = pd.factorize(frame["trial"].astype(str), sort=True)
+    key = series_codes.astype(np.int64) * len(trial_names) + trial_codes
+    order = np.argsort(key, kind="stable")
+    key = key[order]
+    starts = np.flatnonzero(np.r_[True, key[1:] != key[:-1]])
+    trial_series = (key[starts] // len(trial_names)).astype(np.intp)
+    series = tuple(str(s) for s in series_names)
+    _require_two_trials(series, trial_series)
+    trials = tuple(str(trial_names[k % len(trial_names)]) for k in key[starts])
+    sorted_frame = frame[[*Y_COLUMNS, *sources]].iloc[order]
+    if kind == "phase":
+        labels = [
+            f"trial '{t}' of series '{series[k]}'"
+            for t, k in zip(trials, trial_series, strict=True)
+        ]
+        x = _phase(sorted_frame["t"].to_numpy(dtype=float), starts, labels)
+    else:
+        x = _curvature_features(sorted_frame, kind)
+    return TrainingData(
+        x=x,
+        y=sorted_frame[list(Y_COLUMNS)].to_numpy(dtype=float),
+        starts=starts,
+        trial_series=trial_series,
+        series=series,
+        trials=trials,
+        feature_names=FEATURE_NAMES[kind],
+    )
+
+
+def path_features(path: pd.DataFrame, kind: FeatureKind) -> FloatArray:
+    """Features of every path point: (N_p, H).
+
+    A path has no time, so the phase of the time-indexed baseline is the path's arc length
+    ``s`` (0..1) when given, else the point index spread evenly over 0..1: a robot runs the
+    path at constant speed.
+    """
+    if kind != "phase":
+        _require_columns(path, _CURVATURES, "path table")
+        _require_finite(path, _CURVATURES, "path table")
+        return _curvature_features(path, kind)
+    if "s" not in path.columns:
+        return np.linspace(0.0, 1.0, len(path))[:, None]
+    _require_finite(path, ["s"], "path table")
+    return path["s"].to_numpy(dtype=float)[:, None]
+
+
+def path_observation(path: pd.DataFrame) -> FloatArray:
+    """The path's observation vectors: (N_p, 7), xi unknown (NaN), phi from the path [rad]."""
+    _require_columns(path, list(CONTEXT_COLUMNS), "path table")
+    _require_finite(path, list(CONTEXT_COLUMNS), "path table")
+    y = np.full((len(path), len(Y_COLUMNS)), np.nan)
+    y[:, N_XI:] = path[list(CONTEXT_COLUMNS)].to_numpy(dtype=float)
+    return y
+
+
+def context_mask() -> NDArray[np.bool_]:
+    """(7,) the observed entries of y on a path: the context rows (phi), as in paper V-C."""
+    return np.arange(len(Y_COLUMNS)) >= N_XI
+
+
+def _curvature_features(frame: pd.DataFrame, kind: FeatureKind) -> FloatArray:
+    kappa = frame[_CURVATURES].to_numpy(dtype=float)
+    return kappa.mean(axis=1, keepdims=True) if kind == "mean" else kappa
+
+
+def _phase(t: FloatArray, starts: IntArray, labels: list[str]) -> FloatArray:
+    """(n, 1) time normalised to 0..1 within each trial; t: (n,) [s], rows grouped by trial."""
+    t0 = np.minimum.reduceat(t, starts)
+    duration = np.maximum.reduceat(t, starts) - t0
+    if np.any(duration <= 0):
+        raise ModelError(
+            f"{labels[int(np.argmax(duration <= 0))]} has no duration (t is constant); the "
+            "phase feature needs t to grow along every trial"
+        )
+    counts = np.diff(np.append(starts, len(t)))
+    phase: FloatArray = (t - np.repeat(t0, counts)) / np.repeat(duration, counts)
+    return phase[:, None]
+
+
+def _require_columns(frame: pd.DataFrame, columns: list[str], what: str) -> None:
+    missing = [c for c in columns if c not in frame.columns]
+    if missing:
+        raise ModelError(
+            f"the {what} lacks column(s) {missing}; it needs {columns}, has {list(frame.columns)}"
+        )
+
+
+def _require_finite(frame: pd.DataFrame, columns: list[str], what: str) -> None:
+    for column in columns:
+        values = frame[column].to_numpy(dtype=float)
+        bad = ~np.isfinite(values)
+        if bad.any():
+            row = int(np.argmax(bad))
+            where = f"row {row}"
+            if {"series", "trial"} <= set(frame.columns):
+                where += (
+                    f" (series '{frame['series'].iloc[row]}', trial '{frame['trial'].iloc[row]}')"
+                )
+            raise ModelError(
+                f"column '{column}' of the {what} has {int(bad.sum())} NaN/infinite value(s), "
+                f"first at {where}; every value must be finite"
+            )
+
+
+def _require_two_trials(series: tuple[str, ...], trial_series: IntArray) -> None:
+    counts = np.bincount(trial_series, minlength=len(series))
+    few = [f"'{s}' ({n})" for s, n in zip(series, counts, strict=True) if n < 2]
+    if few:
+        raise ModelError(
+            f"series {', '.join(few)} of the feature table have fewer than 2 trials; a sub-model "
+            "learns the spread between trials and needs at least 2"
+        )

@@ -1,0 +1,129 @@
+"""Held-out evaluation: leave one trial out, predict it from its path, score the prediction.
+
+Each method is trained on all other trials and predicts xi from the held-out trial's features
+and context only, as on a new path. Scores per held-out trial:
+- ``log_lik``: mean over its points of log N(xi_i | predicted mean, predicted covariance)
+  [nats/point], with the covariance of a new observation (ProSIP and ProMP add each
+  sub-model's Sigma_y; kernel regression's local covariance holds the noise already);
+- ``rmse_xi``, ``rmse_d`` [m], ``rmse_q``: root mean square error of all of xi, of d, of q_vec.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import pandas as pd
+from numpy.typing import NDArray
+
+from prosip.errors import ConfigError, ModelError
+from prosip.model.aggregation import generate
+from prosip.model.baselines import (
+    KernelConfig,
+    fit_kernel_regression,
+    fit_promp,
+    predict_kernel_regression,
+)
+from prosip.model.config import ModelConfig
+from prosip.model.data import XI_COLUMNS
+from prosip.model.linalg import gaussian_logpdf
+from prosip.model.prosip import train
+
+__all__ = ["METHODS", "leave_one_trial_out", "per_series", "score"]
+
+FloatArray = NDArray[np.float64]
+
+METHODS: tuple[str, ...] = ("prosip", "promp", "kernel")
+_RMSE = ["rmse_xi", "rmse_d", "rmse_q"]
+
+
+def leave_one_trial_out(
+    frame: pd.DataFrame,
+    config: ModelConfig | None = None,
+    kernel: KernelConfig | None = None,
+    *,
+    point_stride: int = 1,
+) -> pd.DataFrame:
+    """Hold out every trial in turn and score the three methods on it.
+
+    Args:
+        frame: the feature table (see :mod:`prosip.model.data`).
+        config: ProSIP settings (the ProMP uses them with the phase feature).
+        kernel: kernel-regression settings.
+        point_stride: score every ``point_stride``-th point of the held-out trial; the models
+            still train on all points. Kernel regression costs O(n) per scored point.
+
+    Returns:
+        one row per method and held-out trial: method, series, trial, n_points, log_lik,
+        rmse_xi, rmse_d, rmse_q.
+
+    Raises:
+        ConfigError: point_stride < 1.
+        ModelError: a series has fewer than 3 trials (2 must remain to train on), or the
+            table is bad.
+    """
+    if point_stride < 1:
+        raise ConfigError(f"point_stride is {point_stride}; it must be >= 1")
+    config = config or ModelConfig()
+    trials = frame[["series", "trial"]].astype(str).drop_duplicates()
+    _require_three_trials(trials)
+    rows = []
+    for series, trial in trials.itertuples(index=False):
+        held = (frame["series"].astype(str) == series) & (frame["trial"].astype(str) == trial)
+        rest, test = frame[~held], frame[held].iloc[::point_stride]
+        truth = test[list(XI_COLUMNS)].to_numpy(dtype=float)
+        prosip = generate(train(rest, config), test, observation_noise=True)
+        promp = generate(fit_promp(rest, config), test, observation_noise=True)
+        kernel_model = fit_kernel_regression(rest, config.features, kernel)
+        regression = predict_kernel_regression(kernel_model, test)
+        for method, xi, cov in [
+            ("prosip", prosip.xi, prosip.cov),
+            ("promp", promp.xi, promp.cov),
+            ("kernel", regression.xi, regression.cov),
+        ]:
+            rows.append(
+                {"method": method, "series": series, "trial": trial, "n_points": len(test)}
+                | score(truth, xi, cov)
+            )
+    return pd.DataFrame(rows)
+
+
+def per_series(table: pd.DataFrame) -> pd.DataFrame:
+    """Pool :func:`leave_one_trial_out` rows per method and series.
+
+    Returns:
+        method, series, n_trials, n_points, log_lik (mean per point), rmse_* (over all points).
+    """
+    weighted = table.assign(
+        log_lik=table["log_lik"] * table["n_points"],
+        **{c: table[c] ** 2 * table["n_points"] for c in _RMSE},
+    )
+    pooled = weighted.groupby(["method", "series"], sort=False).agg(
+        n_trials=("trial", "size"),
+        n_points=("n_points", "sum"),
+        log_lik=("log_lik", "sum"),
+        **{c: (c, "sum") for c in _RMSE},
+    )
+    pooled["log_lik"] /= pooled["n_points"]
+    for column in _RMSE:
+        pooled[column] = np.sqrt(pooled[column] / pooled["n_points"])
+    return pooled.reset_index()
+
+
+def score(truth: FloatArray, xi: FloatArray, cov: FloatArray) -> dict[str, float]:
+    """Scores of a prediction xi: (n, 6), cov: (n, 6, 6) of the true xi: (n, 6)."""
+    error = truth - xi
+    return {
+        "log_lik": float(gaussian_logpdf(truth, xi, cov, "a predictive covariance").mean()),
+        "rmse_xi": float(np.sqrt(np.mean(error**2))),
+        "rmse_d": float(np.sqrt(np.mean(error[:, :3] ** 2))),
+        "rmse_q": float(np.sqrt(np.mean(error[:, 3:] ** 2))),
+    }
+
+
+def _require_three_trials(trials: pd.DataFrame) -> None:
+    counts = trials.groupby("series").size()
+    few = counts[counts < 3]
+    if len(few):
+        listed = ", ".join(f"'{s}' ({n})" for s, n in few.items())
+        raise ModelError(
+            f"series {listed} have fewer than 3 trials; leaving one out must keep 2 to train on"
+        )

@@ -1,0 +1,134 @@
+"""The ProSIP: N sub-models, one per demonstration series, and the combined sub-model k = 0."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+import pandas as pd
+
+from prosip.errors import ModelError
+from prosip.model.basis import RBFBasis, fit_basis
+from prosip.model.config import N_Y, ModelConfig
+from prosip.model.data import TrainingData, training_data
+from prosip.model.em import FitHistory, Params, fit, trial_stats
+
+__all__ = ["ALL_SERIES", "ProSIPModel", "SubModel", "TrainingSummary", "train", "train_submodel"]
+
+ALL_SERIES = "all"
+"""Name of the combined sub-model k = 0, trained on every trial."""
+
+
+@dataclass(frozen=True)
+class TrainingSummary:
+    """What a sub-model was trained on.
+
+    Attributes:
+        series: the series name, or ``ALL_SERIES`` for k = 0.
+        n_trials: number of trials J.
+        n_points: number of data points n.
+        feature_names: (H,) names of the features.
+        feature_min: (H,) smallest value of each feature in the data.
+        feature_max: (H,) largest value of each feature in the data.
+    """
+
+    series: str
+    n_trials: int
+    n_points: int
+    feature_names: tuple[str, ...]
+    feature_min: tuple[float, ...]
+    feature_max: tuple[float, ...]
+
+
+@dataclass(frozen=True)
+class SubModel:
+    """One trained linear-Gaussian sub-model k (eq. 1).
+
+    Attributes:
+        index: k; 0 is the combined sub-model.
+        config: the settings it was trained with.
+        basis: its RBFs (fitted to its own data).
+        params: mu_z (N_z,), Sigma_z (N_z, N_z), diagonal Sigma_y (7,).
+        history: objective per EM iteration of the MLE and the MAP phase.
+        summary: its training data.
+    """
+
+    index: int
+    config: ModelConfig
+    basis: RBFBasis
+    params: Params
+    history: FitHistory
+    summary: TrainingSummary
+
+    @property
+    def name(self) -> str:
+        """The series the sub-model encodes, ``ALL_SERIES`` for k = 0."""
+        return self.summary.series
+
+
+@dataclass(frozen=True)
+class ProSIPModel:
+    """The N + 1 sub-models; ``submodels[k]`` has index k."""
+
+    submodels: tuple[SubModel, ...]
+
+    def __post_init__(self) -> None:
+        indices = [sub.index for sub in self.submodels]
+        if indices != list(range(len(self.submodels))) or not self.submodels:
+            raise ModelError(f"sub-model indices are {indices}; need 0, 1, ..., N in order")
+        kinds = {sub.config.features for sub in self.submodels}
+        if len(kinds) != 1:
+            raise ModelError(f"sub-models use different features {sorted(kinds)}; need one kind")
+
+    @property
+    def config(self) -> ModelConfig:
+        """The settings of the combined sub-model (all share the feature kind)."""
+        return self.submodels[0].config
+
+    @property
+    def series(self) -> tuple[str, ...]:
+        """Names of the series of sub-models 1..N."""
+        return tuple(sub.name for sub in self.submodels[1:])
+
+
+def train(frame: pd.DataFrame, config: ModelConfig | None = None) -> ProSIPModel:
+    """Train sub-model 0 on all trials and sub-model k on series k (series sorted by name).
+
+    Args:
+        frame: the feature table, one row per sample (see :mod:`prosip.model.data`).
+        config: settings; defaults to ``ModelConfig()``.
+
+    Raises:
+        ModelError: bad table (missing columns, NaN, a series with < 2 trials, a constant
+            feature) or a covariance that became singular; the message names the sub-model.
+    """
+    config = config or ModelConfig()
+    data = training_data(frame, config.features)
+    combined = train_submodel(data, 0, ALL_SERIES, config)
+    per_series = [
+        train_submodel(data.select(k), k + 1, name, config) for k, name in enumerate(data.series)
+    ]
+    return ProSIPModel(submodels=(combined, *per_series))
+
+
+def train_submodel(data: TrainingData, index: int, name: str, config: ModelConfig) -> SubModel:
+    """Fit the basis to the data's features, then run the MLE-then-MAP EM schedule.
+
+    Raises:
+        ModelError: as :func:`train`, prefixed with the sub-model's index and name.
+    """
+    try:
+        basis = fit_basis(data.x, N_Y, config.n_basis, config.width_scale, data.feature_names)
+        stats = trial_stats(basis, data.x, data.y, data.starts)
+        params, history = fit(stats, config)
+    except ModelError as error:
+        raise ModelError(f"sub-model {index} ('{name}'): {error.message}") from error
+    summary = TrainingSummary(
+        series=name,
+        n_trials=data.n_trials,
+        n_points=data.n_points,
+        feature_names=data.feature_names,
+        feature_min=tuple(float(v) for v in np.min(data.x, axis=0)),
+        feature_max=tuple(float(v) for v in np.max(data.x, axis=0)),
+    )
+    return SubModel(index, config, basis, params, history, summary)
