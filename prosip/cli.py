@@ -82,7 +82,7 @@ def cmd_synth(args: argparse.Namespace) -> None:
     _check_replaceable(out)
     config = DemoConfig(trials=tuple(args.trials), rate_hz=args.rate_hz)
     start = time.perf_counter()
-    world = build_world(config, args.seed)
+    world = build_world(config, args.seed, progress=True)
     _log(
         f"built {len(world.objects)} objects and {len(world.demos)} trials "
         f"in {time.perf_counter() - start:.1f} s"
@@ -339,6 +339,7 @@ def cmd_evaluate_model(args: argparse.Namespace) -> None:
         _model_config(args.settings),
         _settings(KernelConfig, args.kernel_settings),
         point_stride=args.point_stride,
+        progress=True,
     )
     summary = per_series(table)
     write_atomic(args.out, lambda tmp: summary.to_csv(tmp, index=False, float_format="%.6g"))

@@ -17,12 +17,19 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from prosip.errors import MeshError
-from prosip.geometry._open3d import o3d
 
 __all__ = ["Mesh", "SurfacePoints", "closest_points_on_triangles"]
 
 FloatArray = NDArray[np.float64]
 IntArray = NDArray[np.int64]
+
+
+def _open3d() -> Any:
+    """Open3D, imported on first use: it takes about a second, and stages that only
+    interpolate on the mesh never need it."""
+    from prosip.geometry._open3d import o3d
+
+    return o3d
 
 
 @dataclass(frozen=True)
@@ -118,10 +125,10 @@ class Mesh:
     @cached_property
     def scene(self) -> Any:
         """Open3D ``RaycastingScene`` of the mesh (built on first use)."""
-        scene = o3d.t.geometry.RaycastingScene()
+        scene = _open3d().t.geometry.RaycastingScene()
         scene.add_triangles(
-            o3d.core.Tensor(self.vertices.astype(np.float32)),
-            o3d.core.Tensor(self.faces.astype(np.uint32)),
+            _open3d().core.Tensor(self.vertices.astype(np.float32)),
+            _open3d().core.Tensor(self.faces.astype(np.uint32)),
         )
         return scene
 
@@ -150,7 +157,7 @@ class Mesh:
             points: (n, 3) query positions [m].
         """
         q = np.asarray(points, dtype=np.float64).reshape(-1, 3)
-        result = self.scene.compute_closest_points(o3d.core.Tensor(q.astype(np.float32)))
+        result = self.scene.compute_closest_points(_open3d().core.Tensor(q.astype(np.float32)))
         face_ids = result["primitive_ids"].numpy().astype(np.int64)
         c = self.corners[face_ids]
         p, bary = closest_points_on_triangles(q, c[:, 0], c[:, 1], c[:, 2])
@@ -188,9 +195,9 @@ class Mesh:
         """
         o = np.asarray(origins, dtype=np.float64).reshape(-1, 3)
         d = np.asarray(directions, dtype=np.float64).reshape(-1, 3)
-        rays = o3d.core.Tensor(np.hstack([o, d]).astype(np.float32))
+        rays = _open3d().core.Tensor(np.hstack([o, d]).astype(np.float32))
         face_ids = self.scene.cast_rays(rays)["primitive_ids"].numpy().astype(np.int64)
-        hit = face_ids != o3d.t.geometry.RaycastingScene.INVALID_ID
+        hit = face_ids != _open3d().t.geometry.RaycastingScene.INVALID_ID
         face_ids = np.where(hit, face_ids, -1)
         # Intersect with the plane of the hit triangle in float64 (Open3D's t is float32).
         safe = np.maximum(face_ids, 0)

@@ -13,6 +13,7 @@ from __future__ import annotations
 import numpy as np
 import pandas as pd
 from numpy.typing import NDArray
+from tqdm import tqdm
 
 from prosip.errors import ConfigError, ModelError
 from prosip.model.aggregation import generate
@@ -31,7 +32,7 @@ __all__ = ["METHODS", "leave_one_trial_out", "per_series", "score"]
 
 FloatArray = NDArray[np.float64]
 
-METHODS: tuple[str, ...] = ("prosip", "promp", "kernel")
+METHODS: tuple[str, ...] = ("prosip", "promp_time", "kernel_regression")
 _RMSE = ["rmse_xi", "rmse_d", "rmse_q"]
 
 
@@ -41,6 +42,7 @@ def leave_one_trial_out(
     kernel: KernelConfig | None = None,
     *,
     point_stride: int = 1,
+    progress: bool = False,
 ) -> pd.DataFrame:
     """Hold out every trial in turn and score the three methods on it.
 
@@ -50,6 +52,7 @@ def leave_one_trial_out(
         kernel: kernel-regression settings.
         point_stride: score every ``point_stride``-th point of the held-out trial; the models
             still train on all points. Kernel regression costs O(n) per scored point.
+        progress: show a progress bar over the held-out trials (on stderr).
 
     Returns:
         one row per method and held-out trial: method, series, trial, n_points, log_lik,
@@ -66,7 +69,8 @@ def leave_one_trial_out(
     trials = frame[["series", "trial"]].astype(str).drop_duplicates()
     _require_three_trials(trials)
     rows = []
-    for series, trial in trials.itertuples(index=False):
+    held_out = tqdm(trials.itertuples(index=False), total=len(trials), disable=not progress)
+    for series, trial in held_out:
         held = (frame["series"].astype(str) == series) & (frame["trial"].astype(str) == trial)
         rest, test = frame[~held], frame[held].iloc[::point_stride]
         truth = test[list(XI_COLUMNS)].to_numpy(dtype=float)
@@ -74,11 +78,12 @@ def leave_one_trial_out(
         promp = generate(fit_promp(rest, config), test, observation_noise=True)
         kernel_model = fit_kernel_regression(rest, config.features, kernel)
         regression = predict_kernel_regression(kernel_model, test)
-        for method, xi, cov in [
-            ("prosip", prosip.xi, prosip.cov),
-            ("promp", promp.xi, promp.cov),
-            ("kernel", regression.xi, regression.cov),
-        ]:
+        predictions = [
+            (prosip.xi, prosip.cov),
+            (promp.xi, promp.cov),
+            (regression.xi, regression.cov),
+        ]
+        for method, (xi, cov) in zip(METHODS, predictions, strict=True):
             rows.append(
                 {"method": method, "series": series, "trial": trial, "n_points": len(test)}
                 | score(truth, xi, cov)

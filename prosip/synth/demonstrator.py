@@ -17,6 +17,7 @@ import numpy as np
 import pandas as pd
 from numpy.typing import NDArray
 from scipy.spatial.transform import Rotation
+from tqdm import tqdm
 
 from prosip.dataset.columns import pose_columns
 from prosip.dataset.features import surface_features, transform_from_xi
@@ -305,32 +306,48 @@ def demonstrate(
     lab: Lab,
     config: DemoConfig,
     seed: int,
+    progress: bool = False,
 ) -> list[Demonstration]:
-    """All simulated trials of all series, deterministic for a seed."""
+    """All simulated trials of all series, deterministic for a seed (``progress``: show a
+    progress bar on stderr)."""
     if len(styles) != len(config.trials):
         raise ValueError(f"{len(styles)} series styles but trial counts for {len(config.trials)}")
     rng = np.random.default_rng(seed)
-    T_tracking_object = invert_transform(lab.T_object_tracking)
-    T_tool_body = invert_transform(lab.T_body_tool)
-    demos = []
-    for style, count in zip(styles, config.trials, strict=True):
-        for j in range(count):
-            t, T_object_tool, aimed, t_touch, t_leave = trial_motion(
-                mesh, curvature, spec, style, draw_variation(rng), config, rng
-            )
-            T_body = T_tracking_object @ T_object_tool @ T_tool_body
-            truth = pd.concat([pd.DataFrame({"t": t}), table_from_poses(T_body)], axis=1)
-            truth["valid"] = True
-            truth["contact"] = (t >= t_touch) & (t <= t_leave)
-            truth = pd.concat([truth, table_from_poses(T_object_tool, "tool")], axis=1)
-            truth[["path_px", "path_py", "path_pz"]] = aimed
-            recorded = pd.concat(
-                [pd.DataFrame({"t": t}), table_from_poses(_record(T_body, config, rng))], axis=1
-            )
-            valid = _occlusions(len(t), config, rng)
-            recorded.loc[~valid, pose_columns()] = np.nan
-            recorded["valid"] = valid
-            demos.append(
-                Demonstration(style.name, trial_name(j), truth, recorded, t_touch, t_leave)
-            )
-    return demos
+    jobs = [
+        (style, j) for style, count in zip(styles, config.trials, strict=True) for j in range(count)
+    ]
+    return [
+        _demonstration(mesh, curvature, spec, style, trial_name(j), lab, config, rng)
+        for style, j in tqdm(jobs, desc="demonstrations", disable=not progress)
+    ]
+
+
+def _demonstration(
+    mesh: Mesh,
+    curvature: Curvature,
+    spec: SinkSpec,
+    style: SeriesStyle,
+    trial: str,
+    lab: Lab,
+    config: DemoConfig,
+    rng: np.random.Generator,
+) -> Demonstration:
+    """One trial: the true motion, seen by the tracking system with noise and occlusions."""
+    t, T_object_tool, aimed, t_touch, t_leave = trial_motion(
+        mesh, curvature, spec, style, draw_variation(rng), config, rng
+    )
+    T_body = (
+        invert_transform(lab.T_object_tracking) @ T_object_tool @ invert_transform(lab.T_body_tool)
+    )
+    truth = pd.concat([pd.DataFrame({"t": t}), table_from_poses(T_body)], axis=1)
+    truth["valid"] = True
+    truth["contact"] = (t >= t_touch) & (t <= t_leave)
+    truth = pd.concat([truth, table_from_poses(T_object_tool, "tool")], axis=1)
+    truth[["path_px", "path_py", "path_pz"]] = aimed
+    recorded = pd.concat(
+        [pd.DataFrame({"t": t}), table_from_poses(_record(T_body, config, rng))], axis=1
+    )
+    valid = _occlusions(len(t), config, rng)
+    recorded.loc[~valid, pose_columns()] = np.nan
+    recorded["valid"] = valid
+    return Demonstration(style.name, trial, truth, recorded, t_touch, t_leave)

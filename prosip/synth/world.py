@@ -71,12 +71,14 @@ def build_objects() -> dict[str, tuple[NDArray[np.float64], NDArray[np.int64]]]:
     return objects
 
 
-def build_world(config: DemoConfig, seed: int) -> World:
-    """Generate the objects and the demonstrations on the training sink (deterministic)."""
+def build_world(config: DemoConfig, seed: int, progress: bool = False) -> World:
+    """Generate the objects and the demonstrations on the training sink (deterministic;
+    ``progress``: a progress bar over the trials on stderr)."""
     objects = build_objects()
     mesh = Mesh(*objects[TRAINING_OBJECT])
     lab = Lab()
-    demos = demonstrate(mesh, principal_curvatures(mesh), SINK_A, SERIES, lab, config, seed)
+    curvature = principal_curvatures(mesh)
+    demos = demonstrate(mesh, curvature, SINK_A, SERIES, lab, config, seed, progress)
     return World(objects, demos, lab, config.rate_hz)
 
 

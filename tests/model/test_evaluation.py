@@ -62,14 +62,14 @@ def test_a_row_scores_the_models_trained_without_its_trial(
     truth = test[list(XI_COLUMNS)].to_numpy()
     motions = {
         "prosip": generate(train(rest, FAST), test, observation_noise=True),
-        "promp": generate(fit_promp(rest, FAST), test, observation_noise=True),
+        "promp_time": generate(fit_promp(rest, FAST), test, observation_noise=True),
     }
     for method, motion in motions.items():
         row = table[(table["method"] == method) & held_row(table, "S2", "T3")].iloc[0]
         expected = score(truth, motion.xi, motion.cov)
         assert row[list(expected)].to_dict() == pytest.approx(expected, rel=1e-12)
     regression = predict_kernel_regression(fit_kernel_regression(rest), test)
-    row = table[(table["method"] == "kernel") & held_row(table, "S2", "T3")].iloc[0]
+    row = table[(table["method"] == "kernel_regression") & held_row(table, "S2", "T3")].iloc[0]
     assert row["rmse_xi"] == pytest.approx(score(truth, regression.xi, regression.cov)["rmse_xi"])
 
 
