@@ -13,6 +13,7 @@ validate(config, "workflow/schemas/config.schema.yaml")
 include: "workflow/rules/common.smk"
 include: "workflow/rules/dataset.smk"
 include: "workflow/rules/model.smk"
+include: "workflow/rules/paths.smk"
 
 
 rule all:
@@ -21,6 +22,8 @@ rule all:
         f"{RESULTS}/report/dataset.png",
         [f"{RESULTS}/models/{m}.npz" for m in MODELS],
         f"{RESULTS}/report/model_evaluation.csv",
+        [f"{RESULTS}/motions/{o}/{p}.parquet" for o, p in PATHS],
+        [f"{RESULTS}/report/generalization.csv"] if GENERATED else [],
         [f"{DATASET}/objects/{o}.ply" for o in OBJECTS] if GENERATED else [],
         [f"{RESULTS}/dataset/reference_check.json"] if GENERATED else [],
     default_target: True

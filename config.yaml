@@ -37,6 +37,10 @@ surface:
   radius: 5
   bounds_quantile: 0.0
 
+# New surface paths (data/<ds>/paths/<object>/<path>.yaml) are resampled at this spacing [m].
+paths:
+  spacing: 0.001
+
 # The ProSIP model (paper Section V); see workflow/schemas/config.schema.yaml.
 model:
   features: mean

@@ -39,6 +39,7 @@ from typing import Any, TypeVar
 import numpy as np
 import trimesh
 from numpy.typing import NDArray
+from table import print_table
 
 from prosip.dataset.contact import face_gaps, face_pattern
 from prosip.dataset.projection import contact_frames, contact_points
@@ -302,7 +303,7 @@ def bench_curvature(
     return rows, notes
 
 
-def print_table(rows: list[Row]) -> None:
+def print_results(rows: list[Row]) -> None:
     header = ("section", "operation", "library", "n", "seconds", "throughput", "ratio")
     cells = [
         (
@@ -316,23 +317,7 @@ def print_table(rows: list[Row]) -> None:
         )
         for r in rows
     ]
-    widths = [max(len(c[i]) for c in [header, *cells]) for i in range(len(header))]
-    right = {3, 4, 5, 6}
-
-    def line(values: tuple[str, ...]) -> str:
-        return "  ".join(
-            v.rjust(w) if i in right else v.ljust(w)
-            for i, (v, w) in enumerate(zip(values, widths, strict=True))
-        ).rstrip()
-
-    print(line(header))
-    print("  ".join("-" * w for w in widths))
-    previous = None
-    for r, c in zip(rows, cells, strict=True):
-        if previous is not None and r.section != previous:
-            print()
-        previous = r.section
-        print(line(c))
+    print_table(header, cells, right={3, 4, 5, 6})
 
 
 def main(argv: list[str] | None = None) -> None:
@@ -397,7 +382,7 @@ def main(argv: list[str] | None = None) -> None:
         notes += section_notes
 
     print()
-    print_table(rows)
+    print_results(rows)
     print()
     print("ratio = prosip throughput / trimesh throughput (same section)")
     for note in notes:

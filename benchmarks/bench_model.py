@@ -44,6 +44,7 @@ from typing import TypeVar, cast
 import numpy as np
 import pandas as pd
 from numpy.typing import NDArray
+from table import print_table
 
 from prosip.model.aggregation import generate
 from prosip.model.baselines import fit_kernel_regression, fit_promp, predict_kernel_regression
@@ -329,7 +330,7 @@ def run(
     return rows, notes
 
 
-def print_table(rows: list[Row]) -> None:
+def print_results(rows: list[Row]) -> None:
     header = (
         "task",
         "method",
@@ -355,23 +356,7 @@ def print_table(rows: list[Row]) -> None:
         )
         for r in rows
     ]
-    widths = [max(len(c[i]) for c in [header, *cells]) for i in range(len(header))]
-    right = {2, 3, 4, 5, 6}
-
-    def line(values: tuple[str, ...]) -> str:
-        return "  ".join(
-            v.rjust(w) if i in right else v.ljust(w)
-            for i, (v, w) in enumerate(zip(values, widths, strict=True))
-        ).rstrip()
-
-    print(line(header))
-    print("  ".join("-" * w for w in widths))
-    previous = None
-    for r, c in zip(rows, cells, strict=True):
-        if previous is not None and r.task != previous:
-            print()
-        previous = r.task
-        print(line(c))
+    print_table(header, cells, right={2, 3, 4, 5, 6})
 
 
 def main(argv: list[str] | None = None) -> None:
@@ -412,7 +397,7 @@ def main(argv: list[str] | None = None) -> None:
     print()
 
     rows, notes = run(large, small, path, args.repeats, args.budget)
-    print_table(rows)
+    print_results(rows)
     print()
     for note in notes:
         print(note)

@@ -35,7 +35,7 @@ def _settings(cls: Callable[..., T], text: str | None) -> T:
         raise ConfigError(f"invalid settings for {getattr(cls, '__name__', cls)}: {err}") from err
 
 
-def _mesh(path: str) -> Any:
+def _mesh(path: str | Path) -> Any:
     from prosip.geometry.mesh import Mesh
     from prosip.io.mesh import read_mesh
 
@@ -118,6 +118,26 @@ def cmd_synth(args: argparse.Namespace) -> None:
         if tmp.exists():
             shutil.rmtree(tmp)
     _log(f"wrote {out}: {len(world.objects)} meshes, {len(world.demos)} tracking exports")
+
+
+def cmd_synth_paths(args: argparse.Namespace) -> None:
+    from prosip.io.atomic import atomic_path
+    from prosip.io.description import read_description
+    from prosip.io.mesh import read_mesh
+    from prosip.io.pathfile import format_path_spec
+    from prosip.synth.paths import demo_paths
+    from prosip.synth.world import GENERATOR, SINKS
+
+    description = read_description(args.dataset)
+    if description.raw.get("generator") != GENERATOR:
+        raise ConfigError("is not the demo world: only its paths are generated", path=args.dataset)
+    objects = {name: read_mesh(path) for name, path in description.objects.items()}
+    for demo in demo_paths(objects, SINKS):
+        text = format_path_spec(demo.series, demo.vertices, demo.transfer, demo.description)
+        out = description.root / "paths" / demo.object / f"{demo.name}.yaml"
+        with atomic_path(out) as tmp:
+            tmp.write_text(text, encoding="utf-8")
+    _log(f"wrote the demo paths to {description.root / 'paths'}")
 
 
 # --- readers and dataset stages ---------------------------------------------------------
@@ -292,39 +312,208 @@ def cmd_train(args: argparse.Namespace) -> None:
     )
 
 
-def cmd_condition(args: argparse.Namespace) -> None:
+PATH_COLUMNS = [
+    "kappa1",
+    "kappa2",
+    "phi",
+    "eta_px",
+    "eta_py",
+    "eta_pz",
+    "eta_qw",
+    "eta_qx",
+    "eta_qy",
+    "eta_qz",
+]
+
+
+def _motion_table(path: Any, xi: Any, cov: Any, extra: list[Any]) -> Any:
+    """The path table with a motion: xi (n, 6), its variances from cov (n, 6, 6), the tool
+    pose in the object frame (``H(eta) H(xi)``, paper V-D) and ``extra`` columns."""
     import numpy as np
     import pandas as pd
 
-    from prosip.dataset.columns import XI_COLUMNS, pose_columns
+    from prosip.dataset.columns import XI_COLUMNS
     from prosip.dataset.features import transform_from_xi
     from prosip.dataset.transform import poses_from_table, table_from_poses
+
+    xi_columns = list(XI_COLUMNS)
+    tool = poses_from_table(path, "eta") @ transform_from_xi(xi)
+    parts = [
+        path.drop(columns=[c for c in path.columns if c in xi_columns]).reset_index(drop=True),
+        pd.DataFrame(xi, columns=xi_columns),
+        pd.DataFrame(np.diagonal(cov, axis1=1, axis2=2), columns=[f"var_{c}" for c in xi_columns]),
+        *extra,
+        table_from_poses(tool, "tool"),
+    ]
+    return pd.concat(parts, axis=1)
+
+
+def cmd_condition(args: argparse.Namespace) -> None:
+    import pandas as pd
+
+    from prosip.dataset.columns import XI_COLUMNS
     from prosip.io.modelfile import load_model
     from prosip.io.tables import read_table, write_table
     from prosip.model.aggregation import generate
 
     model = load_model(args.models)
-    path, meta = read_table(args.path, ["kappa1", "kappa2", "phi", *pose_columns("eta")])
+    path, meta = read_table(args.path, PATH_COLUMNS)
     motion = generate(model, path)
-    xi = list(XI_COLUMNS)
     k = range(len(model.submodels))
-    variances = np.diagonal(motion.cov, axis1=1, axis2=2)
     means = motion.means.transpose(1, 0, 2).reshape(len(path), -1)
-    tool = poses_from_table(path, "eta") @ transform_from_xi(motion.xi)
-    out = pd.concat(
-        [
-            path.reset_index(drop=True),
-            pd.DataFrame(motion.xi, columns=xi),
-            pd.DataFrame(variances, columns=[f"var_{c}" for c in xi]),
-            pd.DataFrame(motion.weights, columns=[f"w_{i}" for i in k]),
-            pd.DataFrame(means, columns=[f"mean_{i}_{c}" for i in k for c in xi]),
-            table_from_poses(tool, "tool"),
-        ],
-        axis=1,
-    )
-    out = out.loc[:, ~out.columns.duplicated(keep="last")]
+    extra = [
+        pd.DataFrame(motion.weights, columns=[f"w_{i}" for i in k]),
+        pd.DataFrame(means, columns=[f"mean_{i}_{c}" for i in k for c in XI_COLUMNS]),
+    ]
+    out = _motion_table(path, motion.xi, motion.cov, extra)
     write_table(out, args.out, {**meta, "series": list(model.series)})
     _log(f"{args.path}: motion on {len(path)} points from {len(model.submodels)} sub-models")
+
+
+def cmd_predict_kernel(args: argparse.Namespace) -> None:
+    from prosip.io.tables import read_table, write_table
+    from prosip.model.baselines import (
+        KernelConfig,
+        fit_kernel_regression,
+        predict_kernel_regression,
+    )
+
+    config = _model_config(args.settings)
+    features, _ = read_table(args.features)
+    path, meta = read_table(args.path, PATH_COLUMNS)
+    model = fit_kernel_regression(
+        features, config.features, _settings(KernelConfig, args.kernel_settings)
+    )
+    prediction = predict_kernel_regression(model, path)
+    write_table(_motion_table(path, prediction.xi, prediction.cov, []), args.out, meta)
+
+
+# --- new paths, and the evaluation against the demo world's truth ----------------------
+
+
+def _path_points(args: argparse.Namespace, description: Any, spec: Any) -> Any:
+    """The path's polyline on its object: geodesics through its picks, or a transferred path."""
+    from prosip.geometry.geodesic import geodesic_through, transfer
+    from prosip.io.pathfile import read_path_spec
+
+    if spec.vertices is not None:
+        return geodesic_through(_mesh(description.mesh_path(spec.object)), spec.vertices)
+    source_object, source_name = spec.transfer
+    source_file = description.root / "paths" / source_object / f"{source_name}.yaml"
+    if not source_file.is_file():
+        raise ConfigError(
+            f"transfers from {source_object}/{source_name}, which has no path file", path=spec.file
+        )
+    source = read_path_spec(source_file)
+    if source.vertices is None:
+        raise ConfigError(
+            f"transfers from {source_file}, itself a transferred path", path=spec.file
+        )
+    if source_object not in description.objects:
+        raise ConfigError(
+            f"transfers from object {source_object!r}, which the dataset lacks", path=spec.file
+        )
+    source_mesh = _mesh(description.mesh_path(source_object))
+    points = geodesic_through(source_mesh, source.vertices)
+    return transfer(source_mesh, _mesh(description.mesh_path(spec.object)), points)
+
+
+def cmd_annotate(args: argparse.Namespace) -> None:
+    import numpy as np
+
+    from prosip.dataset.annotation import path_table
+    from prosip.dataset.projection import ProjectionConfig
+    from prosip.geometry.curvature import principal_curvatures
+    from prosip.io.curvature import read_curvature
+    from prosip.io.description import read_description
+    from prosip.io.pathfile import read_path_spec
+    from prosip.io.tables import write_table
+
+    description = read_description(args.dataset)
+    spec = read_path_spec(args.path_file)
+    if spec.object not in description.objects:
+        raise ConfigError(
+            f"names object {spec.object!r}, which the dataset does not have "
+            f"({', '.join(description.objects)})",
+            path=spec.file,
+        )
+    try:
+        points = _path_points(args, description, spec)
+        mesh = _mesh(description.mesh_path(spec.object))
+        curvature = (
+            read_curvature(args.surface, len(mesh.vertices))
+            if args.surface
+            else principal_curvatures(mesh)
+        )
+        table = path_table(mesh, curvature, points, args.spacing, ProjectionConfig().tangent_window)
+    except ProsipError as err:
+        if err.path is not None:
+            raise
+        raise type(err)(err.message, path=spec.file) from err
+    table.insert(0, "path", spec.name)
+    table.insert(0, "object", spec.object)
+    table["series"] = spec.series
+    write_table(table, args.out, {"path_file": str(spec.file), "series": spec.series})
+    length = float(np.sum(np.linalg.norm(np.diff(points, axis=0), axis=1)))
+    _log(f"{spec.file}: {len(table)} points along {length * 1000:.1f} mm")
+
+
+def cmd_evaluate(args: argparse.Namespace) -> None:
+    import pandas as pd
+
+    from prosip.dataset.columns import XI_COLUMNS
+    from prosip.io.atomic import write_atomic
+    from prosip.io.curvature import read_curvature
+    from prosip.io.description import read_description
+    from prosip.io.pathfile import read_path_spec
+    from prosip.io.tables import read_table
+    from prosip.synth.policy import SERIES
+    from prosip.synth.truth import motion_errors, true_xi
+
+    description = read_description(args.dataset)
+    spec = read_path_spec(args.path_file)
+    styles = {s.name: s for s in SERIES}
+    if spec.series not in styles:
+        raise ConfigError(
+            f"series {spec.series!r} has no known truth: only the demo world's series "
+            f"({', '.join(styles)}) do",
+            path=spec.file,
+        )
+    path, _ = read_table(args.path, PATH_COLUMNS)
+    mesh = _mesh(description.mesh_path(spec.object))
+    curvature = read_curvature(args.surface, len(mesh.vertices))
+    points = path[["eta_px", "eta_py", "eta_pz"]].to_numpy()
+    truth = true_xi(mesh, curvature, points, styles[spec.series])
+    rows = []
+    for item in args.motion:
+        method, _, file = item.partition("=")
+        motion, _ = read_table(file, list(XI_COLUMNS))
+        errors = motion_errors(motion[list(XI_COLUMNS)].to_numpy(), truth, points)
+        heldout = spec.object != description.training_object
+        rows.append(
+            {
+                "object": spec.object,
+                "path": spec.name,
+                "method": method,
+                "heldout": heldout,
+                **errors,
+            }
+        )
+    table = pd.DataFrame(rows)
+    write_atomic(args.out, lambda tmp: table.to_csv(tmp, index=False, float_format="%.6g"))
+    _log(table.to_string(index=False))
+
+
+def cmd_report_generalization(args: argparse.Namespace) -> None:
+    import pandas as pd
+
+    from prosip.io.atomic import write_atomic
+
+    table = pd.concat([pd.read_csv(f) for f in args.inputs], ignore_index=True)
+    write_atomic(args.out, lambda tmp: table.to_csv(tmp, index=False, float_format="%.4g"))
+    markdown = table.to_markdown(index=False, floatfmt=".3g")
+    write_atomic(args.markdown, lambda tmp: tmp.write_text(markdown + "\n", encoding="utf-8"))
+    _log(markdown)
 
 
 def cmd_evaluate_model(args: argparse.Namespace) -> None:
@@ -400,6 +589,9 @@ def _parser() -> argparse.ArgumentParser:
     p.add_argument("--rate-hz", type=float, default=240.0)
     p.add_argument("--length-units", choices=["Meters", "Millimeters"], default="Millimeters")
 
+    p = verb("synth-paths", cmd_synth_paths, "write the demo world's new surface paths")
+    p.add_argument("dataset", help="the demo world's folder")
+
     p = verb("read-tracking", cmd_read_tracking, "read a tracking export into a pose table")
     p.add_argument("file")
     p.add_argument("--out", required=True)
@@ -455,6 +647,37 @@ def _parser() -> argparse.ArgumentParser:
     p.add_argument("--models", nargs="+", required=True)
     p.add_argument("--path", required=True, help="path table with kappa1, kappa2, phi, eta_*")
     p.add_argument("--out", required=True)
+
+    p = verb(
+        "predict-kernel", cmd_predict_kernel, "the kernel-regression baseline's motion on a path"
+    )
+    p.add_argument("--features", required=True)
+    p.add_argument("--path", required=True)
+    p.add_argument("--out", required=True)
+    p.add_argument("--settings", help="JSON object of the model settings (its feature kind)")
+    p.add_argument("--kernel-settings", help="JSON object of the kernel-regression settings")
+
+    p = verb(
+        "annotate", cmd_annotate, "turn a path file into a path table with frames and features"
+    )
+    p.add_argument("--dataset", required=True, help="dataset.yaml or its folder")
+    p.add_argument("--path-file", required=True)
+    p.add_argument("--out", required=True)
+    p.add_argument("--surface", help="the object's curvature file (computed if not given)")
+    p.add_argument("--spacing", type=float, default=0.001, help="point spacing along the path [m]")
+
+    p = verb("evaluate", cmd_evaluate, "errors of motions on a demo path against the truth")
+    p.add_argument("--dataset", required=True)
+    p.add_argument("--path-file", required=True)
+    p.add_argument("--path", required=True, help="the annotated path table")
+    p.add_argument("--surface", required=True, help="the object's curvature file")
+    p.add_argument("--motion", nargs="+", required=True, metavar="METHOD=FILE")
+    p.add_argument("--out", required=True)
+
+    p = verb("report-generalization", cmd_report_generalization, "one table of all evaluations")
+    p.add_argument("inputs", nargs="+")
+    p.add_argument("--out", required=True)
+    p.add_argument("--markdown", required=True)
 
     p = verb("evaluate-model", cmd_evaluate_model, "leave-one-trial-out scores of all methods")
     p.add_argument("--features", required=True)

@@ -52,3 +52,9 @@ def dataset_of(world: World, raw: dict[tuple[str, str], pd.DataFrame]) -> pd.Dat
         projected = project(segmented, mesh, config.target_rate_hz, ProjectionConfig())
         tables.append(trial_features(projected, mesh, curvature).assign(series=series, trial=trial))
     return pd.concat(tables, ignore_index=True)
+
+
+@pytest.fixture(scope="session")
+def small_reference(small_world: World) -> pd.DataFrame:
+    """The features table of the small world's noise-free recordings."""
+    return dataset_of(small_world, {(d.series, d.trial): d.truth for d in small_world.demos})

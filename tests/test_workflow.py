@@ -29,12 +29,16 @@ REQUIRED = [
 ]
 
 
-def _snakemake(workdir: Path, *args: str) -> subprocess.CompletedProcess[str]:
+def _snakemake(
+    workdir: Path, *args: str, targets: tuple[str, ...] = ()
+) -> subprocess.CompletedProcess[str]:
+    """Run the workflow in ``workdir``; ``args`` may end with more ``--configfile`` files."""
     env = {**os.environ, "PATH": f"{Path(sys.executable).parent}{os.pathsep}{os.environ['PATH']}"}
     command = [
         sys.executable,
         "-m",
         "snakemake",
+        *targets,
         "--snakefile",
         str(ROOT / "Snakefile"),
         "--directory",
@@ -58,33 +62,37 @@ def test_dry_run_of_the_default_config_plans_every_stage_for_45_trials(tmp_path:
     assert counts["read_tracking"] == 45
     for stage in ("filter", "transform", "segment", "project", "features"):
         assert counts[stage] == 90  # the tracking exports and the noise-free reference
-    assert counts["surface"] == 1
+    assert counts["surface"] == 5
+    assert counts["train"] == counts["train_promp"] == 5
+    for stage in ("annotate", "condition", "condition_promp", "predict_kernel", "evaluate"):
+        assert counts[stage] == 8
     assert not (tmp_path / "data").exists()
 
 
+TARGETS = (
+    "results/demo/dataset/reference_check.json",
+    "results/demo/report/dataset.png",
+    "results/demo/report/generalization.csv",
+)
+
+
 @pytest.mark.slow
-def test_workflow_turns_the_demo_world_into_a_dataset_that_matches_the_reference(
-    tmp_path: Path,
-) -> None:
+def test_workflow_turns_the_demo_world_into_a_dataset_models_and_motions(tmp_path: Path) -> None:
+    # Two trials a series: enough to train; the leave-one-out report needs three (not run here).
     small = tmp_path / "small.yaml"
-    small.write_text(yaml.safe_dump({"synth": {"trials": [1, 1, 1, 1]}}))
-    result = _snakemake(
-        tmp_path, "--cores", "2", "--configfile", str(ROOT / "config.yaml"), str(small)
-    )
+    small.write_text(yaml.safe_dump({"synth": {"trials": [2, 2, 2, 2]}}))
+    config = [str(small)]  # a second config file, after the default one
+    result = _snakemake(tmp_path, *config, "--cores", "2", targets=TARGETS)
     assert result.returncode == 0, result.stderr[-3000:]
 
     features = pd.read_parquet(tmp_path / "results/demo/dataset/features.parquet")
     assert set(REQUIRED) <= set(features.columns)
     assert features["series"].nunique() == 4
-    assert features.groupby(["series", "trial"]).ngroups == 4
-    assert features.groupby(["series", "trial"])["s"].agg(["min", "max"]).eq([0.0, 1.0]).all().all()
-    assert {p.stem for p in (tmp_path / "data/demo/objects").glob("*.ply")} == {
-        "sink_a",
-        "sink_b",
-        "sink_a_twisted",
-        "sink_b_twisted",
-        "rabbit",
-    }
+    assert features.groupby(["series", "trial"]).ngroups == 8
+    spans = features.groupby(["series", "trial"])["s"].agg(["min", "max"])
+    assert (spans["min"] == 0.0).all() and (spans["max"] == 1.0).all()
+    objects = {p.stem for p in (tmp_path / "data/demo/objects").glob("*.ply")}
+    assert objects == {"sink_a", "sink_b", "sink_a_twisted", "sink_b_twisted", "rabbit"}
 
     check = json.loads((tmp_path / "results/demo/dataset/reference_check.json").read_text())
     assert check["contact_mm_median"] < 1.0
@@ -92,7 +100,12 @@ def test_workflow_turns_the_demo_world_into_a_dataset_that_matches_the_reference
     assert check["xi_rotation_deg_median"] < 1.0
     assert check["switch_start_max_samples"] <= 3 and check["switch_end_max_samples"] <= 3
 
-    rerun = _snakemake(
-        tmp_path, "-n", "--cores", "1", "--configfile", str(ROOT / "config.yaml"), str(small)
-    )
+    table = pd.read_csv(tmp_path / "results/demo/report/generalization.csv")
+    assert len(table) == 8 * 3
+    assert set(table["method"]) == {"prosip", "promp_time", "kernel_regression"}
+    assert table[["pos_err_median_mm", "rot_err_median_deg", "smoothness"]].notna().all().all()
+    heldout = set(table.loc[table["heldout"], "object"])
+    assert heldout == {"sink_b", "sink_a_twisted", "sink_b_twisted", "rabbit"}
+
+    rerun = _snakemake(tmp_path, *config, "-n", "--cores", "1", targets=TARGETS)
     assert "Nothing to be done" in rerun.stdout + rerun.stderr

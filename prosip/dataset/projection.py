@@ -24,10 +24,10 @@ from prosip.dataset.filtering import lowpass
 from prosip.dataset.transform import poses_from_table, table_from_poses
 from prosip.errors import InputFormatError
 from prosip.geometry.mesh import Mesh, SurfacePoints
+from prosip.geometry.polyline import arc_length
 
 __all__ = [
     "ProjectionConfig",
-    "arc_length",
     "contact_frames",
     "contact_points",
     "path_tangents",
@@ -92,11 +92,6 @@ def contact_points(
     inv = np.clip(lam, 0.0, None) / (lam**2 + flat_curvature**2)
     along = np.einsum("nki,nk->ni", vec, b)
     return -np.einsum("nki,ni->nk", vec, inv * along)
-
-
-def arc_length(points: FloatArray) -> FloatArray:
-    """(n,) cumulative arc length along a polyline (n, 3) [m], starting at 0."""
-    return np.concatenate([[0.0], np.cumsum(np.linalg.norm(np.diff(points, axis=0), axis=1))])
 
 
 def path_tangents(points: FloatArray, window: float) -> FloatArray:

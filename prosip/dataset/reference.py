@@ -17,7 +17,13 @@ from numpy.typing import NDArray
 from prosip.dataset.columns import XI_COLUMNS
 from prosip.geometry.rotations import angle_between_quats
 
-__all__ = ["compare_with_reference", "switching_errors"]
+__all__ = [
+    "compare_with_reference",
+    "summary",
+    "switching_errors",
+    "transform_quats",
+    "xi_errors",
+]
 
 KEYS = ["series", "trial", "t_key"]
 
@@ -27,15 +33,28 @@ def _keyed(table: pd.DataFrame) -> pd.DataFrame:
     return table.assign(t_key=np.round(table["t"].to_numpy() * 1e6).astype(np.int64))
 
 
-def _quats(table: pd.DataFrame, suffix: str) -> NDArray[np.float64]:
-    qv = table[[f"q_{a}{suffix}" for a in "xyz"]].to_numpy()
+def xi_errors(
+    xi: NDArray[np.float64], truth: NDArray[np.float64]
+) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
+    """Position error [m] and rotation error [rad] (n,) between two xi arrays (n, 6)."""
+    position = np.linalg.norm(xi[:, :3] - truth[:, :3], axis=1)
+    rotation = angle_between_quats(transform_quats(xi), transform_quats(truth))
+    return position, rotation
+
+
+def transform_quats(xi: NDArray[np.float64]) -> NDArray[np.float64]:
+    """(n, 4) unit quaternions (w >= 0) of xi (n, 6), w rebuilt from the vector part."""
+    qv = xi[:, 3:]
     return np.column_stack([np.sqrt(np.clip(1.0 - np.sum(qv**2, axis=1), 0.0, None)), qv])
 
 
-def _summary(values: NDArray[np.float64], name: str, scale: float) -> dict[str, float]:
+def summary(
+    values: NDArray[np.float64], name: str, scale: float, unit: str = ""
+) -> dict[str, float]:
+    """``<name>_median<unit>`` and ``<name>_p95<unit>`` of ``values`` times ``scale``."""
     return {
-        f"{name}_median": float(np.median(values) * scale),
-        f"{name}_p95": float(np.percentile(values, 95) * scale),
+        f"{name}_median{unit}": float(np.median(values) * scale),
+        f"{name}_p95{unit}": float(np.percentile(values, 95) * scale),
     }
 
 
@@ -49,20 +68,18 @@ def compare_with_reference(dataset: pd.DataFrame, reference: pd.DataFrame) -> di
     """
     merged = _keyed(dataset).merge(_keyed(reference), on=KEYS, suffixes=("", "_ref"))
     eta = [f"eta_p{a}" for a in "xyz"]
-    d = list(XI_COLUMNS[:3])
     contact = np.linalg.norm(
         merged[eta].to_numpy() - merged[[f"{c}_ref" for c in eta]].to_numpy(), axis=1
     )
-    position = np.linalg.norm(
-        merged[d].to_numpy() - merged[[f"{c}_ref" for c in d]].to_numpy(), axis=1
+    position, rotation = xi_errors(
+        merged[list(XI_COLUMNS)].to_numpy(), merged[[f"{c}_ref" for c in XI_COLUMNS]].to_numpy()
     )
-    rotation = angle_between_quats(_quats(merged, ""), _quats(merged, "_ref"))
     return {
         "matched": len(merged),
         "matched_fraction": float(len(merged) / len(reference)),
-        **_summary(contact, "contact_mm", 1e3),
-        **_summary(position, "xi_position_mm", 1e3),
-        **_summary(np.rad2deg(rotation), "xi_rotation_deg", 1.0),
+        **summary(contact, "contact_mm", 1e3),
+        **summary(position, "xi_position_mm", 1e3),
+        **summary(np.rad2deg(rotation), "xi_rotation_deg", 1.0),
     }
 
 

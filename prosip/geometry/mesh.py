@@ -133,17 +133,15 @@ class Mesh:
         return scene
 
     @cached_property
-    def face_neighbours(self) -> IntArray:
-        """(F, K) every face sharing a vertex with each face (padded with the face itself)."""
+    def vertex_faces(self) -> tuple[IntArray, IntArray]:
+        """The faces around every vertex, as CSR: vertex v has faces ``ids[ptr[v]:ptr[v + 1]]``.
+
+        Returns:
+            ``ptr`` (V + 1,) and ``ids`` (3 F,).
+        """
         order = np.argsort(self.faces.ravel(), kind="stable")
-        vertex_of = self.faces.ravel()[order]
-        counts = np.bincount(vertex_of, minlength=len(self.vertices))
-        rank = np.arange(len(order)) - np.repeat(np.cumsum(counts) - counts, counts)
-        faces_of = np.full((len(self.vertices), counts.max()), -1, dtype=np.int64)
-        faces_of[vertex_of, rank] = order // 3
-        neighbours = faces_of[self.faces].reshape(len(self.faces), -1)
-        own = np.arange(len(self.faces))[:, None]
-        return np.where(neighbours < 0, own, neighbours)
+        counts = np.bincount(self.faces.ravel(), minlength=len(self.vertices))
+        return np.concatenate([[0], np.cumsum(counts)]), order // 3
 
     @cached_property
     def extent(self) -> float:
@@ -173,14 +171,20 @@ class Mesh:
     def _closest_among_neighbours(
         self, q: FloatArray, face_ids: IntArray
     ) -> tuple[IntArray, FloatArray, FloatArray]:
-        """Closest points (m, 3) to q (m, 3) over each face in ``face_ids`` and its neighbours."""
-        candidates = self.face_neighbours[face_ids]
-        m, k = candidates.shape
-        c = self.corners[candidates.ravel()]
-        p, bary = closest_points_on_triangles(np.repeat(q, k, axis=0), c[:, 0], c[:, 1], c[:, 2])
-        distance = np.linalg.norm(p - np.repeat(q, k, axis=0), axis=1).reshape(m, k)
-        best = np.arange(m) * k + distance.argmin(axis=1)
-        return candidates.ravel()[best], p[best], bary[best]
+        """Closest points (m, 3) to q (m, 3) over each face and the faces sharing a vertex."""
+        ptr, ids = self.vertex_faces
+        corners = self.faces[face_ids].ravel()
+        lengths = ptr[corners + 1] - ptr[corners]
+        # One row per (query, candidate face): the ragged lists of the three corners, flattened.
+        owner = np.repeat(np.repeat(np.arange(len(q)), 3), lengths)
+        offset = np.arange(lengths.sum()) - np.repeat(np.cumsum(lengths) - lengths, lengths)
+        candidates = ids[np.repeat(ptr[corners], lengths) + offset]
+        c = self.corners[candidates]
+        p, bary = closest_points_on_triangles(q[owner], c[:, 0], c[:, 1], c[:, 2])
+        distance = np.linalg.norm(p - q[owner], axis=1)
+        order = np.lexsort((distance, owner))
+        best = order[np.unique(owner[order], return_index=True)[1]]
+        return candidates[best], p[best], bary[best]
 
     def cast_rays(self, origins: ArrayLike, directions: ArrayLike) -> tuple[FloatArray, IntArray]:
         """First hit of each ray with the surface.

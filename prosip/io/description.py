@@ -4,17 +4,15 @@ series (DESIGN.md, input data contract)."""
 from __future__ import annotations
 
 from dataclasses import dataclass
-from importlib import resources
 from pathlib import Path
 from typing import Any
 
-import jsonschema
 import numpy as np
-import yaml
 from numpy.typing import NDArray
 
 from prosip.errors import ConfigError
 from prosip.geometry.rotations import pq_from_transform, transform_from_pq
+from prosip.io.yamlfile import read_yaml
 
 __all__ = ["DatasetDescription", "Series", "dict_from_pose", "pose_from_dict", "read_description"]
 
@@ -83,12 +81,6 @@ class DatasetDescription:
         return self.sessions[self.series[series].session]
 
 
-def _schema() -> dict[str, Any]:
-    text = resources.files("prosip.io").joinpath("schemas/dataset.schema.yaml").read_text()
-    schema: dict[str, Any] = yaml.safe_load(text)
-    return schema
-
-
 def _check_references(raw: dict[str, Any], path: Path) -> None:
     if raw["training_object"] not in raw["objects"]:
         raise ConfigError(
@@ -116,17 +108,7 @@ def read_description(path: str | Path) -> DatasetDescription:
     path = Path(path)
     if path.is_dir():
         path = path / "dataset.yaml"
-    try:
-        raw = yaml.safe_load(path.read_text(encoding="utf-8"))
-    except FileNotFoundError as err:
-        raise ConfigError("dataset description not found", path=path) from err
-    except yaml.YAMLError as err:
-        raise ConfigError(f"invalid YAML: {err}", path=path) from err
-    try:
-        jsonschema.validate(raw, _schema())
-    except jsonschema.ValidationError as err:
-        where = "/".join(map(str, err.absolute_path)) or "top level"
-        raise ConfigError(f"at {where}: {err.message}", path=path) from err
+    raw = read_yaml(path, "dataset description", "dataset")
     _check_references(raw, path)
     root = path.parent
     return DatasetDescription(

@@ -11,6 +11,7 @@ from pathlib import Path
 
 from prosip.errors import ConfigError
 from prosip.io.description import read_description
+from prosip.io.pathfile import find_path_specs
 
 __all__ = ["Layout", "dataset_layout"]
 
@@ -25,6 +26,7 @@ class Layout:
         object_files: mesh file of each object, relative to the dataset folder.
         series_objects: the object each series was demonstrated on.
         trials: (series, trial) of every tracking export.
+        paths: (object, path) of every new surface path (``paths/<object>/<path>.yaml``).
     """
 
     name: str
@@ -32,13 +34,18 @@ class Layout:
     object_files: dict[str, str]
     series_objects: dict[str, str]
     trials: list[tuple[str, str]]
+    paths: list[tuple[str, str]]
 
 
 def _generated(root: Path, trials: list[int]) -> Layout:
+    from prosip.synth.paths import DEMO_PATHS
     from prosip.synth.world import demo_layout
 
     objects, series, pairs = demo_layout(trials)
-    return Layout(root.name, objects, {o: f"objects/{o}.ply" for o in objects}, series, pairs)
+    paths = [(obj, name) for obj, name, _, _ in DEMO_PATHS]
+    return Layout(
+        root.name, objects, {o: f"objects/{o}.ply" for o in objects}, series, pairs, paths
+    )
 
 
 def _discovered(root: Path) -> Layout:
@@ -62,6 +69,7 @@ def _discovered(root: Path) -> Layout:
         {o: str(p.relative_to(root)) for o, p in description.objects.items()},
         {name: s.object for name, s in description.series.items()},
         [(f.parent.name, f.stem) for f in files],
+        [spec.key for spec in find_path_specs(root)],
     )
 
 

@@ -22,15 +22,25 @@ from tqdm import tqdm
 from prosip.dataset.columns import pose_columns
 from prosip.dataset.features import surface_features, transform_from_xi
 from prosip.dataset.filtering import lowpass
-from prosip.dataset.projection import arc_length, contact_frames, path_tangents
+from prosip.dataset.projection import ProjectionConfig, contact_frames, path_tangents
 from prosip.dataset.transform import table_from_poses
 from prosip.geometry.curvature import Curvature, curvature_at
 from prosip.geometry.mesh import Mesh, SurfacePoints
+from prosip.geometry.polyline import arc_length
 from prosip.geometry.rotations import invert_transform
 from prosip.synth.objects import SinkSpec, sink_profile, sink_surface_point
 from prosip.synth.policy import MIN_DEPTH, SeriesStyle, TrialVariation, draw_variation, policy_xi
 
-__all__ = ["DemoConfig", "Demonstration", "Lab", "demonstrate", "trial_motion", "trial_name"]
+__all__ = [
+    "TANGENT_WINDOW",
+    "DemoConfig",
+    "Demonstration",
+    "Lab",
+    "demonstrate",
+    "sponge_on_path",
+    "trial_motion",
+    "trial_name",
+]
 
 FloatArray = NDArray[np.float64]
 
@@ -43,6 +53,10 @@ def _pose(R: FloatArray, p: tuple[float, float, float]) -> FloatArray:
     T = np.eye(4)
     T[:3, :3], T[:3, 3] = R, p
     return T
+
+
+TANGENT_WINDOW = ProjectionConfig().tangent_window
+"""The person's path direction is taken like the dataset's: over the same arc length [m]."""
 
 
 @dataclass(frozen=True)
@@ -202,16 +216,7 @@ def trial_motion(
         touching and leaving the surface [s].
     """
     times, surface = _contact_path(mesh, spec, style, config, rng)
-    tangents = path_tangents(surface.points, 0.006)
-    R_oc = contact_frames(mesh.normals_at(surface), tangents)
-    feats = surface_features(mesh, curvature, surface, tangents)
-    xi = policy_xi(
-        feats["kappa1"],
-        feats["kappa2"],
-        _across(R_oc, curvature_at(mesh, curvature, surface).d_max),
-        style,
-        variation,
-    )
+    T_oc, xi = sponge_on_path(mesh, curvature, surface, style, variation)
     n = len(times)
     xi[:, 1] += _jitter(n, config.rate_hz, config.jitter_hz, config.jitter_position, rng)
     xi[:, 2] = np.maximum(
@@ -222,16 +227,43 @@ def trial_motion(
         n, config.rate_hz, config.jitter_hz, config.jitter_yaw, rng
     )
     xi[:, 5] = np.sin(yaw / 2)
-    T_oc = np.tile(np.eye(4), (n, 1, 1))
-    T_oc[:, :3, :3], T_oc[:, :3, 3] = R_oc, surface.points
     path = T_oc @ transform_from_xi(xi)
-    approach, t_touch = _free_motion(path[0], R_oc[0, :, 2], xi[0, 2], config, arriving=True)
-    retreat, t_leave = _free_motion(path[-1], R_oc[-1, :, 2], xi[-1, 2], config, arriving=False)
+    inward = T_oc[:, :3, 2]
+    approach, t_touch = _free_motion(path[0], inward[0], xi[0, 2], config, arriving=True)
+    retreat, t_leave = _free_motion(path[-1], inward[-1], xi[-1, 2], config, arriving=False)
     T = np.concatenate([approach, path, retreat])
     t = np.arange(len(T)) / config.rate_hz
     aimed = np.full((len(T), 3), np.nan)
     aimed[len(approach) : len(approach) + n] = surface.points
     return t, T, aimed, t_touch, t[len(approach) + n - 1] + t_leave
+
+
+def sponge_on_path(
+    mesh: Mesh,
+    curvature: Curvature,
+    surface: SurfacePoints,
+    style: SeriesStyle,
+    variation: TrialVariation | None = None,
+) -> tuple[FloatArray, FloatArray]:
+    """Where the person puts the sponge along a contact path, without the hand's jitter.
+
+    Args:
+        mesh, curvature: the object.
+        surface: (n) points of the contact path, in order.
+        style, variation: the series, and the trial's deviation from it (none: its mean).
+
+    Returns:
+        ``T_object_contact`` (n, 4, 4), the contact frames along the path, and ``xi`` (n, 6),
+        the sponge pose in each of them; ``T_object_tool = T_object_contact @ H(xi)``.
+    """
+    tangents = path_tangents(surface.points, TANGENT_WINDOW)
+    T_oc = np.tile(np.eye(4), (len(tangents), 1, 1))
+    T_oc[:, :3, :3] = contact_frames(mesh.normals_at(surface), tangents)
+    T_oc[:, :3, 3] = surface.points
+    features = surface_features(mesh, curvature, surface, tangents)
+    across = _across(T_oc[:, :3, :3], curvature_at(mesh, curvature, surface).d_max)
+    xi = policy_xi(features["kappa1"], features["kappa2"], across, style, variation)
+    return T_oc, xi
 
 
 def _across(R_object_contact: FloatArray, d_max: FloatArray) -> FloatArray:

@@ -40,6 +40,7 @@ __all__ = [
     "SinkSpec",
     "make_rabbit",
     "make_sink",
+    "ring_vertex_ids",
     "sink_profile",
     "sink_surface_point",
 ]
@@ -435,6 +436,16 @@ def make_sink(spec: SinkSpec) -> tuple[FloatArray, IntArray]:
     poles = np.column_stack([np.zeros(2), np.zeros(2), profile.z[[0, -1]]])
     vertices = np.concatenate([poles[:1], rings, poles[1:]])
     return vertices, _sweep_faces(len(profile.v) - 2, spec.n_theta)
+
+
+def ring_vertex_ids(spec: SinkSpec, v: float, theta: ArrayLike) -> IntArray:
+    """Ids of the :func:`make_sink` vertices on the ring nearest to profile arc length ``v`` [m],
+    at the plan angles nearest to ``theta`` (n,) [rad]."""
+    ring = int(
+        np.clip(np.argmin(np.abs(sink_profile(spec).v - v)), 1, len(sink_profile(spec).v) - 2)
+    )
+    k = np.round(np.asarray(theta, dtype=float) * spec.n_theta / (2.0 * np.pi)).astype(np.int64)
+    return 1 + (ring - 1) * spec.n_theta + np.mod(k, spec.n_theta)
 
 
 @dataclass(frozen=True)

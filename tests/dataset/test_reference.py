@@ -17,7 +17,7 @@ FILTER = FilterConfig()
 
 @pytest.fixture(scope="module")
 def both(
-    small_world: World, tmp_path_factory: pytest.TempPathFactory
+    small_world: World, small_reference: pd.DataFrame, tmp_path_factory: pytest.TempPathFactory
 ) -> tuple[pd.DataFrame, pd.DataFrame]:
     """Features from the Motive exports (written and read back) and from the truth."""
     folder = tmp_path_factory.mktemp("exports")
@@ -29,8 +29,7 @@ def both(
         )
         csv.write_text(text, encoding="utf-8", newline="")
         recorded[(demo.series, demo.trial)] = read_tracking(csv)
-    truth = {(d.series, d.trial): d.truth for d in small_world.demos}
-    return dataset_of(small_world, recorded), dataset_of(small_world, truth)
+    return dataset_of(small_world, recorded), small_reference
 
 
 def test_noisy_dataset_matches_the_reference_within_a_millimetre_and_a_degree(

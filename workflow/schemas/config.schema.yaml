@@ -63,6 +63,12 @@ properties:
     properties:
       radius: {type: integer, minimum: 1, default: 5, description: "libigl curvature fitting radius [rings]"}
       bounds_quantile: {type: number, minimum: 0, exclusiveMaximum: 0.5, default: 0.0, description: "normalise curvature by these quantiles of the object instead of its min and max (0, the paper's choice)"}
+  paths:
+    type: object
+    default: {}
+    additionalProperties: false
+    properties:
+      spacing: {type: number, exclusiveMinimum: 0, default: 0.001, description: "point spacing along a new path [m]"}
   model:
     type: object
     default: {}

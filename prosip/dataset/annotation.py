@@ -1,0 +1,65 @@
+"""A new surface path as a table with the dataset's feature and frame columns (paper V-C).
+
+The path (a polyline on the surface, e.g. geodesics through picked vertices) is resampled at a
+fixed arc-length spacing and put through the same frame and feature computations as the
+demonstrations, so that a path retracing a demonstration gets that demonstration's features.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import pandas as pd
+from numpy.typing import NDArray
+
+from prosip.dataset.features import surface_features
+from prosip.dataset.projection import contact_frames, path_tangents
+from prosip.dataset.transform import table_from_poses
+from prosip.errors import ConfigError
+from prosip.geometry.curvature import Curvature
+from prosip.geometry.mesh import Mesh
+from prosip.geometry.polyline import arc_length, resample
+
+__all__ = ["path_table"]
+
+
+def path_table(
+    mesh: Mesh, curvature: Curvature, points: NDArray[np.float64], spacing: float, window: float
+) -> pd.DataFrame:
+    """The path's points with contact frames and features.
+
+    Args:
+        mesh, curvature: the object and its per-vertex curvature.
+        points: (n, 3) the path on the surface, in order [m].
+        spacing: largest arc length between consecutive output points [m].
+        window: arc length over which the path tangent is taken [m] (as in the dataset).
+
+    Returns:
+        ``point`` (0..m-1), ``s`` (0..1), ``kappa1, kappa2, phi``, the contact frame
+        ``eta_px..eta_qz`` (position on the surface), ``face`` and ``bary_0..2``.
+
+    Raises:
+        ConfigError: the path is shorter than the tangent window.
+    """
+    length = arc_length(np.asarray(points, dtype=float))[-1]
+    if length < window:
+        raise ConfigError(
+            f"the path is {length * 1000:.2f} mm long, shorter than the tangent window of "
+            f"{window * 1000:.2f} mm"
+        )
+    surface = mesh.closest_points(resample(points, spacing))
+    tangents = path_tangents(surface.points, window)
+    T = np.tile(np.eye(4), (len(tangents), 1, 1))
+    T[:, :3, :3] = contact_frames(mesh.normals_at(surface), tangents)
+    T[:, :3, 3] = surface.points
+    s = arc_length(surface.points)
+    table = pd.concat(
+        [
+            pd.DataFrame({"point": np.arange(len(s)), "s": s / s[-1]}),
+            surface_features(mesh, curvature, surface, tangents),
+            table_from_poses(T, "eta"),
+        ],
+        axis=1,
+    )
+    table["face"] = surface.face_ids
+    table[["bary_0", "bary_1", "bary_2"]] = surface.bary
+    return table

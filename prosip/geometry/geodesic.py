@@ -1,0 +1,177 @@
+"""Paths on a mesh surface: geodesics through picked vertices, even resampling, and transfer of
+points to a mesh with the same vertex and face ids.
+
+The geodesics are exact shortest paths on the polyhedral surface (locally shortest at least),
+found by potpourri3d's edge-flip solver (Sharp and Crane, "You Can Find Geodesic Paths in
+Triangle Meshes by Just Flipping Edges", 2020), which starts from the Dijkstra path along the
+edges and straightens it by intrinsic edge flips.
+"""
+
+from __future__ import annotations
+
+import operator
+import weakref
+from collections.abc import Iterable
+from dataclasses import dataclass
+from itertools import pairwise
+from typing import SupportsIndex
+
+import numpy as np
+import potpourri3d as pp3d
+import scipy.sparse as sp
+from numpy.typing import ArrayLike, NDArray
+from scipy.sparse.csgraph import connected_components
+
+from prosip.errors import ConfigError, MeshError
+from prosip.geometry.mesh import Mesh
+
+__all__ = ["geodesic_through", "transfer", "vertex_components"]
+
+FloatArray = NDArray[np.float64]
+IntArray = NDArray[np.int64]
+
+
+@dataclass(frozen=True)
+class _Surface:
+    """What the geodesic queries on one mesh need, built once.
+
+    Attributes:
+        solver: potpourri3d's edge-flip solver.
+        components: (V,) connected component of each vertex.
+    """
+
+    solver: pp3d.EdgeFlipGeodesicSolver
+    components: IntArray
+
+
+# Weak keys: the cache must not keep meshes alive that the caller has dropped.
+_SURFACES: weakref.WeakKeyDictionary[Mesh, _Surface] = weakref.WeakKeyDictionary()
+
+
+def vertex_components(mesh: Mesh) -> IntArray:
+    """(V,) the connected component of every vertex, joined by the mesh edges (0, 1, ...).
+
+    A vertex no face uses is a component of its own.
+    """
+    edges = np.concatenate([mesh.faces[:, [0, 1]], mesh.faces[:, [1, 2]], mesh.faces[:, [2, 0]]])
+    n = len(mesh.vertices)
+    adjacency = sp.coo_array((np.ones(len(edges)), (edges[:, 0], edges[:, 1])), shape=(n, n))
+    _, labels = connected_components(adjacency, directed=False)
+    return labels.astype(np.int64)
+
+
+def _surface(mesh: Mesh) -> _Surface:
+    """The cached solver and components of ``mesh``.
+
+    Raises:
+        MeshError: potpourri3d rejects the mesh (e.g. an edge shared by three faces).
+    """
+    if mesh not in _SURFACES:
+        try:
+            solver = pp3d.EdgeFlipGeodesicSolver(mesh.vertices, mesh.faces)
+        except RuntimeError as err:
+            raise MeshError(f"no geodesics on this mesh, it is not a manifold: {err}") from err
+        _SURFACES[mesh] = _Surface(solver, vertex_components(mesh))
+    return _SURFACES[mesh]
+
+
+def _checked_picks(
+    mesh: Mesh, vertex_ids: Iterable[SupportsIndex], components: IntArray
+) -> list[int]:
+    """The picked ids as ints, after checking that consecutive ones can be joined.
+
+    Raises:
+        ConfigError: fewer than two ids, an id out of range, an id repeating the one before it,
+            or two consecutive ids on different connected components.
+    """
+    ids = [operator.index(v) for v in vertex_ids]
+    if len(ids) < 2:
+        raise ConfigError(f"a path needs at least two picked vertices, got {len(ids)}")
+    n = len(mesh.vertices)
+    for k, v in enumerate(ids):
+        if not 0 <= v < n:
+            raise ConfigError(
+                f"picked vertex {k} (id {v}) is out of range: the mesh has vertex ids 0..{n - 1}"
+            )
+    for k, (a, b) in enumerate(pairwise(ids)):
+        if a == b:
+            raise ConfigError(f"picked vertex {k + 1} (id {b}) repeats the vertex before it")
+        if components[a] != components[b]:
+            raise ConfigError(
+                f"picked vertices {k} (id {a}) and {k + 1} (id {b}) lie on different connected "
+                f"components of the mesh ({components[a]} and {components[b]}): no surface "
+                "path joins them"
+            )
+    return ids
+
+
+def geodesic_through(mesh: Mesh, vertex_ids: Iterable[SupportsIndex]) -> FloatArray:
+    """The surface polyline through the picked vertices in order.
+
+    Consecutive picks are joined by the geodesic between them; each pick is pinned (the
+    solver's ``find_geodesic_path_poly`` would straighten the whole polyline and cut corners at
+    the picks), and appears exactly, as the vertex position, in the result.
+
+    Args:
+        mesh: the surface.
+        vertex_ids: the picked vertex ids, at least two, no id equal to the one before it.
+
+    Returns:
+        (n, 3) the polyline's points [m]: the picks and where the path crosses mesh edges, each
+        join between segments once.
+
+    Raises:
+        ConfigError: fewer than two picks, an id out of range, an id repeating the one before
+            it, or two consecutive picks on different connected components.
+        MeshError: the mesh is not a manifold, or the solver fails on a segment.
+    """
+    surface = _surface(mesh)
+    ids = _checked_picks(mesh, vertex_ids, surface.components)
+    parts = []
+    for k, (a, b) in enumerate(pairwise(ids)):
+        try:
+            segment = np.asarray(surface.solver.find_geodesic_path(a, b), dtype=np.float64)
+        except RuntimeError as err:
+            raise MeshError(
+                f"no geodesic between picked vertices {k} (id {a}) and {k + 1} (id {b}): {err}"
+            ) from err
+        # Every segment after the first starts at the pick that ended the one before.
+        parts.append(segment if k == 0 else segment[1:])
+    return np.concatenate(parts)
+
+
+def transfer(source: Mesh, target: Mesh, points: ArrayLike) -> FloatArray:
+    """Move points on the source surface to the same places on a mesh with the same ids.
+
+    Each point's closest point on the source gives a face and barycentric coordinates; the
+    same face and coordinates on the target give the transferred point. For a rigidly moved
+    target this is the moved point; for a distorted one (e.g. twisted, see
+    :mod:`prosip.geometry.distortion`) it is the corresponding surface point.
+
+    Args:
+        source: the mesh the points lie on.
+        target: the same mesh with other vertex positions.
+        points: (n, 3) positions on (or near) the source surface [m].
+
+    Returns:
+        (n, 3) positions on the target surface [m].
+
+    Raises:
+        MeshError: the meshes' faces differ (then face and vertex ids name different places).
+    """
+    if source.faces.shape != target.faces.shape or len(source.vertices) != len(target.vertices):
+        raise MeshError(
+            f"cannot transfer between meshes with different ids: the source has "
+            f"{len(source.vertices)} vertices and {len(source.faces)} faces, the target "
+            f"{len(target.vertices)} and {len(target.faces)}"
+        )
+    differs = np.flatnonzero((source.faces != target.faces).any(axis=1))
+    if len(differs):
+        f = differs[0]
+        raise MeshError(
+            f"cannot transfer between meshes with different ids: face {f} has vertices "
+            f"{source.faces[f].tolist()} on the source, {target.faces[f].tolist()} on the target "
+            f"({len(differs)} faces differ)"
+        )
+    on_source = source.closest_points(points)
+    return target.interpolate(target.vertices, on_source.face_ids, on_source.bary)

@@ -1,0 +1,117 @@
+"""The demo world's new surface paths (cf. paper Fig. 6): picked vertices on the edges of the
+sinks and the rabbit, and the front edge transferred onto the twisted sinks by vertex ids."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+from numpy.typing import NDArray
+
+from prosip.synth.objects import SinkSpec, ring_vertex_ids, sink_profile, sink_surface_point
+
+__all__ = ["DEMO_PATHS", "DemoPath", "demo_paths", "edge_picks", "ridge_picks"]
+
+FloatArray = NDArray[np.float64]
+
+
+@dataclass(frozen=True)
+class DemoPath:
+    """One path file of the demo world.
+
+    Attributes:
+        object, name: where it goes: ``paths/<object>/<name>.yaml``.
+        series: the style its truth is cleaned in.
+        description: one line.
+        vertices: picked vertex ids, or None for a transferred path.
+        transfer: (object, name) of the path it is transferred from, or None.
+    """
+
+    object: str
+    name: str
+    series: str
+    description: str
+    vertices: tuple[int, ...] | None = None
+    transfer: tuple[str, str] | None = None
+
+
+def edge_picks(
+    spec: SinkSpec, part: str, fraction: float, degrees: tuple[float, float], step: float = 0.04
+) -> tuple[int, ...]:
+    """Vertices of a sink mesh along one of its fillets, about ``step`` [m] apart.
+
+    Args:
+        spec: the sink (its mesh is ``make_sink(spec)``).
+        part: a fillet of :func:`sink_profile` (``front_edge``, ``inner_rim``).
+        fraction: position across the fillet, from its deck-side start (0) to its end (1);
+            the picks lie on the ring of vertices nearest to it.
+        degrees: plan angles [deg] of the first and last pick (the front centre is 270).
+    """
+    v0, v1 = sink_profile(spec).parts[part]
+    v = v0 + fraction * (v1 - v0)
+    dense = np.deg2rad(np.linspace(*degrees, 400))
+    points = sink_surface_point(spec, dense, np.full_like(dense, v))
+    length = np.concatenate([[0.0], np.cumsum(np.linalg.norm(np.diff(points, axis=0), axis=1))])
+    count = max(2, int(np.round(length[-1] / step)) + 1)
+    theta = np.interp(np.linspace(0.0, length[-1], count), length, dense)
+    return tuple(int(i) for i in ring_vertex_ids(spec, v, theta))
+
+
+def ridge_picks(vertices: FloatArray, x_range: tuple[float, float], count: int) -> tuple[int, ...]:
+    """Vertices along the top of an object's y = 0 section (a rabbit's back), from x_range[0]."""
+    near_plane = np.abs(vertices[:, 1]) < 0.004
+    xs = np.linspace(*x_range, count)
+    picks = []
+    for x in xs:
+        candidates = np.flatnonzero(near_plane & (np.abs(vertices[:, 0] - x) < 0.004))
+        picks.append(int(candidates[np.argmax(vertices[candidates, 2])]))
+    return tuple(picks)
+
+
+_LTR, _RTL = "front_edge_ltr", "front_edge_rtl"
+_FRONT = (235.0, 305.0)
+
+DEMO_PATHS: tuple[tuple[str, str, str, str], ...] = (
+    ("sink_a", "front_edge_ltr", _LTR, "training edge, left to right"),
+    ("sink_a", "front_edge_rtl", _RTL, "training edge, right to left"),
+    ("sink_a", "inner_rim", _LTR, "inner bowl edge at the front, left to right"),
+    ("sink_a", "side_corner", _LTR, "left side edge round the front-left corner"),
+    ("sink_b", "front_edge_ltr", _LTR, "front edge of the second sink, left to right"),
+    ("sink_a_twisted", "front_edge_ltr", _LTR, "training edge moved onto the twisted sink"),
+    ("sink_b_twisted", "front_edge_ltr", _LTR, "second sink's front edge on its twisted copy"),
+    ("rabbit", "back", _LTR, "along the rabbit's back, tail to head"),
+)
+"""(object, path, series, description) of the demo paths, in the order of :func:`demo_paths`."""
+
+
+def _picks(
+    objects: dict[str, tuple[FloatArray, NDArray[np.int64]]], sinks: dict[str, SinkSpec]
+) -> dict[tuple[str, str], tuple[int, ...] | tuple[str, str]]:
+    """Picked vertex ids, or the (object, path) a path is transferred from."""
+    a, b = sinks["sink_a"], sinks["sink_b"]
+    front_a = edge_picks(a, "front_edge", 0.35, _FRONT)
+    return {
+        ("sink_a", "front_edge_ltr"): front_a,
+        ("sink_a", "front_edge_rtl"): front_a[::-1],
+        ("sink_a", "inner_rim"): edge_picks(a, "inner_rim", 0.5, (240.0, 300.0)),
+        ("sink_a", "side_corner"): edge_picks(a, "front_edge", 0.35, (170.0, 250.0)),
+        ("sink_b", "front_edge_ltr"): edge_picks(b, "front_edge", 0.35, _FRONT),
+        ("sink_a_twisted", "front_edge_ltr"): ("sink_a", "front_edge_ltr"),
+        ("sink_b_twisted", "front_edge_ltr"): ("sink_b", "front_edge_ltr"),
+        ("rabbit", "back"): ridge_picks(objects["rabbit"][0], (-0.09, 0.03), 5),
+    }
+
+
+def demo_paths(
+    objects: dict[str, tuple[FloatArray, NDArray[np.int64]]], sinks: dict[str, SinkSpec]
+) -> list[DemoPath]:
+    """The demo paths (:data:`DEMO_PATHS`) on the demo objects and sink shapes."""
+    picks = _picks(objects, sinks)
+    paths = []
+    for obj, name, series, description in DEMO_PATHS:
+        pick = picks[(obj, name)]
+        if isinstance(pick[0], str):
+            paths.append(DemoPath(obj, name, series, description, transfer=(pick[0], pick[1])))
+        else:
+            paths.append(DemoPath(obj, name, series, description, vertices=tuple(map(int, pick))))
+    return paths

@@ -1,0 +1,68 @@
+"""The truth on a new path: the demonstrator's noise-free motion along it, in the style of a
+series, run through the same projection and feature stages as the demonstrations."""
+
+from __future__ import annotations
+
+import numpy as np
+from numpy.typing import NDArray
+
+from prosip.dataset.columns import XI_COLUMNS
+from prosip.dataset.features import transform_from_xi, trial_features
+from prosip.dataset.projection import ProjectionConfig, project
+from prosip.dataset.reference import summary, xi_errors
+from prosip.dataset.transform import table_from_poses
+from prosip.geometry.curvature import Curvature
+from prosip.geometry.mesh import Mesh
+from prosip.geometry.polyline import arc_length
+from prosip.synth.demonstrator import sponge_on_path
+from prosip.synth.policy import SeriesStyle
+
+__all__ = ["motion_errors", "true_xi"]
+
+FloatArray = NDArray[np.float64]
+
+
+def true_xi(
+    mesh: Mesh,
+    curvature: Curvature,
+    path_points: FloatArray,
+    style: SeriesStyle,
+    rate_hz: float = 200.0,
+    speed: float = 0.022,
+) -> FloatArray:
+    """xi (n, 6) the dataset stages find when the person cleans along the path's points (n, 3).
+
+    The person follows the path at ``speed`` [m/s], recorded at ``rate_hz`` [Hz] as the
+    demonstrations are; the result is interpolated back at the path's points by arc length.
+    """
+    s = arc_length(path_points)
+    dense_s = np.arange(0.0, s[-1], speed / rate_hz)
+    dense = np.column_stack([np.interp(dense_s, s, path_points[:, k]) for k in range(3)])
+    surface = mesh.closest_points(dense)
+    T_oc, xi = sponge_on_path(mesh, curvature, surface, style)
+    tool = table_from_poses(T_oc @ transform_from_xi(xi), "tool")
+    tool.insert(0, "t", np.arange(len(tool)) / rate_hz)
+    tool.insert(0, "part", 0)
+    tool["phase"] = 0
+    features = trial_features(project(tool, mesh, rate_hz, ProjectionConfig()), mesh, curvature)
+    found_s = dense_s[features["sample"].to_numpy()]
+    return np.column_stack([np.interp(s, found_s, features[c]) for c in XI_COLUMNS])
+
+
+def motion_errors(xi: FloatArray, truth: FloatArray, path_points: FloatArray) -> dict[str, float]:
+    """How far a generated motion xi (n, 6) is from the truth (n, 6) along a path (n, 3).
+
+    Returns:
+        ``pos_err_median_mm, pos_err_p95_mm, rot_err_median_deg, rot_err_p95_deg``, and
+        ``smoothness``: the largest change of the xi position between consecutive points per
+        mm of path [mm/mm], with ``smoothness_rot_deg_per_mm`` the same for the rotation.
+    """
+    position, rotation = xi_errors(xi, truth)
+    step = np.maximum(np.diff(arc_length(path_points)) * 1e3, 1e-12)
+    moved, turned = xi_errors(xi[1:], xi[:-1])
+    return {
+        **summary(position, "pos_err", 1e3, "_mm"),
+        **summary(np.rad2deg(rotation), "rot_err", 1.0, "_deg"),
+        "smoothness": float(np.max(moved * 1e3 / step)),
+        "smoothness_rot_deg_per_mm": float(np.max(np.rad2deg(turned) / step)),
+    }
