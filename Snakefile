@@ -24,6 +24,7 @@ rule all:
         f"{RESULTS}/report/model_evaluation.csv",
         [f"{RESULTS}/motions/{o}/{p}.parquet" for o, p in PATHS],
         [f"{RESULTS}/report/generalization.csv"] if GENERATED else [],
+        [f"{RESULTS}/report/motion_xi.png"] if GENERATED else [],
         [f"{DATASET}/objects/{o}.ply" for o in OBJECTS] if GENERATED else [],
         [f"{RESULTS}/dataset/reference_check.json"] if GENERATED else [],
     default_target: True

@@ -546,6 +546,22 @@ def cmd_figure_dataset(args: argparse.Namespace) -> None:
     write_atomic(args.out, lambda tmp: figure.savefig(tmp, dpi=110))
 
 
+def cmd_figure_motions(args: argparse.Namespace) -> None:
+    from prosip.io.atomic import write_atomic
+    from prosip.io.tables import read_table
+    from prosip.viz.motion_figures import weights_figure, xi_figure
+
+    if len(args.labels) != len(args.motions):
+        raise ConfigError(f"{len(args.motions)} motions but {len(args.labels)} labels")
+    motions = {
+        label: read_table(f, ["s", "w_0"])[0]
+        for label, f in zip(args.labels, args.motions, strict=True)
+    }
+    xi, weights = xi_figure(motions), weights_figure(motions)
+    write_atomic(args.xi_out, lambda tmp: xi.savefig(tmp, dpi=110))
+    write_atomic(args.weights_out, lambda tmp: weights.savefig(tmp, dpi=110))
+
+
 def cmd_check_reference(args: argparse.Namespace) -> None:
     from prosip.dataset.reference import compare_with_reference, switching_errors
     from prosip.io.atomic import write_atomic
@@ -685,6 +701,12 @@ def _parser() -> argparse.ArgumentParser:
     p.add_argument("--settings", help="JSON object of the model settings")
     p.add_argument("--kernel-settings", help="JSON object of the kernel-regression settings")
     p.add_argument("--point-stride", type=int, default=10, help="score every k-th held-out point")
+
+    p = verb("figure-motions", cmd_figure_motions, "draw xi and the sub-model weights along s")
+    p.add_argument("--motions", nargs="+", required=True)
+    p.add_argument("--labels", nargs="+", required=True)
+    p.add_argument("--xi-out", required=True)
+    p.add_argument("--weights-out", required=True)
 
     p = verb("figure-dataset", cmd_figure_dataset, "draw the dataset's contact paths and poses")
     p.add_argument("features")

@@ -133,3 +133,21 @@ rule generalization:
         benchfile("generalization", "generalization")
     shell:
         "prosip report-generalization {input} --out {output.table} --markdown {output.markdown} > {log} 2>&1"
+
+
+if GENERATED:
+
+    rule figure_motions:
+        # Paper Fig. 7 and 8: the training edge on the original and on the twisted sink.
+        input:
+            f"{RESULTS}/motions/sink_a/front_edge_ltr.parquet",
+            f"{RESULTS}/motions/sink_a_twisted/front_edge_ltr.parquet",
+        output:
+            xi=f"{RESULTS}/report/motion_xi.png",
+            weights=f"{RESULTS}/report/motion_weights.png",
+        log:
+            logfile("figure_motions", "figure_motions"),
+        benchmark:
+            benchfile("figure_motions", "figure_motions")
+        shell:
+            "prosip figure-motions --motions {input} --labels sink_a sink_a_twisted --xi-out {output.xi} --weights-out {output.weights} > {log} 2>&1"
