@@ -23,7 +23,8 @@ class RBFBasis:
     """Gaussian RBFs per output dimension on an H-dimensional feature.
 
     psi_{d,g}(x) = prod_h exp(-(x_h - r_{d,g,h})^2 / (2 sigma_{d,g,h}^2)): the element-wise
-    product of the per-feature kernels of eq. 3, which for H = 1 is eq. 4.
+    product of the per-feature kernels of eq. 3, which for H = 1 is eq. 4, with x held inside
+    the span of the centres.
 
     Attributes:
         centres: (D, G, H) centres r [feature units].
@@ -54,8 +55,14 @@ class RBFBasis:
         return self.n_outputs * self.n_basis
 
     def matrix(self, x: FloatArray, d: int) -> FloatArray:
-        """Basis matrix of output dimension d: (n, G) from features x: (n, H)."""
-        scaled = (x[:, None, :] - self.centres[d]) / self.widths[d]
+        """Basis matrix of output dimension d: (n, G) from features x: (n, H).
+
+        Features beyond the span of the centres (the training data's range) are held at its
+        edge: there the Gaussians would fade, and with them the predicted pose would fall to
+        zero; held, the model keeps its nearest learned behaviour.
+        """
+        held = np.clip(x, self.centres[d].min(axis=0), self.centres[d].max(axis=0))
+        scaled = (held[:, None, :] - self.centres[d]) / self.widths[d]
         squared: FloatArray = np.einsum("ngh,ngh->ng", scaled, scaled)
         return np.exp(-0.5 * squared)
 

@@ -55,3 +55,14 @@ def test_a_constant_feature_is_a_model_error_naming_it() -> None:
     with pytest.raises(ModelError, match="'kappa2' is constant") as caught:
         fit_basis(x, 7, 4, 0.5, ("kappa1", "kappa2"))
     assert isinstance(caught.value, ProsipError)
+
+
+def test_features_beyond_the_training_range_are_held_at_its_edge() -> None:
+    basis = fit_basis(np.linspace(0.1, 0.3, 50)[:, None], 7, 8, 0.5, ("mean curvature",))
+    edge = basis.matrices(np.array([[0.3]]))
+    np.testing.assert_array_equal(basis.matrices(np.array([[0.45]])), edge)
+    np.testing.assert_array_equal(
+        basis.matrices(np.array([[0.0]])), basis.matrices(np.array([[0.1]]))
+    )
+    inside = basis.matrices(np.array([[0.2]]))
+    assert edge.max() == pytest.approx(1.0) and inside.max() > 0.5
