@@ -79,7 +79,7 @@ DEMO_PATHS: tuple[tuple[str, str, str, str], ...] = (
     ("sink_b", "front_edge_ltr", _LTR, "front edge of the second sink, left to right"),
     ("sink_a_twisted", "front_edge_ltr", _LTR, "training edge moved onto the twisted sink"),
     ("sink_b_twisted", "front_edge_ltr", _LTR, "second sink's front edge on its twisted copy"),
-    ("rabbit", "back", _LTR, "along the rabbit's back, tail to head"),
+    ("rabbit", "back", _LTR, "along the rabbit's back, from the tail towards the head"),
 )
 """(object, path, series, description) of the demo paths, in the order of :func:`demo_paths`."""
 
@@ -98,7 +98,9 @@ def _picks(
         ("sink_b", "front_edge_ltr"): edge_picks(b, "front_edge", 0.35, _FRONT),
         ("sink_a_twisted", "front_edge_ltr"): ("sink_a", "front_edge_ltr"),
         ("sink_b_twisted", "front_edge_ltr"): ("sink_b", "front_edge_ltr"),
-        ("rabbit", "back"): ridge_picks(objects["rabbit"][0], (-0.09, 0.03), 5),
+        # Nearer the tail or the head the face of a flat sponge would hit them (the projection
+        # then finds its contact there): the path stays on the open part of the back.
+        ("rabbit", "back"): ridge_picks(objects["rabbit"][0], (-0.06, 0.01), 4),
     }
 
 
