@@ -42,7 +42,7 @@ from numpy.typing import NDArray
 from table import print_table
 
 from prosip.dataset.contact import face_gaps, face_pattern
-from prosip.dataset.projection import contact_frames, contact_points
+from prosip.dataset.projection import ProjectionConfig, contact_frames, contact_points
 from prosip.geometry.curvature import principal_curvatures
 from prosip.geometry.mesh import Mesh, SurfacePoints
 from prosip.synth.objects import SINK_A, SinkSpec, make_sink, sink_profile, sink_surface_point
@@ -50,11 +50,10 @@ from prosip.synth.objects import SINK_A, SinkSpec, make_sink, sink_profile, sink
 FloatArray = NDArray[np.float64]
 T = TypeVar("T")
 
-# Face neighbourhood and contact band of the projection stage's defaults.
-FACE_RADIUS = 0.02
-FACE_SPACING = 0.0015
-BAND = 0.001
-STANDOFF = 0.05
+# Face neighbourhood and contact band as the projection stage uses them by default.
+PROJECTION = ProjectionConfig()
+FACE_RADIUS, FACE_SPACING, BAND = PROJECTION.radius, PROJECTION.spacing, PROJECTION.band
+STANDOFF = 0.05  # face_gaps' own default
 CURVATURE_BALL = 0.002
 
 
