@@ -14,6 +14,7 @@ include: "workflow/rules/common.smk"
 include: "workflow/rules/dataset.smk"
 include: "workflow/rules/model.smk"
 include: "workflow/rules/paths.smk"
+include: "workflow/rules/robot.smk"
 
 
 rule all:
@@ -23,6 +24,7 @@ rule all:
         [f"{RESULTS}/models/{m}.npz" for m in MODELS],
         f"{RESULTS}/report/model_evaluation.csv",
         [f"{RESULTS}/motions/{o}/{p}.parquet" for o, p in PATHS],
+        f"{RESULTS}/report/validation.csv",
         [f"{RESULTS}/report/generalization.csv"] if GENERATED else [],
         [f"{RESULTS}/report/motion_xi.png"] if GENERATED else [],
         [f"{DATASET}/objects/{o}.ply" for o in OBJECTS] if GENERATED else [],

@@ -60,3 +60,28 @@ evaluation:
     bandwidth: 0.3
     noise: 1.0e-08
     max_kernel_elements: 8388608
+
+# Robot execution (paper V-D): IK and TOPP-RA timing for the platform described in dataset.yaml.
+robot:
+  tcp_speed: null
+  clearance: 0.02
+  spacing: 0.001
+  rate_hz: 500.0
+  margin: 0.0
+  max_joint_jump: 0.25
+
+# The MuJoCo validation of every trajectory: compliant sponge, task-space impedance in the tool
+# frame (soft along its z), the object's faces near the path as prisms.
+simulation:
+  band_distance: 0.005
+  prism_margin: 0.03
+  contact_radius: 0.005
+  clean_tolerance: 0.002
+  scene:
+    timestep: 0.002
+    sponge_stiffness: 1500.0
+    sponge_damping: 20.0
+    friction: 0.5
+  gains:
+    translation_stiffness: [2000.0, 2000.0, 300.0]
+    rotation_stiffness: [60.0, 60.0, 60.0]

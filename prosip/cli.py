@@ -585,6 +585,166 @@ def cmd_check_reference(args: argparse.Namespace) -> None:
 # --- argument parsing -------------------------------------------------------------------
 
 
+# --- robot execution --------------------------------------------------------------------
+
+
+def cmd_plan(args: argparse.Namespace) -> None:
+    import dataclasses
+
+    from tqdm import tqdm
+
+    from prosip.dataset.speed import process_speed
+    from prosip.dataset.transform import poses_from_table
+    from prosip.io.description import read_description
+    from prosip.io.tables import read_table, write_table
+    from prosip.robot.kinematics import pinocchio_model
+    from prosip.robot.planning import PlanConfig, plan_motion
+    from prosip.robot.platform import TCP_FRAME, build_platform
+    from prosip.robot.table import table_from_plan
+    from prosip.robot.timing import limit_report
+
+    description = read_description(args.dataset)
+    config = _settings(PlanConfig, args.settings)
+    motion, meta = read_table(args.motion, ["object", "eta_px", "eta_py", "eta_pz"])
+    obj = str(motion["object"].iloc[0])
+    speed = config.tcp_speed
+    if speed is None:
+        if args.features is None:
+            raise ConfigError(
+                "no tcp_speed in --settings: give it, or --features to take the "
+                "demonstrations' median speed"
+            )
+        speed = process_speed(read_table(args.features)[0])
+        config = dataclasses.replace(config, tcp_speed=speed)
+    T_robot_tcp = description.T_robot_object(obj) @ poses_from_table(motion, "tool")
+    platform = build_platform(description.platform)
+    with tqdm(desc="inverse kinematics", unit="pose", disable=None) as bar:
+
+        def progress(done: int, total: int) -> None:
+            bar.total = total
+            bar.update(done - bar.n)
+
+        plan = plan_motion(platform, T_robot_tcp, config, progress)
+    limits = platform.limits
+    ratios = limit_report(
+        plan.trajectory,
+        pinocchio_model(platform),
+        TCP_FRAME,
+        limits.velocity,
+        limits.acceleration,
+        limits.effort,
+        speed,
+    )
+    table = table_from_plan(plan, motion[["eta_px", "eta_py", "eta_pz"]].to_numpy())
+    info = {
+        **meta,
+        "object": obj,
+        "motion": str(args.motion),
+        "tcp_speed": speed,
+        "rate_hz": config.rate_hz,
+        "limit_ratios": ratios,
+    }
+    write_table(table, args.out, info)
+    _log(
+        f"{args.motion}: {len(plan.waypoints)} poses, {plan.trajectory.duration:.2f} s at "
+        f"<= {speed * 1e3:.1f} mm/s; peak / limit: "
+        + ", ".join(f"{k} {v:.3f}" for k, v in ratios.items())
+    )
+
+
+def _validation_config(text: str | None) -> Any:
+    """The simulation settings from JSON: ValidationConfig's fields, with ``scene`` and
+    ``gains`` as objects of SceneConfig's and ControllerGains' fields."""
+    import dataclasses
+
+    from prosip.sim.controller import ControllerGains
+    from prosip.sim.scene import SceneConfig
+    from prosip.sim.validation import ValidationConfig
+
+    values = json.loads(text) if text else {}
+    if not isinstance(values, dict):
+        raise ConfigError(f"--settings must be a JSON object, got {text!r}")
+    nested = {"scene": SceneConfig, "gains": ControllerGains}
+    try:
+        parts = {
+            key: cls(**{k: tuple(v) if isinstance(v, list) else v for k, v in values[key].items()})
+            for key, cls in nested.items()
+            if key in values
+        }
+        return dataclasses.replace(ValidationConfig(), **{**values, **parts})
+    except TypeError as err:
+        raise ConfigError(f"invalid simulation settings: {err}") from err
+
+
+def cmd_simulate(args: argparse.Namespace) -> None:
+    from tqdm import tqdm
+
+    from prosip.dataset.transform import poses_from_table
+    from prosip.io.atomic import write_atomic
+    from prosip.io.description import read_description
+    from prosip.io.tables import read_table
+    from prosip.robot.planning import PATH
+    from prosip.robot.platform import build_platform
+    from prosip.robot.table import TRAJECTORY_COLUMNS, joint_columns
+    from prosip.sim.validation import validate_trajectory
+
+    description = read_description(args.dataset)
+    config = _validation_config(args.settings)
+    trajectory, meta = read_table(args.trajectory, [*TRAJECTORY_COLUMNS, "eta_px"])
+    on_path = trajectory["segment"] == PATH
+    path_points = trajectory.loc[on_path, ["eta_px", "eta_py", "eta_pz"]].to_numpy()
+    mesh = _mesh(description.mesh_path(args.object))
+    with tqdm(total=len(trajectory), desc="simulation", unit="sample", disable=None) as bar:
+        # the simulation steps at its own rate: show its progress in trajectory samples
+        scale = float(config.scene.timestep * meta.get("rate_hz", 500.0))
+
+        def progress(steps: int) -> None:
+            bar.update(steps * scale)
+
+        validation = validate_trajectory(
+            build_platform(description.platform),
+            mesh,
+            description.T_robot_object(args.object),
+            path_points,
+            trajectory["t"].to_numpy(),
+            trajectory[joint_columns("q")].to_numpy(),
+            trajectory[joint_columns("qd")].to_numpy(),
+            trajectory[joint_columns("qdd")].to_numpy(),
+            poses_from_table(trajectory, "tcp"),
+            config,
+            progress,
+        )
+    metrics = {
+        "object": args.object,
+        "path": Path(args.trajectory).stem,
+        "trajectory": str(args.trajectory),
+        "limit_ratios": meta.get("limit_ratios"),
+        **validation.metrics,
+    }
+    text = json.dumps(metrics, indent=1)
+    write_atomic(args.out, lambda tmp: tmp.write_text(text + "\n", encoding="utf-8"))
+    _log(
+        f"{args.trajectory}: {metrics['duration_s']:.1f} s simulated at "
+        f"{metrics['real_time_factor']:.1f}x real time; contact {metrics['contact_fraction']:.3f}"
+        f", band cleaned {metrics['band_cleaned_fraction']:.3f}, mount collisions "
+        f"{metrics['mount_collision_steps']}"
+    )
+
+
+def cmd_report_validation(args: argparse.Namespace) -> None:
+    import pandas as pd
+
+    from prosip.io.atomic import write_atomic
+    from prosip.sim.report import validation_row
+
+    rows = [validation_row(json.loads(Path(f).read_text(encoding="utf-8"))) for f in args.inputs]
+    table = pd.DataFrame(rows)
+    write_atomic(args.out, lambda tmp: table.to_csv(tmp, index=False, float_format="%.4g"))
+    markdown = table.to_markdown(index=False, floatfmt=".3g")
+    write_atomic(args.markdown, lambda tmp: tmp.write_text(markdown + "\n", encoding="utf-8"))
+    _log(markdown)
+
+
 def _parser() -> argparse.ArgumentParser:
     parser = argparse.ArgumentParser(prog="prosip", description=__doc__.splitlines()[0])
     sub = parser.add_subparsers(dest="verb", required=True)
@@ -707,6 +867,25 @@ def _parser() -> argparse.ArgumentParser:
     p.add_argument("--labels", nargs="+", required=True)
     p.add_argument("--xi-out", required=True)
     p.add_argument("--weights-out", required=True)
+
+    p = verb("plan", cmd_plan, "IK and time-optimal trajectory of a motion for the robot")
+    p.add_argument("--dataset", required=True, help="dataset.yaml or its folder")
+    p.add_argument("--motion", required=True, help="a motion table (prosip condition)")
+    p.add_argument("--out", required=True, help="trajectory table (.parquet)")
+    p.add_argument("--features", help="dataset features: the default TCP speed is their median")
+    p.add_argument("--settings", help="JSON object of the planning settings")
+
+    p = verb("simulate", cmd_simulate, "run a trajectory in MuJoCo and measure contact, cleaning")
+    p.add_argument("--dataset", required=True, help="dataset.yaml or its folder")
+    p.add_argument("--object", required=True)
+    p.add_argument("--trajectory", required=True, help="trajectory table (prosip plan)")
+    p.add_argument("--out", required=True, help="validation metrics (.json)")
+    p.add_argument("--settings", help="JSON object of the simulation settings")
+
+    p = verb("report-validation", cmd_report_validation, "one table of all validation runs")
+    p.add_argument("inputs", nargs="+")
+    p.add_argument("--out", required=True)
+    p.add_argument("--markdown", required=True)
 
     p = verb("figure-dataset", cmd_figure_dataset, "draw the dataset's contact paths and poses")
     p.add_argument("features")

@@ -8,7 +8,14 @@ from __future__ import annotations
 
 from pathlib import Path
 
-__all__ = ["ConfigError", "InputFormatError", "MeshError", "ModelError", "ProsipError"]
+__all__ = [
+    "ConfigError",
+    "InputFormatError",
+    "MeshError",
+    "ModelError",
+    "ProsipError",
+    "ReachError",
+]
 
 
 class ProsipError(Exception):
@@ -50,3 +57,7 @@ class ConfigError(ProsipError):
 
 class ModelError(ProsipError):
     """A model cannot be trained, conditioned or loaded."""
+
+
+class ReachError(ProsipError):
+    """A pose cannot be reached."""

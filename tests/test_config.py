@@ -7,6 +7,7 @@ from pathlib import Path
 from typing import Any
 
 import jsonschema
+import numpy as np
 import pytest
 import yaml
 
@@ -15,6 +16,8 @@ from prosip.dataset.projection import ProjectionConfig
 from prosip.dataset.segmentation import SegmentationConfig
 from prosip.model.baselines import KernelConfig
 from prosip.model.config import ModelConfig
+from prosip.robot.planning import PlanConfig
+from prosip.sim.validation import ValidationConfig
 from prosip.synth.demonstrator import DemoConfig
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -31,6 +34,7 @@ def _defaults(section: str) -> dict[str, Any]:
         ("filter", FilterConfig),
         ("segmentation", SegmentationConfig),
         ("projection", ProjectionConfig),
+        ("robot", PlanConfig),
     ],
 )
 def test_schema_defaults_equal_the_stage_settings_defaults(section: str, settings: type) -> None:
@@ -47,7 +51,7 @@ def test_schema_defaults_of_the_demo_world_equal_the_demonstrator_defaults() -> 
 def test_shipped_config_is_valid_and_spells_out_the_defaults() -> None:
     config = yaml.safe_load((ROOT / "config.yaml").read_text())
     jsonschema.validate(config, SCHEMA)
-    for section in ("filter", "segmentation", "projection"):
+    for section in ("filter", "segmentation", "projection", "robot"):
         assert config[section] == _defaults(section)
 
 
@@ -60,3 +64,16 @@ def test_schema_defaults_of_the_model_equal_the_model_settings_defaults() -> Non
     assert _defaults("model") == ModelConfig().to_dict()
     kernel = SCHEMA["properties"]["evaluation"]["properties"]["kernel"]["properties"]
     assert {k: v["default"] for k, v in kernel.items()} == dataclasses.asdict(KernelConfig())
+
+
+def test_schema_defaults_of_the_simulation_equal_the_validation_settings_defaults() -> None:
+    validation = dataclasses.asdict(ValidationConfig())
+    section = SCHEMA["properties"]["simulation"]["properties"]
+    for key, spec in section.items():
+        if "properties" in spec:  # scene, gains: their listed fields
+            for field, sub in spec["properties"].items():
+                assert list(np.atleast_1d(sub["default"])) == list(
+                    np.atleast_1d(validation[key][field])
+                ), (key, field)
+        else:
+            assert spec["default"] == validation[key], key

@@ -64,7 +64,15 @@ def test_dry_run_of_the_default_config_plans_every_stage_for_45_trials(tmp_path:
         assert counts[stage] == 90  # the tracking exports and the noise-free reference
     assert counts["surface"] == 5
     assert counts["train"] == counts["train_promp"] == 5
-    for stage in ("annotate", "condition", "condition_promp", "predict_kernel", "evaluate"):
+    for stage in (
+        "annotate",
+        "condition",
+        "condition_promp",
+        "predict_kernel",
+        "evaluate",
+        "plan",
+        "simulate",
+    ):
         assert counts[stage] == 8
     assert not (tmp_path / "data").exists()
 
@@ -73,6 +81,7 @@ TARGETS = (
     "results/demo/dataset/reference_check.json",
     "results/demo/report/dataset.png",
     "results/demo/report/generalization.csv",
+    "results/demo/report/validation.csv",
 )
 
 
@@ -106,6 +115,14 @@ def test_workflow_turns_the_demo_world_into_a_dataset_models_and_motions(tmp_pat
     assert table[["pos_err_median_mm", "rot_err_median_deg", "smoothness"]].notna().all().all()
     heldout = set(table.loc[table["heldout"], "object"])
     assert heldout == {"sink_b", "sink_a_twisted", "sink_b_twisted", "rabbit"}
+
+    validation = pd.read_csv(tmp_path / "results/demo/report/validation.csv")
+    assert len(validation) == 8
+    assert (validation["contact_fraction"] > 0.5).all()
+    assert (validation[[c for c in validation if c.endswith("_ratio")]] <= 1.0).all().all()
+    edge = validation[(validation["object"] == "sink_a") & (validation["path"] == "front_edge_ltr")]
+    assert edge["band_cleaned_fraction"].iloc[0] >= 0.9
+    assert edge["mount_collisions"].iloc[0] == 0
 
     rerun = _snakemake(tmp_path, *config, "-n", "--cores", "1", targets=TARGETS)
     assert "Nothing to be done" in rerun.stdout + rerun.stderr

@@ -13,6 +13,7 @@ from numpy.typing import NDArray
 from prosip.errors import ConfigError
 from prosip.geometry.rotations import pq_from_transform, transform_from_pq
 from prosip.io.yamlfile import read_yaml
+from prosip.robot.platform import PlatformConfig
 
 __all__ = ["DatasetDescription", "Series", "dict_from_pose", "pose_from_dict", "read_description"]
 
@@ -57,6 +58,8 @@ class DatasetDescription:
         objects: mesh path of each object.
         series: the series by name.
         truth: folder of noise-free poses, if the dataset is simulated.
+        platform: the robot's gantry and sponge holder (defaults where the file is silent).
+        objects_in_robot: (4, 4) T_robot_object of each object the file places.
         raw: the YAML content as read.
     """
 
@@ -70,11 +73,28 @@ class DatasetDescription:
     objects: dict[str, Path]
     series: dict[str, Series]
     truth: Path | None
+    platform: PlatformConfig
+    objects_in_robot: dict[str, NDArray[np.float64]]
     raw: dict[str, Any]
 
     def mesh_path(self, obj: str) -> Path:
         """Mesh file of an object."""
         return self.objects[obj]
+
+    def T_robot_object(self, obj: str) -> NDArray[np.float64]:
+        """(4, 4) pose of an object in the robot base frame R.
+
+        Raises:
+            ConfigError: ``robot.objects`` does not place the object.
+        """
+        if obj not in self.objects_in_robot:
+            placed = ", ".join(self.objects_in_robot) or "none"
+            raise ConfigError(
+                f"robot.objects has no pose for object {obj!r} (placed: {placed}); add "
+                f"robot: objects: {obj}: {{position: [x, y, z], quaternion_wxyz: [w, x, y, z]}}",
+                path=self.root / "dataset.yaml",
+            )
+        return self.objects_in_robot[obj]
 
     def T_object_tracking(self, series: str) -> NDArray[np.float64]:
         """(4, 4) calibration of the session a series was recorded in."""
@@ -96,6 +116,30 @@ def _check_references(raw: dict[str, Any], path: Path) -> None:
                     f"(defined: {', '.join(pool)})",
                     path=path,
                 )
+
+
+_GANTRY = {
+    "travel": "gantry_travel",
+    "velocity": "gantry_velocity",
+    "acceleration": "gantry_acceleration",
+    "carriage_mass": "carriage_mass",
+    "force": "gantry_force",
+}
+
+
+def _platform_config(raw: dict[str, Any], path: Path) -> PlatformConfig:
+    """The platform settings of ``robot`` (schema-checked), the sponge from ``tool``."""
+    robot = raw.get("robot", {})
+    values: dict[str, Any] = {_GANTRY[k]: float(v) for k, v in robot.get("gantry", {}).items()} | {
+        k: float(v) for k, v in robot.get("holder", {}).items()
+    }
+    if "arm_mount" in robot:
+        values["arm_mount"] = tuple(float(x) for x in robot["arm_mount"])
+    values["sponge_size"] = tuple(float(x) for x in raw["tool"]["sponge_size"])
+    try:
+        return PlatformConfig(**values)
+    except ConfigError as error:
+        raise ConfigError(f"robot: {error.message}", path=path) from error
 
 
 def read_description(path: str | Path) -> DatasetDescription:
@@ -125,5 +169,9 @@ def read_description(path: str | Path) -> DatasetDescription:
             for k, v in raw["series"].items()
         },
         truth=root / raw["truth"] if "truth" in raw else None,
+        platform=_platform_config(raw, path),
+        objects_in_robot={
+            k: pose_from_dict(v) for k, v in raw.get("robot", {}).get("objects", {}).items()
+        },
         raw=raw,
     )

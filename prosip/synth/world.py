@@ -56,6 +56,12 @@ class World:
     rate_hz: float
 
 
+T_ROBOT_OBJECT = np.array(
+    [[0.0, 1.0, 0.0, 0.66], [-1.0, 0.0, 0.0, 0.0], [0.0, 0.0, 1.0, -0.1], [0.0, 0.0, 0.0, 1.0]]
+)
+"""Where every demo object stands in the robot base frame R: 0.66 m in front of the arm base
+(+x of R), its base 0.1 m below it, turned so that its front edge (-y of O) faces the robot."""
+
 SINKS = {"sink_a": SINK_A, "sink_b": SINK_B}
 OBJECT_NAMES = [*SINKS, *(f"{name}_twisted" for name in SINKS), "rabbit"]
 
@@ -106,6 +112,7 @@ def describe(world: World) -> dict[str, Any]:
             for s in SERIES
         },
         "truth": "truth",
+        "robot": {"objects": {name: dict_from_pose(T_ROBOT_OBJECT) for name in world.objects}},
     }
 
 

@@ -103,3 +103,53 @@ properties:
           bandwidth: {type: number, exclusiveMinimum: 0, default: 0.3}
           noise: {type: number, minimum: 0, default: 1.0e-08}
           max_kernel_elements: {type: integer, minimum: 1, default: 8388608}
+  robot:
+    description: planning the generated motions for the 9-DoF platform (the platform itself is in dataset.yaml)
+    type: object
+    default: {}
+    additionalProperties: false
+    properties:
+      tcp_speed: {type: [number, "null"], exclusiveMinimum: 0, default: null, description: "TCP speed limit [m/s]; null: the median speed of the demonstrations"}
+      clearance: {type: number, minimum: 0, default: 0.02, description: "approach and retreat along the tool axis [m]"}
+      spacing: {type: number, exclusiveMinimum: 0, default: 0.001, description: "spacing of the approach and retreat poses [m]"}
+      rate_hz: {type: number, exclusiveMinimum: 0, default: 500.0, description: "control rate of the trajectories [Hz]"}
+      margin: {type: number, minimum: 0, exclusiveMaximum: 1, default: 0.0, description: "fraction taken off every limit before timing"}
+      max_joint_jump: {type: number, exclusiveMinimum: 0, default: 0.25, description: "largest joint change between neighbouring poses before it counts as an IK branch jump [rad, m]"}
+  simulation:
+    description: the MuJoCo validation of every trajectory (paper V-D, VI-B.3)
+    type: object
+    default: {}
+    additionalProperties: false
+    properties:
+      band_distance: {type: number, exclusiveMinimum: 0, default: 0.005, description: "faces within this of the path form the target band [m]"}
+      prism_margin: {type: number, exclusiveMinimum: 0, default: 0.03, description: "faces within the sponge's half-diagonal plus this of the path are collidable prisms [m]"}
+      contact_radius: {type: number, exclusiveMinimum: 0, default: 0.005, description: "a path point is in contact when the pad's centre passed within this of it in contact [m]"}
+      clean_tolerance: {type: number, minimum: 0, default: 0.002, description: "a cleaned face's vertices lie within this of the pad's face plane [m]"}
+      scene:
+        type: object
+        default: {}
+        additionalProperties: false
+        properties:
+          timestep: {type: number, exclusiveMinimum: 0, default: 0.002, description: "[s]"}
+          sponge_stiffness: {type: number, exclusiveMinimum: 0, default: 1500.0, description: "spring of the sponge's slide [N/m]"}
+          sponge_damping: {type: number, minimum: 0, default: 20.0, description: "[N s/m]"}
+          friction: {type: number, minimum: 0, default: 0.5, description: "Coulomb friction of the sponge on the object"}
+      gains:
+        type: object
+        default: {}
+        additionalProperties: false
+        properties:
+          translation_stiffness:
+            type: array
+            items: {type: number, exclusiveMinimum: 0}
+            minItems: 3
+            maxItems: 3
+            default: [2000.0, 2000.0, 300.0]
+            description: "impedance along the tool x, y, z [N/m]: soft along the tool normal"
+          rotation_stiffness:
+            type: array
+            items: {type: number, exclusiveMinimum: 0}
+            minItems: 3
+            maxItems: 3
+            default: [60.0, 60.0, 60.0]
+            description: "impedance about the tool x, y, z [N m/rad]"

@@ -62,3 +62,37 @@ properties:
   truth:
     description: folder of noise-free poses (the demo world only)
     type: string
+  robot:
+    description: the 9-DoF platform (two linear axes + KUKA LBR iiwa 14) and where the objects are
+    type: object
+    additionalProperties: false
+    properties:
+      gantry:
+        description: the two linear axes (not published; defaults +-1 m, 0.5 m/s, 1 m/s^2, 20 kg)
+        type: object
+        additionalProperties: false
+        properties:
+          travel: {type: number, exclusiveMinimum: 0, description: "+- travel of each axis [m]"}
+          velocity: {type: number, exclusiveMinimum: 0, description: "[m/s]"}
+          acceleration: {type: number, exclusiveMinimum: 0, description: "[m/s^2]"}
+          carriage_mass: {type: number, exclusiveMinimum: 0, description: "[kg]"}
+          force: {type: number, exclusiveMinimum: 0, description: "drive force limit [N]"}
+      arm_mount:
+        description: position of the arm base on the y carriage [m]
+        type: array
+        items: {type: number}
+        minItems: 3
+        maxItems: 3
+      holder:
+        description: mounting plate on the flange; the sponge box below it has tool.sponge_size
+        type: object
+        additionalProperties: false
+        properties:
+          plate_radius: {type: number, exclusiveMinimum: 0, description: "[m]"}
+          plate_thickness: {type: number, exclusiveMinimum: 0, description: "[m]"}
+          plate_mass: {type: number, exclusiveMinimum: 0, description: "[kg]"}
+          sponge_mass: {type: number, exclusiveMinimum: 0, description: "[kg]"}
+      objects:
+        description: T_robot_object, the pose of each object in the robot base frame R
+        type: object
+        additionalProperties: {$ref: "#/$defs/pose"}

@@ -1,0 +1,46 @@
+"""The process speed of the demonstrations: how fast the person moved the contact over the
+surface, the default TCP speed limit of the robot's time parametrization."""
+
+from __future__ import annotations
+
+import numpy as np
+import pandas as pd
+from numpy.typing import NDArray
+
+from prosip.errors import InputFormatError
+
+__all__ = ["process_speed"]
+
+_CONTACT = ["eta_px", "eta_py", "eta_pz"]
+_PHASE = ["series", "trial", "part", "phase"]
+
+
+def process_speed(features: pd.DataFrame) -> float:
+    """Median speed of the contact point over all interaction samples [m/s].
+
+    Args:
+        features: the dataset's feature table (columns ``series, trial, part, phase, t`` and
+            the contact point ``eta_px, eta_py, eta_pz`` [m]); speeds are taken between
+            consecutive samples of one interaction phase, never across phases or trials.
+
+    Raises:
+        InputFormatError: columns are missing, or no phase has two samples.
+    """
+    missing = [c for c in [*_PHASE, "t", *_CONTACT] if c not in features.columns]
+    if missing:
+        raise InputFormatError(f"feature table lacks the columns {', '.join(missing)}")
+    speeds = [
+        _phase_speeds(phase.sort_values("t"))
+        for _, phase in features.groupby(_PHASE, sort=False, observed=True)
+    ]
+    values = np.concatenate(speeds) if speeds else np.empty(0)
+    if values.size == 0:
+        raise InputFormatError("no interaction phase has two samples to take a speed from")
+    return float(np.median(values))
+
+
+def _phase_speeds(phase: pd.DataFrame) -> NDArray[np.float64]:
+    """Speeds (n - 1,) [m/s] between consecutive samples of one phase."""
+    step = np.linalg.norm(np.diff(phase[_CONTACT].to_numpy(), axis=0), axis=1)
+    dt = np.diff(phase["t"].to_numpy())
+    return step[dt > 0] / dt[dt > 0]

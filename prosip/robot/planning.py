@@ -1,0 +1,154 @@
+"""Planning a generated surface motion for the platform: TCP poses in R with an approach and a
+retreat, inverse kinematics along them, and the time-optimal timing at the control rate."""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Callable
+from dataclasses import dataclass
+
+import numpy as np
+from numpy.typing import NDArray
+
+from prosip.errors import ConfigError, ReachError
+from prosip.robot.ik import IKConfig, solve_path
+from prosip.robot.kinematics import pinocchio_model
+from prosip.robot.platform import TCP_FRAME, Platform
+from prosip.robot.timing import TimingConfig, Trajectory, path_parameter, time_optimal
+
+__all__ = ["APPROACH", "PATH", "RETREAT", "Plan", "PlanConfig", "plan_motion", "with_approach"]
+
+FloatArray = NDArray[np.float64]
+
+APPROACH, PATH, RETREAT = 0, 1, 2
+"""Segments of a plan: down onto the first path point, along the path, up from the last."""
+
+
+@dataclass(frozen=True)
+class PlanConfig:
+    """How a surface motion becomes a robot trajectory.
+
+    Attributes:
+        tcp_speed: limit of the TCP speed [m/s]; None: the caller's process speed (the
+            workflow takes the median speed of the demonstrations).
+        clearance: the TCP comes down onto the first path point, and leaves the last one,
+            along the tool z from this far away [m].
+        spacing: of the approach and retreat poses [m].
+        rate_hz: control rate of the trajectory [Hz].
+        margin: fraction taken off every limit before timing (0: plan at the limits).
+        max_joint_jump: largest change of a joint between neighbouring poses [rad, m]: more is
+            a jump to another IK branch. Round a tight corner the tool turns by up to 0.08 rad
+            per 1 mm point, so the bound lies above that and below a branch flip (~1 rad).
+    """
+
+    tcp_speed: float | None = None
+    clearance: float = 0.02
+    spacing: float = 0.001
+    rate_hz: float = 500.0
+    margin: float = 0.0
+    max_joint_jump: float = 0.25
+
+    def __post_init__(self) -> None:
+        if not (math.isfinite(self.clearance) and self.clearance >= 0):
+            raise ConfigError(f"clearance is {self.clearance} m; it must be >= 0")
+        if not (math.isfinite(self.spacing) and self.spacing > 0):
+            raise ConfigError(f"spacing is {self.spacing} m; it must be > 0")
+
+
+@dataclass(frozen=True)
+class Plan:
+    """A planned trajectory and where each of its samples is on the surface path.
+
+    Attributes:
+        trajectory: the timed joint trajectory at the control rate.
+        segment: (m,) :data:`APPROACH`, :data:`PATH` or :data:`RETREAT` of each sample.
+        path_point: (m,) fractional index of each sample along the n path points (0 .. n - 1;
+            clipped to the first and last point outside the path segment).
+        waypoints: (k, 9) the IK solutions the trajectory runs through [m, rad].
+    """
+
+    trajectory: Trajectory
+    segment: NDArray[np.int64]
+    path_point: FloatArray
+    waypoints: FloatArray
+
+
+def with_approach(
+    T_robot_tcp: FloatArray, clearance: float, spacing: float
+) -> tuple[FloatArray, NDArray[np.int64]]:
+    """The path's TCP poses (n, 4, 4) with straight approach and retreat poses along -tool z.
+
+    Returns:
+        poses (m, 4, 4) and the segment (m,) of each, m = n + 2 ceil(clearance / spacing).
+    """
+    steps = math.ceil(clearance / spacing)
+    heights = clearance * np.arange(steps, 0, -1) / max(steps, 1)
+    approach = _lifted(T_robot_tcp[0], heights)
+    retreat = _lifted(T_robot_tcp[-1], heights[::-1])
+    segment = np.repeat([APPROACH, PATH, RETREAT], [steps, len(T_robot_tcp), steps])
+    return np.concatenate([approach, T_robot_tcp, retreat]), segment
+
+
+def plan_motion(
+    platform: Platform,
+    T_robot_tcp: FloatArray,
+    config: PlanConfig,
+    progress: Callable[[int, int], None] | None = None,
+) -> Plan:
+    """IK and timing of a path of TCP poses (n, 4, 4) in R, at most ``config.tcp_speed``.
+
+    The first pose is solved from the platform's neutral configuration, every later one from
+    its predecessor, with the null space pulled towards the neutral configuration.
+    ``progress(done, total)`` is called after each pose's IK.
+
+    Raises:
+        ConfigError: ``config.tcp_speed`` is not set.
+        ReachError: a pose is out of reach or the joints would jump; the message names the
+            index (of the approach, path and retreat poses together) and the pose.
+        ProsipError: no timing within the limits exists.
+    """
+    if config.tcp_speed is None:
+        raise ConfigError("no TCP speed limit: set tcp_speed (e.g. the demonstrations' speed)")
+    poses, segment = with_approach(T_robot_tcp, config.clearance, config.spacing)
+    model = pinocchio_model(platform)
+    limits = platform.limits
+    try:
+        q = solve_path(
+            model,
+            TCP_FRAME,
+            poses,
+            platform.neutral,
+            limits.lower,
+            limits.upper,
+            platform.neutral,
+            IKConfig(max_joint_jump=config.max_joint_jump),
+            None if progress is None else lambda done: progress(done, len(poses)),
+        )
+    except ReachError as error:
+        start, n = int(np.argmax(segment == PATH)), len(T_robot_tcp)
+        raise ReachError(
+            f"{error.message} (poses 0-{start - 1} approach the path, {start}-{start + n - 1} "
+            f"are its points 0-{n - 1}, the rest retreat)"
+        ) from error
+    timing = TimingConfig(tcp_speed=config.tcp_speed, rate_hz=config.rate_hz, margin=config.margin)
+    trajectory = time_optimal(
+        model, TCP_FRAME, q, limits.velocity, limits.acceleration, limits.effort, timing
+    )
+    s_waypoints = path_parameter(poses, timing.rotation_length)
+    index = np.interp(trajectory.s, s_waypoints, np.arange(len(poses), dtype=float))
+    start = int(np.argmax(segment == PATH))
+    last = start + len(T_robot_tcp) - 1
+    path_point = np.clip(index - start, 0.0, len(T_robot_tcp) - 1.0)
+    # a tolerance on the spline parameter, so that the path's own ends count as on the path
+    slack = 1e-9 * len(poses)
+    sample_segment = np.where(
+        index < start - slack, APPROACH, np.where(index > last + slack, RETREAT, PATH)
+    )
+    return Plan(trajectory, sample_segment, path_point, q)
+
+
+def _lifted(T: FloatArray, heights: FloatArray) -> FloatArray:
+    """Copies (k, 4, 4) of a pose moved back along its own z axis by each height [m]."""
+    lifted = np.repeat(T[None], len(heights), axis=0)
+    lifted[:, :3, 3] -= heights[:, None] * T[:3, 2]
+    return lifted

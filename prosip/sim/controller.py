@@ -1,0 +1,262 @@
+"""The compliant controller: servoed linear axes and a task-space impedance on the arm.
+
+The linear axes follow the commanded q_0, q_1 with MuJoCo position actuators (their own
+stiffness and damping, implicit in the integrator); the velocity feed-forward is folded into the
+servo's set point (kp (q_c + kv/kp qd_c - q) - kv qd = kp (q_c - q) + kv (qd_c - qd)) and the
+acceleration feed-forward (M qdd_c) goes to a force actuator next to it. Letting the impedance
+drive the axes made them drift to their limits (ROBOT.md).
+
+The seven arm joints are torque-controlled:
+
+    tau = J^T W + qfrc_bias + (M qdd_c)_arm + N^T (k_n (q_c - q) + d_n (qd_c - qd)),
+
+with J the 6x7 arm Jacobian of the rigid ``tcp_rigid`` site and the wrench W = K e + D e_dot,
+both in the tool frame: K and D 6x6 diagonal, e the pose error (position, then rotation vector
+of R^T R_c), e_dot the twist error. D_i = 2 zeta sqrt(K_i Lambda_ii), Lambda the task-space
+inertia of the arm in the tool frame, recomputed as the posture changes: critically damped
+per axis for zeta = 1, whatever the posture. The posture term pulls toward the trajectory's
+own joints in the null space of J, N = I - J^+ J with the exact pseudoinverse: a damped one
+leaks the posture into the task (ROBOT.md).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import mujoco
+import numpy as np
+from numpy.typing import ArrayLike, NDArray
+from scipy.spatial.transform import Rotation, Slerp
+
+from prosip.errors import ConfigError, InputFormatError
+from prosip.sim.scene import Scene
+
+__all__ = ["ControllerGains", "Reference", "TaskSpaceImpedance", "reference_at_steps"]
+
+FloatArray = NDArray[np.float64]
+
+
+@dataclass(frozen=True)
+class ControllerGains:
+    """Gains of the task-space impedance.
+
+    Attributes:
+        translation_stiffness: K along the tool's x, y, z [N/m]; soft along z, so that the pad
+            stops at the surface with a force of about K_z times the commanded depth.
+        rotation_stiffness: K about the tool's x, y, z [N m/rad].
+        damping_ratio: zeta of D_i = 2 zeta sqrt(K_i Lambda_ii) [-].
+        posture_stiffness: null-space pull toward the commanded joints [N m/rad].
+        posture_damping: null-space damping of the joint velocity error [N m s/rad].
+        acceleration_feedforward: add M qdd_c to the arm's torques and the axes' forces.
+    """
+
+    translation_stiffness: tuple[float, float, float] = (2000.0, 2000.0, 300.0)
+    rotation_stiffness: tuple[float, float, float] = (60.0, 60.0, 60.0)
+    damping_ratio: float = 1.0
+    posture_stiffness: float = 10.0
+    posture_damping: float = 0.5
+    acceleration_feedforward: bool = True
+
+    def __post_init__(self) -> None:
+        for name in ("translation_stiffness", "rotation_stiffness"):
+            values = getattr(self, name)
+            if len(values) != 3 or not all(v > 0 for v in values):
+                raise ConfigError(f"ControllerGains.{name} is {values!r}; it must be 3 values > 0")
+        for name in ("damping_ratio", "posture_stiffness", "posture_damping"):
+            if not getattr(self, name) >= 0:
+                raise ConfigError(
+                    f"ControllerGains.{name} is {getattr(self, name)!r}; it must be >= 0"
+                )
+
+    @property
+    def stiffness(self) -> FloatArray:
+        """(6,) diagonal of K in the tool frame [N/m, N m/rad]."""
+        return np.array([*self.translation_stiffness, *self.rotation_stiffness])
+
+
+@dataclass(frozen=True)
+class Reference:
+    """The commanded motion at every simulation step.
+
+    Attributes:
+        t: (n,) step times [s].
+        q, qd, qdd: (n, 9) joint positions, velocities, accelerations [m, rad; /s; /s^2].
+        T_robot_tcp: (n, 4, 4) commanded TCP pose in R.
+        twist: (n, 6) commanded TCP velocity in R: linear [m/s], then angular [rad/s].
+    """
+
+    t: FloatArray
+    q: FloatArray
+    qd: FloatArray
+    qdd: FloatArray
+    T_robot_tcp: FloatArray
+    twist: FloatArray
+
+
+def reference_at_steps(
+    scene: Scene,
+    t: ArrayLike,
+    q: ArrayLike,
+    qd: ArrayLike,
+    qdd: ArrayLike,
+    T_robot_tcp: ArrayLike,
+) -> Reference:
+    """The trajectory resampled at the scene's timestep, from t[0] to t[-1].
+
+    Joints are interpolated linearly, the TCP pose by position and slerp; at a timestep equal
+    to the trajectory's sampling these are the samples themselves. The commanded twist is
+    J(q_c) qd_c of the rigid TCP.
+
+    Args:
+        scene: the scene (its timestep and kinematics).
+        t: (m,) strictly increasing sample times [s], m >= 2.
+        q, qd, qdd: (m, 9) [m, rad; /s; /s^2].
+        T_robot_tcp: (m, 4, 4) commanded TCP poses in R.
+    """
+    t, q, qd, qdd, T = (np.asarray(a, dtype=np.float64) for a in (t, q, qd, qdd, T_robot_tcp))
+    _check_trajectory(t, q, qd, qdd, T)
+    dt = scene.model.opt.timestep
+    count = int(np.floor((t[-1] - t[0]) / dt + 1e-9)) + 1
+    steps = np.minimum(t[0] + dt * np.arange(count), t[-1])  # rounding must not leave [t0, t-1]
+
+    def joints(values: FloatArray) -> FloatArray:
+        return np.stack([np.interp(steps, t, column) for column in values.T], axis=1)
+
+    rotations = Slerp(t, Rotation.from_matrix(T[:, :3, :3]))(steps).as_matrix()
+    poses = np.tile(np.eye(4), (len(steps), 1, 1))
+    poses[:, :3, :3] = rotations
+    poses[:, :3, 3] = joints(T[:, :3, 3])
+    q_s, qd_s = joints(q), joints(qd)
+    return Reference(steps, q_s, qd_s, joints(qdd), poses, _twists(scene, q_s, qd_s))
+
+
+def _twists(scene: Scene, q: FloatArray, qd: FloatArray) -> FloatArray:
+    """(n, 6) J(q) qd of the rigid TCP at each row of q, qd: (n, 9)."""
+    model = scene.model
+    data = mujoco.MjData(model)
+    jac = np.zeros((6, model.nv))
+    twists = np.empty((len(q), 6))
+    for i in range(len(q)):
+        data.qpos[scene.qpos_q] = q[i]
+        mujoco.mj_kinematics(model, data)
+        mujoco.mj_comPos(model, data)
+        mujoco.mj_jacSite(model, data, jac[:3], jac[3:], scene.site_rigid_tcp)
+        twists[i] = jac[:, scene.dof_q] @ qd[i]
+    return twists
+
+
+class TaskSpaceImpedance:
+    """Writes the controls of one step into ``data.ctrl``.
+
+    Call :meth:`apply` between ``mujoco.mj_step1`` (which computes the kinematics, the
+    Jacobians' inputs, qfrc_bias and the mass matrix at the current state) and
+    ``mujoco.mj_step2``.
+
+    Args:
+        scene: the scene the controller drives.
+        gains: impedance and posture gains.
+        inertia_every: the task-space inertia behind D is recomputed every this many calls: it
+            follows the posture, which changes little in 10 steps (20 ms) at cleaning speeds,
+            and recomputing it is a third of the controller's cost.
+    """
+
+    def __init__(
+        self, scene: Scene, gains: ControllerGains = ControllerGains(), inertia_every: int = 10
+    ) -> None:
+        if inertia_every < 1:
+            raise ConfigError(f"inertia_every is {inertia_every}; it must be >= 1")
+        model = scene.model
+        self.scene = scene
+        self.gains = gains
+        self.inertia_every = inertia_every
+        self._calls = 0
+        self._D = np.zeros(6)
+        self._stiffness = gains.stiffness
+        servo = scene.actuator_axis_position
+        # kv / kp of each axis servo: the set point offset that gives velocity feed-forward
+        self._lead = -model.actuator_biasprm[servo, 2] / model.actuator_gainprm[servo, 0]
+        self._arm_block = np.ix_(scene.dof_arm, scene.dof_arm)
+        self._jac = np.zeros((6, model.nv))
+        self._mass = np.zeros((model.nv, model.nv))
+        self._qdd = np.zeros(model.nv)
+        self._inertial = np.zeros(model.nv)
+        self._error = np.zeros(6)
+        self._quat = np.zeros(4)
+
+    def apply(self, data: mujoco.MjData, reference: Reference, k: int) -> None:
+        """Set the axes' and the arm's controls for step k of ``reference``."""
+        scene, model = self.scene, self.scene.model
+        q_c, qd_c = reference.q[k], reference.qd[k]
+        inertial = self._feedforward(data, reference.qdd[k])
+        data.ctrl[scene.actuator_axis_position] = q_c[:2] + self._lead * qd_c[:2]
+        data.ctrl[scene.actuator_axis_force] = inertial[scene.dof_axes]
+        R = data.site_xmat[scene.site_rigid_tcp].reshape(3, 3)
+        mujoco.mj_jacSite(model, data, self._jac[:3], self._jac[3:], scene.site_rigid_tcp)
+        # Jacobian and wrench in the tool frame: J^T W is the same in any frame
+        jac_tool = np.vstack([R.T @ self._jac[:3], R.T @ self._jac[3:]])
+        J = jac_tool[:, scene.dof_arm]
+        rate = (reference.twist[k].reshape(2, 3) @ R).ravel() - jac_tool @ data.qvel
+        wrench = self._stiffness * self._pose_error(data, reference.T_robot_tcp[k], R)
+        if self._calls % self.inertia_every == 0:
+            self._D = self._damping(data, J)
+        self._calls += 1
+        wrench += self._D * rate
+        posture = self.gains.posture_stiffness * (q_c[2:] - data.qpos[scene.qpos_arm])
+        posture += self.gains.posture_damping * (qd_c[2:] - data.qvel[scene.dof_arm])
+        null = posture - _row_space(J) @ posture  # N^T posture, N = I - J^+ J
+        data.ctrl[scene.actuator_arm] = (
+            J.T @ wrench + data.qfrc_bias[scene.dof_arm] + inertial[scene.dof_arm] + null
+        )
+
+    def _feedforward(self, data: mujoco.MjData, qdd_c: FloatArray) -> FloatArray:
+        """(nv,) M qdd_c, zero when the feed-forward is off."""
+        if not self.gains.acceleration_feedforward:
+            self._inertial[:] = 0.0
+            return self._inertial
+        self._qdd[self.scene.dof_q] = qdd_c
+        mujoco.mj_mulM(self.scene.model, data, self._inertial, self._qdd)
+        return self._inertial
+
+    def _pose_error(self, data: mujoco.MjData, T_c: FloatArray, R: FloatArray) -> FloatArray:
+        """(6,) position and rotation-vector error of the command T_c in the tool frame."""
+        error = self._error
+        error[:3] = R.T @ (T_c[:3, 3] - data.site_xpos[self.scene.site_rigid_tcp])
+        mujoco.mju_mat2Quat(self._quat, (R.T @ T_c[:3, :3]).ravel())
+        mujoco.mju_quat2Vel(error[3:], self._quat, 1.0)
+        return error
+
+    def _damping(self, data: mujoco.MjData, J: FloatArray) -> FloatArray:
+        """(6,) D_i = 2 zeta sqrt(K_i Lambda_ii), Lambda = (J M_arm^-1 J^T)^-1 the arm's
+        task-space inertia, J: (6, 7) in the tool frame."""
+        mujoco.mj_fullM(self.scene.model, data, self._mass)
+        inverse = J @ np.linalg.solve(self._mass[self._arm_block], J.T)
+        # pinv: at a singularity the task-space inertia along the lost direction is unbounded
+        inertia = np.diag(np.linalg.pinv(inverse, hermitian=True))
+        return 2.0 * self.gains.damping_ratio * np.sqrt(self._stiffness * np.maximum(inertia, 0))
+
+
+def _row_space(J: FloatArray) -> FloatArray:
+    """J^+ J (n, n) of J (m, n) with the exact pseudoinverse: the projector on J's row space,
+    from the SVD, so that it stays exact where J loses rank (rcond as ``np.linalg.pinv``)."""
+    _, singular, Vt = np.linalg.svd(J, full_matrices=False)
+    rows = Vt[singular > 1e-15 * singular[0]]
+    return rows.T @ rows
+
+
+def _check_trajectory(
+    t: FloatArray, q: FloatArray, qd: FloatArray, qdd: FloatArray, T: FloatArray
+) -> None:
+    m = len(t)
+    if t.ndim != 1 or m < 2:
+        raise InputFormatError(f"t must be (m,) with m >= 2 samples, got {t.shape}")
+    for name, values in (("q", q), ("qd", qd), ("qdd", qdd)):
+        if values.shape != (m, 9):
+            raise InputFormatError(f"{name} must be ({m}, 9) like t, got {values.shape}")
+    if T.shape != (m, 4, 4):
+        raise InputFormatError(f"T_robot_tcp must be ({m}, 4, 4) like t, got {T.shape}")
+    bad = np.flatnonzero(np.diff(t) <= 0)
+    if len(bad):
+        raise InputFormatError(
+            f"t must increase strictly; t[{bad[0] + 1}] = {t[bad[0] + 1]} follows "
+            f"t[{bad[0]}] = {t[bad[0]]}"
+        )

@@ -1,0 +1,394 @@
+"""Replay a planned trajectory in MuJoCo and measure what it did to the object.
+
+:func:`validate_trajectory` builds the scene (robot, compliant sponge, the object's faces near
+the path as prisms), runs the compliant controller along the trajectory
+(:func:`simulate`) and reduces the run to JSON-ready metrics (:func:`validation_metrics`):
+contact, normal force, collisions of the mounting plate and of the robot's links with the
+object, TCP tracking, the cleaned surface and the real-time factor.
+
+Each step is ``mj_step1`` (kinematics, collisions, bias forces of the current state), the
+controller, ``mj_step2`` (constraint forces and integration): everything recorded for a step
+belongs to the state at its start, the same instant as the step's command.
+
+Collisions are only found with the prisms, i.e. the faces within ``prism_margin`` plus the
+sponge's half-diagonal of the path; a link that hits the object elsewhere goes unseen.
+"""
+
+from __future__ import annotations
+
+import time
+from collections.abc import Callable
+from dataclasses import dataclass, field
+from typing import Any
+
+import mujoco
+import numpy as np
+from numpy.typing import ArrayLike, NDArray
+from scipy.spatial import cKDTree
+
+from prosip.errors import ConfigError
+from prosip.geometry.mesh import Mesh
+from prosip.geometry.rotations import transform_points
+from prosip.robot.platform import SPONGE_LINK, Platform
+from prosip.sim.cleaning import cleaned_faces, faces_near_path
+from prosip.sim.controller import (
+    ControllerGains,
+    Reference,
+    TaskSpaceImpedance,
+    reference_at_steps,
+)
+from prosip.sim.scene import GeomRole, Scene, SceneConfig, SpongeFriction, build_scene
+
+__all__ = [
+    "SimulationRun",
+    "Validation",
+    "ValidationConfig",
+    "simulate",
+    "validate_trajectory",
+    "validation_metrics",
+]
+
+FloatArray = NDArray[np.float64]
+BoolArray = NDArray[np.bool_]
+Progress = Callable[[int], None]
+
+
+@dataclass(frozen=True)
+class ValidationConfig:
+    """Settings of a validation run.
+
+    Attributes:
+        scene: the simulated scene.
+        gains: the controller.
+        prism_margin: faces within the sponge's half-diagonal plus this of the path become
+            prisms [m].
+        band_distance: faces within this of the path form the target band [m].
+        contact_radius: a path point counts as touched when the centre of the pad's face
+            passed within this of it with the sponge in contact [m].
+        clean_tolerance: a cleaned face's vertices lie within this of the pad's face plane [m].
+        progress_every: steps between calls of the progress hook.
+    """
+
+    scene: SceneConfig = field(default_factory=SceneConfig)
+    gains: ControllerGains = field(default_factory=ControllerGains)
+    prism_margin: float = 0.03
+    band_distance: float = 0.005
+    contact_radius: float = 0.005
+    clean_tolerance: float = 0.002
+    progress_every: int = 250
+
+    def __post_init__(self) -> None:
+        for name in ("prism_margin", "band_distance", "contact_radius", "progress_every"):
+            if not getattr(self, name) > 0:
+                raise ConfigError(
+                    f"ValidationConfig.{name} is {getattr(self, name)!r}; it must be > 0"
+                )
+        if not self.clean_tolerance >= 0:
+            raise ConfigError(
+                f"ValidationConfig.clean_tolerance is {self.clean_tolerance!r}; it must be >= 0"
+            )
+
+
+@dataclass(frozen=True)
+class SimulationRun:
+    """What happened at every simulation step.
+
+    Attributes:
+        t: (n,) step times [s].
+        q: (n, 9) simulated joints [m, rad].
+        T_robot_tcp: (n, 4, 4) simulated rigid TCP (``tcp_rigid``) in R.
+        T_robot_pad: (n, 4, 4) centre of the compressed pad's face (``tcp``) in R.
+        sponge_contact, mount_contact, link_contact: (n,) whether the sponge, the mounting
+            plate, any other robot geom touches the object.
+        normal_force: (n,) sum of the normal forces of the sponge's contacts [N].
+        torque_saturated: (n,) whether an arm torque command exceeded its joint's limit.
+        initial_retraction: how far the pad was pushed back along its slide at the start to
+            leave an object it started inside [m].
+        warnings: MuJoCo's warnings during the run and how often each was raised (e.g.
+            ``mjWARN_BADQACC``: the simulation went unstable and MuJoCo reset its state).
+        wall_seconds: wall time of the stepping loop [s].
+    """
+
+    t: FloatArray
+    q: FloatArray
+    T_robot_tcp: FloatArray
+    T_robot_pad: FloatArray
+    sponge_contact: BoolArray
+    mount_contact: BoolArray
+    link_contact: BoolArray
+    normal_force: FloatArray
+    torque_saturated: BoolArray
+    initial_retraction: float
+    warnings: dict[str, int]
+    wall_seconds: float
+
+
+@dataclass(frozen=True)
+class Validation:
+    """A validation run: its metrics, the run itself and the scene it ran in."""
+
+    metrics: dict[str, Any]
+    run: SimulationRun
+    scene: Scene
+
+
+def validate_trajectory(
+    platform: Platform,
+    mesh: Mesh,
+    T_robot_object: ArrayLike,
+    path_points: ArrayLike,
+    t: ArrayLike,
+    q: ArrayLike,
+    qd: ArrayLike,
+    qdd: ArrayLike,
+    T_robot_tcp: ArrayLike,
+    config: ValidationConfig = ValidationConfig(),
+    progress: Progress | None = None,
+) -> Validation:
+    """Simulate a planned trajectory against the object and measure it.
+
+    Args:
+        platform: the robot description.
+        mesh: the object in its frame O.
+        T_robot_object: (4, 4) pose of O in R.
+        path_points: (n, 3) the surface path in O [m].
+        t: (m,) sample times [s]; q, qd, qdd: (m, 9) [m, rad; /s; /s^2];
+            T_robot_tcp: (m, 4, 4) commanded TCP poses in R.
+        config: settings.
+        progress: called with the number of steps done since its last call.
+    """
+    T_ro = np.asarray(T_robot_object, dtype=np.float64)
+    path = np.asarray(path_points, dtype=np.float64)
+    sponge = platform.link(SPONGE_LINK).collision.size
+    radius = 0.5 * float(np.hypot(sponge[0], sponge[1])) + config.prism_margin
+    faces = faces_near_path(mesh.vertices, mesh.faces, path, radius)
+    scene = build_scene(platform, mesh, T_ro, faces, config.scene)
+    reference = reference_at_steps(scene, t, q, qd, qdd, T_robot_tcp)
+    run = simulate(scene, reference, config.gains, progress, config.progress_every)
+    metrics = validation_metrics(scene, reference, run, mesh, T_ro, path, config)
+    return Validation(metrics, run, scene)
+
+
+def simulate(
+    scene: Scene,
+    reference: Reference,
+    gains: ControllerGains | None = None,
+    progress: Progress | None = None,
+    progress_every: int = 250,
+) -> SimulationRun:
+    """Run the controller (default gains if None) along ``reference``.
+
+    The robot starts at q[0], qd[0]. If the pad starts inside the object, it is pushed back
+    along its slide until it is outside (or the slide's travel is used up), as if the sponge
+    had been pressed there.
+    """
+    model = scene.model
+    data = mujoco.MjData(model)
+    data.qpos[scene.qpos_q] = reference.q[0]
+    data.qvel[scene.dof_q] = reference.qd[0]
+    retraction = _retract_pad(scene, data)
+    controller = TaskSpaceImpedance(scene, ControllerGains() if gains is None else gains)
+    friction = SpongeFriction(scene)
+    n = len(reference.t)
+    record = _Recorder(scene, n)
+    limit = model.jnt_actfrcrange[model.dof_jntid[scene.dof_arm], 1]
+    reported = 0
+    start = time.perf_counter()
+    for k in range(n):
+        mujoco.mj_step1(model, data)
+        friction.apply(data)
+        controller.apply(data, reference, k)
+        record.state(data, k, np.abs(data.ctrl[scene.actuator_arm]) > limit)
+        mujoco.mj_step2(model, data)
+        record.force[k] = friction.measure(data, record.sponge_contacts)
+        if progress is not None and ((k + 1) % progress_every == 0 or k + 1 == n):
+            progress(k + 1 - reported)
+            reported = k + 1
+    wall = time.perf_counter() - start
+    return record.run(reference.t, retraction, _warnings(data), wall)
+
+
+def validation_metrics(
+    scene: Scene,
+    reference: Reference,
+    run: SimulationRun,
+    mesh: Mesh,
+    T_robot_object: FloatArray,
+    path_points: FloatArray,
+    config: ValidationConfig = ValidationConfig(),
+) -> dict[str, Any]:
+    """JSON-ready metrics of a run (floats, ints, lists, None where undefined).
+
+    Keys: duration_s, steps, timestep_s; contact_fraction (path points the centre of the
+    pad's face passed within ``contact_radius`` of while in contact), contact_time_fraction;
+    normal_force_mean_N, normal_force_max_N (over the steps in contact); mount_collision_steps,
+    mount_collision_first_s, link_collision_steps, link_collision_first_s;
+    tracking_lateral_mm_mean/_max (in the commanded tool x-y plane), tracking_mm_mean/_max (3-D),
+    tracking_rotation_deg_mean/_max; cleaned_face_ids, cleaned_area_m2, band_face_count,
+    band_area_m2, band_cleaned_fraction; torque_saturated_steps, joint_limit_steps (steps with
+    a joint at or beyond its range: a trajectory the robot cannot follow);
+    initial_pad_retraction_mm, mujoco_warnings (name: count, empty for a clean run);
+    prism_count, degenerate_faces_skipped, compile_s, step_us, real_time_factor.
+    """
+    contact = run.sponge_contact
+    cleaned = cleaned_faces(
+        transform_points(T_robot_object, mesh.vertices),
+        mesh.faces,
+        run.T_robot_pad,
+        contact,
+        (float(scene.sponge_size[0]), float(scene.sponge_size[1])),
+        config.clean_tolerance,
+    )
+    band = faces_near_path(mesh.vertices, mesh.faces, path_points, config.band_distance)
+    band_area = float(mesh.face_areas[band].sum())
+    band_cleaned = float(mesh.face_areas[np.intersect1d(band, cleaned)].sum())
+    duration = float(reference.t[-1] - reference.t[0])
+    return {
+        "duration_s": duration,
+        "steps": len(run.t),
+        "timestep_s": float(scene.model.opt.timestep),
+        "contact_fraction": _touched_fraction(
+            transform_points(T_robot_object, path_points),
+            run.T_robot_pad[contact, :3, 3],
+            config.contact_radius,
+        ),
+        "contact_time_fraction": float(contact.mean()),
+        **_force_metrics(run.normal_force[contact]),
+        **_collision_metrics("mount", run.t, run.mount_contact),
+        **_collision_metrics("link", run.t, run.link_contact),
+        **_tracking_metrics(reference.T_robot_tcp, run.T_robot_tcp),
+        "cleaned_face_ids": cleaned.tolist(),
+        "cleaned_area_m2": float(mesh.face_areas[cleaned].sum()),
+        "band_face_count": len(band),
+        "band_area_m2": band_area,
+        "band_cleaned_fraction": band_cleaned / band_area if band_area > 0 else None,
+        "torque_saturated_steps": int(run.torque_saturated.sum()),
+        "joint_limit_steps": _joint_limit_steps(scene, run.q),
+        "initial_pad_retraction_mm": 1000.0 * run.initial_retraction,
+        "mujoco_warnings": run.warnings,
+        "prism_count": len(scene.prism_faces),
+        "degenerate_faces_skipped": len(scene.degenerate_faces),
+        "compile_s": scene.compile_seconds,
+        "step_us": 1e6 * run.wall_seconds / len(run.t),
+        "real_time_factor": duration / run.wall_seconds if run.wall_seconds > 0 else None,
+    }
+
+
+class _Recorder:
+    """Preallocated per-step records of a run."""
+
+    def __init__(self, scene: Scene, n: int) -> None:
+        self.scene = scene
+        self.q = np.empty((n, 9))
+        self.T_tcp = np.tile(np.eye(4), (n, 1, 1))
+        self.T_pad = np.tile(np.eye(4), (n, 1, 1))
+        self.contact = np.zeros((n, 3), dtype=bool)  # sponge, mount, link
+        self.force = np.zeros(n)
+        self.saturated = np.zeros(n, dtype=bool)
+        self.sponge_contacts = np.zeros(0, dtype=np.int64)  # ids into data.contact, last step
+
+    def state(self, data: mujoco.MjData, k: int, saturated: BoolArray) -> None:
+        """Kinematics and contacts of the state at the start of step k."""
+        scene = self.scene
+        self.q[k] = data.qpos[scene.qpos_q]
+        for T, site in ((self.T_tcp, scene.site_rigid_tcp), (self.T_pad, scene.site_pad_face)):
+            T[k, :3, :3] = data.site_xmat[site].reshape(3, 3)
+            T[k, :3, 3] = data.site_xpos[site]
+        self.saturated[k] = saturated.any()
+        self.sponge_contacts = np.zeros(0, dtype=np.int64)
+        if data.ncon == 0:
+            return
+        # every contact pairs one object prism with one robot geom (see scene contype)
+        robot_part = self.scene.geom_role[data.contact.geom].max(axis=1)
+        self.contact[k] = [
+            (robot_part == role).any() for role in (GeomRole.SPONGE, GeomRole.MOUNT, GeomRole.LINK)
+        ]
+        self.sponge_contacts = np.flatnonzero(robot_part == GeomRole.SPONGE)
+
+    def run(
+        self, t: FloatArray, retraction: float, warnings: dict[str, int], wall: float
+    ) -> SimulationRun:
+        return SimulationRun(
+            t=t,
+            q=self.q,
+            T_robot_tcp=self.T_tcp,
+            T_robot_pad=self.T_pad,
+            sponge_contact=self.contact[:, 0].copy(),
+            mount_contact=self.contact[:, 1].copy(),
+            link_contact=self.contact[:, 2].copy(),
+            normal_force=self.force,
+            torque_saturated=self.saturated,
+            initial_retraction=retraction,
+            warnings=warnings,
+            wall_seconds=wall,
+        )
+
+
+def _warnings(data: mujoco.MjData) -> dict[str, int]:
+    """The MuJoCo warnings raised so far, by name, with their counts."""
+    kinds = (mujoco.mjtWarning(i) for i in range(int(mujoco.mjtWarning.mjNWARNING)))
+    return {
+        kind.name: int(data.warning[kind].number) for kind in kinds if data.warning[kind].number
+    }
+
+
+def _retract_pad(scene: Scene, data: mujoco.MjData) -> float:
+    """Push the pad back along its slide until it does not penetrate the object; returns how
+    far [m]."""
+    model = scene.model
+    lower = model.jnt_range[model.dof_jntid[scene.dof_slide], 0]
+    for _ in range(10):
+        mujoco.mj_forward(model, data)
+        sponge = scene.geom_role[data.contact.geom].max(axis=1) == GeomRole.SPONGE
+        depth = -data.contact.dist[sponge]
+        if not len(depth) or depth.max() <= 0 or data.qpos[scene.qpos_slide] <= lower:
+            break
+        data.qpos[scene.qpos_slide] = max(lower, data.qpos[scene.qpos_slide] - depth.max())
+    return 0.0 - float(data.qpos[scene.qpos_slide])
+
+
+def _joint_limit_steps(scene: Scene, q: FloatArray) -> int:
+    """Steps whose q (n, 9) has a joint within 1e-6 of its range's ends or beyond."""
+    lower, upper = scene.model.jnt_range[scene.model.dof_jntid[scene.dof_q]].T
+    return int(np.any((q <= lower + 1e-6) | (q >= upper - 1e-6), axis=1).sum())
+
+
+def _touched_fraction(path: FloatArray, track: FloatArray, radius: float) -> float:
+    """Fraction of the path points (n, 3) within ``radius`` of a point of ``track`` (k, 3)."""
+    if len(track) == 0:
+        return 0.0
+    distance, _ = cKDTree(track).query(path)
+    return float(np.mean(distance <= radius))
+
+
+def _force_metrics(force: FloatArray) -> dict[str, float | None]:
+    if len(force) == 0:
+        return {"normal_force_mean_N": None, "normal_force_max_N": None}
+    return {"normal_force_mean_N": float(force.mean()), "normal_force_max_N": float(force.max())}
+
+
+def _collision_metrics(name: str, t: FloatArray, contact: BoolArray) -> dict[str, Any]:
+    hits = np.flatnonzero(contact)
+    return {
+        f"{name}_collision_steps": len(hits),
+        f"{name}_collision_first_s": float(t[hits[0]]) if len(hits) else None,
+    }
+
+
+def _tracking_metrics(T_commanded: FloatArray, T_simulated: FloatArray) -> dict[str, float]:
+    """TCP position error in the commanded tool frame, and the rotation error."""
+    R_c = T_commanded[:, :3, :3]
+    offset = np.einsum("nji,nj->ni", R_c, T_simulated[:, :3, 3] - T_commanded[:, :3, 3])
+    lateral = 1000.0 * np.linalg.norm(offset[:, :2], axis=1)
+    full = 1000.0 * np.linalg.norm(offset, axis=1)
+    relative = np.einsum("nji,njk->nik", R_c, T_simulated[:, :3, :3])
+    cos = np.clip((np.trace(relative, axis1=1, axis2=2) - 1.0) / 2.0, -1.0, 1.0)
+    angle = np.degrees(np.arccos(cos))
+    return {
+        "tracking_lateral_mm_mean": float(lateral.mean()),
+        "tracking_lateral_mm_max": float(lateral.max()),
+        "tracking_mm_mean": float(full.mean()),
+        "tracking_mm_max": float(full.max()),
+        "tracking_rotation_deg_mean": float(angle.mean()),
+        "tracking_rotation_deg_max": float(angle.max()),
+    }

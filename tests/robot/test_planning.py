@@ -1,0 +1,85 @@
+import numpy as np
+import pytest
+
+from prosip.errors import ConfigError, ReachError
+from prosip.robot.kinematics import pinocchio_model, tcp_pose
+from prosip.robot.planning import APPROACH, PATH, RETREAT, PlanConfig, plan_motion, with_approach
+from prosip.robot.platform import TCP_FRAME, build_platform
+from prosip.robot.table import TRAJECTORY_COLUMNS, table_from_plan
+from prosip.robot.timing import limit_report
+
+PLATFORM = build_platform()
+
+
+def _stroke(n: int = 60, spacing: float = 0.001) -> np.ndarray:
+    """TCP poses along a straight stroke in front of the robot, tool pointing down."""
+    T = np.repeat(np.eye(4)[None], n, axis=0)
+    T[:, :3, :3] = np.diag([-1.0, 1.0, -1.0])
+    T[:, 0, 3] = 0.55
+    T[:, 1, 3] = np.arange(n) * spacing - 0.5 * n * spacing
+    T[:, 2, 3] = 0.1
+    return T
+
+
+def test_approach_comes_down_along_the_tool_axis_onto_the_first_pose() -> None:
+    path = _stroke(5)
+    poses, segment = with_approach(path, clearance=0.02, spacing=0.005)
+    assert list(segment) == [APPROACH] * 4 + [PATH] * 5 + [RETREAT] * 4
+    # the tool z points down, so "back along z" is up
+    np.testing.assert_allclose(poses[:4, 2, 3], 0.1 + np.array([0.02, 0.015, 0.01, 0.005]))
+    np.testing.assert_allclose(poses[-4:, 2, 3], 0.1 + np.array([0.005, 0.01, 0.015, 0.02]))
+    np.testing.assert_allclose(poses[:4, :2, 3], np.repeat(path[:1, :2, 3], 4, axis=0))
+    np.testing.assert_array_equal(poses[4:9], path)
+
+
+def test_plan_follows_the_path_within_every_limit() -> None:
+    path = _stroke()
+    plan = plan_motion(PLATFORM, path, PlanConfig(tcp_speed=0.02))
+    trajectory = plan.trajectory
+    limits = PLATFORM.limits
+    model = pinocchio_model(PLATFORM)
+    ratios = limit_report(
+        trajectory, model, TCP_FRAME, limits.velocity, limits.acceleration, limits.effort, 0.02
+    )
+    assert max(ratios.values()) <= 1.0 + 1e-9
+    assert ratios["tcp_speed"] > 0.95  # the process speed binds on a straight stroke
+    on_path = plan.segment == PATH
+    assert np.all(np.diff(plan.path_point) >= -1e-12)
+    assert plan.path_point[on_path].min() < 0.5 and plan.path_point[on_path].max() > 58.5
+    # every sample on the path is on the stroke (a straight line in y); the joint spline
+    # rounds the corners from the approach and into the retreat by up to 0.1 mm
+    data = model.createData()
+    inner = on_path & (plan.path_point > 5.0) & (plan.path_point < 54.0)
+    for q, tolerance in ((trajectory.q[inner], 1e-5), (trajectory.q[on_path], 1e-4)):
+        T = np.array([tcp_pose(model, data, qi) for qi in q[::10]])
+        np.testing.assert_allclose(
+            T[:, [0, 2], 3], np.tile([0.55, 0.1], (len(T), 1)), atol=tolerance
+        )
+        np.testing.assert_allclose(T[:, :3, :3], np.repeat(path[:1, :3, :3], len(T), 0), atol=1e-3)
+    # the 59 mm stroke at 20 mm/s takes about 3 s, the approach and retreat 2 x 1 s more
+    assert 2.95 < float(np.ptp(trajectory.t[on_path])) < 3.6
+
+
+def test_plan_names_the_index_of_a_pose_out_of_reach() -> None:
+    path = _stroke(10)
+    path[7:, 0, 3] = 3.0  # three metres out: beyond the gantry and the arm
+    with pytest.raises(ReachError, match="path index 27"):  # 20 approach poses come first
+        plan_motion(PLATFORM, path, PlanConfig(tcp_speed=0.02))
+
+
+def test_plan_needs_a_tcp_speed() -> None:
+    with pytest.raises(ConfigError, match="tcp_speed"):
+        plan_motion(PLATFORM, _stroke(5), PlanConfig())
+
+
+def test_trajectory_table_has_the_contract_columns_and_the_contact_points() -> None:
+    path = _stroke(20)
+    plan = plan_motion(PLATFORM, path, PlanConfig(tcp_speed=0.02))
+    contact = path[:, :3, 3] - np.array([0.0, 0.0, 0.003])
+    table = table_from_plan(plan, contact)
+    assert list(table.columns[: len(TRAJECTORY_COLUMNS)]) == TRAJECTORY_COLUMNS
+    assert len(table) == len(plan.trajectory.t)
+    np.testing.assert_allclose(np.diff(table["t"]), 1.0 / 500.0, atol=1e-12)
+    on_path = table["segment"] == PATH
+    np.testing.assert_allclose(table.loc[on_path, "eta_pz"], 0.097)
+    np.testing.assert_allclose(table.loc[on_path, "tcp_pz"], 0.1, atol=1e-4)

@@ -1,0 +1,220 @@
+"""Validation runs on a flat plate: a pressed stroke, and a stroke whose mounting plate runs into
+a ridge beside the path."""
+
+from __future__ import annotations
+
+import json
+from dataclasses import dataclass
+
+import numpy as np
+import pinocchio as pin
+import pytest
+from numpy.typing import NDArray
+
+from prosip.errors import ConfigError
+from prosip.geometry.mesh import Mesh
+from prosip.robot import TCP_FRAME, build_platform, pinocchio_model
+from prosip.sim.scene import SceneConfig, build_scene
+from prosip.sim.validation import Validation, ValidationConfig, validate_trajectory
+
+FloatArray = NDArray[np.float64]
+Trajectory = tuple[FloatArray, FloatArray, FloatArray, FloatArray, FloatArray]
+"""t (m,), q, qd, qdd (m, 9), T_robot_tcp (m, 4, 4)."""
+PLATFORM = build_platform()
+MODEL = pinocchio_model(PLATFORM)
+DATA = MODEL.createData()
+FRAME = MODEL.getFrameId(TCP_FRAME)
+RATE = 500.0
+DEPTH = 0.005  # commanded pressing depth [m]
+LENGTH = 0.15  # stroke length along R's x [m]
+
+
+def _tcp(q: FloatArray) -> FloatArray:
+    pin.framesForwardKinematics(MODEL, DATA, q)
+    return np.array(DATA.oMf[FRAME].homogeneous)
+
+
+def _arm_ik(T_target: FloatArray, q: FloatArray) -> FloatArray:
+    """Arm joints that put the tcp at T_target, the axes kept at q's (Newton on the exact
+    pseudoinverse, warm-started at q)."""
+    q = q.copy()
+    for _ in range(20):
+        pin.framesForwardKinematics(MODEL, DATA, q)
+        error = pin.log6(DATA.oMf[FRAME].actInv(pin.SE3(T_target))).vector
+        if np.linalg.norm(error) < 1e-12:
+            break
+        J = pin.computeFrameJacobian(MODEL, DATA, q, FRAME, pin.LOCAL)[:, 2:]
+        q[2:] += np.linalg.pinv(J) @ error
+    return q
+
+
+def _smooth(u: FloatArray) -> FloatArray:
+    u = np.clip(u, 0.0, 1.0)
+    return u**3 * (10 - 15 * u + 6 * u**2)
+
+
+def _stroke(depth: float) -> tuple[Trajectory, FloatArray]:
+    """Tool pointing down from the neutral posture: down from 20 mm above the neutral TCP to
+    ``depth`` below it, a stroke of LENGTH along R's x on the gantry, and up again.
+
+    Returns (t, q, qd, qdd, T_robot_tcp) and T_robot_object: O at the neutral TCP, its axes
+    R's (the plate's normal +z, against the tool's z).
+    """
+    phases = np.cumsum([0.0, 0.6, 0.2, 2.0, 0.2, 0.6])  # down, hold, stroke, hold, up
+    t = np.arange(round(phases[-1] * RATE) + 1) / RATE
+    lift = 0.02
+    height = np.where(
+        t < phases[4],
+        lift - (lift + depth) * _smooth(t / 0.6),
+        -depth + (lift + depth) * _smooth((t - phases[4]) / 0.6),
+    )
+    along = LENGTH * _smooth((t - phases[2]) / 2.0)
+    T_start = _tcp(PLATFORM.neutral)
+    q = np.empty((len(t), 9))
+    T = np.empty((len(t), 4, 4))
+    current = PLATFORM.neutral.copy()
+    for i in range(len(t)):
+        current[0] = PLATFORM.neutral[0] + along[i]
+        target = T_start.copy()
+        target[:3, 3] += [along[i], 0.0, height[i]]
+        current = _arm_ik(target, current)
+        q[i], T[i] = current, _tcp(current)
+    qd = _derivative(q, t)
+    T_robot_object = np.eye(4)
+    T_robot_object[:3, 3] = T_start[:3, 3]
+    return (t, q, qd, _derivative(qd, t), T), T_robot_object
+
+
+def _derivative(values: FloatArray, t: FloatArray) -> FloatArray:
+    """Central differences of (m, k) samples along t (m,)."""
+    return np.asarray(np.gradient(values, t, axis=0), dtype=np.float64)
+
+
+def _plate(spacing: float = 0.005) -> tuple[FloatArray, NDArray[np.int64]]:
+    """A flat grid in O's z = 0 plane, normal +z, x in [-0.075, 0.225], y in [-0.075, 0.075]."""
+    x = np.arange(round(0.3 / spacing) + 1) * spacing - 0.075
+    y = np.arange(round(0.15 / spacing) + 1) * spacing - 0.075
+    X, Y = np.meshgrid(x, y, indexing="ij")
+    vertices = np.stack([X.ravel(), Y.ravel(), np.zeros(X.size)], axis=1)
+    a = (np.arange(len(x) - 1)[:, None] * len(y) + np.arange(len(y) - 1)[None, :]).ravel()
+    b = a + len(y)
+    faces = np.concatenate([np.stack([a, b, b + 1], 1), np.stack([a, b + 1, a + 1], 1)])
+    return vertices, faces
+
+
+def _box(lo: FloatArray, hi: FloatArray) -> tuple[FloatArray, NDArray[np.int64]]:
+    """A closed box, faces counter-clockwise seen from outside."""
+    corners = np.array([[(hi if (k >> i) & 1 else lo)[i] for i in range(3)] for k in range(8)])
+    quads = [(0, 2, 3, 1), (4, 5, 7, 6), (0, 1, 5, 4), (2, 6, 7, 3), (0, 4, 6, 2), (1, 3, 7, 5)]
+    faces = np.array([f for a, b, c, d in quads for f in ((a, b, c), (a, c, d))])
+    return corners, faces
+
+
+def _meshes(*parts: tuple[FloatArray, NDArray[np.int64]]) -> Mesh:
+    offsets = np.cumsum([0] + [len(v) for v, _ in parts])
+    return Mesh(
+        np.concatenate([v for v, _ in parts]),
+        np.concatenate([f + o for (_, f), o in zip(parts, offsets, strict=False)]),
+    )
+
+
+PATH = np.stack([np.linspace(0.0, LENGTH, 151), np.zeros(151), np.zeros(151)], axis=1)
+
+
+@dataclass(frozen=True)
+class _PressedStroke:
+    validation: Validation
+    progress_calls: list[int]
+    trajectory: Trajectory
+
+
+@pytest.fixture(scope="module")
+def pressed_stroke() -> _PressedStroke:
+    trajectory, T_robot_object = _stroke(DEPTH)
+    calls: list[int] = []
+    validation = validate_trajectory(
+        PLATFORM,
+        _meshes(_plate()),
+        T_robot_object,
+        PATH,
+        *trajectory,
+        progress=calls.append,
+    )
+    return _PressedStroke(validation, calls, trajectory)
+
+
+def test_a_pressed_stroke_over_a_plate_keeps_contact_and_cleans_the_band(
+    pressed_stroke: _PressedStroke,
+) -> None:
+    metrics = pressed_stroke.validation.metrics
+    assert metrics["contact_fraction"] > 0.95
+    assert metrics["mount_collision_steps"] == 0
+    assert metrics["mount_collision_first_s"] is None
+    assert metrics["link_collision_steps"] == 0
+    assert metrics["band_cleaned_fraction"] > 0.95
+    assert metrics["cleaned_area_m2"] > metrics["band_area_m2"]
+    assert metrics["tracking_lateral_mm_max"] < 1.0
+    assert metrics["initial_pad_retraction_mm"] == 0.0
+    assert metrics["joint_limit_steps"] == 0
+    assert metrics["torque_saturated_steps"] == 0
+    assert metrics["mujoco_warnings"] == {}
+    json.dumps(metrics)  # JSON-ready
+
+
+def test_the_normal_force_is_the_series_stiffness_times_the_commanded_depth(
+    pressed_stroke: _PressedStroke,
+) -> None:
+    validation = pressed_stroke.validation
+    k_task = ValidationConfig().gains.translation_stiffness[2]
+    k_sponge = ValidationConfig().scene.sponge_stiffness
+    expected = DEPTH * k_task * k_sponge / (k_task + k_sponge)  # 1.25 N
+    assert validation.metrics["normal_force_mean_N"] == pytest.approx(expected, rel=0.15)
+    # once settled on the plate the force is steady: no chatter
+    run = validation.run
+    stroke = (run.t > 1.0) & (run.t < 2.6)
+    assert run.sponge_contact[stroke].all()
+    assert np.ptp(run.normal_force[stroke]) < 0.1 * expected
+
+
+def test_the_sponge_drags_the_tcp_back_by_friction_over_the_lateral_stiffness(
+    pressed_stroke: _PressedStroke,
+) -> None:
+    run, T = pressed_stroke.validation.run, pressed_stroke.trajectory[4]
+    # the tool's x is R's -x, the stroke runs along R's +x: the drag is along the tool's +x
+    lag = np.einsum("nji,nj->ni", T[:, :3, :3], run.T_robot_tcp[:, :3, 3] - T[:, :3, 3])[:, 0]
+    stroke = (run.t > 1.2) & (run.t < 2.4)
+    config = ValidationConfig()
+    drag = config.scene.friction * run.normal_force[stroke]
+    expected = drag / config.gains.translation_stiffness[0]  # about 0.3 mm
+    np.testing.assert_allclose(lag[stroke], expected, rtol=0.2)
+
+
+def test_the_progress_hook_counts_every_step(pressed_stroke: _PressedStroke) -> None:
+    validation, calls = pressed_stroke.validation, pressed_stroke.progress_calls
+    assert sum(calls) == validation.metrics["steps"] == len(validation.run.t)
+    assert len(calls) == -(-len(validation.run.t) // ValidationConfig().progress_every)
+
+
+def test_a_mounting_plate_driven_into_a_ridge_is_reported_with_its_first_time() -> None:
+    trajectory, T_robot_object = _stroke(DEPTH)
+    # beside the path, out of the sponge's reach (|y| <= 30 mm) but in the plate's (r 50 mm),
+    # lower than the plate's top above the pressed face (about 41 mm)
+    x_ridge, y_ridge = LENGTH + 0.0257, 0.035
+    ridge = _box(np.array([x_ridge, y_ridge, 0.0]), np.array([x_ridge + 0.04, 0.07, 0.035]))
+    metrics = validate_trajectory(
+        PLATFORM, _meshes(_plate(), ridge), T_robot_object, PATH, *trajectory
+    ).metrics
+    # the plate's rim (radius 50 mm about the tool axis) first reaches the ridge's corner
+    t, T = trajectory[0], trajectory[4]
+    x = T[:, 0, 3] - T_robot_object[0, 3]
+    reach = np.sqrt(PLATFORM.link("mount_plate").collision.size[0] ** 2 - y_ridge**2)
+    expected = t[np.argmax(x >= x_ridge - reach)]
+    assert metrics["mount_collision_steps"] > 0
+    assert metrics["mount_collision_first_s"] == pytest.approx(expected, abs=0.03)
+    assert metrics["contact_fraction"] > 0.95
+
+
+def test_a_scene_with_more_prisms_than_allowed_is_refused_with_what_to_do() -> None:
+    vertices, faces = _plate()
+    with pytest.raises(ConfigError, match="shrink the prism radius"):
+        build_scene(PLATFORM, Mesh(vertices, faces), config=SceneConfig(max_prisms=100))
