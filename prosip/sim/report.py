@@ -15,12 +15,13 @@ def validation_row(metrics: dict[str, Any]) -> dict[str, Any]:
     """The table row of one validation file's metrics (as ``prosip simulate`` writes them).
 
     Columns: object, path, duration_s, contact_fraction, mean_force_n, max_force_n,
-    mount_collisions, link_collisions (simulation steps with contact), tracking_err_mm (mean
-    TCP error in the tool's x-y plane; along z the compliance lets the pad stop at the
-    surface), tracking_err_max_mm, cleaned_area_m2, band_cleaned_fraction, realtime_factor,
-    the trajectory's peak / limit of joint velocity, acceleration, torque and TCP speed
-    (``*_ratio``, <= 1 within the limits), and ``shortfall``: every target missed, with the
-    value, the target and the difference (empty when all are met).
+    mount_collisions, link_collisions (simulation steps with contact near the path),
+    link_object_hits (checked instants with a link inside the object anywhere),
+    tracking_err_mm (mean TCP error in the tool's x-y plane; along z the compliance lets the
+    pad stop at the surface), tracking_err_max_mm, cleaned_area_m2, band_cleaned_fraction,
+    realtime_factor, the trajectory's peak / limit of joint velocity, acceleration, torque
+    and TCP speed (``*_ratio``, <= 1 within the limits), and ``shortfall``: every target
+    missed, with the value, the target and the difference (empty when all are met).
     """
     ratios = metrics.get("limit_ratios") or {}
     row = {
@@ -32,6 +33,7 @@ def validation_row(metrics: dict[str, Any]) -> dict[str, Any]:
         "max_force_n": metrics["normal_force_max_N"],
         "mount_collisions": metrics["mount_collision_steps"],
         "link_collisions": metrics["link_collision_steps"],
+        "link_object_hits": metrics["link_object_hit_samples"],
         "tracking_err_mm": metrics["tracking_lateral_mm_mean"],
         "tracking_err_max_mm": metrics["tracking_lateral_mm_max"],
         "cleaned_area_m2": metrics["cleaned_area_m2"],
@@ -57,5 +59,11 @@ def _shortfalls(
         for part in ("mount", "link")
         if metrics[f"{part}_collision_steps"] > 0
     ]
+    if metrics["link_object_hit_samples"] > 0:
+        missed.append(
+            f"links {', '.join(metrics['link_object_hit_links'])} inside the object at "
+            f"{metrics['link_object_hit_samples']} checked instants, first at "
+            f"{metrics['link_object_hit_first_s']:.3f} s"
+        )
     missed += [f"{name} {value:.3f} x its limit" for name, value in ratios.items() if value > 1.0]
     return missed

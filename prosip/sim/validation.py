@@ -10,8 +10,9 @@ Each step is ``mj_step1`` (kinematics, collisions, bias forces of the current st
 controller, ``mj_step2`` (constraint forces and integration): everything recorded for a step
 belongs to the state at its start, the same instant as the step's command.
 
-Collisions are only found with the prisms, i.e. the faces within ``prism_margin`` plus the
-sponge's half-diagonal of the path; a link that hits the object elsewhere goes unseen.
+Collisions are found with the prisms, i.e. the faces within ``prism_margin`` plus the sponge's
+half-diagonal of the path; a link that enters the object elsewhere is found by
+:func:`prosip.sim.clearance.link_hits` on the simulated joints (``link_object_hit_*``).
 """
 
 from __future__ import annotations
@@ -31,6 +32,7 @@ from prosip.geometry.mesh import Mesh
 from prosip.geometry.rotations import transform_points
 from prosip.robot.platform import SPONGE_LINK, Platform
 from prosip.sim.cleaning import cleaned_faces, faces_near_path
+from prosip.sim.clearance import link_hits
 from prosip.sim.controller import (
     ControllerGains,
     Reference,
@@ -166,6 +168,15 @@ def validate_trajectory(
     reference = reference_at_steps(scene, t, q, qd, qdd, T_robot_tcp)
     run = simulate(scene, reference, config.gains, progress, config.progress_every)
     metrics = validation_metrics(scene, reference, run, mesh, T_ro, path, config)
+    hits = link_hits(platform, run.q, transform_points(T_ro, mesh.vertices))
+    metrics |= {
+        "link_object_hit_samples": int(hits.hits.sum()),
+        "link_object_hit_first_s": float(run.t[hits.samples[hits.hits][0]])
+        if hits.hits.any()
+        else None,
+        "link_object_hit_links": list(hits.links),
+        "link_object_checked_samples": len(hits.samples),
+    }
     return Validation(metrics, run, scene)
 
 

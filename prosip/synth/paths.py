@@ -98,9 +98,10 @@ def _picks(
         ("sink_b", "front_edge_ltr"): edge_picks(b, "front_edge", 0.35, _FRONT),
         ("sink_a_twisted", "front_edge_ltr"): ("sink_a", "front_edge_ltr"),
         ("sink_b_twisted", "front_edge_ltr"): ("sink_b", "front_edge_ltr"),
-        # Nearer the tail or the head the face of a flat sponge would hit them (the projection
-        # then finds its contact there): the path stays on the open part of the back.
-        ("rabbit", "back"): ridge_picks(objects["rabbit"][0], (-0.06, 0.01), 4),
+        # Nearer the tail the face of a flat sponge would hit it (the projection then finds its
+        # contact there); beyond x = -0.025 m the robot's wrist, 9 cm above the sponge, would
+        # hit the head (x >= 0.04 m, 0.23 m high): the path stays on the open part of the back.
+        ("rabbit", "back"): ridge_picks(objects["rabbit"][0], (-0.06, -0.025), 4),
     }
 
 
