@@ -507,13 +507,7 @@ def cmd_evaluate(args: argparse.Namespace) -> None:
 def cmd_report_generalization(args: argparse.Namespace) -> None:
     import pandas as pd
 
-    from prosip.io.atomic import write_atomic
-
-    table = pd.concat([pd.read_csv(f) for f in args.inputs], ignore_index=True)
-    write_atomic(args.out, lambda tmp: table.to_csv(tmp, index=False, float_format="%.4g"))
-    markdown = table.to_markdown(index=False, floatfmt=".3g")
-    write_atomic(args.markdown, lambda tmp: tmp.write_text(markdown + "\n", encoding="utf-8"))
-    _log(markdown)
+    _write_report(pd.concat([pd.read_csv(f) for f in args.inputs], ignore_index=True), args)
 
 
 def cmd_evaluate_model(args: argparse.Namespace) -> None:
@@ -734,11 +728,16 @@ def cmd_simulate(args: argparse.Namespace) -> None:
 def cmd_report_validation(args: argparse.Namespace) -> None:
     import pandas as pd
 
-    from prosip.io.atomic import write_atomic
     from prosip.sim.report import validation_row
 
     rows = [validation_row(json.loads(Path(f).read_text(encoding="utf-8"))) for f in args.inputs]
-    table = pd.DataFrame(rows)
+    _write_report(pd.DataFrame(rows), args)
+
+
+def _write_report(table: Any, args: argparse.Namespace) -> None:
+    """A report table to ``args.out`` (CSV) and ``args.markdown``, and the markdown to the log."""
+    from prosip.io.atomic import write_atomic
+
     write_atomic(args.out, lambda tmp: table.to_csv(tmp, index=False, float_format="%.4g"))
     markdown = table.to_markdown(index=False, floatfmt=".3g")
     write_atomic(args.markdown, lambda tmp: tmp.write_text(markdown + "\n", encoding="utf-8"))

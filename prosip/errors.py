@@ -6,6 +6,7 @@ valid, so that a user can fix the input without reading the code.
 
 from __future__ import annotations
 
+from collections.abc import Iterable
 from pathlib import Path
 
 __all__ = [
@@ -15,6 +16,7 @@ __all__ = [
     "ModelError",
     "ProsipError",
     "ReachError",
+    "require_positive",
 ]
 
 
@@ -61,3 +63,15 @@ class ModelError(ProsipError):
 
 class ReachError(ProsipError):
     """A pose cannot be reached."""
+
+
+def require_positive(
+    settings: object, names: Iterable[str], *, owner: str = "", allow_zero: bool = False
+) -> None:
+    """Raise :class:`ConfigError` for the first attribute of ``settings`` in ``names`` that is
+    not > 0 (>= 0 with ``allow_zero``): ``"<owner><name> is <value>; it must be > 0"``."""
+    for name in names:
+        value = getattr(settings, name)
+        if not (value >= 0 if allow_zero else value > 0):
+            bound = ">= 0" if allow_zero else "> 0"
+            raise ConfigError(f"{owner}{name} is {value!r}; it must be {bound}")

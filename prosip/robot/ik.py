@@ -27,7 +27,7 @@ import numpy as np
 import pinocchio as pin
 from numpy.typing import ArrayLike, NDArray
 
-from prosip.errors import ConfigError, ReachError
+from prosip.errors import ConfigError, ReachError, require_positive
 from prosip.geometry.rotations import quat_from_matrix
 
 __all__ = ["IKConfig", "solve_path", "solve_pose"]
@@ -76,18 +76,16 @@ class IKConfig:
     seed: int = 0
 
     def __post_init__(self) -> None:
-        positive = {
-            "damping": self.damping,
-            "max_iterations": self.max_iterations,
-            "position_tolerance": self.position_tolerance,
-            "rotation_tolerance": self.rotation_tolerance,
-            "posture_tolerance": self.posture_tolerance,
-            "max_step": self.max_step,
-            "max_joint_jump": self.max_joint_jump,
-        }
-        for name, value in positive.items():
-            if not value > 0:
-                raise ConfigError(f"IKConfig.{name} is {value}; it must be > 0")
+        positive = (
+            "damping",
+            "max_iterations",
+            "position_tolerance",
+            "rotation_tolerance",
+            "posture_tolerance",
+            "max_step",
+            "max_joint_jump",
+        )
+        require_positive(self, positive, owner="IKConfig.")
         if not 0 <= self.posture_gain <= 1:
             raise ConfigError(f"IKConfig.posture_gain is {self.posture_gain}; valid is [0, 1]")
         if self.restarts < 0:

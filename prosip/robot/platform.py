@@ -22,7 +22,7 @@ from typing import Literal
 import numpy as np
 from numpy.typing import NDArray
 
-from prosip.errors import ConfigError
+from prosip.errors import ConfigError, require_positive
 
 __all__ = [
     "FLANGE_FRAME",
@@ -278,14 +278,8 @@ class PlatformConfig:
             "plate_mass",
             "sponge_mass",
         )
-        for name in positive:
-            value = getattr(self, name)
-            if not value > 0:
-                raise ConfigError(f"{name} is {value!r}; it must be > 0")
-        for name in ("gantry_damping", "iiwa_damping"):
-            value = getattr(self, name)
-            if not value >= 0:
-                raise ConfigError(f"{name} is {value!r}; it must be >= 0")
+        require_positive(self, positive)
+        require_positive(self, ("gantry_damping", "iiwa_damping"), allow_zero=True)
         if len(self.sponge_size) != 3 or not all(s > 0 for s in self.sponge_size):
             raise ConfigError(
                 f"sponge_size is {self.sponge_size!r}; it must be 3 lengths > 0 (x, y, z) [m]"

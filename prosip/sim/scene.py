@@ -38,7 +38,7 @@ import mujoco
 import numpy as np
 from numpy.typing import NDArray
 
-from prosip.errors import ConfigError
+from prosip.errors import ConfigError, require_positive
 from prosip.geometry.mesh import Mesh
 from prosip.geometry.rotations import transform_points
 from prosip.robot.mjcf import SPONGE_SLIDE, mjcf_from_platform
@@ -122,9 +122,7 @@ class SceneConfig:
             "axis_stiffness",
             "axis_damping",
         )
-        for name in positive:
-            if not getattr(self, name) > 0:
-                raise ConfigError(f"SceneConfig.{name} is {getattr(self, name)!r}; it must be > 0")
+        require_positive(self, positive, owner="SceneConfig.")
         if len(self.contact_solref) != 2 or not all(v > 0 for v in self.contact_solref):
             raise ConfigError(
                 f"SceneConfig.contact_solref is {self.contact_solref!r}; it must be a time "

@@ -27,7 +27,7 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 from scipy.spatial import cKDTree
 
-from prosip.errors import ConfigError
+from prosip.errors import require_positive
 from prosip.geometry.mesh import Mesh
 from prosip.geometry.rotations import transform_points
 from prosip.robot.platform import SPONGE_LINK, Platform
@@ -80,15 +80,9 @@ class ValidationConfig:
     progress_every: int = 250
 
     def __post_init__(self) -> None:
-        for name in ("prism_margin", "band_distance", "contact_radius", "progress_every"):
-            if not getattr(self, name) > 0:
-                raise ConfigError(
-                    f"ValidationConfig.{name} is {getattr(self, name)!r}; it must be > 0"
-                )
-        if not self.clean_tolerance >= 0:
-            raise ConfigError(
-                f"ValidationConfig.clean_tolerance is {self.clean_tolerance!r}; it must be >= 0"
-            )
+        positive = ("prism_margin", "band_distance", "contact_radius", "progress_every")
+        require_positive(self, positive, owner="ValidationConfig.")
+        require_positive(self, ("clean_tolerance",), owner="ValidationConfig.", allow_zero=True)
 
 
 @dataclass(frozen=True)
