@@ -28,6 +28,7 @@ lint: $(STAMP)
 	$(BIN)/ruff check prosip tests benchmarks
 	$(BIN)/ruff format --check prosip tests benchmarks
 	$(BIN)/mypy
+	$(BIN)/lint-imports
 
 dry-run: $(STAMP)
 	PATH="$(BIN):$$PATH" $(BIN)/snakemake -n --cores all

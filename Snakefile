@@ -1,4 +1,4 @@
-# prosip: the ProSIP chain from raw tracking exports to the dataset (see README.md).
+# prosip: the ProSIP chain from raw tracking exports to validated robot trajectories (README).
 from snakemake.utils import min_version, validate
 
 min_version("9.0")
@@ -11,22 +11,24 @@ validate(config, "workflow/schemas/config.schema.yaml")
 
 
 include: "workflow/rules/common.smk"
+include: "workflow/rules/synth.smk"
 include: "workflow/rules/dataset.smk"
 include: "workflow/rules/model.smk"
 include: "workflow/rules/paths.smk"
 include: "workflow/rules/robot.smk"
+include: "workflow/rules/report.smk"
 
 
 rule all:
     input:
-        f"{RESULTS}/dataset/features.parquet",
-        f"{RESULTS}/report/dataset.png",
-        [f"{RESULTS}/models/{m}.npz" for m in MODELS],
-        f"{RESULTS}/report/model_evaluation.csv",
-        [f"{RESULTS}/motions/{o}/{p}.parquet" for o, p in PATHS],
-        f"{RESULTS}/report/validation.csv",
-        [f"{RESULTS}/report/generalization.csv"] if GENERATED else [],
-        [f"{RESULTS}/report/motion_xi.png"] if GENERATED else [],
-        [f"{DATASET}/objects/{o}.ply" for o in OBJECTS] if GENERATED else [],
-        [f"{RESULTS}/dataset/reference_check.json"] if GENERATED else [],
+        RESULTS.features(),
+        RESULTS.report("dataset.png"),
+        [RESULTS.model(m) for m in MODELS],
+        RESULTS.report("model_evaluation.csv"),
+        [RESULTS.motion(o, p) for o, p in PATHS],
+        RESULTS.report("validation.csv"),
+        [RESULTS.report("generalization.csv")] if GENERATED else [],
+        [RESULTS.report("motion_xi.png")] if GENERATED else [],
+        [DATA.mesh(o) for o in OBJECTS] if GENERATED else [],
+        [RESULTS.reference_check] if GENERATED else [],
     default_target: True

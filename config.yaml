@@ -1,12 +1,12 @@
 # prosip workflow configuration (validated against workflow/schemas/config.schema.yaml, which
-# also holds every default). Override on the command line, e.g.
+# documents every setting with its default). Override on the command line, e.g.
 #   snakemake --cores all --config dataset=data/mylab
 dataset: data/demo
 
-# The demo world: when `generate` is true, the first rule builds `dataset` with `prosip synth`
-# (a simulated lab; see README). Set it to false for a dataset of your own.
+# The demo world (a simulated lab; see README): when `dataset` is this folder, the first rule
+# builds it with `prosip synth`. Any other dataset folder is read as it is.
+demo: data/demo
 synth:
-  generate: true
   seed: 7
   trials: [12, 11, 11, 11]
   rate_hz: 240.0

@@ -45,7 +45,7 @@ from prosip.dataset.contact import face_gaps, face_pattern
 from prosip.dataset.projection import ProjectionConfig, contact_frames, contact_points
 from prosip.geometry.curvature import principal_curvatures
 from prosip.geometry.mesh import Mesh, SurfacePoints
-from prosip.synth.objects import SINK_A, SinkSpec, make_sink, sink_profile, sink_surface_point
+from prosip.synth.sink import SINK_A, SinkSpec, make_sink, sink_profile, sink_surface_point
 
 FloatArray = NDArray[np.float64]
 T = TypeVar("T")

@@ -41,14 +41,14 @@ from numpy.typing import NDArray
 from scipy.spatial.transform import Rotation
 from table import print_table
 
-from prosip.dataset.transform import poses_from_table
 from prosip.geometry.mesh import Mesh
-from prosip.robot.ik import IKConfig, solve_path, solve_pose
+from prosip.robot.ik import IKConfig, IKProblem, solve_path, solve_pose
 from prosip.robot.kinematics import pinocchio_model
 from prosip.robot.planning import PATH, PlanConfig, plan_motion
 from prosip.robot.platform import TCP_FRAME, Platform, build_platform
 from prosip.robot.timing import TimingConfig, time_optimal
 from prosip.sim.validation import validate_trajectory
+from prosip.tables.poses import poses_from_table
 
 FloatArray = NDArray[np.float64]
 T = TypeVar("T")
@@ -89,23 +89,25 @@ def stroke(n: int) -> FloatArray:
     return T
 
 
+def _ik_problem(platform: Platform) -> IKProblem:
+    """The IK of the platform's TCP within its joint limits, pulled to its neutral posture."""
+    limits = platform.limits
+    return IKProblem(
+        pinocchio_model(platform),
+        TCP_FRAME,
+        limits.lower,
+        limits.upper,
+        platform.neutral,
+        IKConfig(),
+    )
+
+
 def ik_rows(platform: Platform, T: FloatArray, stride: int, repeats: int) -> list[list[str]]:
     """Warm-started path against cold starts, seconds per point."""
-    model = pinocchio_model(platform)
-    limits, neutral = platform.limits, platform.neutral
-    args = (model, TCP_FRAME)
-    warm, _ = best_of(
-        repeats,
-        lambda: solve_path(*args, T, neutral, limits.lower, limits.upper, neutral, IKConfig()),
-    )
+    problem, neutral = _ik_problem(platform), platform.neutral
+    warm, _ = best_of(repeats, lambda: solve_path(problem, T, neutral))
     cold_poses = T[::stride]
-    cold, _ = best_of(
-        1,
-        lambda: [
-            solve_pose(*args, pose, neutral, limits.lower, limits.upper, neutral, IKConfig())
-            for pose in cold_poses
-        ],
-    )
+    cold, _ = best_of(1, lambda: [solve_pose(problem, pose, neutral) for pose in cold_poses])
     per_warm, per_cold = warm / len(T), cold / len(cold_poses)
     return [
         _row("1 IK", "warm-started path", len(T), warm, per_warm * 1e3, IK_TARGET * 1e3),
@@ -148,21 +150,10 @@ def simulation_row(platform: Platform, dataset: Path, motion: Path) -> list[str]
     points = np.column_stack(
         [np.interp(plan.path_point[on_path], index, contact[:, k]) for k in range(3)]
     )
-    validation = validate_trajectory(
-        platform,
-        mesh,
-        T_robot_object,
-        points,
-        trajectory.t,
-        trajectory.q,
-        trajectory.qd,
-        trajectory.qdd,
-        trajectory.T_robot_tcp,
-    )
-    m = validation.metrics
-    rtf = m["real_time_factor"]
-    return ["3 simulation", label, str(m["steps"]), f"{m['duration_s'] / rtf:.3f}",
-            f"{rtf:.2f}x ({m['step_us']:.0f} us/step, {m['prism_count']} prisms)",
+    m = validate_trajectory(platform, mesh, T_robot_object, trajectory, points).metrics
+    rtf = m.realtime_factor
+    return ["3 simulation", label, str(m.steps), f"{m.duration_s / rtf:.3f}",
+            f"{rtf:.2f}x ({m.step_us:.0f} us/step, {m.prism_count} prisms)",
             f"{REALTIME_TARGET:g}x", f"{rtf / REALTIME_TARGET:.2f} of target"]  # fmt: skip
 
 
@@ -171,9 +162,9 @@ def _scene_input(
 ) -> tuple[Mesh, FloatArray, FloatArray, FloatArray, str]:
     """Mesh in O, T_robot_object, TCP poses in R, contact points in O, and a label."""
     if (dataset / "dataset.yaml").is_file() and motion.is_file():
-        from prosip.io.description import read_description
         from prosip.io.mesh import read_mesh
         from prosip.io.tables import read_table
+        from prosip.project.description import read_description
 
         description = read_description(dataset)
         table, _ = read_table(motion)
@@ -225,9 +216,7 @@ def main() -> None:
     args = parser.parse_args()
     platform = build_platform()
     T = stroke(args.points)
-    model = pinocchio_model(platform)
-    limits, neutral = platform.limits, platform.neutral
-    q = solve_path(model, TCP_FRAME, T, neutral, limits.lower, limits.upper, neutral, IKConfig())
+    q = solve_path(_ik_problem(platform), T, platform.neutral)
     rows = ik_rows(platform, T, args.cold_stride, args.repeats)
     rows += toppra_rows(platform, q, args.repeats)
     rows.append(simulation_row(platform, args.dataset, args.motion))

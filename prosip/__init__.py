@@ -1,10 +1,10 @@
 """ProSIP: Probabilistic Surface Interaction Primitives.
 
 Learning surface-interaction skills (edge cleaning with a sponge) from tracked human
-demonstrations, after the ProSIP paper. The package is layered: ``geometry`` (poses, meshes,
-curvature) < ``dataset`` (Section IV: filtering, transformation, segmentation, projection,
-features) < ``model`` (Section V) < ``robot`` < ``sim`` < ``viz``; ``synth`` builds the demo world,
-``io`` reads and writes every file, ``cli`` ties them to the Snakemake workflow.
+demonstrations, after the ProSIP paper. Each package is a layer and imports only the ones below
+it (``make lint`` checks it): ``errors``, ``settings`` < ``geometry`` < ``tables`` (column schemas)
+< ``io`` (file formats) < ``project`` (the dataset folder) < ``robot`` < ``dataset`` (Section IV),
+``model`` (Section V), ``sim`` < ``synth`` (the demo world), ``viz`` < ``cli``.
 """
 
 from prosip.errors import ProsipError

@@ -6,7 +6,6 @@ valid, so that a user can fix the input without reading the code.
 
 from __future__ import annotations
 
-from collections.abc import Iterable
 from pathlib import Path
 
 __all__ = [
@@ -16,7 +15,9 @@ __all__ = [
     "ModelError",
     "ProsipError",
     "ReachError",
-    "require_positive",
+    "SettingError",
+    "SimulationError",
+    "TimingError",
 ]
 
 
@@ -34,6 +35,17 @@ class ProsipError(Exception):
         self.path = None if path is None else Path(path)
         self.row = row
         super().__init__(self._format())
+
+    def located(self, path: str | Path) -> ProsipError:
+        """This error naming ``path`` as the file it is in, unless it already names one."""
+        if self.path is not None:
+            return self
+        # __new__ and the attributes, not copy.copy: subclasses' __init__ take other arguments
+        located = type(self).__new__(type(self))
+        located.__dict__.update(self.__dict__)
+        located.path = Path(path)
+        located.args = (located._format(),)
+        return located
 
     def _format(self) -> str:
         where = ""
@@ -57,6 +69,23 @@ class ConfigError(ProsipError):
     """A configuration or dataset description is invalid."""
 
 
+class SettingError(ConfigError):
+    """A setting has a wrong type or value, or is unknown.
+
+    Args:
+        key: the setting's name (``cutoff_hz``; ``""`` for the settings as a whole).
+        problem: what is wrong with it and what is valid (``is nan; it must be finite``).
+        owner: where the settings are (``filter``, ``simulation.scene``); the message is
+            ``<owner>.<key> <problem>``.
+    """
+
+    def __init__(self, key: str, problem: str, *, owner: str = ""):
+        self.key = key
+        self.problem = problem
+        self.owner = owner
+        super().__init__(f"{'.'.join(part for part in (owner, key) if part)} {problem}")
+
+
 class ModelError(ProsipError):
     """A model cannot be trained, conditioned or loaded."""
 
@@ -65,13 +94,9 @@ class ReachError(ProsipError):
     """A pose cannot be reached."""
 
 
-def require_positive(
-    settings: object, names: Iterable[str], *, owner: str = "", allow_zero: bool = False
-) -> None:
-    """Raise :class:`ConfigError` for the first attribute of ``settings`` in ``names`` that is
-    not > 0 (>= 0 with ``allow_zero``): ``"<owner><name> is <value>; it must be > 0"``."""
-    for name in names:
-        value = getattr(settings, name)
-        if not (value >= 0 if allow_zero else value > 0):
-            bound = ">= 0" if allow_zero else "> 0"
-            raise ConfigError(f"{owner}{name} is {value!r}; it must be {bound}")
+class TimingError(ProsipError):
+    """No timing of a path exists within the robot's limits."""
+
+
+class SimulationError(ProsipError):
+    """A simulation cannot be run, or its run is not a result (it went unstable)."""

@@ -12,7 +12,7 @@ import pandas as pd
 import pytest
 import yaml
 
-from prosip.dataset.columns import XI_COLUMNS, pose_columns
+from prosip.tables.columns import XI_COLUMNS, pose_columns
 
 ROOT = Path(__file__).resolve().parents[1]
 REQUIRED = [

@@ -7,19 +7,33 @@ demonstrations, so that a path retracing a demonstration gets that demonstration
 
 from __future__ import annotations
 
+from dataclasses import dataclass
+
 import numpy as np
 import pandas as pd
 from numpy.typing import NDArray
 
 from prosip.dataset.features import surface_features
 from prosip.dataset.projection import contact_frames, path_tangents
-from prosip.dataset.transform import table_from_poses
 from prosip.errors import ConfigError
 from prosip.geometry.curvature import Curvature
 from prosip.geometry.mesh import Mesh
 from prosip.geometry.polyline import arc_length, resample
+from prosip.settings import Settings, setting
+from prosip.tables.poses import table_from_poses
 
-__all__ = ["path_table"]
+__all__ = ["PathsConfig", "path_table"]
+
+
+@dataclass(frozen=True)
+class PathsConfig(Settings):
+    """How a new surface path is sampled.
+
+    Attributes:
+        spacing: largest arc length between consecutive points of the path table [m].
+    """
+
+    spacing: float = setting(0.001, low=0, low_open=True)
 
 
 def path_table(

@@ -14,35 +14,20 @@ import numpy as np
 import pandas as pd
 from numpy.typing import NDArray
 
-from prosip.dataset.columns import XI_COLUMNS
-from prosip.dataset.transform import poses_from_table
 from prosip.geometry.curvature import Curvature, curvature_at, normalise_curvature
 from prosip.geometry.mesh import Mesh, SurfacePoints
-from prosip.geometry.rotations import invert_transform, pq_from_transform, transform_from_pq
+from prosip.tables.columns import XI_COLUMNS
+from prosip.tables.poses import poses_from_table
+from prosip.tables.xi import xi_from_transforms
 
 __all__ = [
     "context_angle",
+    "dataset_rows",
     "surface_features",
-    "tool_in_contact",
-    "transform_from_xi",
     "trial_features",
 ]
 
 FloatArray = NDArray[np.float64]
-
-
-def tool_in_contact(T_object_contact: FloatArray, T_object_tool: FloatArray) -> FloatArray:
-    """(n, 6) xi: TCP position [m] and quaternion vector part in C, from (n, 4, 4) poses in O."""
-    d, q = pq_from_transform(invert_transform(T_object_contact) @ T_object_tool)
-    return np.hstack([d, q[:, 1:]])
-
-
-def transform_from_xi(xi: FloatArray) -> FloatArray:
-    """(n, 4, 4) T_contact_tool from xi (n, 6); the quaternion's w is rebuilt as
-    ``sqrt(1 - |q_vec|^2)`` (``|q_vec|`` clipped to 1)."""
-    q_vec = np.asarray(xi, dtype=float)[:, 3:]
-    w = np.sqrt(np.clip(1.0 - np.sum(q_vec**2, axis=1), 0.0, None))
-    return transform_from_pq(np.asarray(xi, dtype=float)[:, :3], np.column_stack([w, q_vec]))
 
 
 def context_angle(tangents: FloatArray, d_max: FloatArray) -> FloatArray:
@@ -79,7 +64,7 @@ def trial_features(projected: pd.DataFrame, mesh: Mesh, curvature: Curvature) ->
         contact frame ``eta_*``.
     """
     T_oc = poses_from_table(projected, "eta")
-    xi = tool_in_contact(T_oc, poses_from_table(projected, "tool"))
+    xi = xi_from_transforms(T_oc, poses_from_table(projected, "tool"))
     surface = SurfacePoints(
         T_oc[:, :3, 3],
         projected["face"].to_numpy(dtype=np.int64),
@@ -97,3 +82,15 @@ def trial_features(projected: pd.DataFrame, mesh: Mesh, curvature: Curvature) ->
         ],
         axis=1,
     )
+
+
+def dataset_rows(features: pd.DataFrame, series: str, trial: str, obj: str) -> pd.DataFrame:
+    """A trial's feature table as rows of the dataset: ``series`` and ``trial`` first, the
+    ``object`` last. A recording with several interaction phases gives one trial per phase,
+    named ``<trial>-<phase>``."""
+    rows = features.copy()
+    several = rows["phase"].nunique() > 1
+    rows.insert(0, "trial", [f"{trial}-{p}" if several else trial for p in rows["phase"]])
+    rows.insert(0, "series", series)
+    rows["object"] = obj
+    return rows

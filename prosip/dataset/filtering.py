@@ -19,9 +19,10 @@ from scipy.interpolate import CubicSpline
 from scipy.signal import butter, sosfiltfilt
 from scipy.spatial.transform import Rotation, Slerp
 
-from prosip.dataset.columns import pose_columns
-from prosip.errors import InputFormatError
+from prosip.errors import InputFormatError, SettingError
 from prosip.geometry.rotations import continuous_quats
+from prosip.settings import Settings, setting
+from prosip.tables.columns import pose_columns
 
 __all__ = ["FilterConfig", "filter_trajectory", "lowpass", "split_at_gaps"]
 
@@ -30,7 +31,7 @@ QUAT = ["qw", "qx", "qy", "qz"]
 
 
 @dataclass(frozen=True)
-class FilterConfig:
+class FilterConfig(Settings):
     """Settings of the filtering stage.
 
     Attributes:
@@ -41,11 +42,19 @@ class FilterConfig:
         min_part_s: parts shorter than this [s] are dropped.
     """
 
-    max_gap_s: float = 0.1
-    cutoff_hz: float = 12.0
-    order: int = 3
-    target_rate_hz: float = 200.0
-    min_part_s: float = 0.5
+    max_gap_s: float = setting(0.1, low=0)
+    cutoff_hz: float = setting(12.0, low=0, low_open=True)
+    order: int = setting(3, low=1)
+    target_rate_hz: float = setting(200.0, low=0, low_open=True)
+    min_part_s: float = setting(0.5, low=0)
+
+    def check(self) -> None:
+        if self.cutoff_hz >= self.target_rate_hz / 2:
+            raise SettingError(
+                "cutoff_hz",
+                f"is {self.cutoff_hz} Hz; it must lie below half the target rate "
+                f"({self.target_rate_hz / 2} Hz) for the downsampling not to alias",
+            )
 
 
 def split_at_gaps(valid: NDArray[np.bool_], rate_hz: float, max_gap_s: float) -> list[slice]:
@@ -132,13 +141,8 @@ def filter_trajectory(raw: pd.DataFrame, rate_hz: float, config: FilterConfig) -
         ``px..qz``; quaternions unit and sign-continuous within each part.
 
     Raises:
-        InputFormatError: the settings are inconsistent or no part is long enough.
+        InputFormatError: the target rate exceeds the recording's, or no part is long enough.
     """
-    if config.cutoff_hz >= config.target_rate_hz / 2:
-        raise InputFormatError(
-            f"cut-off {config.cutoff_hz} Hz must lie below half the target rate "
-            f"({config.target_rate_hz / 2} Hz) for the downsampling not to alias"
-        )
     if config.target_rate_hz > rate_hz + 1e-9:
         raise InputFormatError(
             f"target rate {config.target_rate_hz} Hz exceeds the recording's {rate_hz} Hz"

@@ -18,13 +18,14 @@ import numpy as np
 import pandas as pd
 from numpy.typing import NDArray
 
-from prosip.dataset.columns import pose_columns
 from prosip.dataset.contact import FaceGaps, FacePattern, face_gaps, face_pattern
 from prosip.dataset.filtering import lowpass
-from prosip.dataset.transform import poses_from_table, table_from_poses
 from prosip.errors import InputFormatError
 from prosip.geometry.mesh import Mesh, SurfacePoints
 from prosip.geometry.polyline import arc_length
+from prosip.settings import Settings, setting
+from prosip.tables.columns import pose_columns
+from prosip.tables.poses import poses_from_table, table_from_poses
 
 __all__ = [
     "ProjectionConfig",
@@ -38,7 +39,7 @@ FloatArray = NDArray[np.float64]
 
 
 @dataclass(frozen=True)
-class ProjectionConfig:
+class ProjectionConfig(Settings):
     """Settings of the projection stage.
 
     Attributes:
@@ -48,11 +49,11 @@ class ProjectionConfig:
         tangent_window: arc length over which the path tangent is taken [m].
     """
 
-    radius: float = 0.02
-    spacing: float = 0.0015
-    band: float = 0.001
-    smoothing_hz: float = 4.0
-    tangent_window: float = 0.006
+    radius: float = setting(0.02, low=0, low_open=True)
+    spacing: float = setting(0.0015, low=0, low_open=True)
+    band: float = setting(0.001, low=0, low_open=True)
+    smoothing_hz: float = setting(4.0, low=0, low_open=True)
+    tangent_window: float = setting(0.006, low=0, low_open=True)
 
 
 def contact_points(

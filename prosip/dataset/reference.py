@@ -14,8 +14,8 @@ import numpy as np
 import pandas as pd
 from numpy.typing import NDArray
 
-from prosip.dataset.columns import XI_COLUMNS
 from prosip.geometry.rotations import angle_between_quats
+from prosip.tables.columns import XI_COLUMNS
 
 __all__ = [
     "compare_with_reference",

@@ -15,15 +15,16 @@ import pandas as pd
 from numpy.typing import NDArray
 
 from prosip.dataset.contact import face_gaps, face_pattern
-from prosip.dataset.transform import poses_from_table
-from prosip.errors import InputFormatError
+from prosip.errors import InputFormatError, SettingError
 from prosip.geometry.mesh import Mesh
+from prosip.settings import Settings, setting
+from prosip.tables.poses import poses_from_table
 
 __all__ = ["SegmentationConfig", "hysteresis", "label_phases", "segment"]
 
 
 @dataclass(frozen=True)
-class SegmentationConfig:
+class SegmentationConfig(Settings):
     """Settings of the segmentation stage.
 
     Attributes:
@@ -36,9 +37,15 @@ class SegmentationConfig:
 
     enter: float = -0.0001
     leave: float = 0.0001
-    min_phase_s: float = 0.2
-    radius: float = 0.02
-    spacing: float = 0.002
+    min_phase_s: float = setting(0.2, low=0)
+    radius: float = setting(0.02, low=0, low_open=True)
+    spacing: float = setting(0.002, low=0, low_open=True)
+
+    def check(self) -> None:
+        if not self.enter < self.leave:
+            raise SettingError(
+                "enter", f"is {self.enter} m; it must lie below leave ({self.leave} m)"
+            )
 
 
 def hysteresis(distance: NDArray[np.float64], enter: float, leave: float) -> NDArray[np.bool_]:

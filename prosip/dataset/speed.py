@@ -7,9 +7,9 @@ import numpy as np
 import pandas as pd
 from numpy.typing import NDArray
 
-from prosip.errors import InputFormatError
+from prosip.errors import ConfigError, InputFormatError
 
-__all__ = ["process_speed"]
+__all__ = ["process_speed", "tcp_speed_limit"]
 
 _CONTACT = ["eta_px", "eta_py", "eta_pz"]
 _PHASE = ["series", "trial", "part", "phase"]
@@ -44,3 +44,20 @@ def _phase_speeds(phase: pd.DataFrame) -> NDArray[np.float64]:
     step = np.linalg.norm(np.diff(phase[_CONTACT].to_numpy(), axis=0), axis=1)
     dt = np.diff(phase["t"].to_numpy())
     return step[dt > 0] / dt[dt > 0]
+
+
+def tcp_speed_limit(configured: float | None, features: pd.DataFrame | None) -> float:
+    """The robot's TCP speed limit [m/s]: the configured one, else the demonstrations' median
+    speed (:func:`process_speed` of ``features``).
+
+    Raises:
+        ConfigError: neither is given.
+    """
+    if configured is not None:
+        return configured
+    if features is None:
+        raise ConfigError(
+            "no TCP speed limit: set robot.tcp_speed, or give the dataset's features to take "
+            "the demonstrations' median speed"
+        )
+    return process_speed(features)

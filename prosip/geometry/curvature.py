@@ -17,10 +17,12 @@ from numpy.typing import NDArray
 
 from prosip.errors import MeshError
 from prosip.geometry.mesh import Mesh, SurfacePoints
+from prosip.settings import Settings, setting
 
 __all__ = [
     "Curvature",
     "CurvatureAt",
+    "SurfaceConfig",
     "curvature_at",
     "normalise_curvature",
     "principal_curvatures",
@@ -77,19 +79,30 @@ class CurvatureAt:
     d_max: FloatArray
 
 
-def principal_curvatures(mesh: Mesh, radius: int = 5, quantile: float = 0.0) -> Curvature:
-    """Principal curvatures at every vertex.
+@dataclass(frozen=True)
+class SurfaceConfig(Settings):
+    """How an object's curvature is estimated and normalised.
 
-    Args:
-        mesh: an outward-oriented mesh.
-        radius: fitting neighbourhood in rings of average edge length (libigl's parameter).
-        quantile: of the normalisation range, see :class:`Curvature`.
+    Attributes:
+        radius: libigl's fitting neighbourhood, in rings of average edge length.
+        bounds_quantile: of the normalisation range, see :class:`Curvature` (0: min/max).
     """
-    d_max, d_min, k_max, k_min, _ = igl.principal_curvature(mesh.vertices, mesh.faces, radius)
+
+    radius: int = setting(5, low=1)
+    bounds_quantile: float = setting(0.0, low=0, high=0.5, high_open=True)
+
+
+def principal_curvatures(mesh: Mesh, config: SurfaceConfig | None = None) -> Curvature:
+    """Principal curvatures at every vertex of an outward-oriented mesh (default settings if
+    ``config`` is None)."""
+    config = config or SurfaceConfig()
+    d_max, d_min, k_max, k_min, _ = igl.principal_curvature(
+        mesh.vertices, mesh.faces, config.radius
+    )
     k_max, k_min, d_max, d_min = (
         np.asarray(x, dtype=np.float64) for x in (k_max, k_min, d_max, d_min)
     )
-    return Curvature(k_max, k_min, d_max, d_min, quantile=quantile)
+    return Curvature(k_max, k_min, d_max, d_min, quantile=config.bounds_quantile)
 
 
 def curvature_at(mesh: Mesh, curvature: Curvature, surface: SurfacePoints) -> CurvatureAt:

@@ -1,1 +1,3 @@
-"""Reading and writing every file of prosip: tracking exports, tables, meshes, models."""
+"""File formats, and nothing else: Parquet tables with their metadata, meshes, YAML checked
+against a schema, JSON, array records with a checksummed sidecar, curvature files, tracking
+exports (one module per format), and atomic writes. No module here knows a stage."""

@@ -1,14 +1,12 @@
 """Reading and writing triangle meshes (.ply, .obj, .stl).
 
-Vertex and face ids of a PLY file are kept exactly as written, both ways: paths are transferred
-between a sink and its distorted copy by id. OBJ and STL files split vertices (per texture
-coordinate or normal, or per triangle in STL), so their duplicate vertices are merged and the
-faces that collapse to zero area are dropped; their ids are therefore the reader's own.
+Vertices and faces are returned as the file holds them, ids included (paths are transferred
+between a sink and its distorted copy by id). OBJ and STL files split vertices (per texture
+coordinate or normal, or per triangle in STL): :func:`prosip.geometry.weld.weld` joins them.
 """
 
 from __future__ import annotations
 
-import logging
 from pathlib import Path
 
 import numpy as np
@@ -26,20 +24,11 @@ IntArray = NDArray[np.int64]
 MESH_SUFFIXES: tuple[str, ...] = (".ply", ".obj", ".stl")
 """File name suffixes (lower case) that :func:`read_mesh` and :func:`write_mesh` accept."""
 
-# Vertices equal after rounding to this many decimals (in file units) are one vertex: OBJ and
-# STL duplicates are bitwise copies, so a fine rounding joins them without touching detail.
-_MERGE_DIGITS = 9
-# Faces with twice their area below this fraction of the squared diagonal count as zero-area.
-_ZERO_AREA = 1e-14
-
-_log = logging.getLogger(__name__)
-
 
 def read_mesh(path: str | Path) -> tuple[FloatArray, IntArray]:
-    """Read a triangle mesh; multi-part files (OBJ scenes) become one mesh.
+    """Read a triangle mesh as written; multi-part files (OBJ scenes) become one mesh.
 
-    Polygons are triangulated. PLY ids are kept as written; OBJ and STL vertices are merged
-    and zero-area faces dropped (logged as a warning).
+    Polygons are triangulated.
 
     Args:
         path: a .ply, .obj or .stl file.
@@ -64,8 +53,6 @@ def read_mesh(path: str | Path) -> tuple[FloatArray, IntArray]:
     vertices = np.asarray(loaded.vertices, dtype=np.float64)
     faces = np.asarray(loaded.faces, dtype=np.int64)
     _check_mesh(vertices, faces, path)
-    if suffix != ".ply":
-        vertices, faces = _welded(trimesh.Trimesh(vertices, faces, process=False), path)
     return vertices, faces
 
 
@@ -159,21 +146,3 @@ def _check_mesh(vertices: FloatArray, faces: IntArray, path: Path) -> None:
             f"0..{len(vertices) - 1}",
             path=path,
         )
-
-
-def _welded(mesh: trimesh.Trimesh, path: Path) -> tuple[FloatArray, IntArray]:
-    """Merge duplicate vertices, then drop zero-area faces and the vertices left unused."""
-    mesh.merge_vertices(merge_tex=True, merge_norm=True, digits_vertex=_MERGE_DIGITS)
-    diagonal = float(np.linalg.norm(mesh.extents))
-    triangles = mesh.vertices[mesh.faces]
-    doubled_area = np.linalg.norm(
-        np.cross(triangles[:, 1] - triangles[:, 0], triangles[:, 2] - triangles[:, 0]), axis=1
-    )
-    keep = doubled_area > _ZERO_AREA * diagonal**2
-    if not keep.all():
-        _log.warning("%s: removed %d zero-area faces", path, int((~keep).sum()))
-        mesh.update_faces(keep)
-        mesh.remove_unreferenced_vertices()
-    if len(mesh.faces) == 0:
-        raise MeshError("the mesh has no faces of non-zero area", path=path)
-    return np.asarray(mesh.vertices, dtype=np.float64), np.asarray(mesh.faces, dtype=np.int64)

@@ -1,4 +1,4 @@
-"""YAML input files checked against the package's JSON schemas."""
+"""YAML files checked against JSON schemas shipped with the package."""
 
 from __future__ import annotations
 
@@ -12,29 +12,31 @@ import yaml
 
 from prosip.errors import ConfigError
 
-__all__ = ["read_yaml", "schema", "validate"]
+__all__ = ["package_schema", "read_yaml", "validate"]
+
+Message = Callable[[jsonschema.ValidationError], str]
 
 
-def schema(name: str) -> dict[str, Any]:
-    """The schema ``prosip/io/schemas/<name>.schema.yaml``."""
-    text = resources.files("prosip.io").joinpath(f"schemas/{name}.schema.yaml").read_text()
+def package_schema(package: str, name: str) -> dict[str, Any]:
+    """The schema ``<package>/schemas/<name>.schema.yaml``."""
+    text = resources.files(package).joinpath(f"schemas/{name}.schema.yaml").read_text()
     loaded: dict[str, Any] = yaml.safe_load(text)
     return loaded
 
 
 def validate(
     raw: Any,
-    name: str,
+    schema: dict[str, Any],
     path: Path | None,
-    message: Callable[[jsonschema.ValidationError], str] = lambda err: err.message,
+    message: Message = lambda err: err.message,
 ) -> None:
-    """Check ``raw`` against schema ``name``.
+    """Check ``raw`` against ``schema``.
 
     Raises:
         ConfigError: a violation, with its location in the file and ``message(err)``.
     """
     try:
-        jsonschema.validate(raw, schema(name))
+        jsonschema.validate(raw, schema)
     except jsonschema.ValidationError as err:
         where = "/".join(map(str, err.absolute_path)) or "top level"
         raise ConfigError(f"at {where}: {message(err)}", path=path) from err
@@ -43,10 +45,10 @@ def validate(
 def read_yaml(
     path: Path,
     what: str,
-    name: str,
-    message: Callable[[jsonschema.ValidationError], str] = lambda err: err.message,
+    schema: dict[str, Any],
+    message: Message = lambda err: err.message,
 ) -> Any:
-    """Read a YAML file and check it against schema ``name`` (see :func:`validate`).
+    """Read a YAML file and check it against ``schema`` (see :func:`validate`).
 
     Raises:
         ConfigError: the file is missing (``what`` says what it is), not YAML, or invalid.
@@ -57,5 +59,5 @@ def read_yaml(
         raise ConfigError(f"{what} not found", path=path) from err
     except yaml.YAMLError as err:
         raise ConfigError(f"invalid YAML: {err}", path=path) from err
-    validate(raw, name, path, message)
+    validate(raw, schema, path, message)
     return raw

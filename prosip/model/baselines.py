@@ -22,10 +22,11 @@ import pandas as pd
 from numpy.typing import NDArray
 from scipy.special import softmax
 
-from prosip.errors import ConfigError, ModelError
+from prosip.errors import ModelError
 from prosip.model.config import FeatureKind, ModelConfig
 from prosip.model.data import CONTEXT_COLUMNS, N_XI, path_features, path_observation, training_data
 from prosip.model.prosip import ProSIPModel, train
+from prosip.settings import Settings, setting
 
 __all__ = [
     "KernelConfig",
@@ -34,6 +35,7 @@ __all__ = [
     "fit_kernel_regression",
     "fit_promp",
     "predict_kernel_regression",
+    "promp_config",
 ]
 
 FloatArray = NDArray[np.float64]
@@ -42,7 +44,7 @@ _PAIRS = np.triu_indices(N_XI)
 
 
 @dataclass(frozen=True)
-class KernelConfig:
+class KernelConfig(Settings):
     """Settings of the kernel-regression baseline.
 
     Attributes:
@@ -51,17 +53,9 @@ class KernelConfig:
         max_kernel_elements: kernel values evaluated at once (8 bytes each); bounds memory.
     """
 
-    bandwidth: float = 0.3
-    noise: float = 1e-8
-    max_kernel_elements: int = 2**23
-
-    def __post_init__(self) -> None:
-        if not self.bandwidth > 0 or not self.noise >= 0 or self.max_kernel_elements < 1:
-            raise ConfigError(
-                f"kernel settings bandwidth={self.bandwidth}, noise={self.noise}, "
-                f"max_kernel_elements={self.max_kernel_elements}; need bandwidth > 0, "
-                "noise >= 0, max_kernel_elements >= 1"
-            )
+    bandwidth: float = setting(0.3, low=0, low_open=True)
+    noise: float = setting(1e-8, low=0)
+    max_kernel_elements: int = setting(2**23, low=1)
 
 
 @dataclass(frozen=True)
@@ -98,13 +92,18 @@ class Prediction:
     cov: FloatArray
 
 
+def promp_config(config: ModelConfig | None = None) -> ModelConfig:
+    """The settings of the time-indexed ProMP: ProSIP's, with the phase as the only feature."""
+    return dataclasses.replace(config or ModelConfig(), features="phase")
+
+
 def fit_promp(frame: pd.DataFrame, config: ModelConfig | None = None) -> ProSIPModel:
     """The time-indexed ProMP: ProSIP's sub-models with the phase as the only feature.
 
     Predict with :func:`prosip.model.aggregation.generate`; on a path the phase is its arc
     length ``s``.
     """
-    return train(frame, dataclasses.replace(config or ModelConfig(), features="phase"))
+    return train(frame, promp_config(config))
 
 
 def fit_kernel_regression(

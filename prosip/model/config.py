@@ -2,11 +2,11 @@
 
 from __future__ import annotations
 
-import dataclasses
-from dataclasses import dataclass, field
-from typing import Any, Literal, get_args
+from dataclasses import dataclass
+from typing import Literal, get_args
 
-from prosip.errors import ConfigError
+from prosip.errors import SettingError
+from prosip.settings import Settings, setting
 
 __all__ = ["FEATURE_KINDS", "N_Y", "FeatureKind", "ModelConfig"]
 
@@ -18,7 +18,7 @@ N_Y = 7
 
 
 @dataclass(frozen=True)
-class ModelConfig:
+class ModelConfig(Settings):
     """How the N+1 sub-models are built, trained and conditioned.
 
     Attributes:
@@ -40,48 +40,15 @@ class ModelConfig:
     """
 
     features: FeatureKind = "mean"
-    n_basis: int = 8
-    width_scale: float = 0.5
-    k0: float = 1.0
-    mle_max_iter: int = 300
-    map_max_iter: int = 100
-    tol: float = 1e-6
-    eps_p: tuple[float, ...] = field(default=(0.0,) * N_Y)
-    jitter: float = 1e-10
+    n_basis: int = setting(8, low=1)
+    width_scale: float = setting(0.5, low=0, low_open=True)
+    k0: float = setting(1.0, low=0, low_open=True)
+    mle_max_iter: int = setting(300, low=1)
+    map_max_iter: int = setting(100, low=0)
+    tol: float = setting(1e-6, low=0)
+    eps_p: tuple[float, ...] = setting((0.0,) * N_Y, low=0)
+    jitter: float = setting(1e-10, low=0)
 
-    def __post_init__(self) -> None:
-        if self.features not in FEATURE_KINDS:
-            raise ConfigError(f"features is {self.features!r}; valid: {', '.join(FEATURE_KINDS)}")
-        if self.n_basis < 1:
-            raise ConfigError(f"n_basis is {self.n_basis}; it must be >= 1")
-        if not self.width_scale > 0:
-            raise ConfigError(f"width_scale is {self.width_scale}; it must be > 0")
-        if not self.k0 > 0:
-            raise ConfigError(f"k0 is {self.k0}; the MAP phase needs k0 > 0")
-        if self.mle_max_iter < 1 or self.map_max_iter < 0:
-            raise ConfigError(
-                f"mle_max_iter={self.mle_max_iter}, map_max_iter={self.map_max_iter}; "
-                "need mle_max_iter >= 1 and map_max_iter >= 0"
-            )
-        if not self.tol >= 0 or not self.jitter >= 0:
-            raise ConfigError(f"tol={self.tol}, jitter={self.jitter}; both must be >= 0")
+    def check(self) -> None:
         if len(self.eps_p) != N_Y:
-            raise ConfigError(f"eps_p has {len(self.eps_p)} entries; it needs one per y: {N_Y}")
-
-    def to_dict(self) -> dict[str, Any]:
-        """The settings as plain JSON-able values."""
-        values = dataclasses.asdict(self)
-        values["eps_p"] = list(self.eps_p)
-        return values
-
-    @classmethod
-    def from_dict(cls, values: dict[str, Any]) -> ModelConfig:
-        """Settings from :meth:`to_dict` output; unknown keys are an error, missing ones default."""
-        known = {f.name for f in dataclasses.fields(cls)}
-        unknown = sorted(set(values) - known)
-        if unknown:
-            raise ConfigError(f"unknown model settings {unknown}; valid: {sorted(known)}")
-        values = dict(values)
-        if "eps_p" in values:
-            values["eps_p"] = tuple(float(v) for v in values["eps_p"])
-        return cls(**values)
+            raise SettingError("eps_p", f"has {len(self.eps_p)} entries; it needs one per y: {N_Y}")

@@ -15,9 +15,9 @@ import numpy as np
 import pandas as pd
 from numpy.typing import NDArray
 
-from prosip.dataset.columns import XI_COLUMNS
 from prosip.errors import ModelError
 from prosip.model.config import FeatureKind
+from prosip.tables.columns import XI_COLUMNS
 
 __all__ = [
     "CONTEXT_COLUMNS",

@@ -10,12 +10,14 @@ and context only, as on a new path. Scores per held-out trial:
 
 from __future__ import annotations
 
+from dataclasses import dataclass
+
 import numpy as np
 import pandas as pd
 from numpy.typing import NDArray
 from tqdm import tqdm
 
-from prosip.errors import ConfigError, ModelError
+from prosip.errors import ModelError
 from prosip.model.aggregation import generate
 from prosip.model.baselines import (
     KernelConfig,
@@ -27,8 +29,9 @@ from prosip.model.config import ModelConfig
 from prosip.model.data import XI_COLUMNS
 from prosip.model.linalg import gaussian_logpdf
 from prosip.model.prosip import train
+from prosip.settings import Settings, setting
 
-__all__ = ["METHODS", "leave_one_trial_out", "per_series", "score"]
+__all__ = ["METHODS", "EvaluationConfig", "leave_one_trial_out", "per_series", "score"]
 
 FloatArray = NDArray[np.float64]
 
@@ -36,12 +39,25 @@ METHODS: tuple[str, ...] = ("prosip", "promp_time", "kernel_regression")
 _RMSE = ["rmse_xi", "rmse_d", "rmse_q"]
 
 
+@dataclass(frozen=True)
+class EvaluationConfig(Settings):
+    """Settings of the leave-one-trial-out comparison.
+
+    Attributes:
+        point_stride: score every ``point_stride``-th point of the held-out trial; the models
+            still train on all points. Kernel regression costs O(n) per scored point.
+        kernel: the kernel-regression baseline.
+    """
+
+    point_stride: int = setting(10, low=1)
+    kernel: KernelConfig = setting(factory=KernelConfig)
+
+
 def leave_one_trial_out(
     frame: pd.DataFrame,
     config: ModelConfig | None = None,
-    kernel: KernelConfig | None = None,
+    evaluation: EvaluationConfig | None = None,
     *,
-    point_stride: int = 1,
     progress: bool = False,
 ) -> pd.DataFrame:
     """Hold out every trial in turn and score the three methods on it.
@@ -49,9 +65,7 @@ def leave_one_trial_out(
     Args:
         frame: the feature table (see :mod:`prosip.model.data`).
         config: ProSIP settings (the ProMP uses them with the phase feature).
-        kernel: kernel-regression settings.
-        point_stride: score every ``point_stride``-th point of the held-out trial; the models
-            still train on all points. Kernel regression costs O(n) per scored point.
+        evaluation: the point stride and the kernel-regression settings.
         progress: show a progress bar over the held-out trials (on stderr).
 
     Returns:
@@ -59,24 +73,22 @@ def leave_one_trial_out(
         rmse_xi, rmse_d, rmse_q.
 
     Raises:
-        ConfigError: point_stride < 1.
         ModelError: a series has fewer than 3 trials (2 must remain to train on), or the
             table is bad.
     """
-    if point_stride < 1:
-        raise ConfigError(f"point_stride is {point_stride}; it must be >= 1")
     config = config or ModelConfig()
+    evaluation = evaluation or EvaluationConfig()
     trials = frame[["series", "trial"]].astype(str).drop_duplicates()
     _require_three_trials(trials)
     rows = []
     held_out = tqdm(trials.itertuples(index=False), total=len(trials), disable=not progress)
     for series, trial in held_out:
         held = (frame["series"].astype(str) == series) & (frame["trial"].astype(str) == trial)
-        rest, test = frame[~held], frame[held].iloc[::point_stride]
+        rest, test = frame[~held], frame[held].iloc[:: evaluation.point_stride]
         truth = test[list(XI_COLUMNS)].to_numpy(dtype=float)
         prosip = generate(train(rest, config), test, observation_noise=True)
         promp = generate(fit_promp(rest, config), test, observation_noise=True)
-        kernel_model = fit_kernel_regression(rest, config.features, kernel)
+        kernel_model = fit_kernel_regression(rest, config.features, evaluation.kernel)
         regression = predict_kernel_regression(kernel_model, test)
         predictions = [
             (prosip.xi, prosip.cov),

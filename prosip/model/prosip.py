@@ -7,13 +7,21 @@ from dataclasses import dataclass
 import numpy as np
 import pandas as pd
 
-from prosip.errors import ModelError
+from prosip.errors import ConfigError, ModelError
 from prosip.model.basis import RBFBasis, fit_basis
 from prosip.model.config import N_Y, ModelConfig
 from prosip.model.data import TrainingData, training_data
 from prosip.model.em import FitHistory, Params, fit, trial_stats
 
-__all__ = ["ALL_SERIES", "ProSIPModel", "SubModel", "TrainingSummary", "train", "train_submodel"]
+__all__ = [
+    "ALL_SERIES",
+    "ProSIPModel",
+    "SubModel",
+    "TrainingSummary",
+    "submodel_data",
+    "train",
+    "train_submodel",
+]
 
 ALL_SERIES = "all"
 """Name of the combined sub-model k = 0, trained on every trial."""
@@ -109,6 +117,24 @@ def train(frame: pd.DataFrame, config: ModelConfig | None = None) -> ProSIPModel
         train_submodel(data.select(k), k + 1, name, config) for k, name in enumerate(data.series)
     ]
     return ProSIPModel(submodels=(combined, *per_series))
+
+
+def submodel_data(data: TrainingData, series: str) -> tuple[int, TrainingData]:
+    """The index k and the training data of the sub-model of ``series`` (:data:`ALL_SERIES`
+    for the combined model k = 0).
+
+    Raises:
+        ConfigError: the data has no such series; the message lists the known ones.
+    """
+    if series == ALL_SERIES:
+        return 0, data
+    if series not in data.series:
+        raise ConfigError(
+            f"series {series!r} is not in the table (has {', '.join(data.series)}; "
+            f"or {ALL_SERIES!r} for the combined model)"
+        )
+    k = data.series.index(series)
+    return k + 1, data.select(k)
 
 
 def train_submodel(data: TrainingData, index: int, name: str, config: ModelConfig) -> SubModel:

@@ -14,6 +14,10 @@ Joint limits are hard. A joint sitting at a limit whose step would leave ``[lowe
 locked for that step (its Jacobian column taken out), and every iterate is clipped into the
 limits, so no returned joint value is outside them. A pose that is not reached to the
 tolerances, or a path whose solution jumps between neighbouring points, is a ReachError.
+
+An :class:`IKProblem` holds what stays fixed across poses (the model, its TCP frame, the joint
+limits, the posture and the settings), checked once; :func:`solve_pose` and :func:`solve_path`
+take it with the targets and the start.
 """
 
 from __future__ import annotations
@@ -21,16 +25,17 @@ from __future__ import annotations
 import itertools
 import math
 from collections.abc import Callable
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 import numpy as np
 import pinocchio as pin
 from numpy.typing import ArrayLike, NDArray
 
-from prosip.errors import ConfigError, ReachError, require_positive
+from prosip.errors import ConfigError, ReachError
 from prosip.geometry.rotations import quat_from_matrix
+from prosip.settings import Settings, setting
 
-__all__ = ["IKConfig", "solve_path", "solve_pose"]
+__all__ = ["IKConfig", "IKProblem", "solve_path", "solve_pose"]
 
 FloatArray = NDArray[np.float64]
 
@@ -41,7 +46,7 @@ _DAMPING_FLOOR = 1e-12
 
 
 @dataclass(frozen=True)
-class IKConfig:
+class IKConfig(Settings):
     """Settings of the IK solver.
 
     Attributes:
@@ -64,90 +69,91 @@ class IKConfig:
         seed: seed of the random restarts.
     """
 
-    damping: float = 0.5
-    max_iterations: int = 200
-    position_tolerance: float = 1e-7
-    rotation_tolerance: float = 1e-6
-    posture_gain: float = 0.5
-    posture_tolerance: float = 1e-4
-    max_step: float = 0.2
-    max_joint_jump: float = 0.05
-    restarts: int = 20
+    damping: float = setting(0.5, low=0, low_open=True)
+    max_iterations: int = setting(200, low=1)
+    position_tolerance: float = setting(1e-7, low=0, low_open=True)
+    rotation_tolerance: float = setting(1e-6, low=0, low_open=True)
+    posture_gain: float = setting(0.5, low=0, high=1)
+    posture_tolerance: float = setting(1e-4, low=0, low_open=True)
+    max_step: float = setting(0.2, low=0, low_open=True)
+    max_joint_jump: float = setting(0.05, low=0, low_open=True)
+    restarts: int = setting(20, low=0)
     seed: int = 0
 
-    def __post_init__(self) -> None:
-        positive = (
-            "damping",
-            "max_iterations",
-            "position_tolerance",
-            "rotation_tolerance",
-            "posture_tolerance",
-            "max_step",
-            "max_joint_jump",
-        )
-        require_positive(self, positive, owner="IKConfig.")
-        if not 0 <= self.posture_gain <= 1:
-            raise ConfigError(f"IKConfig.posture_gain is {self.posture_gain}; valid is [0, 1]")
-        if self.restarts < 0:
-            raise ConfigError(f"IKConfig.restarts is {self.restarts}; it must be >= 0")
 
-
-@dataclass(frozen=True)
-class _Chain:
-    """A model with its frame, limits and posture, checked once for a whole path."""
-
-    model: pin.Model
-    data: pin.Data
-    frame_id: int
-    lower: FloatArray
-    upper: FloatArray
-    posture: FloatArray
-    config: IKConfig
-
-
-def solve_pose(
-    model: pin.Model,
-    frame: str,
-    T_robot_tcp: ArrayLike,
-    q_start: ArrayLike,
-    lower: ArrayLike,
-    upper: ArrayLike,
-    q_posture: ArrayLike,
-    config: IKConfig,
-) -> FloatArray:
-    """Joint values that put ``frame`` at one pose, from ``q_start`` (with restarts if needed).
+@dataclass(frozen=True, eq=False)
+class IKProblem:
+    """The IK of one robot's TCP: model, frame, joint limits, posture and settings, checked once.
 
     Args:
         model: a Pinocchio model of 1-DoF joints (revolute, prismatic), dof = model.nq.
-        frame: name of the TCP frame in ``model``.
-        T_robot_tcp: (4, 4) target pose of the TCP in the model's base frame R [m].
-        q_start: (dof,) first guess [rad, m]; clipped into the limits.
+        tcp_frame: name of the TCP frame in ``model``.
         lower, upper: (dof,) joint limits [rad, m].
         q_posture: (dof,) posture the null space is pulled towards [rad, m].
         config: solver settings.
+
+    Attributes:
+        model, tcp_frame, config: as given.
+        lower, upper, q_posture: (dof,) as given, as float arrays [rad, m].
+        data: scratch data of ``model``, overwritten by every solve.
+        frame_id: the TCP frame's index in ``model.frames``.
+
+    Raises:
+        ConfigError: the model has a joint that is not 1-DoF, the frame is unknown, or an
+            array has the wrong shape or values.
+    """
+
+    model: pin.Model
+    tcp_frame: str
+    lower: FloatArray
+    upper: FloatArray
+    q_posture: FloatArray
+    config: IKConfig = IKConfig()
+    data: pin.Data = field(init=False, repr=False)
+    frame_id: int = field(init=False)
+
+    def __post_init__(self) -> None:
+        _check_model(self.model, self.tcp_frame)
+        lower, upper = _joint_limits(self.model, self.lower, self.upper)
+        # copies: the problem owns its arrays, whatever the caller does with them later
+        posture = _vector(self.q_posture, self.model.nq, "q_posture").copy()
+        # frozen: the checked values replace the given ones once, here
+        for name, value in (
+            ("lower", lower),
+            ("upper", upper),
+            ("q_posture", posture),
+            ("data", self.model.createData()),
+            ("frame_id", self.model.getFrameId(self.tcp_frame)),
+        ):
+            object.__setattr__(self, name, value)
+
+
+def solve_pose(problem: IKProblem, T_robot_tcp: ArrayLike, q_start: ArrayLike) -> FloatArray:
+    """Joint values that put the TCP at one pose, from ``q_start`` (with restarts if needed).
+
+    Args:
+        problem: the robot, its TCP frame, limits, posture and solver settings.
+        T_robot_tcp: (4, 4) target pose of the TCP in the model's base frame R [m].
+        q_start: (dof,) first guess [rad, m]; clipped into the limits.
 
     Returns:
         (dof,) joint values within ``[lower, upper]`` that reach the pose to the tolerances.
 
     Raises:
         ReachError: no start reaches the pose within the limits.
-        ConfigError: the frame is unknown or an array has the wrong shape or values.
+        ConfigError: an array has the wrong shape or values.
     """
-    chain = _chain(model, frame, lower, upper, q_posture, config)
     T = _poses(T_robot_tcp, 2)
+    config = problem.config
     rng = np.random.default_rng(config.seed)
-    return _solve(chain, T, _vector(q_start, model.nq, "q_start"), rng, config.restarts, "the pose")
+    q = _vector(q_start, problem.model.nq, "q_start")
+    return _solve(problem, T, q, rng, config.restarts, "the pose")
 
 
 def solve_path(
-    model: pin.Model,
-    frame: str,
+    problem: IKProblem,
     T_robot_tcp: ArrayLike,
     q_start: ArrayLike,
-    lower: ArrayLike,
-    upper: ArrayLike,
-    q_posture: ArrayLike,
-    config: IKConfig,
     progress: Callable[[int], None] | None = None,
 ) -> FloatArray:
     """Joint values along a path of TCP poses, each warm-started from the one before.
@@ -156,8 +162,9 @@ def solve_path(
     point i - 1 (no restarts: another start would land on another branch and jump).
 
     Args:
-        model, frame, q_start, lower, upper, q_posture, config: as in ``solve_pose``.
+        problem: the robot, its TCP frame, limits, posture and solver settings.
         T_robot_tcp: (n, 4, 4) target poses of the TCP in the base frame R [m].
+        q_start: (dof,) first guess for point 0 [rad, m].
         progress: called with the number of points solved so far after each point.
 
     Returns:
@@ -166,18 +173,18 @@ def solve_path(
     Raises:
         ReachError: a point is not reached, or the solution changes by more than
             ``config.max_joint_jump`` between neighbouring points; the message names the index.
-        ConfigError: the frame is unknown or an array has the wrong shape or values.
+        ConfigError: an array has the wrong shape or values.
     """
-    chain = _chain(model, frame, lower, upper, q_posture, config)
     T = _poses(T_robot_tcp, 3)
+    config = problem.config
     rng = np.random.default_rng(config.seed)
-    q = np.empty((len(T), model.nq))
-    previous = _vector(q_start, model.nq, "q_start")
+    q = np.empty((len(T), problem.model.nq))
+    previous = _vector(q_start, problem.model.nq, "q_start")
     for i, T_i in enumerate(T):
         restarts = config.restarts if i == 0 else 0
-        q[i] = _solve(chain, T_i, previous, rng, restarts, f"path index {i}")
+        q[i] = _solve(problem, T_i, previous, rng, restarts, f"path index {i}")
         if i > 0:
-            _check_jump(chain, q[i - 1], q[i], T_i, i)
+            _check_jump(problem, q[i - 1], q[i], T_i, i)
         previous = q[i]
         if progress is not None:
             progress(i + 1)
@@ -185,7 +192,7 @@ def solve_path(
 
 
 def _solve(
-    chain: _Chain,
+    problem: IKProblem,
     T: FloatArray,
     q_start: FloatArray,
     rng: np.random.Generator,
@@ -193,27 +200,27 @@ def _solve(
     where: str,
 ) -> FloatArray:
     """Joint values reaching pose T (4, 4): descents from q_start, then q_posture, then random."""
-    randoms = (rng.uniform(chain.lower, chain.upper) for _ in range(restarts))
+    randoms = (rng.uniform(problem.lower, problem.upper) for _ in range(restarts))
     residuals = []
-    starts = itertools.chain([q_start, chain.posture], randoms)
+    starts = itertools.chain([q_start, problem.q_posture], randoms)
     for start in itertools.islice(starts, restarts + 1):
-        q, residual = _descend(chain, T, start)
-        if _reached(residual, chain.config):
+        q, residual = _descend(problem, T, start)
+        if _reached(residual, problem.config):
             return q
         residuals.append(residual)
     best = min(residuals, key=sum)
-    raise ReachError(_unreached_message(chain.config, T, best, restarts, where))
+    raise ReachError(_unreached_message(problem.config, T, best, restarts, where))
 
 
 def _descend(
-    chain: _Chain, T: FloatArray, q_start: FloatArray
+    problem: IKProblem, T: FloatArray, q_start: FloatArray
 ) -> tuple[FloatArray, tuple[float, float]]:
     """Damped least squares from q_start: (dof,) final joint values and their residual."""
-    config = chain.config
-    q = np.clip(q_start, chain.lower, chain.upper)
+    config = problem.config
+    q = np.clip(q_start, problem.lower, problem.upper)
     posture_step, posture_scale, previous = np.inf, 1.0, np.inf
     for _ in range(config.max_iterations):
-        error, J = _error_and_jacobian(chain, q, T)
+        error, J = _error_and_jacobian(problem, q, T)
         residual = _residual(error)
         if _reached(residual, config):
             if posture_step <= config.posture_tolerance:
@@ -222,30 +229,30 @@ def _descend(
             # the posture step's drift off the self-motion manifold outran the pose task
             posture_scale /= 2
         previous = sum(residual)
-        step, posture_step = _step(chain, q, error, J, posture_scale)
-        q_next = np.clip(q + step, chain.lower, chain.upper)
+        step, posture_step = _step(problem, q, error, J, posture_scale)
+        q_next = np.clip(q + step, problem.lower, problem.upper)
         if np.max(np.abs(q_next - q)) < _STALLED:
             return q, residual
         q = q_next
-    return q, _residual(_error_and_jacobian(chain, q, T)[0])
+    return q, _residual(_error_and_jacobian(problem, q, T)[0])
 
 
 def _error_and_jacobian(
-    chain: _Chain, q: FloatArray, T: FloatArray
+    problem: IKProblem, q: FloatArray, T: FloatArray
 ) -> tuple[FloatArray, FloatArray]:
     """(6,) pose error (position [m], rotation vector [rad], in R) of q and (6, dof) Jacobian."""
     # computeFrameJacobian runs the forward kinematics and updates data.oMf on the way
     J = pin.computeFrameJacobian(
-        chain.model, chain.data, q, chain.frame_id, pin.LOCAL_WORLD_ALIGNED
+        problem.model, problem.data, q, problem.frame_id, pin.LOCAL_WORLD_ALIGNED
     )
-    placement = chain.data.oMf[chain.frame_id]
+    placement = problem.data.oMf[problem.frame_id]
     position_error = T[:3, 3] - placement.translation
     rotation_error = pin.log3(T[:3, :3] @ placement.rotation.T)
     return np.concatenate([position_error, rotation_error]), J
 
 
 def _step(
-    chain: _Chain, q: FloatArray, error: FloatArray, J: FloatArray, posture_scale: float
+    problem: IKProblem, q: FloatArray, error: FloatArray, J: FloatArray, posture_scale: float
 ) -> tuple[FloatArray, float]:
     """(dof,) joint step [rad, m] and the size of its posture part (max over joints).
 
@@ -255,10 +262,10 @@ def _step(
     free = np.ones(len(q), dtype=bool)
     while True:
         step = np.zeros(len(q))
-        task, posture = _free_step(chain, q, error, J, free, posture_scale)
+        task, posture = _free_step(problem, q, error, J, free, posture_scale)
         step[free] = task + posture
-        step *= min(1.0, chain.config.max_step / max(float(np.max(np.abs(step))), _STALLED))
-        pushing = ((q <= chain.lower) & (step < 0)) | ((q >= chain.upper) & (step > 0))
+        step *= min(1.0, problem.config.max_step / max(float(np.max(np.abs(step))), _STALLED))
+        pushing = ((q <= problem.lower) & (step < 0)) | ((q >= problem.upper) & (step > 0))
         if not pushing.any():
             posture_size = float(np.max(np.abs(posture))) if posture.size else 0.0
             return step, posture_size
@@ -266,7 +273,7 @@ def _step(
 
 
 def _free_step(
-    chain: _Chain,
+    problem: IKProblem,
     q: FloatArray,
     error: FloatArray,
     J: FloatArray,
@@ -277,12 +284,12 @@ def _free_step(
     if not free.any():
         return np.zeros(0), np.zeros(0)
     U, s, Vt = np.linalg.svd(J[:, free], full_matrices=False)
-    damping = chain.config.damping * float(error @ error) + _DAMPING_FLOOR
+    damping = problem.config.damping * float(error @ error) + _DAMPING_FLOOR
     task = Vt.T @ (s / (s**2 + damping) * (U.T @ error))
     # the rank of the exact pseudoinverse, with numpy's pinv cut-off
     rank = int(np.sum(s > s[0] * max(J.shape) * np.finfo(float).eps))
     V_range = Vt[:rank]
-    pull = posture_scale * chain.config.posture_gain * (chain.posture - q)[free]
+    pull = posture_scale * problem.config.posture_gain * (problem.q_posture - q)[free]
     return task, pull - V_range.T @ (V_range @ pull)
 
 
@@ -297,15 +304,17 @@ def _reached(residual: tuple[float, float], config: IKConfig) -> bool:
     return residual[0] <= config.position_tolerance and residual[1] <= config.rotation_tolerance
 
 
-def _check_jump(chain: _Chain, q_before: FloatArray, q: FloatArray, T: FloatArray, i: int) -> None:
+def _check_jump(
+    problem: IKProblem, q_before: FloatArray, q: FloatArray, T: FloatArray, i: int
+) -> None:
     """Raise ReachError if q (dof,) differs from q_before by more than the allowed jump."""
     jumps = np.abs(q - q_before)
     j = int(np.argmax(jumps))
-    if jumps[j] > chain.config.max_joint_jump:
+    if jumps[j] > problem.config.max_joint_jump:
         raise ReachError(
-            f"path index {i}: joint '{chain.model.names[j + 1]}' jumps by {jumps[j]:.4g} "
+            f"path index {i}: joint '{problem.model.names[j + 1]}' jumps by {jumps[j]:.4g} "
             f"[rad or m] from path index {i - 1}, more than max_joint_jump "
-            f"{chain.config.max_joint_jump:.4g}; {_pose_text(T)} is reached only on another "
+            f"{problem.config.max_joint_jump:.4g}; {_pose_text(T)} is reached only on another "
             "IK branch (near a singularity, a joint limit or the workspace border), or the "
             "path points are too far apart"
         )
@@ -331,15 +340,8 @@ def _pose_text(T: FloatArray) -> str:
     return f"the TCP pose at ({position}) mm, quaternion wxyz ({quaternion}),"
 
 
-def _chain(
-    model: pin.Model,
-    frame: str,
-    lower: ArrayLike,
-    upper: ArrayLike,
-    q_posture: ArrayLike,
-    config: IKConfig,
-) -> _Chain:
-    """Check model, frame and limits once; raise ConfigError on what is not valid."""
+def _check_model(model: pin.Model, frame: str) -> None:
+    """ConfigError unless every joint of ``model`` is 1-DoF and it has the frame ``frame``."""
     if not (model.nq == model.nv == model.njoints - 1):
         raise ConfigError(
             f"the model has nq = {model.nq}, nv = {model.nv} and {model.njoints - 1} joints; "
@@ -348,22 +350,25 @@ def _chain(
     if not model.existFrame(frame):
         names = ", ".join(f.name for f in model.frames)
         raise ConfigError(f"frame '{frame}' is not in the model; its frames are: {names}")
-    bounds = np.stack([np.asarray(lower, dtype=float), np.asarray(upper, dtype=float)])
-    if bounds.shape != (2, model.nq) or not np.isfinite(bounds).all():
+
+
+def _joint_limits(
+    model: pin.Model, lower: ArrayLike, upper: ArrayLike
+) -> tuple[FloatArray, FloatArray]:
+    """Copies of the (dof,) limits [rad, m], checked to be finite and ordered, or ConfigError."""
+    low, high = np.array(lower, dtype=float), np.array(upper, dtype=float)
+    finite = np.isfinite(low).all() and np.isfinite(high).all()
+    if not (low.shape == high.shape == (model.nq,) and finite):
         raise ConfigError(
-            f"joint limits have shapes {np.shape(lower)} and {np.shape(upper)}; "
-            f"expected finite ({model.nq},)"
+            f"joint limits have shapes {low.shape} and {high.shape}; expected finite ({model.nq},)"
         )
-    if (bounds[0] > bounds[1]).any():
-        j = int(np.argmax(bounds[0] > bounds[1]))
+    if (low > high).any():
+        j = int(np.argmax(low > high))
         raise ConfigError(
-            f"joint '{model.names[j + 1]}' has lower limit {bounds[0, j]:.6g} above its upper "
-            f"limit {bounds[1, j]:.6g}"
+            f"joint '{model.names[j + 1]}' has lower limit {low[j]:.6g} above its upper "
+            f"limit {high[j]:.6g}"
         )
-    posture = _vector(q_posture, model.nq, "q_posture")
-    return _Chain(
-        model, model.createData(), model.getFrameId(frame), bounds[0], bounds[1], posture, config
-    )
+    return low, high
 
 
 def _vector(values: ArrayLike, dof: int, name: str) -> FloatArray:

@@ -11,7 +11,7 @@ import numpy as np
 import pinocchio as pin
 from numpy.typing import ArrayLike, NDArray
 
-from prosip.errors import ConfigError, ProsipError
+from prosip.errors import ConfigError
 from prosip.robot.platform import TCP_FRAME, Platform
 from prosip.robot.urdf import urdf_from_platform
 
@@ -31,15 +31,14 @@ def frame_pose(model: pin.Model, data: pin.Data, q: ArrayLike, frame: str) -> Fl
     """T_robot_<frame>: (4, 4) pose of a link or named frame in the robot base R at q: (nq,).
 
     Raises:
-        ConfigError: ``frame`` is not in the model.
-        ProsipError: q has the wrong shape.
+        ConfigError: ``frame`` is not in the model, or q has the wrong shape.
     """
     if not model.existFrame(frame):
         names = sorted({f.name for f in model.frames})
         raise ConfigError(f"frame '{frame}' is not in the model; frames: {', '.join(names)}")
     q = np.asarray(q, dtype=float)
     if q.shape != (model.nq,):
-        raise ProsipError(f"q has shape {q.shape}; the model needs ({model.nq},)")
+        raise ConfigError(f"q has shape {q.shape}; the model needs ({model.nq},)")
     pin.framesForwardKinematics(model, data, q)
     return np.array(data.oMf[model.getFrameId(frame)].homogeneous)
 

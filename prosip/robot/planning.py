@@ -11,12 +11,25 @@ import numpy as np
 from numpy.typing import NDArray
 
 from prosip.errors import ConfigError, ReachError
-from prosip.robot.ik import IKConfig, solve_path
+from prosip.robot.ik import IKConfig, IKProblem, solve_path
 from prosip.robot.kinematics import pinocchio_model
+from prosip.robot.limits import limit_report
+from prosip.robot.path_parameter import path_parameter
 from prosip.robot.platform import TCP_FRAME, Platform
-from prosip.robot.timing import TimingConfig, Trajectory, path_parameter, time_optimal
+from prosip.robot.timing import TimingConfig, time_optimal
+from prosip.robot.trajectory import Trajectory
+from prosip.settings import Settings, setting
 
-__all__ = ["APPROACH", "PATH", "RETREAT", "Plan", "PlanConfig", "plan_motion", "with_approach"]
+__all__ = [
+    "APPROACH",
+    "PATH",
+    "RETREAT",
+    "Plan",
+    "PlanConfig",
+    "plan_limit_ratios",
+    "plan_motion",
+    "with_approach",
+]
 
 FloatArray = NDArray[np.float64]
 
@@ -25,7 +38,7 @@ APPROACH, PATH, RETREAT = 0, 1, 2
 
 
 @dataclass(frozen=True)
-class PlanConfig:
+class PlanConfig(Settings):
     """How a surface motion becomes a robot trajectory.
 
     Attributes:
@@ -41,18 +54,12 @@ class PlanConfig:
             per 1 mm point, so the bound lies above that and below a branch flip (~1 rad).
     """
 
-    tcp_speed: float | None = None
-    clearance: float = 0.02
-    spacing: float = 0.001
-    rate_hz: float = 500.0
-    margin: float = 0.0
-    max_joint_jump: float = 0.25
-
-    def __post_init__(self) -> None:
-        if not (math.isfinite(self.clearance) and self.clearance >= 0):
-            raise ConfigError(f"clearance is {self.clearance} m; it must be >= 0")
-        if not (math.isfinite(self.spacing) and self.spacing > 0):
-            raise ConfigError(f"spacing is {self.spacing} m; it must be > 0")
+    tcp_speed: float | None = setting(None, low=0, low_open=True)
+    clearance: float = setting(0.02, low=0)
+    spacing: float = setting(0.001, low=0, low_open=True)
+    rate_hz: float = setting(500.0, low=0, low_open=True)
+    margin: float = setting(0.0, low=0, high=1, high_open=True)
+    max_joint_jump: float = setting(0.25, low=0, low_open=True)
 
 
 @dataclass(frozen=True)
@@ -102,26 +109,30 @@ def plan_motion(
     ``progress(done, total)`` is called after each pose's IK.
 
     Raises:
-        ConfigError: ``config.tcp_speed`` is not set.
+        ConfigError: ``config.tcp_speed`` is not set, or the poses are not (n >= 1, 4, 4).
         ReachError: a pose is out of reach or the joints would jump; the message names the
             index (of the approach, path and retreat poses together) and the pose.
-        ProsipError: no timing within the limits exists.
+        TimingError: no timing within the limits exists.
     """
     if config.tcp_speed is None:
         raise ConfigError("no TCP speed limit: set tcp_speed (e.g. the demonstrations' speed)")
+    if T_robot_tcp.ndim != 3 or T_robot_tcp.shape[1:] != (4, 4) or len(T_robot_tcp) == 0:
+        raise ConfigError(f"T_robot_tcp has shape {T_robot_tcp.shape}; expected (n, 4, 4), n >= 1")
     poses, segment = with_approach(T_robot_tcp, config.clearance, config.spacing)
     model = pinocchio_model(platform)
     limits = platform.limits
     try:
         q = solve_path(
-            model,
-            TCP_FRAME,
+            IKProblem(
+                model,
+                TCP_FRAME,
+                limits.lower,
+                limits.upper,
+                platform.neutral,
+                IKConfig(max_joint_jump=config.max_joint_jump),
+            ),
             poses,
             platform.neutral,
-            limits.lower,
-            limits.upper,
-            platform.neutral,
-            IKConfig(max_joint_jump=config.max_joint_jump),
             None if progress is None else lambda done: progress(done, len(poses)),
         )
     except ReachError as error:
@@ -145,6 +156,27 @@ def plan_motion(
         index < start - slack, APPROACH, np.where(index > last + slack, RETREAT, PATH)
     )
     return Plan(trajectory, sample_segment, path_point, q)
+
+
+def plan_limit_ratios(
+    platform: Platform, trajectory: Trajectory, tcp_speed: float
+) -> dict[str, float]:
+    """Peak |value| / limit of a trajectory of ``platform``, at and between its samples.
+
+    :func:`~prosip.robot.limits.limit_report` with the platform's joint limits and the TCP
+    speed limit ``tcp_speed`` [m/s]: ``{"velocity", "acceleration", "torque", "tcp_speed"}``,
+    <= 1 within the limits.
+    """
+    limits = platform.limits
+    return limit_report(
+        trajectory,
+        pinocchio_model(platform),
+        TCP_FRAME,
+        limits.velocity,
+        limits.acceleration,
+        limits.effort,
+        tcp_speed,
+    )
 
 
 def _lifted(T: FloatArray, heights: FloatArray) -> FloatArray:

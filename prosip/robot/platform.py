@@ -22,7 +22,8 @@ from typing import Literal
 import numpy as np
 from numpy.typing import NDArray
 
-from prosip.errors import ConfigError, require_positive
+from prosip.errors import ConfigError
+from prosip.settings import Settings, setting
 
 __all__ = [
     "FLANGE_FRAME",
@@ -230,7 +231,7 @@ class Platform:
 
 
 @dataclass(frozen=True)
-class PlatformConfig:
+class PlatformConfig(Settings):
     """Gantry and holder settings of the platform (the arm's numbers are fixed by ROBOT.md).
 
     The gantry's limits are not published; these defaults are ROBOT.md's / dataset.yaml's.
@@ -252,40 +253,19 @@ class PlatformConfig:
         iiwa_damping: viscous damping of each iiwa joint [N m s/rad].
     """
 
-    gantry_travel: float = 1.0
-    gantry_velocity: float = 0.5
-    gantry_acceleration: float = 1.0
-    carriage_mass: float = 20.0
-    gantry_force: float = 400.0
-    gantry_damping: float = 10.0
+    gantry_travel: float = setting(1.0, low=0, low_open=True)
+    gantry_velocity: float = setting(0.5, low=0, low_open=True)
+    gantry_acceleration: float = setting(1.0, low=0, low_open=True)
+    carriage_mass: float = setting(20.0, low=0, low_open=True)
+    gantry_force: float = setting(400.0, low=0, low_open=True)
+    gantry_damping: float = setting(10.0, low=0)
     arm_mount: Vec3 = _ZERO
-    plate_radius: float = 0.05
-    plate_thickness: float = 0.012
-    plate_mass: float = 0.35
-    sponge_size: Vec3 = (0.09, 0.06, 0.03)
-    sponge_mass: float = 0.02
-    iiwa_damping: float = 0.5
-
-    def __post_init__(self) -> None:
-        positive = (
-            "gantry_travel",
-            "gantry_velocity",
-            "gantry_acceleration",
-            "carriage_mass",
-            "gantry_force",
-            "plate_radius",
-            "plate_thickness",
-            "plate_mass",
-            "sponge_mass",
-        )
-        require_positive(self, positive)
-        require_positive(self, ("gantry_damping", "iiwa_damping"), allow_zero=True)
-        if len(self.sponge_size) != 3 or not all(s > 0 for s in self.sponge_size):
-            raise ConfigError(
-                f"sponge_size is {self.sponge_size!r}; it must be 3 lengths > 0 (x, y, z) [m]"
-            )
-        if len(self.arm_mount) != 3 or not all(math.isfinite(v) for v in self.arm_mount):
-            raise ConfigError(f"arm_mount is {self.arm_mount!r}; it must be 3 finite numbers [m]")
+    plate_radius: float = setting(0.05, low=0, low_open=True)
+    plate_thickness: float = setting(0.012, low=0, low_open=True)
+    plate_mass: float = setting(0.35, low=0, low_open=True)
+    sponge_size: Vec3 = setting((0.09, 0.06, 0.03), low=0, low_open=True)
+    sponge_mass: float = setting(0.02, low=0, low_open=True)
+    iiwa_damping: float = setting(0.5, low=0)
 
 
 # ROBOT.md's joint table: origin xyz [m], origin rpy [rad], range +- [deg], v max [rad/s],

@@ -88,7 +88,7 @@ def faces_near_path(
     Args:
         vertices: (V, 3) mesh vertices [m].
         faces: (F, 3) vertex ids.
-        path_points: (n, 3) path points in the frame of ``vertices`` [m], n >= 1.
+        path_points: (n, 3) finite path points in the frame of ``vertices`` [m], n >= 1.
         distance: largest distance of a face from the path [m], > 0.
 
     Returns:
@@ -99,6 +99,9 @@ def faces_near_path(
     path = np.asarray(path_points, dtype=np.float64)
     if path.ndim != 2 or path.shape[1] != 3 or len(path) == 0:
         raise InputFormatError(f"path_points must be (n, 3) with n >= 1, got {path.shape}")
+    if not np.isfinite(path).all():
+        bad = np.flatnonzero(~np.isfinite(path).all(axis=1))[0]
+        raise InputFormatError(f"path_points must be finite; point {bad} is {path[bad]}")
     if not distance > 0:
         raise ConfigError(f"the distance from the path is {distance}; it must be > 0 [m]")
     spacing = 0.1 * distance

@@ -29,6 +29,7 @@ from numpy.typing import ArrayLike, NDArray
 from scipy.spatial.transform import Rotation, Slerp
 
 from prosip.errors import ConfigError, InputFormatError
+from prosip.settings import Settings, setting
 from prosip.sim.scene import Scene
 
 __all__ = ["ControllerGains", "Reference", "TaskSpaceImpedance", "reference_at_steps"]
@@ -37,7 +38,7 @@ FloatArray = NDArray[np.float64]
 
 
 @dataclass(frozen=True)
-class ControllerGains:
+class ControllerGains(Settings):
     """Gains of the task-space impedance.
 
     Attributes:
@@ -50,23 +51,16 @@ class ControllerGains:
         acceleration_feedforward: add M qdd_c to the arm's torques and the axes' forces.
     """
 
-    translation_stiffness: tuple[float, float, float] = (2000.0, 2000.0, 300.0)
-    rotation_stiffness: tuple[float, float, float] = (60.0, 60.0, 60.0)
-    damping_ratio: float = 1.0
-    posture_stiffness: float = 10.0
-    posture_damping: float = 0.5
+    translation_stiffness: tuple[float, float, float] = setting(
+        (2000.0, 2000.0, 300.0), low=0, low_open=True
+    )
+    rotation_stiffness: tuple[float, float, float] = setting(
+        (60.0, 60.0, 60.0), low=0, low_open=True
+    )
+    damping_ratio: float = setting(1.0, low=0)
+    posture_stiffness: float = setting(10.0, low=0)
+    posture_damping: float = setting(0.5, low=0)
     acceleration_feedforward: bool = True
-
-    def __post_init__(self) -> None:
-        for name in ("translation_stiffness", "rotation_stiffness"):
-            values = getattr(self, name)
-            if len(values) != 3 or not all(v > 0 for v in values):
-                raise ConfigError(f"ControllerGains.{name} is {values!r}; it must be 3 values > 0")
-        for name in ("damping_ratio", "posture_stiffness", "posture_damping"):
-            if not getattr(self, name) >= 0:
-                raise ConfigError(
-                    f"ControllerGains.{name} is {getattr(self, name)!r}; it must be >= 0"
-                )
 
     @property
     def stiffness(self) -> FloatArray:
@@ -109,9 +103,13 @@ def reference_at_steps(
 
     Args:
         scene: the scene (its timestep and kinematics).
-        t: (m,) strictly increasing sample times [s], m >= 2.
+        t: (m,) finite, strictly increasing sample times [s], m >= 2.
         q, qd, qdd: (m, 9) [m, rad; /s; /s^2].
-        T_robot_tcp: (m, 4, 4) commanded TCP poses in R.
+        T_robot_tcp: (m, 4, 4) finite commanded TCP poses in R.
+
+    Raises:
+        InputFormatError: wrong shapes, non-finite or non-increasing t, a non-finite pose or
+            one whose rotation part is null or left-handed.
     """
     t, q, qd, qdd, T = (np.asarray(a, dtype=np.float64) for a in (t, q, qd, qdd, T_robot_tcp))
     _check_trajectory(t, q, qd, qdd, T)
@@ -122,7 +120,11 @@ def reference_at_steps(
     def joints(values: FloatArray) -> FloatArray:
         return np.stack([np.interp(steps, t, column) for column in values.T], axis=1)
 
-    rotations = Slerp(t, Rotation.from_matrix(T[:, :3, :3]))(steps).as_matrix()
+    try:
+        commanded = Rotation.from_matrix(T[:, :3, :3])
+    except ValueError as err:  # a null or left-handed rotation part
+        raise InputFormatError(f"T_robot_tcp holds a matrix that is no rotation: {err}") from err
+    rotations = Slerp(t, commanded)(steps).as_matrix()
     poses = np.tile(np.eye(4), (len(steps), 1, 1))
     poses[:, :3, :3] = rotations
     poses[:, :3, 3] = joints(T[:, :3, 3])
@@ -254,6 +256,10 @@ def _check_trajectory(
             raise InputFormatError(f"{name} must be ({m}, 9) like t, got {values.shape}")
     if T.shape != (m, 4, 4):
         raise InputFormatError(f"T_robot_tcp must be ({m}, 4, 4) like t, got {T.shape}")
+    for name, values in (("t", t), ("T_robot_tcp", T)):
+        bad = np.flatnonzero(~np.isfinite(values.reshape(m, -1)).all(axis=1))
+        if len(bad):
+            raise InputFormatError(f"{name} must be finite; sample {bad[0]} is not")
     bad = np.flatnonzero(np.diff(t) <= 0)
     if len(bad):
         raise InputFormatError(

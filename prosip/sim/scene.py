@@ -38,11 +38,12 @@ import mujoco
 import numpy as np
 from numpy.typing import NDArray
 
-from prosip.errors import ConfigError, require_positive
+from prosip.errors import ConfigError
 from prosip.geometry.mesh import Mesh
 from prosip.geometry.rotations import transform_points
 from prosip.robot.mjcf import SPONGE_SLIDE, mjcf_from_platform
 from prosip.robot.platform import SPONGE_LINK, TCP_FRAME, Platform
+from prosip.settings import Settings, setting
 
 __all__ = [
     "ARM_JOINTS",
@@ -79,7 +80,7 @@ class GeomRole(IntEnum):
 
 
 @dataclass(frozen=True)
-class SceneConfig:
+class SceneConfig(Settings):
     """Settings of the simulated scene.
 
     Attributes:
@@ -102,39 +103,16 @@ class SceneConfig:
         axis_damping: velocity gain of the linear axes' servos [N s/m].
     """
 
-    timestep: float = 0.002
-    sponge_stiffness: float = 1500.0
-    sponge_damping: float = 20.0
-    friction: float = 0.5
-    prism_depth: float = 0.004
-    max_prisms: int = 50000
-    pad_spheres: tuple[int, int] = (6, 4)
-    contact_solref: tuple[float, float] = (0.01, 2.0)
-    axis_stiffness: float = 1.0e5
-    axis_damping: float = 5.0e3
-
-    def __post_init__(self) -> None:
-        positive = (
-            "timestep",
-            "sponge_stiffness",
-            "prism_depth",
-            "max_prisms",
-            "axis_stiffness",
-            "axis_damping",
-        )
-        require_positive(self, positive, owner="SceneConfig.")
-        if len(self.contact_solref) != 2 or not all(v > 0 for v in self.contact_solref):
-            raise ConfigError(
-                f"SceneConfig.contact_solref is {self.contact_solref!r}; it must be a time "
-                "constant > 0 [s] and a damping ratio > 0"
-            )
-        if len(self.pad_spheres) != 2 or not all(n >= 1 for n in self.pad_spheres):
-            raise ConfigError(
-                f"SceneConfig.pad_spheres is {self.pad_spheres!r}; it must be two counts >= 1"
-            )
-        for name in ("sponge_damping", "friction"):
-            if not getattr(self, name) >= 0:
-                raise ConfigError(f"SceneConfig.{name} is {getattr(self, name)!r}; it must be >= 0")
+    timestep: float = setting(0.002, low=0, low_open=True)
+    sponge_stiffness: float = setting(1500.0, low=0, low_open=True)
+    sponge_damping: float = setting(20.0, low=0)
+    friction: float = setting(0.5, low=0)
+    prism_depth: float = setting(0.004, low=0, low_open=True)
+    max_prisms: int = setting(50000, low=1)
+    pad_spheres: tuple[int, int] = setting((6, 4), low=1)
+    contact_solref: tuple[float, float] = setting((0.01, 2.0), low=0, low_open=True)
+    axis_stiffness: float = setting(1.0e5, low=0, low_open=True)
+    axis_damping: float = setting(5.0e3, low=0, low_open=True)
 
 
 @dataclass(frozen=True)

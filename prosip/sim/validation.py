@@ -2,9 +2,9 @@
 
 :func:`validate_trajectory` builds the scene (robot, compliant sponge, the object's faces near
 the path as prisms), runs the compliant controller along the trajectory
-(:func:`simulate`) and reduces the run to JSON-ready metrics (:func:`validation_metrics`):
-contact, normal force, collisions of the mounting plate and of the robot's links with the
-object, TCP tracking, the cleaned surface and the real-time factor.
+(:func:`simulate`) and reduces the run to :class:`~prosip.sim.metrics.ValidationMetrics`
+(:func:`validation_metrics`): contact, normal force, collisions of the mounting plate and of
+the robot's links with the object, TCP tracking, the cleaned surface and the real-time factor.
 
 Each step is ``mj_step1`` (kinematics, collisions, bias forces of the current state), the
 controller, ``mj_step2`` (constraint forces and integration): everything recorded for a step
@@ -12,33 +12,34 @@ belongs to the state at its start, the same instant as the step's command.
 
 Collisions are found with the prisms, i.e. the faces within ``prism_margin`` plus the sponge's
 half-diagonal of the path; a link that enters the object elsewhere is found by
-:func:`prosip.sim.clearance.link_hits` on the simulated joints (``link_object_hit_*``).
+:func:`prosip.sim.clearance.link_hits` on the simulated joints (``link_object_*``).
 """
 
 from __future__ import annotations
 
 import time
 from collections.abc import Callable
-from dataclasses import dataclass, field
-from typing import Any
+from dataclasses import dataclass
 
 import mujoco
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 from scipy.spatial import cKDTree
 
-from prosip.errors import require_positive
 from prosip.geometry.mesh import Mesh
 from prosip.geometry.rotations import transform_points
 from prosip.robot.platform import SPONGE_LINK, Platform
+from prosip.robot.timing import Trajectory
+from prosip.settings import Settings, setting
 from prosip.sim.cleaning import cleaned_faces, faces_near_path
-from prosip.sim.clearance import link_hits
+from prosip.sim.clearance import LinkHits, link_hits
 from prosip.sim.controller import (
     ControllerGains,
     Reference,
     TaskSpaceImpedance,
     reference_at_steps,
 )
+from prosip.sim.metrics import ValidationMetrics
 from prosip.sim.scene import GeomRole, Scene, SceneConfig, SpongeFriction, build_scene
 
 __all__ = [
@@ -56,7 +57,7 @@ Progress = Callable[[int], None]
 
 
 @dataclass(frozen=True)
-class ValidationConfig:
+class ValidationConfig(Settings):
     """Settings of a validation run.
 
     Attributes:
@@ -71,18 +72,13 @@ class ValidationConfig:
         progress_every: steps between calls of the progress hook.
     """
 
-    scene: SceneConfig = field(default_factory=SceneConfig)
-    gains: ControllerGains = field(default_factory=ControllerGains)
-    prism_margin: float = 0.03
-    band_distance: float = 0.005
-    contact_radius: float = 0.005
-    clean_tolerance: float = 0.002
-    progress_every: int = 250
-
-    def __post_init__(self) -> None:
-        positive = ("prism_margin", "band_distance", "contact_radius", "progress_every")
-        require_positive(self, positive, owner="ValidationConfig.")
-        require_positive(self, ("clean_tolerance",), owner="ValidationConfig.", allow_zero=True)
+    scene: SceneConfig = setting(factory=SceneConfig)
+    gains: ControllerGains = setting(factory=ControllerGains)
+    prism_margin: float = setting(0.03, low=0, low_open=True)
+    band_distance: float = setting(0.005, low=0, low_open=True)
+    contact_radius: float = setting(0.005, low=0, low_open=True)
+    clean_tolerance: float = setting(0.002, low=0)
+    progress_every: int = setting(250, low=1)
 
 
 @dataclass(frozen=True)
@@ -123,7 +119,7 @@ class SimulationRun:
 class Validation:
     """A validation run: its metrics, the run itself and the scene it ran in."""
 
-    metrics: dict[str, Any]
+    metrics: ValidationMetrics
     run: SimulationRun
     scene: Scene
 
@@ -132,12 +128,8 @@ def validate_trajectory(
     platform: Platform,
     mesh: Mesh,
     T_robot_object: ArrayLike,
+    trajectory: Trajectory,
     path_points: ArrayLike,
-    t: ArrayLike,
-    q: ArrayLike,
-    qd: ArrayLike,
-    qdd: ArrayLike,
-    T_robot_tcp: ArrayLike,
     config: ValidationConfig = ValidationConfig(),
     progress: Progress | None = None,
 ) -> Validation:
@@ -147,9 +139,9 @@ def validate_trajectory(
         platform: the robot description.
         mesh: the object in its frame O.
         T_robot_object: (4, 4) pose of O in R.
+        trajectory: the planned motion; its t, q, qd, qdd and T_robot_tcp are commanded (s and
+            tau are not used).
         path_points: (n, 3) the surface path in O [m].
-        t: (m,) sample times [s]; q, qd, qdd: (m, 9) [m, rad; /s; /s^2];
-            T_robot_tcp: (m, 4, 4) commanded TCP poses in R.
         config: settings.
         progress: called with the number of steps done since its last call.
     """
@@ -159,18 +151,12 @@ def validate_trajectory(
     radius = 0.5 * float(np.hypot(sponge[0], sponge[1])) + config.prism_margin
     faces = faces_near_path(mesh.vertices, mesh.faces, path, radius)
     scene = build_scene(platform, mesh, T_ro, faces, config.scene)
-    reference = reference_at_steps(scene, t, q, qd, qdd, T_robot_tcp)
+    reference = reference_at_steps(
+        scene, trajectory.t, trajectory.q, trajectory.qd, trajectory.qdd, trajectory.T_robot_tcp
+    )
     run = simulate(scene, reference, config.gains, progress, config.progress_every)
-    metrics = validation_metrics(scene, reference, run, mesh, T_ro, path, config)
     hits = link_hits(platform, run.q, transform_points(T_ro, mesh.vertices))
-    metrics |= {
-        "link_object_hit_samples": int(hits.hits.sum()),
-        "link_object_hit_first_s": float(run.t[hits.samples[hits.hits][0]])
-        if hits.hits.any()
-        else None,
-        "link_object_hit_links": list(hits.links),
-        "link_object_checked_samples": len(hits.samples),
-    }
+    metrics = validation_metrics(scene, reference, run, hits, mesh, T_ro, path, config)
     return Validation(metrics, run, scene)
 
 
@@ -217,23 +203,21 @@ def validation_metrics(
     scene: Scene,
     reference: Reference,
     run: SimulationRun,
+    hits: LinkHits,
     mesh: Mesh,
     T_robot_object: FloatArray,
     path_points: FloatArray,
     config: ValidationConfig = ValidationConfig(),
-) -> dict[str, Any]:
-    """JSON-ready metrics of a run (floats, ints, lists, None where undefined).
+) -> ValidationMetrics:
+    """The metrics of a run along ``reference`` in ``scene``.
 
-    Keys: duration_s, steps, timestep_s; contact_fraction (path points the centre of the
-    pad's face passed within ``contact_radius`` of while in contact), contact_time_fraction;
-    normal_force_mean_N, normal_force_max_N (over the steps in contact); mount_collision_steps,
-    mount_collision_first_s, link_collision_steps, link_collision_first_s;
-    tracking_lateral_mm_mean/_max (in the commanded tool x-y plane), tracking_mm_mean/_max (3-D),
-    tracking_rotation_deg_mean/_max; cleaned_face_ids, cleaned_area_m2, band_face_count,
-    band_area_m2, band_cleaned_fraction; torque_saturated_steps, joint_limit_steps (steps with
-    a joint at or beyond its range: a trajectory the robot cannot follow);
-    initial_pad_retraction_mm, mujoco_warnings (name: count, empty for a clean run);
-    prism_count, degenerate_faces_skipped, compile_s, step_us, real_time_factor.
+    Args:
+        scene, reference, run: the scene, the commanded steps and what the simulation did.
+        hits: the arm links' hits of the whole object along ``run.q``.
+        mesh: the object in its frame O.
+        T_robot_object: (4, 4) pose of O in R.
+        path_points: (n, 3) the surface path in O [m].
+        config: the contact radius, band distance and cleaning tolerance.
     """
     contact = run.sponge_contact
     cleaned = cleaned_faces(
@@ -248,35 +232,49 @@ def validation_metrics(
     band_area = float(mesh.face_areas[band].sum())
     band_cleaned = float(mesh.face_areas[np.intersect1d(band, cleaned)].sum())
     duration = float(reference.t[-1] - reference.t[0])
-    return {
-        "duration_s": duration,
-        "steps": len(run.t),
-        "timestep_s": float(scene.model.opt.timestep),
-        "contact_fraction": _touched_fraction(
+    force = run.normal_force[contact]
+    lateral, full, angle = _tracking_errors(reference.T_robot_tcp, run.T_robot_tcp)
+    return ValidationMetrics(
+        duration_s=duration,
+        steps=len(run.t),
+        timestep_s=float(scene.model.opt.timestep),
+        contact_fraction=_touched_fraction(
             transform_points(T_robot_object, path_points),
             run.T_robot_pad[contact, :3, 3],
             config.contact_radius,
         ),
-        "contact_time_fraction": float(contact.mean()),
-        **_force_metrics(run.normal_force[contact]),
-        **_collision_metrics("mount", run.t, run.mount_contact),
-        **_collision_metrics("link", run.t, run.link_contact),
-        **_tracking_metrics(reference.T_robot_tcp, run.T_robot_tcp),
-        "cleaned_face_ids": cleaned.tolist(),
-        "cleaned_area_m2": float(mesh.face_areas[cleaned].sum()),
-        "band_face_count": len(band),
-        "band_area_m2": band_area,
-        "band_cleaned_fraction": band_cleaned / band_area if band_area > 0 else None,
-        "torque_saturated_steps": int(run.torque_saturated.sum()),
-        "joint_limit_steps": _joint_limit_steps(scene, run.q),
-        "initial_pad_retraction_mm": 1000.0 * run.initial_retraction,
-        "mujoco_warnings": run.warnings,
-        "prism_count": len(scene.prism_faces),
-        "degenerate_faces_skipped": len(scene.degenerate_faces),
-        "compile_s": scene.compile_seconds,
-        "step_us": 1e6 * run.wall_seconds / len(run.t),
-        "real_time_factor": duration / run.wall_seconds if run.wall_seconds > 0 else None,
-    }
+        contact_time_fraction=float(contact.mean()),
+        mean_force_n=float(force.mean()) if len(force) else None,
+        max_force_n=float(force.max()) if len(force) else None,
+        mount_collisions=int(run.mount_contact.sum()),
+        mount_collision_first_s=_first_time(run.t, run.mount_contact),
+        link_collisions=int(run.link_contact.sum()),
+        link_collision_first_s=_first_time(run.t, run.link_contact),
+        link_object_hits=int(hits.hits.sum()),
+        link_object_hit_first_s=_first_time(run.t[hits.samples], hits.hits),
+        link_object_hit_links=list(hits.links),
+        link_object_checked_samples=len(hits.samples),
+        tracking_err_mm=float(lateral.mean()),
+        tracking_err_max_mm=float(lateral.max()),
+        tracking_mm_mean=float(full.mean()),
+        tracking_mm_max=float(full.max()),
+        tracking_rotation_deg_mean=float(angle.mean()),
+        tracking_rotation_deg_max=float(angle.max()),
+        cleaned_face_ids=cleaned.tolist(),
+        cleaned_area_m2=float(mesh.face_areas[cleaned].sum()),
+        band_face_count=len(band),
+        band_area_m2=band_area,
+        band_cleaned_fraction=band_cleaned / band_area if band_area > 0 else None,
+        torque_saturated_steps=int(run.torque_saturated.sum()),
+        joint_limit_steps=_joint_limit_steps(scene, run.q),
+        initial_pad_retraction_mm=1000.0 * run.initial_retraction,
+        mujoco_warnings=run.warnings,
+        prism_count=len(scene.prism_faces),
+        degenerate_faces_skipped=len(scene.degenerate_faces),
+        compile_s=scene.compile_seconds,
+        step_us=1e6 * run.wall_seconds / len(run.t),
+        realtime_factor=duration / run.wall_seconds if run.wall_seconds > 0 else None,
+    )
 
 
 class _Recorder:
@@ -366,34 +364,21 @@ def _touched_fraction(path: FloatArray, track: FloatArray, radius: float) -> flo
     return float(np.mean(distance <= radius))
 
 
-def _force_metrics(force: FloatArray) -> dict[str, float | None]:
-    if len(force) == 0:
-        return {"normal_force_mean_N": None, "normal_force_max_N": None}
-    return {"normal_force_mean_N": float(force.mean()), "normal_force_max_N": float(force.max())}
+def _first_time(t: FloatArray, happened: BoolArray) -> float | None:
+    """The first of the times t (k,) at which ``happened`` (k,) holds; None if it never does."""
+    ids = np.flatnonzero(happened)
+    return float(t[ids[0]]) if len(ids) else None
 
 
-def _collision_metrics(name: str, t: FloatArray, contact: BoolArray) -> dict[str, Any]:
-    hits = np.flatnonzero(contact)
-    return {
-        f"{name}_collision_steps": len(hits),
-        f"{name}_collision_first_s": float(t[hits[0]]) if len(hits) else None,
-    }
-
-
-def _tracking_metrics(T_commanded: FloatArray, T_simulated: FloatArray) -> dict[str, float]:
-    """TCP position error in the commanded tool frame, and the rotation error."""
+def _tracking_errors(
+    T_commanded: FloatArray, T_simulated: FloatArray
+) -> tuple[FloatArray, FloatArray, FloatArray]:
+    """Per step (n,) of the poses (n, 4, 4): the TCP position error in the commanded tool's x-y
+    plane [mm], in 3-D [mm], and the rotation error [deg]."""
     R_c = T_commanded[:, :3, :3]
     offset = np.einsum("nji,nj->ni", R_c, T_simulated[:, :3, 3] - T_commanded[:, :3, 3])
     lateral = 1000.0 * np.linalg.norm(offset[:, :2], axis=1)
     full = 1000.0 * np.linalg.norm(offset, axis=1)
     relative = np.einsum("nji,njk->nik", R_c, T_simulated[:, :3, :3])
     cos = np.clip((np.trace(relative, axis1=1, axis2=2) - 1.0) / 2.0, -1.0, 1.0)
-    angle = np.degrees(np.arccos(cos))
-    return {
-        "tracking_lateral_mm_mean": float(lateral.mean()),
-        "tracking_lateral_mm_max": float(lateral.max()),
-        "tracking_mm_mean": float(full.mean()),
-        "tracking_mm_max": float(full.max()),
-        "tracking_rotation_deg_mean": float(angle.mean()),
-        "tracking_rotation_deg_max": float(angle.max()),
-    }
+    return lateral, full, np.degrees(np.arccos(cos))

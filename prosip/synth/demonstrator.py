@@ -19,17 +19,19 @@ from numpy.typing import NDArray
 from scipy.spatial.transform import Rotation
 from tqdm import tqdm
 
-from prosip.dataset.columns import pose_columns
-from prosip.dataset.features import surface_features, transform_from_xi
+from prosip.dataset.features import surface_features
 from prosip.dataset.filtering import lowpass
 from prosip.dataset.projection import ProjectionConfig, contact_frames, path_tangents
-from prosip.dataset.transform import table_from_poses
+from prosip.errors import SettingError
 from prosip.geometry.curvature import Curvature, curvature_at
 from prosip.geometry.mesh import Mesh, SurfacePoints
 from prosip.geometry.polyline import arc_length
 from prosip.geometry.rotations import invert_transform
-from prosip.synth.objects import SinkSpec, sink_profile, sink_surface_point
 from prosip.synth.policy import MIN_DEPTH, SeriesStyle, TrialVariation, draw_variation, policy_xi
+from prosip.synth.sink import SinkSpec, sink_profile, sink_surface_point
+from prosip.tables.columns import pose_columns
+from prosip.tables.poses import table_from_poses
+from prosip.tables.xi import transform_from_xi
 
 __all__ = [
     "TANGENT_WINDOW",
@@ -341,9 +343,18 @@ def demonstrate(
     progress: bool = False,
 ) -> list[Demonstration]:
     """All simulated trials of all series, deterministic for a seed (``progress``: show a
-    progress bar on stderr)."""
+    progress bar on stderr).
+
+    Raises:
+        SettingError: if ``config.trials`` does not hold one trial count per series style.
+    """
     if len(styles) != len(config.trials):
-        raise ValueError(f"{len(styles)} series styles but trial counts for {len(config.trials)}")
+        names = ", ".join(style.name for style in styles)
+        raise SettingError(
+            "trials",
+            f"is {config.trials!r}; it must have {len(styles)} counts, one per series ({names})",
+            owner="DemoConfig",
+        )
     rng = np.random.default_rng(seed)
     jobs = [
         (style, j) for style, count in zip(styles, config.trials, strict=True) for j in range(count)

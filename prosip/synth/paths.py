@@ -3,12 +3,13 @@ sinks and the rabbit, and the front edge transferred onto the twisted sinks by v
 
 from __future__ import annotations
 
+import dataclasses
 from dataclasses import dataclass
 
 import numpy as np
 from numpy.typing import NDArray
 
-from prosip.synth.objects import SinkSpec, ring_vertex_ids, sink_profile, sink_surface_point
+from prosip.synth.sink import SinkSpec, ring_vertex_ids, sink_profile, sink_surface_point
 
 __all__ = ["DEMO_PATHS", "DemoPath", "demo_paths", "edge_picks", "ridge_picks"]
 
@@ -23,7 +24,8 @@ class DemoPath:
         object, name: where it goes: ``paths/<object>/<name>.yaml``.
         series: the style its truth is cleaned in.
         description: one line.
-        vertices: picked vertex ids, or None for a transferred path.
+        vertices: picked vertex ids, or None for a transferred path (and in
+            :data:`DEMO_PATHS`, before the objects exist).
         transfer: (object, name) of the path it is transferred from, or None.
     """
 
@@ -33,6 +35,11 @@ class DemoPath:
     description: str
     vertices: tuple[int, ...] | None = None
     transfer: tuple[str, str] | None = None
+
+    @property
+    def key(self) -> tuple[str, str]:
+        """(object, name)."""
+        return self.object, self.name
 
 
 def edge_picks(
@@ -71,23 +78,36 @@ def ridge_picks(vertices: FloatArray, x_range: tuple[float, float], count: int) 
 _LTR, _RTL = "front_edge_ltr", "front_edge_rtl"
 _FRONT = (235.0, 305.0)
 
-DEMO_PATHS: tuple[tuple[str, str, str, str], ...] = (
-    ("sink_a", "front_edge_ltr", _LTR, "training edge, left to right"),
-    ("sink_a", "front_edge_rtl", _RTL, "training edge, right to left"),
-    ("sink_a", "inner_rim", _LTR, "inner bowl edge at the front, left to right"),
-    ("sink_a", "side_corner", _LTR, "left side edge round the front-left corner"),
-    ("sink_b", "front_edge_ltr", _LTR, "front edge of the second sink, left to right"),
-    ("sink_a_twisted", "front_edge_ltr", _LTR, "training edge moved onto the twisted sink"),
-    ("sink_b_twisted", "front_edge_ltr", _LTR, "second sink's front edge on its twisted copy"),
-    ("rabbit", "back", _LTR, "along the rabbit's back, from the tail towards the head"),
+DEMO_PATHS: tuple[DemoPath, ...] = (
+    DemoPath("sink_a", "front_edge_ltr", _LTR, "training edge, left to right"),
+    DemoPath("sink_a", "front_edge_rtl", _RTL, "training edge, right to left"),
+    DemoPath("sink_a", "inner_rim", _LTR, "inner bowl edge at the front, left to right"),
+    DemoPath("sink_a", "side_corner", _LTR, "left side edge round the front-left corner"),
+    DemoPath("sink_b", "front_edge_ltr", _LTR, "front edge of the second sink, left to right"),
+    DemoPath(
+        "sink_a_twisted",
+        "front_edge_ltr",
+        _LTR,
+        "training edge moved onto the twisted sink",
+        transfer=("sink_a", "front_edge_ltr"),
+    ),
+    DemoPath(
+        "sink_b_twisted",
+        "front_edge_ltr",
+        _LTR,
+        "second sink's front edge on its twisted copy",
+        transfer=("sink_b", "front_edge_ltr"),
+    ),
+    DemoPath("rabbit", "back", _LTR, "along the rabbit's back, from the tail towards the head"),
 )
-"""(object, path, series, description) of the demo paths, in the order of :func:`demo_paths`."""
+"""The demo paths, without their picks (known before the objects are built); the picks of the
+ones not transferred come from :func:`demo_paths`."""
 
 
 def _picks(
     objects: dict[str, tuple[FloatArray, NDArray[np.int64]]], sinks: dict[str, SinkSpec]
-) -> dict[tuple[str, str], tuple[int, ...] | tuple[str, str]]:
-    """Picked vertex ids, or the (object, path) a path is transferred from."""
+) -> dict[tuple[str, str], tuple[int, ...]]:
+    """Picked vertex ids of every demo path that is not transferred."""
     a, b = sinks["sink_a"], sinks["sink_b"]
     front_a = edge_picks(a, "front_edge", 0.35, _FRONT)
     return {
@@ -96,8 +116,6 @@ def _picks(
         ("sink_a", "inner_rim"): edge_picks(a, "inner_rim", 0.5, (240.0, 300.0)),
         ("sink_a", "side_corner"): edge_picks(a, "front_edge", 0.35, (170.0, 250.0)),
         ("sink_b", "front_edge_ltr"): edge_picks(b, "front_edge", 0.35, _FRONT),
-        ("sink_a_twisted", "front_edge_ltr"): ("sink_a", "front_edge_ltr"),
-        ("sink_b_twisted", "front_edge_ltr"): ("sink_b", "front_edge_ltr"),
         # Nearer the tail the face of a flat sponge would hit it (the projection then finds its
         # contact there); beyond x = -0.025 m the robot's wrist, 9 cm above the sponge, would
         # hit the head (x >= 0.04 m, 0.23 m high): the path stays on the open part of the back.
@@ -108,13 +126,9 @@ def _picks(
 def demo_paths(
     objects: dict[str, tuple[FloatArray, NDArray[np.int64]]], sinks: dict[str, SinkSpec]
 ) -> list[DemoPath]:
-    """The demo paths (:data:`DEMO_PATHS`) on the demo objects and sink shapes."""
+    """The demo paths (:data:`DEMO_PATHS`) with their picks on the demo objects."""
     picks = _picks(objects, sinks)
-    paths = []
-    for obj, name, series, description in DEMO_PATHS:
-        pick = picks[(obj, name)]
-        if isinstance(pick[0], str):
-            paths.append(DemoPath(obj, name, series, description, transfer=(pick[0], pick[1])))
-        else:
-            paths.append(DemoPath(obj, name, series, description, vertices=tuple(map(int, pick))))
-    return paths
+    return [
+        path if path.transfer else dataclasses.replace(path, vertices=picks[path.key])
+        for path in DEMO_PATHS
+    ]

@@ -6,16 +6,17 @@ from __future__ import annotations
 import numpy as np
 from numpy.typing import NDArray
 
-from prosip.dataset.columns import XI_COLUMNS
-from prosip.dataset.features import transform_from_xi, trial_features
+from prosip.dataset.features import trial_features
 from prosip.dataset.projection import ProjectionConfig, project
 from prosip.dataset.reference import summary, xi_errors
-from prosip.dataset.transform import table_from_poses
 from prosip.geometry.curvature import Curvature
 from prosip.geometry.mesh import Mesh
 from prosip.geometry.polyline import arc_length
 from prosip.synth.demonstrator import sponge_on_path
 from prosip.synth.policy import SeriesStyle
+from prosip.tables.columns import XI_COLUMNS
+from prosip.tables.poses import table_from_poses
+from prosip.tables.xi import transform_from_xi
 
 __all__ = ["motion_errors", "true_xi"]
 
@@ -27,13 +28,16 @@ def true_xi(
     curvature: Curvature,
     path_points: FloatArray,
     style: SeriesStyle,
+    projection: ProjectionConfig | None = None,
     rate_hz: float = 200.0,
     speed: float = 0.022,
 ) -> FloatArray:
     """xi (n, 6) the dataset stages find when the person cleans along the path's points (n, 3).
 
     The person follows the path at ``speed`` [m/s], recorded at ``rate_hz`` [Hz] as the
-    demonstrations are; the result is interpolated back at the path's points by arc length.
+    demonstrations are, and the recording is projected with the dataset's ``projection``
+    settings (defaults if None); the result is interpolated back at the path's points by arc
+    length.
     """
     s = arc_length(path_points)
     dense_s = np.arange(0.0, s[-1], speed / rate_hz)
@@ -44,7 +48,8 @@ def true_xi(
     tool.insert(0, "t", np.arange(len(tool)) / rate_hz)
     tool.insert(0, "part", 0)
     tool["phase"] = 0
-    features = trial_features(project(tool, mesh, rate_hz, ProjectionConfig()), mesh, curvature)
+    projected = project(tool, mesh, rate_hz, projection or ProjectionConfig())
+    features = trial_features(projected, mesh, curvature)
     found_s = dense_s[features["sample"].to_numpy()]
     return np.column_stack([np.interp(s, found_s, features[c]) for c in XI_COLUMNS])
 

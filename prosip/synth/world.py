@@ -8,23 +8,31 @@ data; :mod:`prosip.cli` writes it to ``data/demo/``.
 from __future__ import annotations
 
 from dataclasses import dataclass
-from typing import Any
+from pathlib import Path
+from typing import Any, Literal
 
 import numpy as np
 from numpy.typing import NDArray
 
+from prosip.errors import SettingError
 from prosip.geometry.curvature import principal_curvatures
 from prosip.geometry.distortion import twisted
 from prosip.geometry.mesh import Mesh
-from prosip.io.description import dict_from_pose
+from prosip.project.description import dict_from_pose
+from prosip.project.folders import DataFolder
+from prosip.project.layout import Layout
+from prosip.settings import Settings, setting
 from prosip.synth.demonstrator import DemoConfig, Demonstration, Lab, demonstrate, trial_name
-from prosip.synth.objects import SINK_A, SINK_B, make_rabbit, make_sink
+from prosip.synth.paths import DEMO_PATHS
 from prosip.synth.policy import SERIES
+from prosip.synth.rabbit import make_rabbit
+from prosip.synth.sink import SINK_A, SINK_B, make_sink
 
 __all__ = [
     "GENERATOR",
     "OBJECT_NAMES",
     "SESSION",
+    "SynthConfig",
     "World",
     "build_objects",
     "build_world",
@@ -37,6 +45,38 @@ GENERATOR = "prosip synth"
 
 SESSION = "lab_session_1"
 TRAINING_OBJECT = "sink_a"
+
+
+@dataclass(frozen=True)
+class SynthConfig(Settings):
+    """What ``prosip synth`` generates.
+
+    Attributes:
+        seed: of every random draw of the demo world.
+        trials: trials of each series, in the order of
+            :data:`prosip.synth.policy.SERIES`.
+        rate_hz: capture rate of the simulated tracking system [Hz].
+        length_units: the Motive exports' Length Units.
+    """
+
+    seed: int = 7
+    trials: tuple[int, ...] = setting((12, 11, 11, 11), low=1)
+    rate_hz: float = setting(240.0, low=0, low_open=True)
+    length_units: Literal["Meters", "Centimeters", "Millimeters"] = "Millimeters"
+
+    def check(self) -> None:
+        if len(self.trials) != len(SERIES):
+            names = ", ".join(style.name for style in SERIES)
+            raise SettingError(
+                "trials",
+                f"is {list(self.trials)}; it must have {len(SERIES)} counts, one per series "
+                f"({names})",
+            )
+
+    @property
+    def demonstrations(self) -> DemoConfig:
+        """The simulated person's settings for these trials and this rate."""
+        return DemoConfig(trials=self.trials, rate_hz=self.rate_hz)
 
 
 @dataclass(frozen=True)
@@ -106,7 +146,7 @@ def describe(world: World) -> dict[str, Any]:
             "marker_offsets": lab.marker_offsets.tolist(),
         },
         "sessions": {SESSION: {"T_object_tracking": dict_from_pose(lab.T_object_tracking)}},
-        "objects": {name: f"objects/{name}.ply" for name in world.objects},
+        "objects": {name: str(DataFolder(Path()).mesh(name)) for name in world.objects},
         "series": {
             s.name: {"description": s.description, "object": TRAINING_OBJECT, "session": SESSION}
             for s in SERIES
@@ -116,19 +156,26 @@ def describe(world: World) -> dict[str, Any]:
     }
 
 
-def demo_layout(trials: list[int]) -> tuple[list[str], dict[str, str], list[tuple[str, str]]]:
-    """Names the demo world will have, without building it (for planning the workflow).
+def demo_layout(root: str | Path, trials: tuple[int, ...]) -> Layout:
+    """The layout the demo world will have in folder ``root``, without building it (for
+    planning the workflow before ``prosip synth`` has run).
 
     Args:
+        root: the dataset folder.
         trials: number of trials of each series.
-
-    Returns:
-        Object names, the object of each series, and the (series, trial) pairs.
     """
-    series = {s.name: TRAINING_OBJECT for s in SERIES}
+    data = DataFolder(Path(root))
     pairs = [
         (s.name, trial_name(j))
         for s, count in zip(SERIES, trials, strict=True)
         for j in range(count)
     ]
-    return list(OBJECT_NAMES), series, pairs
+    return Layout(
+        data=data,
+        objects=list(OBJECT_NAMES),
+        object_files={name: data.mesh(name) for name in OBJECT_NAMES},
+        series_objects={s.name: TRAINING_OBJECT for s in SERIES},
+        trials=pairs,
+        paths=[path.key for path in DEMO_PATHS],
+        transfers={path.key: path.transfer for path in DEMO_PATHS if path.transfer},
+    )

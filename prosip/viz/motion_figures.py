@@ -12,7 +12,7 @@ import numpy as np
 import pandas as pd
 from matplotlib.figure import Figure
 
-from prosip.dataset.columns import XI_COLUMNS
+from prosip.tables.columns import XI_COLUMNS
 
 __all__ = ["weights_figure", "xi_figure"]
 

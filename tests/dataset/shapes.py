@@ -18,9 +18,9 @@ import pandas as pd
 import trimesh
 from numpy.typing import ArrayLike, NDArray
 
-from prosip.dataset.columns import pose_columns
-from prosip.dataset.transform import table_from_poses
 from prosip.geometry.mesh import Mesh
+from prosip.tables.columns import pose_columns
+from prosip.tables.poses import table_from_poses
 
 __all__ = [
     "HEADING",

@@ -7,11 +7,12 @@ import pandas as pd
 import pytest
 from numpy.typing import NDArray
 
-from prosip.dataset.columns import FEATURE_COLUMNS, XI_COLUMNS, pose_columns
-from prosip.dataset.features import context_angle, tool_in_contact, trial_features
+from prosip.dataset.features import context_angle, trial_features
 from prosip.dataset.projection import ProjectionConfig, project
 from prosip.geometry.curvature import Curvature, normalise_curvature, principal_curvatures
 from prosip.geometry.mesh import Mesh
+from prosip.tables.columns import FEATURE_COLUMNS, XI_COLUMNS, pose_columns
+from prosip.tables.xi import xi_from_transforms
 from tests.dataset.shapes import (
     HEADING,
     UP,
@@ -21,8 +22,6 @@ from tests.dataset.shapes import (
     on_cylinder,
     plane_grid,
     plane_stroke,
-    random_transforms,
-    rotation_matrix,
 )
 
 FloatArray = NDArray[np.float64]
@@ -65,19 +64,8 @@ def test_a_flat_sponge_pressed_and_yawed_has_xi_depth_and_half_yaw() -> None:
     feet, poses = plane_stroke(n=20, depth=DEPTH, yaw=YAW)
     contact = face_pose(feet, UP, HEADING)
     np.testing.assert_allclose(
-        tool_in_contact(contact, poses), np.tile(XI_FLAT, (20, 1)), atol=1e-15
+        xi_from_transforms(contact, poses), np.tile(XI_FLAT, (20, 1)), atol=1e-15
     )
-
-
-def test_xi_is_the_tcp_pose_in_the_contact_frame_with_w_non_negative() -> None:
-    gen = np.random.default_rng(13)
-    contact, tool = random_transforms(gen, 2 * 30).reshape(2, 30, 4, 4)
-    out = tool_in_contact(contact, tool)
-    relative = np.linalg.inv(contact) @ tool
-    np.testing.assert_allclose(out[:, :3], relative[:, :3, 3], atol=1e-12)
-    w = np.sqrt(np.clip(1.0 - np.sum(out[:, 3:] ** 2, axis=1), 0.0, None))
-    rebuilt = rotation_matrix(np.column_stack([w, out[:, 3:]]))
-    np.testing.assert_allclose(rebuilt, relative[:, :3, :3], atol=1e-9)
 
 
 def test_over_a_plane_the_depth_and_yaw_of_a_pressed_sponge_come_out_exactly(plane: Mesh) -> None:

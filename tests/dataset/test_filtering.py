@@ -8,7 +8,7 @@ import pytest
 from numpy.typing import NDArray
 
 from prosip.dataset.filtering import FilterConfig, filter_trajectory, split_at_gaps
-from prosip.errors import InputFormatError
+from prosip.errors import InputFormatError, SettingError
 from prosip.geometry.rotations import angle_between_quats, quat_multiply
 from tests.dataset.shapes import random_quats, raw_table
 
@@ -160,20 +160,17 @@ def test_uniform_motion_passes_the_filter_unchanged_up_to_the_part_ends() -> Non
     np.testing.assert_allclose(out[["px", "py", "pz"]], expected, rtol=0, atol=1e-6)
 
 
-@pytest.mark.parametrize(
-    ("config", "rate", "message"),
-    [
-        (FilterConfig(cutoff_hz=100.0), RATE, "below half the target rate"),
-        (FilterConfig(target_rate_hz=300.0, cutoff_hz=12.0), RATE, "exceeds the recording"),
-    ],
-)
-def test_inconsistent_settings_are_rejected(
-    config: FilterConfig, rate: float, message: str
-) -> None:
+def test_a_cutoff_at_half_the_target_rate_is_refused_naming_the_setting() -> None:
+    with pytest.raises(SettingError, match=r"FilterConfig.cutoff_hz .* below half the target"):
+        FilterConfig(cutoff_hz=100.0)
+
+
+def test_a_target_rate_above_the_recording_rate_is_refused() -> None:
     t = times(1.0)
     p, q = uniform_motion(t)
-    with pytest.raises(InputFormatError, match=message):
-        filter_trajectory(raw_table(t, p, q), rate, config)
+    config = FilterConfig(target_rate_hz=300.0, cutoff_hz=12.0)
+    with pytest.raises(InputFormatError, match="exceeds the recording"):
+        filter_trajectory(raw_table(t, p, q), RATE, config)
 
 
 @pytest.mark.parametrize("valid_until", [0.0, 0.3])

@@ -17,15 +17,16 @@ import pandas as pd
 import pytest
 from numpy.typing import NDArray
 
-from prosip.dataset.columns import XI_COLUMNS, pose_columns
 from prosip.dataset.features import trial_features
 from prosip.dataset.filtering import FilterConfig, filter_trajectory
 from prosip.dataset.projection import ProjectionConfig, project
 from prosip.dataset.segmentation import SegmentationConfig, segment
-from prosip.dataset.transform import poses_from_table, tool_in_object
+from prosip.dataset.transform import tool_in_object
 from prosip.geometry.curvature import Curvature, principal_curvatures
 from prosip.geometry.mesh import Mesh
 from prosip.geometry.rotations import invert_transform, pq_from_transform, transform_points
+from prosip.tables.columns import XI_COLUMNS, pose_columns
+from prosip.tables.poses import poses_from_table
 from tests.dataset.shapes import (
     EdgeSpec,
     edge_trial,

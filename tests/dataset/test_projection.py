@@ -8,7 +8,6 @@ import pytest
 import trimesh
 from numpy.typing import NDArray
 
-from prosip.dataset.columns import pose_columns
 from prosip.dataset.contact import FaceGaps, FacePattern, face_pattern
 from prosip.dataset.projection import (
     ProjectionConfig,
@@ -18,9 +17,10 @@ from prosip.dataset.projection import (
     path_tangents,
     project,
 )
-from prosip.dataset.transform import poses_from_table
 from prosip.errors import InputFormatError
 from prosip.geometry.mesh import Mesh
+from prosip.tables.columns import pose_columns
+from prosip.tables.poses import poses_from_table
 from tests.dataset.shapes import (
     HEADING,
     UP,

@@ -8,7 +8,8 @@ import pytest
 
 from prosip.dataset.filtering import FilterConfig
 from prosip.dataset.reference import compare_with_reference, switching_errors
-from prosip.io.tracking import format_motive_csv, read_tracking
+from prosip.io.tracking import read_tracking
+from prosip.io.tracking.motive import format_motive_csv
 from prosip.synth.world import World
 from tests.conftest import dataset_of
 

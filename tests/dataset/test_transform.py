@@ -5,8 +5,9 @@ from __future__ import annotations
 import numpy as np
 import pandas as pd
 
-from prosip.dataset.columns import pose_columns
-from prosip.dataset.transform import poses_from_table, table_from_poses, tool_in_object
+from prosip.dataset.transform import tool_in_object
+from prosip.tables.columns import pose_columns
+from prosip.tables.poses import poses_from_table, table_from_poses
 from tests.dataset.shapes import random_transforms
 
 
@@ -23,12 +24,3 @@ def test_tool_in_object_composes_calibration_tracking_and_tool_geometry() -> Non
     np.testing.assert_allclose(poses_from_table(out, "tool"), expected, rtol=0, atol=1e-12)
     pd.testing.assert_series_equal(out["t"], filtered["t"])
     pd.testing.assert_series_equal(out["part"], filtered["part"])
-
-
-def test_pose_tables_round_trip_with_sign_continuous_quaternions() -> None:
-    T = random_transforms(np.random.default_rng(4), 50)
-    table = table_from_poses(T, "eta")
-    assert list(table.columns) == pose_columns("eta")
-    q = table[["eta_qw", "eta_qx", "eta_qy", "eta_qz"]].to_numpy()
-    assert np.all(np.einsum("ij,ij->i", q[1:], q[:-1]) >= 0)
-    np.testing.assert_allclose(poses_from_table(table, "eta"), T, rtol=0, atol=1e-12)

@@ -10,7 +10,13 @@ from prosip.errors import ModelError
 from prosip.model.aggregation import generate
 from prosip.model.baselines import fit_kernel_regression, fit_promp, predict_kernel_regression
 from prosip.model.data import XI_COLUMNS
-from prosip.model.evaluation import METHODS, leave_one_trial_out, per_series, score
+from prosip.model.evaluation import (
+    METHODS,
+    EvaluationConfig,
+    leave_one_trial_out,
+    per_series,
+    score,
+)
 from prosip.model.prosip import train
 from tests.model.synthetic_demos import FAST, synthetic_frame
 
@@ -37,7 +43,7 @@ def varied_speeds() -> pd.DataFrame:
 @pytest.fixture(scope="module")
 def table(varied_speeds: pd.DataFrame) -> pd.DataFrame:
     """The held-out scores on the varied-speed trials."""
-    return leave_one_trial_out(varied_speeds, FAST, point_stride=3)
+    return leave_one_trial_out(varied_speeds, FAST, EvaluationConfig(point_stride=3))
 
 
 def held_row(table: pd.DataFrame, series: str, trial: str) -> pd.Series:
@@ -104,4 +110,8 @@ def test_score_is_the_gaussian_log_density_and_the_rms_errors() -> None:
 
 def test_series_with_fewer_than_three_trials_are_a_model_error() -> None:
     with pytest.raises(ModelError, match=r"series 'S1' \(2\), 'S2' \(2\) have fewer than 3"):
-        leave_one_trial_out(synthetic_frame(seed=1, trials_per_series=(2, 2)), FAST)
+        leave_one_trial_out(
+            synthetic_frame(seed=1, trials_per_series=(2, 2)),
+            FAST,
+            EvaluationConfig(point_stride=1),
+        )

@@ -11,6 +11,7 @@ import pytest
 from prosip.errors import ConfigError, ModelError, ProsipError
 from prosip.model.config import ModelConfig
 from prosip.model.prosip import ALL_SERIES, ProSIPModel, train
+from prosip.settings import dict_from_settings, settings_from_dict
 from tests.model.synthetic_demos import FAST, synthetic_frame
 
 
@@ -105,7 +106,7 @@ def test_sub_models_must_be_indexed_0_to_n(frame: pd.DataFrame) -> None:
     [
         ({"features": "curvedness"}, "features is 'curvedness'"),
         ({"n_basis": 0}, "n_basis is 0"),
-        ({"k0": 0.0}, "k0 > 0"),
+        ({"k0": 0.0}, "k0 is 0.0; it must be > 0"),
         ({"eps_p": (0.1, 0.2)}, "eps_p has 2 entries"),
         ({"tol": -1.0}, "must be >= 0"),
     ],
@@ -117,6 +118,6 @@ def test_bad_settings_are_a_config_error(change: dict[str, object], message: str
 
 def test_settings_survive_a_round_trip_through_plain_values() -> None:
     config = ModelConfig(features="k1k2", eps_p=(0.001,) * 6 + (0.02,), k0=3.0)
-    assert ModelConfig.from_dict(config.to_dict()) == config
-    with pytest.raises(ConfigError, match=r"unknown model settings \['colour'\]"):
-        ModelConfig.from_dict({"colour": "red"})
+    assert settings_from_dict(ModelConfig, dict_from_settings(config), "model") == config
+    with pytest.raises(ConfigError, match=r"model.colour is not a setting"):
+        settings_from_dict(ModelConfig, {"colour": "red"}, "model")

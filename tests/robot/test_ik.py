@@ -15,7 +15,7 @@ import pytest
 from numpy.typing import NDArray
 
 from prosip.errors import ConfigError, ProsipError, ReachError
-from prosip.robot.ik import IKConfig, solve_path, solve_pose
+from prosip.robot.ik import IKConfig, IKProblem, solve_path, solve_pose
 
 FloatArray = NDArray[np.float64]
 
@@ -137,15 +137,15 @@ def test_random_reachable_poses_of_the_redundant_chain_are_reached_from_a_neutra
     lower, upper = _limits(gantry)
     rng = np.random.default_rng(11)
     targets = _fk(gantry, TCP, rng.uniform(lower, upper, (120, gantry.nq)))
+    problem = IKProblem(gantry, TCP, lower, upper, NEUTRAL, CONFIG)
+    without_restarts = IKProblem(gantry, TCP, lower, upper, NEUTRAL, replace(CONFIG, restarts=0))
     solutions, needed_restarts = [], 0
     for T in targets:
         try:
-            q = solve_pose(
-                gantry, TCP, T, NEUTRAL, lower, upper, NEUTRAL, replace(CONFIG, restarts=0)
-            )
+            q = solve_pose(without_restarts, T, NEUTRAL)
         except ReachError:
             needed_restarts += 1
-            q = solve_pose(gantry, TCP, T, NEUTRAL, lower, upper, NEUTRAL, CONFIG)
+            q = solve_pose(problem, T, NEUTRAL)
         solutions.append(q)
     q = np.array(solutions)
     errors = _pose_errors(gantry, TCP, q, targets)
@@ -163,9 +163,8 @@ def test_random_reachable_poses_of_the_six_dof_sample_manipulator_are_reached(
     rng = np.random.default_rng(12)
     targets = _fk(sample, SAMPLE_TCP, rng.uniform(lower, upper, (30, sample.nq)))
     start = np.array([0.0, 0.5, -1.0, 0.0, 0.5, 0.0])
-    q = np.array(
-        [solve_pose(sample, SAMPLE_TCP, T, start, lower, upper, start, CONFIG) for T in targets]
-    )
+    problem = IKProblem(sample, SAMPLE_TCP, lower, upper, start, CONFIG)
+    q = np.array([solve_pose(problem, T, start) for T in targets])
     errors = _pose_errors(sample, SAMPLE_TCP, q, targets)
     assert errors[:, 0].max() < 1e-6
     assert errors[:, 1].max() < 1e-5
@@ -176,7 +175,7 @@ def test_a_smooth_path_gives_a_continuous_solution_within_the_limits(gantry: pin
     lower, upper = _limits(gantry)
     curve = _smooth_curve(400)
     targets = _fk(gantry, TCP, curve)
-    q = solve_path(gantry, TCP, targets, curve[0], lower, upper, NEUTRAL, CONFIG)
+    q = solve_path(IKProblem(gantry, TCP, lower, upper, NEUTRAL, CONFIG), targets, curve[0])
     assert q.shape == (400, 9)
     errors = _pose_errors(gantry, TCP, q, targets)
     assert errors[:, 0].max() < 1e-6
@@ -195,17 +194,8 @@ def test_progress_is_told_the_number_of_points_solved(gantry: pin.Model) -> None
     lower, upper = _limits(gantry)
     curve = _smooth_curve(7)
     told: list[int] = []
-    solve_path(
-        gantry,
-        TCP,
-        _fk(gantry, TCP, curve),
-        curve[0],
-        lower,
-        upper,
-        NEUTRAL,
-        CONFIG,
-        progress=told.append,
-    )
+    problem = IKProblem(gantry, TCP, lower, upper, NEUTRAL, CONFIG)
+    solve_path(problem, _fk(gantry, TCP, curve), curve[0], progress=told.append)
     assert told == [1, 2, 3, 4, 5, 6, 7]
 
 
@@ -219,7 +209,7 @@ def test_an_unreachable_pose_in_a_path_is_a_reach_error_naming_its_index(
     with pytest.raises(
         ReachError, match=r"path index 3: .*\(10000\.00, 0\.00, 500\.00\) mm"
     ) as caught:
-        solve_path(gantry, TCP, targets, curve[0], lower, upper, NEUTRAL, CONFIG)
+        solve_path(IKProblem(gantry, TCP, lower, upper, NEUTRAL, CONFIG), targets, curve[0])
     assert "quaternion wxyz" in str(caught.value)
     assert isinstance(caught.value, ProsipError)
 
@@ -229,7 +219,7 @@ def test_an_unreachable_single_pose_is_a_reach_error_with_its_residual(gantry: p
     T = _fk(gantry, TCP, NEUTRAL)
     T[:3, 3] = [0.0, 0.0, 5.0]
     with pytest.raises(ReachError, match=r"best residual (\S+) mm .* after 20 restarts") as caught:
-        solve_pose(gantry, TCP, T, NEUTRAL, lower, upper, NEUTRAL, CONFIG)
+        solve_pose(IKProblem(gantry, TCP, lower, upper, NEUTRAL, CONFIG), T, NEUTRAL)
     residual = re.search(r"best residual (\S+) mm", str(caught.value))
     assert residual is not None
     # the arm stretched upwards ends 1.406 m above the carriage: at least 3.594 m short
@@ -245,7 +235,9 @@ def test_a_jump_between_neighbouring_points_is_a_reach_error_naming_the_index(
     with pytest.raises(
         ReachError, match=r"path index 3: joint '\w+' jumps by .* from path index 2"
     ):
-        solve_path(gantry, TCP, _fk(gantry, TCP, curve), curve[0], lower, upper, NEUTRAL, CONFIG)
+        solve_path(
+            IKProblem(gantry, TCP, lower, upper, NEUTRAL, CONFIG), _fk(gantry, TCP, curve), curve[0]
+        )
 
 
 def test_the_posture_moves_the_solution_in_the_null_space_towards_it(gantry: pin.Model) -> None:
@@ -255,8 +247,8 @@ def test_the_posture_moves_the_solution_in_the_null_space_towards_it(gantry: pin
     T = _fk(gantry, TCP, goal)
     shift = rng.normal(0.0, 0.3, 9)
     posture_a, posture_b = goal + shift, goal - shift
-    q_a = solve_pose(gantry, TCP, T, NEUTRAL, lower, upper, posture_a, CONFIG)
-    q_b = solve_pose(gantry, TCP, T, NEUTRAL, lower, upper, posture_b, CONFIG)
+    q_a = solve_pose(IKProblem(gantry, TCP, lower, upper, posture_a, CONFIG), T, NEUTRAL)
+    q_b = solve_pose(IKProblem(gantry, TCP, lower, upper, posture_b, CONFIG), T, NEUTRAL)
     errors = _pose_errors(gantry, TCP, np.stack([q_a, q_b]), np.stack([T, T]))
     assert errors[:, 0].max() < 1e-6
     assert errors[:, 1].max() < 1e-5
@@ -286,11 +278,11 @@ def test_a_pose_reachable_only_beyond_a_joint_limit_is_reported_not_returned(
     # the other IK branches of this arm are > 0.3 rad away in some joint: only q_true fits
     lower, upper = q_true - 0.3, q_true + 0.3
     centre = (lower + upper) / 2
-    q = solve_pose(sample, SAMPLE_TCP, T, centre - 0.1, lower, upper, centre, CONFIG)
+    q = solve_pose(IKProblem(sample, SAMPLE_TCP, lower, upper, centre, CONFIG), T, centre - 0.1)
     np.testing.assert_allclose(q, q_true, atol=1e-5)
     upper[2] = q_true[2] - 0.1
     with pytest.raises(ReachError, match=r"the pose: .* is not reached within the joint limits"):
-        solve_pose(sample, SAMPLE_TCP, T, centre - 0.1, lower, upper, centre, CONFIG)
+        solve_pose(IKProblem(sample, SAMPLE_TCP, lower, upper, centre, CONFIG), T, centre - 0.1)
 
 
 def test_joints_held_at_their_limits_still_reach_the_pose(gantry: pin.Model) -> None:
@@ -298,7 +290,7 @@ def test_joints_held_at_their_limits_still_reach_the_pose(gantry: pin.Model) -> 
     T = _fk(gantry, TCP, goal)
     lower, upper = goal - 0.2, goal + 0.2
     # a posture beyond every upper limit pushes each joint there until the pose stops it
-    q = solve_pose(gantry, TCP, T, goal - 0.15, lower, upper, goal + 1.0, CONFIG)
+    q = solve_pose(IKProblem(gantry, TCP, lower, upper, goal + 1.0, CONFIG), T, goal - 0.15)
     errors = _pose_errors(gantry, TCP, q, T)
     assert errors[0, 0] < 1e-6
     assert errors[0, 1] < 1e-5
@@ -310,9 +302,10 @@ def test_joints_held_at_their_limits_still_reach_the_pose(gantry: pin.Model) -> 
 @pytest.mark.parametrize(
     ("change", "message"),
     [
-        ({"frame": "flange"}, "frame 'flange' is not in the model"),
+        ({"tcp_frame": "flange"}, "frame 'flange' is not in the model"),
         ({"q_start": np.zeros(8)}, r"q_start has shape \(8,\)"),
         ({"lower": np.full(9, 2.0)}, "joint 'axis_x' has lower limit 2 above its upper limit 1"),
+        ({"upper": np.ones(3)}, r"joint limits have shapes \(9,\) and \(3,\); expected finite"),
         ({"T_robot_tcp": np.diag([2.0, 1.0, 1.0, 1.0])}, "not a finite rigid transform"),
         ({"T_robot_tcp": np.eye(3)}, r"T_robot_tcp has shape \(3, 3\)"),
     ],
@@ -321,18 +314,19 @@ def test_bad_input_is_a_config_error_saying_what_is_valid(
     gantry: pin.Model, change: dict[str, object], message: str
 ) -> None:
     lower, upper = _limits(gantry)
-    arguments: dict[str, object] = {
+    target: dict[str, object] = {"T_robot_tcp": np.eye(4), "q_start": NEUTRAL}
+    problem: dict[str, object] = {
         "model": gantry,
-        "frame": TCP,
-        "T_robot_tcp": np.eye(4),
-        "q_start": NEUTRAL,
+        "tcp_frame": TCP,
         "lower": lower,
         "upper": upper,
         "q_posture": NEUTRAL,
         "config": CONFIG,
     }
+    for key, value in change.items():
+        (target if key in target else problem)[key] = value
     with pytest.raises(ConfigError, match=message):
-        solve_pose(**{**arguments, **change})  # type: ignore[arg-type]
+        solve_pose(IKProblem(**problem), **target)  # type: ignore[arg-type]
 
 
 @pytest.mark.parametrize(
@@ -350,4 +344,4 @@ def test_a_path_pose_that_is_not_rigid_is_a_config_error_naming_its_index(
     targets = np.stack([np.eye(4)] * 4)
     targets[2, :3, :3] *= 1.01
     with pytest.raises(ConfigError, match=r"T_robot_tcp\[2\] is not a finite rigid transform"):
-        solve_path(gantry, TCP, targets, NEUTRAL, lower, upper, NEUTRAL, CONFIG)
+        solve_path(IKProblem(gantry, TCP, lower, upper, NEUTRAL, CONFIG), targets, NEUTRAL)

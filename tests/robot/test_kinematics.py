@@ -11,7 +11,7 @@ import pinocchio as pin
 import pytest
 from numpy.typing import NDArray
 
-from prosip.errors import ConfigError, ProsipError
+from prosip.errors import ConfigError
 from prosip.robot.kinematics import TCP_FRAME, frame_pose, pinocchio_model, tcp_pose
 from prosip.robot.mjcf import SPONGE_SLIDE, SPONGE_TRAVEL, mjcf_from_platform
 from prosip.robot.platform import FLANGE_FRAME, Platform, PlatformConfig, build_platform
@@ -263,5 +263,5 @@ def test_frame_pose_names_a_missing_frame_and_a_wrong_q(pin_model: pin.Model) ->
     data = pin_model.createData()
     with pytest.raises(ConfigError, match="frame 'sponge_face' is not in the model"):
         frame_pose(pin_model, data, np.zeros(9), "sponge_face")
-    with pytest.raises(ProsipError, match=r"q has shape \(7,\); the model needs \(9,\)"):
+    with pytest.raises(ConfigError, match=r"q has shape \(7,\); the model needs \(9,\)"):
         tcp_pose(pin_model, data, np.zeros(7))

@@ -1,28 +1,30 @@
+"""Planning a surface motion: approach and retreat, IK along the poses, the timed plan."""
+
+from __future__ import annotations
+
 import numpy as np
 import pytest
 
 from prosip.errors import ConfigError, ReachError
 from prosip.robot.kinematics import pinocchio_model, tcp_pose
-from prosip.robot.planning import APPROACH, PATH, RETREAT, PlanConfig, plan_motion, with_approach
+from prosip.robot.limits import limit_report
+from prosip.robot.planning import (
+    APPROACH,
+    PATH,
+    RETREAT,
+    PlanConfig,
+    plan_limit_ratios,
+    plan_motion,
+    with_approach,
+)
 from prosip.robot.platform import TCP_FRAME, build_platform
-from prosip.robot.table import TRAJECTORY_COLUMNS, table_from_plan
-from prosip.robot.timing import limit_report
+from tests.robot.robots import stroke
 
 PLATFORM = build_platform()
 
 
-def _stroke(n: int = 60, spacing: float = 0.001) -> np.ndarray:
-    """TCP poses along a straight stroke in front of the robot, tool pointing down."""
-    T = np.repeat(np.eye(4)[None], n, axis=0)
-    T[:, :3, :3] = np.diag([-1.0, 1.0, -1.0])
-    T[:, 0, 3] = 0.55
-    T[:, 1, 3] = np.arange(n) * spacing - 0.5 * n * spacing
-    T[:, 2, 3] = 0.1
-    return T
-
-
 def test_approach_comes_down_along_the_tool_axis_onto_the_first_pose() -> None:
-    path = _stroke(5)
+    path = stroke(5)
     poses, segment = with_approach(path, clearance=0.02, spacing=0.005)
     assert list(segment) == [APPROACH] * 4 + [PATH] * 5 + [RETREAT] * 4
     # the tool z points down, so "back along z" is up
@@ -33,7 +35,7 @@ def test_approach_comes_down_along_the_tool_axis_onto_the_first_pose() -> None:
 
 
 def test_plan_follows_the_path_within_every_limit() -> None:
-    path = _stroke()
+    path = stroke()
     plan = plan_motion(PLATFORM, path, PlanConfig(tcp_speed=0.02))
     trajectory = plan.trajectory
     limits = PLATFORM.limits
@@ -42,6 +44,7 @@ def test_plan_follows_the_path_within_every_limit() -> None:
         trajectory, model, TCP_FRAME, limits.velocity, limits.acceleration, limits.effort, 0.02
     )
     assert max(ratios.values()) <= 1.0 + 1e-9
+    assert plan_limit_ratios(PLATFORM, trajectory, 0.02) == ratios
     assert ratios["tcp_speed"] > 0.95  # the process speed binds on a straight stroke
     on_path = plan.segment == PATH
     assert np.all(np.diff(plan.path_point) >= -1e-12)
@@ -61,7 +64,7 @@ def test_plan_follows_the_path_within_every_limit() -> None:
 
 
 def test_plan_names_the_index_of_a_pose_out_of_reach() -> None:
-    path = _stroke(10)
+    path = stroke(10)
     path[7:, 0, 3] = 3.0  # three metres out: beyond the gantry and the arm
     with pytest.raises(ReachError, match="path index 27"):  # 20 approach poses come first
         plan_motion(PLATFORM, path, PlanConfig(tcp_speed=0.02))
@@ -69,17 +72,9 @@ def test_plan_names_the_index_of_a_pose_out_of_reach() -> None:
 
 def test_plan_needs_a_tcp_speed() -> None:
     with pytest.raises(ConfigError, match="tcp_speed"):
-        plan_motion(PLATFORM, _stroke(5), PlanConfig())
+        plan_motion(PLATFORM, stroke(5), PlanConfig())
 
 
-def test_trajectory_table_has_the_contract_columns_and_the_contact_points() -> None:
-    path = _stroke(20)
-    plan = plan_motion(PLATFORM, path, PlanConfig(tcp_speed=0.02))
-    contact = path[:, :3, 3] - np.array([0.0, 0.0, 0.003])
-    table = table_from_plan(plan, contact)
-    assert list(table.columns[: len(TRAJECTORY_COLUMNS)]) == TRAJECTORY_COLUMNS
-    assert len(table) == len(plan.trajectory.t)
-    np.testing.assert_allclose(np.diff(table["t"]), 1.0 / 500.0, atol=1e-12)
-    on_path = table["segment"] == PATH
-    np.testing.assert_allclose(table.loc[on_path, "eta_pz"], 0.097)
-    np.testing.assert_allclose(table.loc[on_path, "tcp_pz"], 0.1, atol=1e-4)
+def test_an_empty_path_is_a_config_error_naming_its_shape() -> None:
+    with pytest.raises(ConfigError, match=r"T_robot_tcp has shape \(0, 4, 4\)"):
+        plan_motion(PLATFORM, np.zeros((0, 4, 4)), PlanConfig(tcp_speed=0.02))

@@ -115,7 +115,7 @@ def test_the_neutral_configuration_is_well_inside_the_limits_and_points_the_tool
     ],
 )
 def test_a_bad_config_value_is_a_config_error_naming_the_field(field: str, value: Any) -> None:
-    with pytest.raises(ConfigError, match=f"^{field} is "):
+    with pytest.raises(ConfigError, match=f"^PlatformConfig\\.{field} is "):
         PlatformConfig(**{field: value})
 
 

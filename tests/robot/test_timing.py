@@ -7,95 +7,32 @@ from dataclasses import replace
 import numpy as np
 import pinocchio as pin
 import pytest
-import toppra
 from numpy.typing import NDArray
 
-from prosip.errors import ConfigError, ProsipError
-from prosip.robot.timing import (
-    LIMIT_NAMES,
-    TcpSpeedConstraint,
-    TimingConfig,
-    Trajectory,
-    limit_report,
-    path_parameter,
-    time_optimal,
+from prosip.errors import ConfigError, TimingError
+from prosip.robot.limits import LIMIT_NAMES, limit_report
+from prosip.robot.timing import TimingConfig, Trajectory, time_optimal
+from tests.robot.robots import (
+    ACCELERATION,
+    PLATFORM_ACCELERATION,
+    PLATFORM_EFFORT,
+    PLATFORM_VELOCITY,
+    TCP,
+    VELOCITY,
+    arm_path,
+    gravity_load,
+    manipulator,
+    platform_standin,
+    smooth_path,
+    tcp_speeds,
 )
 
 FloatArray = NDArray[np.float64]
 
-TCP = "effector_body"
-VELOCITY = np.full(6, 2.0)
-ACCELERATION = np.full(6, 5.0)
 
-# KUKA LBR iiwa 14 (ROBOT.md): joint origin xyz, rpy, link mass, COM, inertia diagonal.
-IIWA = (
-    ((0, 0, 0.1575), (0, 0, 0), 5.76, (0, -0.03, 0.12), (0.033, 0.0333, 0.0123)),
-    ((0, 0, 0.2025), (np.pi / 2, 0, np.pi), 6.35, (0.0003, 0.059, 0.042), (0.0305, 0.0304, 0.011)),
-    ((0, 0.2045, 0), (np.pi / 2, 0, np.pi), 3.5, (0, 0.03, 0.13), (0.025, 0.0238, 0.0076)),
-    ((0, 0, 0.2155), (np.pi / 2, 0, 0), 3.5, (0, 0.067, 0.034), (0.017, 0.0164, 0.006)),
-    ((0, 0.1845, 0), (-np.pi / 2, np.pi, 0), 3.5, (0.0001, 0.021, 0.076), (0.01, 0.0087, 0.0045)),
-    ((0, 0, 0.2155), (np.pi / 2, 0, 0), 1.8, (0, 0.0006, 0.0004), (0.0049, 0.0047, 0.0036)),
-    ((0, 0.081, 0), (-np.pi / 2, np.pi, 0), 1.2, (0, 0, 0.02), (0.001, 0.001, 0.001)),
-)
-PLATFORM_VELOCITY = np.array([0.5, 0.5, 1.4835, 1.4835, 1.7453, 1.3090, 2.2689, 2.3562, 2.3562])
-PLATFORM_ACCELERATION = np.array([1.0, 1.0, 8.57, 8.57, 8.74, 11.36, 12.23, 15.72, 15.72])
-PLATFORM_EFFORT = np.array([200.0, 200.0, 320.0, 320.0, 176.0, 176.0, 110.0, 40.0, 40.0])
-
-
-def manipulator() -> pin.Model:
-    """Pinocchio's 6-dof sample arm."""
-    return pin.buildSampleModelManipulator()
-
-
-def platform() -> pin.Model:
-    """A 9-dof stand-in for the platform: x and y carriages (20 kg each) under an iiwa 14."""
-    model = pin.Model()
-    parent = 0
-    for name, joint in (("x", pin.JointModelPX()), ("y", pin.JointModelPY())):
-        parent = model.addJoint(parent, joint, pin.SE3.Identity(), f"gantry_{name}")
-        model.appendBodyToJoint(
-            parent, pin.Inertia.FromBox(20.0, 0.3, 0.3, 0.1), pin.SE3.Identity()
-        )
-    for k, (xyz, rpy, mass, com, inertia) in enumerate(IIWA):
-        placement = pin.SE3(pin.rpy.rpyToMatrix(*rpy), np.array(xyz, dtype=float))
-        parent = model.addJoint(parent, pin.JointModelRZ(), placement, f"iiwa_{k + 1}")
-        body = pin.Inertia(mass, np.array(com, dtype=float), np.diag(inertia))
-        model.appendBodyToJoint(parent, body, pin.SE3.Identity())
-    flange_to_tcp = pin.SE3(np.eye(3), np.array([0.0, 0.0, 0.145]))
-    model.addFrame(pin.Frame("tcp", parent, 0, flange_to_tcp, pin.FrameType.OP_FRAME))
-    return model
-
-
-def smooth_path(seed: int, n: int, q0: FloatArray, scale: float = 0.6) -> FloatArray:
-    """(n, dof) waypoints of a smooth, non-self-retracing joint path around q0."""
-    rng = np.random.default_rng(seed)
-    u = np.linspace(0.0, 1.0, n)[:, None]
-    a, b, c = rng.normal(0.0, scale, (3, len(q0)))
-    return q0 + a * u + b * np.sin(np.pi * u) + 0.5 * c * np.sin(2.0 * np.pi * u)
-
-
-def gravity_load(model: pin.Model, q: FloatArray) -> FloatArray:
-    """(n, dof) torques that hold each waypoint at rest."""
-    data = model.createData()
-    zero = np.zeros(model.nv)
-    return np.array([pin.rnea(model, data, q_, zero, zero) for q_ in q])
-
-
-def tcp_speeds(model: pin.Model, frame: str, q: FloatArray, qd: FloatArray) -> FloatArray:
-    """(m,) TCP speed from Pinocchio's frame velocity, independently of the module's Jacobian."""
-    data = model.createData()
-    frame_id = model.getFrameId(frame)
-    speeds = []
-    for q_, qd_ in zip(q, qd, strict=True):
-        pin.forwardKinematics(model, data, q_, qd_)
-        velocity = pin.getFrameVelocity(model, data, frame_id, pin.LOCAL_WORLD_ALIGNED)
-        speeds.append(np.linalg.norm(velocity.linear))
-    return np.array(speeds)
-
-
-@pytest.fixture(scope="module")
-def arm_path() -> FloatArray:
-    return smooth_path(seed=7, n=150, q0=np.full(6, 0.3))
+@pytest.fixture(scope="module", name="arm_path")
+def arm_path_fixture() -> FloatArray:
+    return arm_path()
 
 
 @pytest.fixture(scope="module")
@@ -177,7 +114,7 @@ def test_an_effort_limit_below_the_gravity_load_is_an_error_naming_gravity_and_t
     load = np.abs(gravity_load(manipulator(), arm_path)).max(axis=0)
     effort = np.full(6, 200.0)
     effort[1] = 0.5 * load[1]
-    with pytest.raises(ProsipError, match=r"gravity.*joint 1 \(shoulder2_joint\)"):
+    with pytest.raises(TimingError, match=r"gravity.*joint 1 \(shoulder2_joint\)"):
         time_optimal(
             manipulator(), TCP, arm_path, VELOCITY, ACCELERATION, effort, TimingConfig(1.0)
         )
@@ -231,16 +168,6 @@ def test_s_rises_from_zero_to_the_tcp_arc_length_of_the_waypoints(arm_path: Floa
     assert (np.diff(tr.s) >= 0.0).all()
 
 
-def test_the_path_parameter_adds_translation_and_weighted_rotation_in_quadrature() -> None:
-    poses = np.repeat(np.eye(4)[None], 3, axis=0)
-    poses[1, :3, 3] = [0.3, 0.0, 0.0]
-    poses[2, :3, 3] = [0.3, 0.4, 0.0]
-    angle = 0.5
-    poses[2, :2, :2] = [[np.cos(angle), -np.sin(angle)], [np.sin(angle), np.cos(angle)]]
-    s = path_parameter(poses, rotation_length=0.2)
-    np.testing.assert_allclose(s, [0.0, 0.3, 0.3 + np.hypot(0.4, 0.2 * angle)], rtol=1e-12)
-
-
 def test_the_margin_keeps_every_peak_below_one_minus_the_margin(
     arm_path: FloatArray, arm_effort: FloatArray
 ) -> None:
@@ -251,7 +178,7 @@ def test_the_margin_keeps_every_peak_below_one_minus_the_margin(
 
 
 def test_a_thousand_waypoint_path_of_the_nine_dof_platform_is_timed_within_its_limits() -> None:
-    model = platform()
+    model = platform_standin()
     q0 = np.array([0.0, 0.0, 0.0, 0.6, 0.0, -1.2, 0.0, 0.8, 0.0])
     q = smooth_path(seed=11, n=1000, q0=q0, scale=0.3)
     limits = (PLATFORM_VELOCITY, PLATFORM_ACCELERATION, PLATFORM_EFFORT)
@@ -261,54 +188,9 @@ def test_a_thousand_waypoint_path_of_the_nine_dof_platform_is_timed_within_its_l
     assert 0.97 < max(report.values()) <= 1.0
 
 
-def test_the_tcp_speed_constraint_bounds_sdot_squared_by_the_squared_limit_over_the_tcp_gain(
-    arm_path: FloatArray,
-) -> None:
-    model = manipulator()
-    s = np.linspace(0.0, 1.0, len(arm_path))
-    path = toppra.SplineInterpolator(s, arm_path)
-    gridpoints = np.linspace(0.0, 1.0, 9)
-    constraint = TcpSpeedConstraint(model, model.getFrameId(TCP), 0.3)
-    xbound = constraint.compute_constraint_params(path, gridpoints)[-1]
-    h = 1e-6
-    ahead = np.array([pose.translation for pose in _tcp_frames(model, path(gridpoints + h))])
-    behind = np.array([pose.translation for pose in _tcp_frames(model, path(gridpoints - h))])
-    gain = np.linalg.norm((ahead - behind) / (2.0 * h), axis=1)
-    np.testing.assert_allclose(xbound[:, 0], 0.0)
-    np.testing.assert_allclose(xbound[:, 1], 0.3**2 / gain**2, rtol=1e-6)
-
-
-def _tcp_frames(model: pin.Model, q: FloatArray) -> list[pin.SE3]:
-    data = model.createData()
-    frames = []
-    for q_ in q:
-        pin.framesForwardKinematics(model, data, q_)
-        frames.append(data.oMf[model.getFrameId(TCP)].copy())
-    return frames
-
-
-def test_limit_report_finds_velocity_and_acceleration_peaks_that_fall_between_samples() -> None:
-    model = manipulator()
-    omega, amplitude, step = 2.0 * np.pi, 0.4, 0.05
-    t = np.linspace(0.0, 20 * step, 21)
-    # Speed and acceleration both peak half a step after a sample.
-    phase = np.tile(omega * (t - 5.5 * step), (6, 1)).T
-    q = amplitude * np.sin(phase)
-    qd = amplitude * omega * np.cos(phase)
-    qdd = -amplitude * omega**2 * np.sin(phase)
-    tr = Trajectory(t, t, q, qd, qdd, np.zeros_like(q), np.zeros((len(t), 4, 4)))
-    limits = (np.ones(6), np.ones(6), np.full(6, 1e3), 100.0)
-    at_samples = limit_report(tr, model, TCP, *limits, oversampling=1)
-    between = limit_report(tr, model, TCP, *limits, oversampling=8)
-    assert at_samples["velocity"] < 0.995 * amplitude * omega
-    assert at_samples["acceleration"] < 0.999 * amplitude * omega**2
-    assert between["velocity"] == pytest.approx(amplitude * omega, rel=1e-5)
-    assert between["acceleration"] == pytest.approx(amplitude * omega**2, rel=1e-5)
-
-
 def test_repeated_waypoints_are_an_error_naming_their_index(arm_path: FloatArray) -> None:
     q = np.insert(arm_path, 5, arm_path[5], axis=0)
-    with pytest.raises(ProsipError, match="waypoints 5 and 6"):
+    with pytest.raises(TimingError, match="waypoints 5 and 6"):
         time_optimal(
             manipulator(), TCP, q, VELOCITY, ACCELERATION, np.full(6, 200.0), TimingConfig(1.0)
         )

@@ -131,3 +131,11 @@ def test_bad_inputs_are_refused_with_what_is_valid() -> None:
         faces_near_path(vertices, faces, np.zeros((0, 3)), 0.005)
     with pytest.raises(ConfigError, match="must be > 0"):
         faces_near_path(vertices, faces, np.zeros((1, 3)), 0.0)
+
+
+def test_a_path_with_a_non_finite_point_is_refused_at_that_point() -> None:
+    vertices, faces = _grid()
+    path = np.zeros((4, 3))
+    path[2, 1] = np.nan
+    with pytest.raises(InputFormatError, match="point 2 is"):
+        faces_near_path(vertices, faces, path, 0.005)

@@ -145,3 +145,24 @@ def test_a_trajectory_whose_time_does_not_increase_is_refused_at_its_index(scene
         reference_at_steps(scene, t, q, qd, qdd, T)
     with pytest.raises(InputFormatError, match=r"q must be"):
         reference_at_steps(scene, t, q[:, :7], qd, qdd, T)
+
+
+def test_a_trajectory_with_a_non_finite_time_or_pose_is_refused_at_its_sample(
+    scene: Scene,
+) -> None:
+    t, q, qd, qdd, T = _blend(PLATFORM.neutral, PLATFORM.neutral, 1.0, 0.1)
+    t_nan, T_nan = t.copy(), T.copy()
+    t_nan[5] = np.nan
+    T_nan[9, 0, 3] = np.inf
+    with pytest.raises(InputFormatError, match="t must be finite; sample 5"):
+        reference_at_steps(scene, t_nan, q, qd, qdd, T)
+    with pytest.raises(InputFormatError, match="T_robot_tcp must be finite; sample 9"):
+        reference_at_steps(scene, t, q, qd, qdd, T_nan)
+
+
+def test_a_pose_whose_rotation_is_mirrored_is_refused(scene: Scene) -> None:
+    t, q, qd, qdd, T = _blend(PLATFORM.neutral, PLATFORM.neutral, 1.0, 0.1)
+    mirrored = T.copy()
+    mirrored[3, :3, 0] *= -1.0
+    with pytest.raises(InputFormatError, match="no rotation"):
+        reference_at_steps(scene, t, q, qd, qdd, mirrored)

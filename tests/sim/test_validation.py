@@ -1,5 +1,5 @@
-"""Validation runs on a flat plate: a pressed stroke, and a stroke whose mounting plate runs into
-a ridge beside the path."""
+"""Validation runs on a flat plate: a pressed stroke, a stroke whose mounting plate runs into a
+ridge beside the path, and a stroke whose arm holds a small box far from the path."""
 
 from __future__ import annotations
 
@@ -14,12 +14,13 @@ from numpy.typing import NDArray
 from prosip.errors import ConfigError
 from prosip.geometry.mesh import Mesh
 from prosip.robot import TCP_FRAME, build_platform, pinocchio_model
+from prosip.robot.kinematics import frame_pose
+from prosip.robot.timing import Trajectory
+from prosip.sim.metrics import record_from_metrics
 from prosip.sim.scene import SceneConfig, build_scene
 from prosip.sim.validation import Validation, ValidationConfig, validate_trajectory
 
 FloatArray = NDArray[np.float64]
-Trajectory = tuple[FloatArray, FloatArray, FloatArray, FloatArray, FloatArray]
-"""t (m,), q, qd, qdd (m, 9), T_robot_tcp (m, 4, 4)."""
 PLATFORM = build_platform()
 MODEL = pinocchio_model(PLATFORM)
 DATA = MODEL.createData()
@@ -57,8 +58,9 @@ def _stroke(depth: float) -> tuple[Trajectory, FloatArray]:
     """Tool pointing down from the neutral posture: down from 20 mm above the neutral TCP to
     ``depth`` below it, a stroke of LENGTH along R's x on the gantry, and up again.
 
-    Returns (t, q, qd, qdd, T_robot_tcp) and T_robot_object: O at the neutral TCP, its axes
-    R's (the plate's normal +z, against the tool's z).
+    Returns the trajectory (s and tau, which the validation does not use, are zeros) and
+    T_robot_object: O at the neutral TCP, its axes R's (the plate's normal +z, against the
+    tool's z).
     """
     phases = np.cumsum([0.0, 0.6, 0.2, 2.0, 0.2, 0.6])  # down, hold, stroke, hold, up
     t = np.arange(round(phases[-1] * RATE) + 1) / RATE
@@ -82,7 +84,8 @@ def _stroke(depth: float) -> tuple[Trajectory, FloatArray]:
     qd = _derivative(q, t)
     T_robot_object = np.eye(4)
     T_robot_object[:3, 3] = T_start[:3, 3]
-    return (t, q, qd, _derivative(qd, t), T), T_robot_object
+    zeros = np.zeros_like(t)
+    return Trajectory(t, zeros, q, qd, _derivative(qd, t), np.zeros_like(q), T), T_robot_object
 
 
 def _derivative(values: FloatArray, t: FloatArray) -> FloatArray:
@@ -133,12 +136,7 @@ def pressed_stroke() -> _PressedStroke:
     trajectory, T_robot_object = _stroke(DEPTH)
     calls: list[int] = []
     validation = validate_trajectory(
-        PLATFORM,
-        _meshes(_plate()),
-        T_robot_object,
-        PATH,
-        *trajectory,
-        progress=calls.append,
+        PLATFORM, _meshes(_plate()), T_robot_object, trajectory, PATH, progress=calls.append
     )
     return _PressedStroke(validation, calls, trajectory)
 
@@ -147,18 +145,20 @@ def test_a_pressed_stroke_over_a_plate_keeps_contact_and_cleans_the_band(
     pressed_stroke: _PressedStroke,
 ) -> None:
     metrics = pressed_stroke.validation.metrics
-    assert metrics["contact_fraction"] > 0.95
-    assert metrics["mount_collision_steps"] == 0
-    assert metrics["mount_collision_first_s"] is None
-    assert metrics["link_collision_steps"] == 0
-    assert metrics["band_cleaned_fraction"] > 0.95
-    assert metrics["cleaned_area_m2"] > metrics["band_area_m2"]
-    assert metrics["tracking_lateral_mm_max"] < 1.0
-    assert metrics["initial_pad_retraction_mm"] == 0.0
-    assert metrics["joint_limit_steps"] == 0
-    assert metrics["torque_saturated_steps"] == 0
-    assert metrics["mujoco_warnings"] == {}
-    json.dumps(metrics)  # JSON-ready
+    assert metrics.contact_fraction > 0.95
+    assert metrics.mount_collisions == 0
+    assert metrics.mount_collision_first_s is None
+    assert metrics.link_collisions == 0
+    assert metrics.link_object_hits == 0
+    assert metrics.band_cleaned_fraction is not None
+    assert metrics.band_cleaned_fraction > 0.95
+    assert metrics.cleaned_area_m2 > metrics.band_area_m2
+    assert metrics.tracking_err_max_mm < 1.0
+    assert metrics.initial_pad_retraction_mm == 0.0
+    assert metrics.joint_limit_steps == 0
+    assert metrics.torque_saturated_steps == 0
+    assert metrics.mujoco_warnings == {}
+    json.dumps(record_from_metrics(metrics))  # JSON-ready
 
 
 def test_the_normal_force_is_the_series_stiffness_times_the_commanded_depth(
@@ -168,7 +168,7 @@ def test_the_normal_force_is_the_series_stiffness_times_the_commanded_depth(
     k_task = ValidationConfig().gains.translation_stiffness[2]
     k_sponge = ValidationConfig().scene.sponge_stiffness
     expected = DEPTH * k_task * k_sponge / (k_task + k_sponge)  # 1.25 N
-    assert validation.metrics["normal_force_mean_N"] == pytest.approx(expected, rel=0.15)
+    assert validation.metrics.mean_force_n == pytest.approx(expected, rel=0.15)
     # once settled on the plate the force is steady: no chatter
     run = validation.run
     stroke = (run.t > 1.0) & (run.t < 2.6)
@@ -179,7 +179,7 @@ def test_the_normal_force_is_the_series_stiffness_times_the_commanded_depth(
 def test_the_sponge_drags_the_tcp_back_by_friction_over_the_lateral_stiffness(
     pressed_stroke: _PressedStroke,
 ) -> None:
-    run, T = pressed_stroke.validation.run, pressed_stroke.trajectory[4]
+    run, T = pressed_stroke.validation.run, pressed_stroke.trajectory.T_robot_tcp
     # the tool's x is R's -x, the stroke runs along R's +x: the drag is along the tool's +x
     lag = np.einsum("nji,nj->ni", T[:, :3, :3], run.T_robot_tcp[:, :3, 3] - T[:, :3, 3])[:, 0]
     stroke = (run.t > 1.2) & (run.t < 2.4)
@@ -191,7 +191,7 @@ def test_the_sponge_drags_the_tcp_back_by_friction_over_the_lateral_stiffness(
 
 def test_the_progress_hook_counts_every_step(pressed_stroke: _PressedStroke) -> None:
     validation, calls = pressed_stroke.validation, pressed_stroke.progress_calls
-    assert sum(calls) == validation.metrics["steps"] == len(validation.run.t)
+    assert sum(calls) == validation.metrics.steps == len(validation.run.t)
     assert len(calls) == -(-len(validation.run.t) // ValidationConfig().progress_every)
 
 
@@ -202,16 +202,31 @@ def test_a_mounting_plate_driven_into_a_ridge_is_reported_with_its_first_time() 
     x_ridge, y_ridge = LENGTH + 0.0257, 0.035
     ridge = _box(np.array([x_ridge, y_ridge, 0.0]), np.array([x_ridge + 0.04, 0.07, 0.035]))
     metrics = validate_trajectory(
-        PLATFORM, _meshes(_plate(), ridge), T_robot_object, PATH, *trajectory
+        PLATFORM, _meshes(_plate(), ridge), T_robot_object, trajectory, PATH
     ).metrics
     # the plate's rim (radius 50 mm about the tool axis) first reaches the ridge's corner
-    t, T = trajectory[0], trajectory[4]
+    t, T = trajectory.t, trajectory.T_robot_tcp
     x = T[:, 0, 3] - T_robot_object[0, 3]
     reach = np.sqrt(PLATFORM.link("mount_plate").collision.size[0] ** 2 - y_ridge**2)
     expected = t[np.argmax(x >= x_ridge - reach)]
-    assert metrics["mount_collision_steps"] > 0
-    assert metrics["mount_collision_first_s"] == pytest.approx(expected, abs=0.03)
-    assert metrics["contact_fraction"] > 0.95
+    assert metrics.mount_collisions > 0
+    assert metrics.mount_collision_first_s == pytest.approx(expected, abs=0.03)
+    assert metrics.contact_fraction > 0.95
+
+
+def test_an_arm_link_inside_the_object_far_from_the_path_is_counted_in_the_metrics() -> None:
+    trajectory, T_robot_object = _stroke(DEPTH)
+    # a 10 mm box about iiwa_link_4's origin at the start, 0.35 m above the plate and behind
+    # the path's start: no prism is made of it, only the check of the whole object sees it
+    elbow = frame_pose(MODEL, DATA, trajectory.q[0], "iiwa_link_4")[:3, 3] - T_robot_object[:3, 3]
+    box = _box(elbow - 0.005, elbow + 0.005)
+    metrics = validate_trajectory(
+        PLATFORM, _meshes(_plate(), box), T_robot_object, trajectory, PATH
+    ).metrics
+    assert metrics.link_collisions == 0
+    assert 0 < metrics.link_object_hits < metrics.link_object_checked_samples
+    assert metrics.link_object_hit_first_s == 0.0
+    assert "iiwa_link_4" in metrics.link_object_hit_links
 
 
 def test_a_scene_with_more_prisms_than_allowed_is_refused_with_what_to_do() -> None:

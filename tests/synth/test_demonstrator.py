@@ -9,11 +9,12 @@ import pytest
 
 from prosip.dataset.projection import ProjectionConfig, project
 from prosip.dataset.segmentation import SegmentationConfig, segment
+from prosip.errors import SettingError
 from prosip.geometry.curvature import principal_curvatures
 from prosip.geometry.mesh import Mesh
 from prosip.synth.demonstrator import DemoConfig, demonstrate
-from prosip.synth.objects import SINK_A
 from prosip.synth.policy import SERIES
+from prosip.synth.sink import SINK_A
 from prosip.synth.world import TRAINING_OBJECT, World
 
 RATE = 240.0
@@ -53,6 +54,14 @@ def test_demonstrations_are_deterministic_for_a_seed(small_world: World) -> None
     assert not np.allclose(
         first[0].truth["tool_px"].iloc[:100], other[0].truth["tool_px"].iloc[:100]
     )
+
+
+def test_trial_counts_that_do_not_match_the_series_are_refused(small_world: World) -> None:
+    mesh = Mesh(*small_world.objects[TRAINING_OBJECT])
+    curvature = principal_curvatures(mesh)
+    config = DemoConfig(trials=(12, 11))
+    with pytest.raises(SettingError, match=r"DemoConfig\.trials is \(12, 11\); it must have 4"):
+        demonstrate(mesh, curvature, SINK_A, SERIES, small_world.lab, config, seed=0)
 
 
 def test_series_differ_in_direction_and_by_tens_of_degrees_at_most() -> None:

@@ -31,10 +31,11 @@ def test_default_world_has_about_200k_frames_at_240_hz_and_enough_interaction(
 
 
 def test_layout_names_what_the_world_builds(full_world: World) -> None:
-    objects, series_objects, trials = demo_layout(list(DemoConfig().trials))
-    assert objects == list(full_world.objects) == OBJECT_NAMES
-    assert trials == [(d.series, d.trial) for d in full_world.demos]
-    assert set(series_objects) == {d.series for d in full_world.demos}
+    layout = demo_layout("data/demo", DemoConfig().trials)
+    assert layout.objects == list(full_world.objects) == OBJECT_NAMES
+    assert layout.trials == [(d.series, d.trial) for d in full_world.demos]
+    assert set(layout.series_objects) == {d.series for d in full_world.demos}
+    assert set(layout.transfers) <= set(layout.paths)
 
 
 def test_twisted_sinks_keep_the_ids_of_the_originals(full_world: World) -> None:

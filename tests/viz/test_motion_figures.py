@@ -5,7 +5,7 @@ from __future__ import annotations
 import numpy as np
 import pandas as pd
 
-from prosip.dataset.columns import XI_COLUMNS
+from prosip.tables.columns import XI_COLUMNS
 from prosip.viz.motion_figures import weights_figure, xi_figure
 
 

@@ -1,17 +1,25 @@
-# What the workflow runs on: the dataset folder, its objects, series and trials.
+# What the workflow runs on (the dataset folder's layout, from prosip.project) and the helpers
+# every rule uses. File names come from prosip.project.folders, as in the CLI.
 import json
-from pathlib import Path
 
-from prosip.io.layout import dataset_layout
+from prosip.io.record import sidecar_path
+from prosip.project.layout import discover_layout
+from prosip.synth.world import demo_layout
 
 DATASET = config["dataset"].rstrip("/")
-GENERATED = config["synth"]["generate"]
-LAYOUT = dataset_layout(DATASET, config["synth"]["trials"] if GENERATED else None)
-RESULTS = f"results/{LAYOUT.name}"
+# The demo world is generated (rule synth) when it is the dataset the workflow runs on.
+GENERATED = DATASET == config["demo"].rstrip("/")
+LAYOUT = (
+    demo_layout(DATASET, tuple(config["synth"]["trials"]))
+    if GENERATED
+    else discover_layout(DATASET)
+)
+DATA = LAYOUT.data
+RESULTS = LAYOUT.results
 OBJECTS = LAYOUT.objects
-SERIES_OBJECT = LAYOUT.series_objects
 TRIALS = LAYOUT.trials
-OBJECT_FILES = LAYOUT.object_files
+PATHS = LAYOUT.paths
+MODELS = ["all", *sorted(LAYOUT.series_objects)]
 
 
 wildcard_constraints:
@@ -19,12 +27,30 @@ wildcard_constraints:
     series="[^/]+",
     trial="[^/]+",
     object="[^/]+",
+    path="[^/]+",
+    model="[^/]+",
 
 
-def settings(section):
-    """The JSON of a config section, handed to a stage's --settings."""
-    return json.dumps(config[section], separators=(",", ":"))
+def logfile(rule_name, pattern):
+    return RESULTS.log(rule_name, pattern)
 
 
-def mesh_of(wildcards):
-    return f"{DATASET}/{OBJECT_FILES[SERIES_OBJECT[wildcards.series]]}"
+def benchfile(rule_name, pattern):
+    return RESULTS.benchmark(rule_name, pattern)
+
+
+def settings(*sections):
+    """The JSON of config sections, handed to a verb's --settings."""
+    return json.dumps({s: config[s] for s in sections}, separators=(",", ":"))
+
+
+def series_object(wildcards):
+    return LAYOUT.series_objects[wildcards.series]
+
+
+def series_mesh(wildcards):
+    return LAYOUT.object_files[series_object(wildcards)]
+
+
+def object_mesh(wildcards):
+    return LAYOUT.object_files[wildcards.object]

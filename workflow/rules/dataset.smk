@@ -3,37 +3,23 @@
 # poses ("reference" stream) to check the dataset against the truth.
 
 
-def logfile(rule_name, pattern):
-    return f"{RESULTS}/logs/{rule_name}/{pattern}.log"
+def trial(stage):
+    return RESULTS.trial("{stream}", "{series}", "{trial}", stage)
 
 
-def benchfile(rule_name, pattern):
-    return f"{RESULTS}/benchmarks/{rule_name}/{pattern}.tsv"
+def trial_log(rule_name):
+    return logfile(rule_name, "{stream}/{series}/{trial}")
 
 
-if GENERATED:
-
-    rule synth:
-        output:
-            f"{DATASET}/dataset.yaml",
-            [f"{DATASET}/objects/{o}.ply" for o in OBJECTS],
-            [f"{DATASET}/demos/{s}/{t}.csv" for s, t in TRIALS],
-            [f"{DATASET}/truth/{s}/{t}.parquet" for s, t in TRIALS],
-        params:
-            trials=" ".join(map(str, config["synth"]["trials"])),
-        log:
-            logfile("synth", "synth"),
-        benchmark:
-            benchfile("synth", "synth")
-        shell:
-            "prosip synth {DATASET} --seed {config[synth][seed]} --trials {params.trials} --rate-hz {config[synth][rate_hz]} --length-units {config[synth][length_units]} > {log} 2>&1"
+def trial_benchmark(rule_name):
+    return benchfile(rule_name, "{stream}/{series}/{trial}")
 
 
 rule read_tracking:
     input:
-        f"{DATASET}/demos/{{series}}/{{trial}}.csv",
+        DATA.tracking_export("{series}", "{trial}"),
     output:
-        f"{RESULTS}/demos/{{series}}/{{trial}}/raw.parquet",
+        RESULTS.trial("demos", "{series}", "{trial}", "raw"),
     log:
         logfile("read_tracking", "{series}/{trial}"),
     benchmark:
@@ -44,110 +30,108 @@ rule read_tracking:
 
 def filter_input(wildcards):
     if wildcards.stream == "reference":
-        return f"{DATASET}/truth/{wildcards.series}/{wildcards.trial}.parquet"
-    return f"{RESULTS}/demos/{wildcards.series}/{wildcards.trial}/raw.parquet"
+        return DATA.truth(wildcards.series, wildcards.trial)
+    return RESULTS.trial("demos", wildcards.series, wildcards.trial, "raw")
 
 
 rule filter:
     input:
         filter_input,
     output:
-        f"{RESULTS}/{{stream}}/{{series}}/{{trial}}/filtered.parquet",
+        trial("filtered"),
     params:
         settings=settings("filter"),
     log:
-        logfile("filter", "{stream}/{series}/{trial}"),
+        trial_log("filter"),
     benchmark:
-        benchfile("filter", "{stream}/{series}/{trial}")
+        trial_benchmark("filter")
     shell:
         "prosip filter {input} --out {output} --settings '{params.settings}' > {log} 2>&1"
 
 
 rule transform:
     input:
-        table=f"{RESULTS}/{{stream}}/{{series}}/{{trial}}/filtered.parquet",
-        description=f"{DATASET}/dataset.yaml",
+        table=trial("filtered"),
+        description=DATA.description,
     output:
-        f"{RESULTS}/{{stream}}/{{series}}/{{trial}}/tool.parquet",
+        trial("tool"),
     log:
-        logfile("transform", "{stream}/{series}/{trial}"),
+        trial_log("transform"),
     benchmark:
-        benchfile("transform", "{stream}/{series}/{trial}")
+        trial_benchmark("transform")
     shell:
         "prosip transform {input.table} --dataset {input.description} --series {wildcards.series} --out {output} > {log} 2>&1"
 
 
 rule segment:
     input:
-        table=f"{RESULTS}/{{stream}}/{{series}}/{{trial}}/tool.parquet",
-        mesh=mesh_of,
+        table=trial("tool"),
+        mesh=series_mesh,
     output:
-        f"{RESULTS}/{{stream}}/{{series}}/{{trial}}/segmented.parquet",
+        trial("segmented"),
     params:
         settings=settings("segmentation"),
     log:
-        logfile("segment", "{stream}/{series}/{trial}"),
+        trial_log("segment"),
     benchmark:
-        benchfile("segment", "{stream}/{series}/{trial}")
+        trial_benchmark("segment")
     shell:
         "prosip segment {input.table} --mesh {input.mesh} --out {output} --settings '{params.settings}' > {log} 2>&1"
 
 
 rule project:
     input:
-        table=f"{RESULTS}/{{stream}}/{{series}}/{{trial}}/segmented.parquet",
-        mesh=mesh_of,
+        table=trial("segmented"),
+        mesh=series_mesh,
     output:
-        f"{RESULTS}/{{stream}}/{{series}}/{{trial}}/projected.parquet",
+        trial("projected"),
     params:
         settings=settings("projection"),
     log:
-        logfile("project", "{stream}/{series}/{trial}"),
+        trial_log("project"),
     benchmark:
-        benchfile("project", "{stream}/{series}/{trial}")
+        trial_benchmark("project")
     shell:
         "prosip project {input.table} --mesh {input.mesh} --out {output} --settings '{params.settings}' > {log} 2>&1"
 
 
 rule surface:
     input:
-        lambda wildcards: f"{DATASET}/{OBJECT_FILES[wildcards.object]}",
+        object_mesh,
     output:
-        f"{RESULTS}/objects/{{object}}/curvature.npz",
+        RESULTS.curvature("{object}"),
+    params:
+        settings=settings("surface"),
     log:
         logfile("surface", "{object}"),
     benchmark:
         benchfile("surface", "{object}")
     shell:
-        "prosip surface {input} --out {output} --radius {config[surface][radius]} --bounds-quantile {config[surface][bounds_quantile]} > {log} 2>&1"
+        "prosip surface {input} --out {output} --settings '{params.settings}' > {log} 2>&1"
 
 
 rule features:
     input:
-        table=f"{RESULTS}/{{stream}}/{{series}}/{{trial}}/projected.parquet",
-        mesh=mesh_of,
-        surface=lambda wildcards: f"{RESULTS}/objects/{SERIES_OBJECT[wildcards.series]}/curvature.npz",
+        table=trial("projected"),
+        mesh=series_mesh,
+        surface=lambda wildcards: RESULTS.curvature(series_object(wildcards)),
     output:
-        f"{RESULTS}/{{stream}}/{{series}}/{{trial}}/features.parquet",
+        trial("features"),
     params:
-        object=lambda wildcards: SERIES_OBJECT[wildcards.series],
+        object=series_object,
     log:
-        logfile("features", "{stream}/{series}/{trial}"),
+        trial_log("features"),
     benchmark:
-        benchfile("features", "{stream}/{series}/{trial}")
+        trial_benchmark("features")
     shell:
         "prosip features {input.table} --mesh {input.mesh} --surface {input.surface} --series {wildcards.series} --trial {wildcards.trial} --object {params.object} --out {output} > {log} 2>&1"
 
 
-def collected(stream):
-    return [f"{RESULTS}/{stream}/{s}/{t}/features.parquet" for s, t in TRIALS]
-
-
 rule dataset:
     input:
-        collected("demos"),
+        [RESULTS.trial("demos", s, t, "features") for s, t in TRIALS],
     output:
-        f"{RESULTS}/dataset/features.parquet",
+        RESULTS.features(),
     log:
         logfile("dataset", "dataset"),
     benchmark:
@@ -158,9 +142,9 @@ rule dataset:
 
 rule reference_dataset:
     input:
-        collected("reference"),
+        [RESULTS.trial("reference", s, t, "features") for s, t in TRIALS],
     output:
-        f"{RESULTS}/reference/features.parquet",
+        RESULTS.features("reference"),
     log:
         logfile("dataset", "reference"),
     benchmark:
@@ -171,27 +155,17 @@ rule reference_dataset:
 
 rule check_reference:
     input:
-        features=f"{RESULTS}/dataset/features.parquet",
-        reference=f"{RESULTS}/reference/features.parquet",
-        truth=[f"{DATASET}/truth/{s}/{t}.parquet" for s, t in TRIALS],
+        features=RESULTS.features(),
+        reference=RESULTS.features("reference"),
+        description=DATA.description,
+        truth=[DATA.truth(s, t) for s, t in TRIALS],
     output:
-        f"{RESULTS}/dataset/reference_check.json",
+        RESULTS.reference_check,
+    params:
+        settings=settings("filter"),
     log:
         logfile("check_reference", "check_reference"),
     benchmark:
         benchfile("check_reference", "check_reference")
     shell:
-        "prosip check-reference --features {input.features} --reference {input.reference} --truth {DATASET}/truth --rate-hz {config[filter][target_rate_hz]} --out {output} > {log} 2>&1"
-
-
-rule figure_dataset:
-    input:
-        f"{RESULTS}/dataset/features.parquet",
-    output:
-        f"{RESULTS}/report/dataset.png",
-    log:
-        logfile("figure_dataset", "figure_dataset"),
-    benchmark:
-        benchfile("figure_dataset", "figure_dataset")
-    shell:
-        "prosip figure-dataset {input} --out {output} > {log} 2>&1"
+        "prosip check-reference --features {input.features} --reference {input.reference} --dataset {input.description} --settings '{params.settings}' --out {output} > {log} 2>&1"

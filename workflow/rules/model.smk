@@ -1,19 +1,14 @@
 # Paper Section V: one sub-model per series and the combined one (k = 0), trained as separate
-# jobs, and their leave-one-trial-out comparison with the two baselines.
-
-MODELS = ["all", *sorted(SERIES_OBJECT)]
-
-
-wildcard_constraints:
-    model="[^/]+",
+# jobs, the time-indexed ProMP baseline trained the same way, and the leave-one-trial-out
+# comparison of ProSIP with both baselines.
 
 
 rule train:
     input:
-        f"{RESULTS}/dataset/features.parquet",
+        RESULTS.features(),
     output:
-        f"{RESULTS}/models/{{model}}.npz",
-        f"{RESULTS}/models/{{model}}.json",
+        RESULTS.model("{model}"),
+        sidecar_path(RESULTS.model("{model}")),
     params:
         settings=settings("model"),
     log:
@@ -24,17 +19,32 @@ rule train:
         "prosip train --features {input} --series {wildcards.model} --out {output[0]} --settings '{params.settings}' > {log} 2>&1"
 
 
-rule evaluate_model:
+rule train_promp:
     input:
-        f"{RESULTS}/dataset/features.parquet",
+        RESULTS.features(),
     output:
-        f"{RESULTS}/report/model_evaluation.csv",
+        RESULTS.model("{model}", "models_promp"),
+        sidecar_path(RESULTS.model("{model}", "models_promp")),
     params:
         settings=settings("model"),
-        kernel=json.dumps(config["evaluation"]["kernel"], separators=(",", ":")),
+    log:
+        logfile("train_promp", "{model}"),
+    benchmark:
+        benchfile("train_promp", "{model}")
+    shell:
+        "prosip train --time-indexed --features {input} --series {wildcards.model} --out {output[0]} --settings '{params.settings}' > {log} 2>&1"
+
+
+rule evaluate_model:
+    input:
+        RESULTS.features(),
+    output:
+        RESULTS.report("model_evaluation.csv"),
+    params:
+        settings=settings("model", "evaluation"),
     log:
         logfile("evaluate_model", "evaluate_model"),
     benchmark:
         benchfile("evaluate_model", "evaluate_model")
     shell:
-        "prosip evaluate-model --features {input} --out {output} --settings '{params.settings}' --kernel-settings '{params.kernel}' --point-stride {config[evaluation][point_stride]} > {log} 2>&1"
+        "prosip evaluate-model --features {input} --out {output} --settings '{params.settings}' > {log} 2>&1"

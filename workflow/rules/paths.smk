@@ -1,68 +1,45 @@
-# Paper V-C and VI-B: new surface paths on (unseen) objects, the motions the models generate on
-# them, and, in the demo world, their errors against the demonstrator's own motion.
-
-PATHS = LAYOUT.paths
-
-
-def path_file(obj, name):
-    return f"{DATASET}/paths/{obj}/{name}.yaml"
+# Paper V-C and VI-B: new surface paths on (unseen) objects, the motions the models and the
+# baselines generate on them, and, in the demo world, their errors against the demonstrator's
+# own motion.
 
 
-if GENERATED:
-
-    rule demo_paths:
-        input:
-            f"{DATASET}/dataset.yaml",
-            [f"{DATASET}/objects/{o}.ply" for o in OBJECTS],
-        output:
-            [path_file(o, p) for o, p in PATHS],
-        log:
-            logfile("demo_paths", "demo_paths"),
-        benchmark:
-            benchfile("demo_paths", "demo_paths")
-        shell:
-            "prosip synth-paths {DATASET} > {log} 2>&1"
+def annotate_input(wildcards):
+    """The path file, the object's mesh and curvature, and for a transferred path the path
+    file and the mesh it is taken from."""
+    key = (wildcards.object, wildcards.path)
+    files = {
+        "path": DATA.path_file(*key),
+        "mesh": LAYOUT.object_files[wildcards.object],
+        "surface": RESULTS.curvature(wildcards.object),
+        "description": DATA.description,
+    }
+    if key in LAYOUT.transfers:
+        source = LAYOUT.transfers[key]
+        files |= {"source": DATA.path_file(*source), "source_mesh": LAYOUT.object_files[source[0]]}
+    return files
 
 
 rule annotate:
     input:
-        path=path_file("{object}", "{path}"),
-        # A transferred path reads its source's file: every path file of the dataset is input.
-        files=[path_file(o, p) for o, p in PATHS],
-        surface=f"{RESULTS}/objects/{{object}}/curvature.npz",
-        description=f"{DATASET}/dataset.yaml",
+        unpack(annotate_input),
     output:
-        f"{RESULTS}/paths/{{object}}/{{path}}.parquet",
+        RESULTS.path_table("{object}", "{path}"),
+    params:
+        settings=settings("paths", "projection", "surface"),
     log:
         logfile("annotate", "{object}/{path}"),
     benchmark:
         benchfile("annotate", "{object}/{path}")
     shell:
-        "prosip annotate --dataset {input.description} --path-file {input.path} --surface {input.surface} --spacing {config[paths][spacing]} --out {output} > {log} 2>&1"
-
-
-rule train_promp:
-    input:
-        f"{RESULTS}/dataset/features.parquet",
-    output:
-        f"{RESULTS}/models_promp/{{model}}.npz",
-        f"{RESULTS}/models_promp/{{model}}.json",
-    params:
-        settings=json.dumps({**config["model"], "features": "phase"}, separators=(",", ":")),
-    log:
-        logfile("train_promp", "{model}"),
-    benchmark:
-        benchfile("train_promp", "{model}")
-    shell:
-        "prosip train --features {input} --series {wildcards.model} --out {output[0]} --settings '{params.settings}' > {log} 2>&1"
+        "prosip annotate --dataset {input.description} --path-file {input.path} --surface {input.surface} --settings '{params.settings}' --out {output} > {log} 2>&1"
 
 
 rule condition:
     input:
-        models=[f"{RESULTS}/models/{m}.npz" for m in MODELS],
-        path=f"{RESULTS}/paths/{{object}}/{{path}}.parquet",
+        models=[RESULTS.model(m) for m in MODELS],
+        path=RESULTS.path_table("{object}", "{path}"),
     output:
-        f"{RESULTS}/motions/{{object}}/{{path}}.parquet",
+        RESULTS.motion("{object}", "{path}"),
     log:
         logfile("condition", "{object}/{path}"),
     benchmark:
@@ -73,10 +50,10 @@ rule condition:
 
 rule condition_promp:
     input:
-        models=[f"{RESULTS}/models_promp/{m}.npz" for m in MODELS],
-        path=f"{RESULTS}/paths/{{object}}/{{path}}.parquet",
+        models=[RESULTS.model(m, "models_promp") for m in MODELS],
+        path=RESULTS.path_table("{object}", "{path}"),
     output:
-        f"{RESULTS}/motions/{{object}}/{{path}}.promp_time.parquet",
+        RESULTS.motion("{object}", "{path}", "promp_time"),
     log:
         logfile("condition_promp", "{object}/{path}"),
     benchmark:
@@ -87,67 +64,37 @@ rule condition_promp:
 
 rule predict_kernel:
     input:
-        features=f"{RESULTS}/dataset/features.parquet",
-        path=f"{RESULTS}/paths/{{object}}/{{path}}.parquet",
+        features=RESULTS.features(),
+        path=RESULTS.path_table("{object}", "{path}"),
     output:
-        f"{RESULTS}/motions/{{object}}/{{path}}.kernel_regression.parquet",
+        RESULTS.motion("{object}", "{path}", "kernel_regression"),
     params:
-        settings=settings("model"),
-        kernel=json.dumps(config["evaluation"]["kernel"], separators=(",", ":")),
+        settings=settings("model", "evaluation"),
     log:
         logfile("predict_kernel", "{object}/{path}"),
     benchmark:
         benchfile("predict_kernel", "{object}/{path}")
     shell:
-        "prosip predict-kernel --features {input.features} --path {input.path} --settings '{params.settings}' --kernel-settings '{params.kernel}' --out {output} > {log} 2>&1"
+        "prosip predict-kernel --features {input.features} --path {input.path} --settings '{params.settings}' --out {output} > {log} 2>&1"
 
 
 rule evaluate:
     input:
-        path_file=path_file("{object}", "{path}"),
-        path=f"{RESULTS}/paths/{{object}}/{{path}}.parquet",
-        surface=f"{RESULTS}/objects/{{object}}/curvature.npz",
-        prosip=f"{RESULTS}/motions/{{object}}/{{path}}.parquet",
-        promp=f"{RESULTS}/motions/{{object}}/{{path}}.promp_time.parquet",
-        kernel=f"{RESULTS}/motions/{{object}}/{{path}}.kernel_regression.parquet",
-        description=f"{DATASET}/dataset.yaml",
+        path_file=DATA.path_file("{object}", "{path}"),
+        path=RESULTS.path_table("{object}", "{path}"),
+        surface=RESULTS.curvature("{object}"),
+        mesh=object_mesh,
+        prosip=RESULTS.motion("{object}", "{path}"),
+        promp=RESULTS.motion("{object}", "{path}", "promp_time"),
+        kernel=RESULTS.motion("{object}", "{path}", "kernel_regression"),
+        description=DATA.description,
     output:
-        f"{RESULTS}/evaluation/{{object}}/{{path}}.csv",
+        RESULTS.evaluation("{object}", "{path}"),
+    params:
+        settings=settings("projection"),
     log:
         logfile("evaluate", "{object}/{path}"),
     benchmark:
         benchfile("evaluate", "{object}/{path}")
     shell:
-        "prosip evaluate --dataset {input.description} --path-file {input.path_file} --path {input.path} --surface {input.surface} --motion prosip={input.prosip} promp_time={input.promp} kernel_regression={input.kernel} --out {output} > {log} 2>&1"
-
-
-rule generalization:
-    input:
-        [f"{RESULTS}/evaluation/{o}/{p}.csv" for o, p in PATHS],
-    output:
-        table=f"{RESULTS}/report/generalization.csv",
-        markdown=f"{RESULTS}/report/generalization.md",
-    log:
-        logfile("generalization", "generalization"),
-    benchmark:
-        benchfile("generalization", "generalization")
-    shell:
-        "prosip report-generalization {input} --out {output.table} --markdown {output.markdown} > {log} 2>&1"
-
-
-if GENERATED:
-
-    rule figure_motions:
-        # Paper Fig. 7 and 8: the training edge on the original and on the twisted sink.
-        input:
-            f"{RESULTS}/motions/sink_a/front_edge_ltr.parquet",
-            f"{RESULTS}/motions/sink_a_twisted/front_edge_ltr.parquet",
-        output:
-            xi=f"{RESULTS}/report/motion_xi.png",
-            weights=f"{RESULTS}/report/motion_weights.png",
-        log:
-            logfile("figure_motions", "figure_motions"),
-        benchmark:
-            benchfile("figure_motions", "figure_motions")
-        shell:
-            "prosip figure-motions --motions {input} --labels sink_a sink_a_twisted --xi-out {output.xi} --weights-out {output.weights} > {log} 2>&1"
+        "prosip evaluate --dataset {input.description} --path-file {input.path_file} --path {input.path} --surface {input.surface} --motion prosip={input.prosip} promp_time={input.promp} kernel_regression={input.kernel} --settings '{params.settings}' --out {output} > {log} 2>&1"

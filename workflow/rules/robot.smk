@@ -4,11 +4,11 @@
 
 rule plan:
     input:
-        motion=f"{RESULTS}/motions/{{object}}/{{path}}.parquet",
-        features=f"{RESULTS}/dataset/features.parquet",
-        description=f"{DATASET}/dataset.yaml",
+        motion=RESULTS.motion("{object}", "{path}"),
+        features=RESULTS.features(),
+        description=DATA.description,
     output:
-        f"{RESULTS}/trajectories/{{object}}/{{path}}.parquet",
+        RESULTS.trajectory("{object}", "{path}"),
     params:
         settings=settings("robot"),
     log:
@@ -21,11 +21,11 @@ rule plan:
 
 rule simulate:
     input:
-        trajectory=f"{RESULTS}/trajectories/{{object}}/{{path}}.parquet",
-        description=f"{DATASET}/dataset.yaml",
-        mesh=lambda w: f"{DATASET}/{OBJECT_FILES[w.object]}",
+        trajectory=RESULTS.trajectory("{object}", "{path}"),
+        description=DATA.description,
+        mesh=object_mesh,
     output:
-        f"{RESULTS}/validation/{{object}}/{{path}}.json",
+        RESULTS.validation("{object}", "{path}"),
     params:
         settings=settings("simulation"),
     log:
@@ -33,18 +33,4 @@ rule simulate:
     benchmark:
         benchfile("simulate", "{object}/{path}")
     shell:
-        "prosip simulate --dataset {input.description} --object {wildcards.object} --trajectory {input.trajectory} --settings '{params.settings}' --out {output} > {log} 2>&1"
-
-
-rule validation:
-    input:
-        [f"{RESULTS}/validation/{o}/{p}.json" for o, p in PATHS],
-    output:
-        table=f"{RESULTS}/report/validation.csv",
-        markdown=f"{RESULTS}/report/validation.md",
-    log:
-        logfile("validation", "validation"),
-    benchmark:
-        benchfile("validation", "validation")
-    shell:
-        "prosip report-validation {input} --out {output.table} --markdown {output.markdown} > {log} 2>&1"
+        "prosip simulate --dataset {input.description} --object {wildcards.object} --mesh {input.mesh} --trajectory {input.trajectory} --settings '{params.settings}' --out {output} > {log} 2>&1"

@@ -10,12 +10,16 @@ properties:
     description: dataset folder holding dataset.yaml, objects/, demos/ (results go to results/<its name>)
     type: string
     default: data/demo
+  demo:
+    description: the folder of the demo world; when `dataset` is this folder, the first rule generates it with `prosip synth`
+    type: string
+    default: data/demo
   synth:
+    description: the demo world (prosip synth)
     type: object
     default: {}
     additionalProperties: false
     properties:
-      generate: {type: boolean, default: true, description: "build the dataset folder with `prosip synth`"}
       seed: {type: integer, default: 7}
       trials:
         type: array
@@ -25,7 +29,7 @@ properties:
         default: [12, 11, 11, 11]
         description: trials of each of the four demo series
       rate_hz: {type: number, exclusiveMinimum: 0, default: 240.0, description: "capture rate [Hz]"}
-      length_units: {enum: [Meters, Millimeters], default: Millimeters}
+      length_units: {enum: [Meters, Centimeters, Millimeters], default: Millimeters, description: "Length Units of the Motive exports"}
   filter:
     type: object
     default: {}
@@ -134,6 +138,24 @@ properties:
           sponge_stiffness: {type: number, exclusiveMinimum: 0, default: 1500.0, description: "spring of the sponge's slide [N/m]"}
           sponge_damping: {type: number, minimum: 0, default: 20.0, description: "[N s/m]"}
           friction: {type: number, minimum: 0, default: 0.5, description: "Coulomb friction of the sponge on the object"}
+          prism_depth: {type: number, exclusiveMinimum: 0, default: 0.004, description: "how far each face near the path is extruded inwards into a prism [m]"}
+          max_prisms: {type: integer, minimum: 1, default: 50000, description: "refuse scenes with more prisms (compiling takes about 0.2 ms a prism)"}
+          pad_spheres:
+            type: array
+            items: {type: integer, minimum: 1}
+            minItems: 2
+            maxItems: 2
+            default: [6, 4]
+            description: "the sponge's cleaning face collides as this bed of spheres (along tool x, y)"
+          contact_solref:
+            type: array
+            items: {type: number, exclusiveMinimum: 0}
+            minItems: 2
+            maxItems: 2
+            default: [0.01, 2.0]
+            description: "MuJoCo's contact (time constant [s], damping ratio)"
+          axis_stiffness: {type: number, exclusiveMinimum: 0, default: 100000.0, description: "position gain of the linear axes' servos [N/m]"}
+          axis_damping: {type: number, exclusiveMinimum: 0, default: 5000.0, description: "velocity gain of the linear axes' servos [N s/m]"}
       gains:
         type: object
         default: {}
@@ -153,3 +175,8 @@ properties:
             maxItems: 3
             default: [60.0, 60.0, 60.0]
             description: "impedance about the tool x, y, z [N m/rad]"
+          damping_ratio: {type: number, minimum: 0, default: 1.0, description: "zeta of the task-space damping"}
+          posture_stiffness: {type: number, minimum: 0, default: 10.0, description: "null-space pull towards the commanded joints [N m/rad]"}
+          posture_damping: {type: number, minimum: 0, default: 0.5, description: "null-space damping [N m s/rad]"}
+          acceleration_feedforward: {type: boolean, default: true, description: "add M qdd of the commanded motion to the torques"}
+      progress_every: {type: integer, minimum: 1, default: 250, description: "simulation steps between progress updates"}

@@ -1,0 +1,5 @@
+import sys
+
+from prosip.cli import main
+
+sys.exit(main())

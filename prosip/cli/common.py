@@ -1,0 +1,112 @@
+"""What every verb shares: its registration, its settings, its messages and progress bars."""
+
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+from collections.abc import Callable, Iterator
+from contextlib import contextmanager
+from dataclasses import dataclass
+from pathlib import Path
+from typing import TYPE_CHECKING, Any, TypeVar
+
+from prosip.errors import ConfigError, ProsipError
+from prosip.settings import Settings, settings_from_dict
+
+if TYPE_CHECKING:
+    from tqdm import tqdm
+
+    from prosip.geometry.mesh import Mesh
+
+__all__ = [
+    "Verb",
+    "add_settings",
+    "log",
+    "mesh_from",
+    "naming_file",
+    "progress_bar",
+    "settings",
+]
+
+S = TypeVar("S", bound=Settings)
+
+
+@dataclass(frozen=True)
+class Verb:
+    """One ``prosip <verb>``: its name, one-line help, arguments and handler."""
+
+    name: str
+    help: str
+    arguments: Callable[[argparse.ArgumentParser], None]
+    run: Callable[[argparse.Namespace], None]
+
+
+def log(message: str) -> None:
+    """A line for the verb's log (stderr)."""
+    print(message, file=sys.stderr, flush=True)
+
+
+def add_settings(parser: argparse.ArgumentParser, *sections: str) -> None:
+    """The ``--settings`` option: a JSON object with the verb's sections of ``config.yaml``."""
+    names = ", ".join(sections)
+    parser.add_argument(
+        "--settings",
+        metavar="JSON",
+        help=f"JSON object with the config.yaml section(s) {names}, e.g. "
+        f"'{{\"{sections[0]}\": {{...}}}}'; what it leaves out takes the defaults",
+    )
+    parser.set_defaults(settings_sections=sections)
+
+
+def settings(args: argparse.Namespace, section: str, cls: type[S]) -> S:
+    """The typed settings of one section of the verb's ``--settings``.
+
+    Raises:
+        ConfigError: the JSON is malformed or not an object, or has a section the verb does
+            not take; SettingError (a ConfigError) for a bad key or value in the section.
+    """
+    return settings_from_dict(cls, _sections(args).get(section, {}), section)
+
+
+def _sections(args: argparse.Namespace) -> dict[str, Any]:
+    text = args.settings or "{}"
+    try:
+        values = json.loads(text)
+    except json.JSONDecodeError as error:
+        raise ConfigError(f"--settings is not valid JSON: {error}") from error
+    if not isinstance(values, dict):
+        raise ConfigError(f"--settings must be a JSON object of sections, got {text!r}")
+    known = args.settings_sections
+    unknown = [key for key in values if key not in known]
+    if unknown:
+        raise ConfigError(
+            f"--settings has section {unknown[0]!r}, which this verb does not take "
+            f"(it takes {', '.join(known)})"
+        )
+    return values
+
+
+def mesh_from(path: str | Path) -> Mesh:
+    """The mesh of a file, as the stages use it (see :func:`prosip.project.objects.load_mesh`)."""
+    from prosip.project.objects import load_mesh
+
+    return load_mesh(path)
+
+
+@contextmanager
+def naming_file(path: str | Path) -> Iterator[None]:
+    """Errors raised inside the block that name no file name ``path``."""
+    try:
+        yield
+    except ProsipError as error:
+        raise error.located(path) from error
+
+
+@contextmanager
+def progress_bar(description: str, unit: str, total: float | None = None) -> Iterator[tqdm[Any]]:
+    """A progress bar on stderr (hidden when stderr is not a terminal, as in a log file)."""
+    from tqdm import tqdm
+
+    with tqdm(desc=description, unit=unit, total=total, disable=None) as bar:
+        yield bar

@@ -1,0 +1,260 @@
+"""Verbs of paper Section IV (``workflow/rules/dataset.smk``): from tracking exports to the
+dataset of features, and the demo world's check against its noise-free reference."""
+
+from __future__ import annotations
+
+import argparse
+import json
+import time
+
+from prosip.cli.common import Verb, add_settings, log, mesh_from, naming_file, settings
+from prosip.errors import ConfigError, MeshError
+
+__all__ = ["VERBS"]
+
+
+def _read_tracking_arguments(p: argparse.ArgumentParser) -> None:
+    p.add_argument("file", help="Motive CSV, QTM 6-DoF TSV or plain CSV export")
+    p.add_argument("--out", required=True, help="raw pose table (.parquet)")
+    p.add_argument("--rigid-body", help="the body to read (needed when the file has several)")
+
+
+def cmd_read_tracking(args: argparse.Namespace) -> None:
+    from prosip.io.tables import write_table
+    from prosip.io.tracking import read_tracking
+
+    raw = read_tracking(args.file, args.rigid_body)
+    meta = {
+        "rate_hz": raw.attrs["rate_hz"],
+        "rigid_body": raw.attrs["rigid_body"],
+        "source": str(args.file),
+    }
+    write_table(raw, args.out, meta)
+    log(
+        f"{args.file}: {len(raw)} frames of {raw.attrs['rigid_body']!r} at "
+        f"{raw.attrs['rate_hz']} Hz, {int((~raw['valid']).sum())} occluded"
+    )
+
+
+def _stage_arguments(p: argparse.ArgumentParser, section: str, mesh: bool) -> None:
+    p.add_argument("input", help="the previous stage's table (.parquet)")
+    p.add_argument("--out", required=True, help="this stage's table (.parquet)")
+    if mesh:
+        p.add_argument("--mesh", required=True, help="the object's mesh")
+    add_settings(p, section)
+
+
+def cmd_filter(args: argparse.Namespace) -> None:
+    from prosip.dataset.filtering import FilterConfig, filter_trajectory
+    from prosip.io.tables import read_table, write_table
+
+    config = settings(args, "filter", FilterConfig)
+    raw, meta = read_table(args.input, ["t", "px", "py", "pz", "qw", "qx", "qy", "qz", "valid"])
+    if "rate_hz" not in meta:
+        raise ConfigError("the table does not record its sampling rate (rate_hz)", path=args.input)
+    filtered = filter_trajectory(raw, float(meta["rate_hz"]), config)
+    write_table(filtered, args.out, {**meta, "rate_hz": config.target_rate_hz})
+    log(
+        f"{args.input}: {len(raw)} frames -> {len(filtered)} samples "
+        f"in {filtered['part'].nunique()} part(s)"
+    )
+
+
+def _transform_arguments(p: argparse.ArgumentParser) -> None:
+    p.add_argument("input", help="filtered rigid-body table (.parquet)")
+    p.add_argument("--dataset", required=True, help="dataset.yaml or its folder")
+    p.add_argument("--series", required=True)
+    p.add_argument("--out", required=True, help="TCP table in the object frame (.parquet)")
+
+
+def cmd_transform(args: argparse.Namespace) -> None:
+    from prosip.dataset.transform import tool_in_object
+    from prosip.io.tables import read_table, write_table
+    from prosip.project.description import read_description
+
+    description = read_description(args.dataset)
+    if args.series not in description.series:
+        raise ConfigError(
+            f"series {args.series!r} is not in the dataset ({', '.join(description.series)})",
+            path=args.dataset,
+        )
+    filtered, meta = read_table(args.input, ["part", "t", "px", "py", "pz", "qw", "qx", "qy", "qz"])
+    tool = tool_in_object(
+        filtered, description.T_object_tracking(args.series), description.T_body_tool
+    )
+    write_table(tool, args.out, meta)
+
+
+def cmd_segment(args: argparse.Namespace) -> None:
+    from prosip.dataset.segmentation import SegmentationConfig, segment
+    from prosip.io.tables import read_table, write_table
+    from prosip.tables.columns import pose_columns
+
+    config = settings(args, "segmentation", SegmentationConfig)
+    tool, meta = read_table(args.input, ["part", "t", *pose_columns("tool")])
+    segmented = segment(tool, mesh_from(args.mesh), float(meta["rate_hz"]), config)
+    write_table(segmented, args.out, meta)
+    log(
+        f"{args.input}: {int(segmented['contact'].sum())} of {len(segmented)} samples in "
+        f"contact, {segmented['phase'].max() + 1} phase(s)"
+    )
+
+
+def cmd_project(args: argparse.Namespace) -> None:
+    from prosip.dataset.projection import ProjectionConfig, project
+    from prosip.io.tables import read_table, write_table
+    from prosip.tables.columns import pose_columns
+
+    config = settings(args, "projection", ProjectionConfig)
+    segmented, meta = read_table(args.input, ["part", "t", "phase", *pose_columns("tool")])
+    mesh = mesh_from(args.mesh)
+    with naming_file(args.input):
+        projected = project(segmented, mesh, float(meta["rate_hz"]), config)
+    write_table(projected, args.out, meta)
+
+
+def _surface_arguments(p: argparse.ArgumentParser) -> None:
+    p.add_argument("mesh", help="the object's mesh")
+    p.add_argument("--out", required=True, help="curvature file (.npz)")
+    add_settings(p, "surface")
+
+
+def cmd_surface(args: argparse.Namespace) -> None:
+    from prosip.geometry.curvature import SurfaceConfig, principal_curvatures
+    from prosip.io.curvature import write_curvature
+
+    config = settings(args, "surface", SurfaceConfig)
+    mesh = mesh_from(args.mesh)
+    start = time.perf_counter()
+    curvature = principal_curvatures(mesh, config)
+    lo, hi = curvature.bounds
+    if not hi > lo:
+        raise MeshError(f"no curvature to normalise by: range [{lo}, {hi}] 1/m", path=args.mesh)
+    write_curvature(args.out, curvature)
+    log(
+        f"{args.mesh}: {len(mesh.faces)} faces, curvature in [{lo:.2f}, {hi:.2f}] 1/m "
+        f"({time.perf_counter() - start:.1f} s)"
+    )
+
+
+def _features_arguments(p: argparse.ArgumentParser) -> None:
+    p.add_argument("input", help="projected table (.parquet)")
+    p.add_argument("--mesh", required=True, help="the object's mesh")
+    p.add_argument("--surface", required=True, help="the object's curvature file")
+    p.add_argument("--series", required=True)
+    p.add_argument("--trial", required=True)
+    p.add_argument("--object", required=True)
+    p.add_argument("--out", required=True, help="the trial's dataset rows (.parquet)")
+
+
+def cmd_features(args: argparse.Namespace) -> None:
+    from prosip.dataset.features import dataset_rows, trial_features
+    from prosip.io.curvature import read_curvature
+    from prosip.io.tables import read_table, write_table
+
+    projected, meta = read_table(
+        args.input, ["sample", "part", "phase", "t", "s", "face", "bary_0", "bary_1", "bary_2"]
+    )
+    mesh = mesh_from(args.mesh)
+    features = trial_features(projected, mesh, read_curvature(args.surface, len(mesh.vertices)))
+    write_table(dataset_rows(features, args.series, args.trial, args.object), args.out, meta)
+
+
+def _dataset_arguments(p: argparse.ArgumentParser) -> None:
+    p.add_argument("inputs", nargs="+", help="every trial's dataset rows (.parquet)")
+    p.add_argument("--out", required=True, help="the dataset (.parquet)")
+
+
+def cmd_dataset(args: argparse.Namespace) -> None:
+    import pandas as pd
+
+    from prosip.io.tables import read_table, write_table
+
+    tables = [read_table(path, ["series", "trial", "sample", "s"])[0] for path in args.inputs]
+    dataset = pd.concat(tables, ignore_index=True)
+    trials = int(dataset.groupby(["series", "trial"]).ngroups)
+    write_table(dataset, args.out, {"trials": trials})
+    series = dataset["series"].nunique()
+    log(f"{args.out}: {len(dataset)} samples, {series} series, {trials} trials")
+
+
+def _check_reference_arguments(p: argparse.ArgumentParser) -> None:
+    p.add_argument("--features", required=True, help="the dataset from the tracking exports")
+    p.add_argument("--reference", required=True, help="the dataset from the noise-free poses")
+    p.add_argument("--dataset", required=True, help="the demo world's dataset.yaml or folder")
+    p.add_argument("--out", required=True, help="the comparison (.json)")
+    add_settings(p, "filter")
+
+
+def cmd_check_reference(args: argparse.Namespace) -> None:
+    from prosip.dataset.filtering import FilterConfig
+    from prosip.dataset.reference import compare_with_reference, switching_errors
+    from prosip.io.atomic import write_atomic
+    from prosip.io.tables import read_table
+    from prosip.project.description import read_description
+
+    rate = settings(args, "filter", FilterConfig).target_rate_hz
+    description = read_description(args.dataset)
+    if description.truth is None:
+        raise ConfigError("names no truth folder: only the demo world has one", path=args.dataset)
+    dataset, _ = read_table(args.features, ["series", "trial", "t"])
+    reference, _ = read_table(args.reference, ["series", "trial", "t"])
+    truth = {}
+    for path in sorted(description.truth.glob("*/*.parquet")):
+        _, meta = read_table(path)
+        truth[(path.parent.name, path.stem)] = (float(meta["t_touch"]), float(meta["t_leave"]))
+    report = {
+        **compare_with_reference(dataset, reference),
+        **switching_errors(dataset, truth, rate),
+    }
+    text = json.dumps(report, indent=2)
+    write_atomic(args.out, lambda tmp: tmp.write_text(text + "\n"))
+    log(text)
+
+
+VERBS = (
+    Verb(
+        "read-tracking",
+        "read a tracking export into a pose table",
+        _read_tracking_arguments,
+        cmd_read_tracking,
+    ),
+    Verb(
+        "filter",
+        "fill gaps, filter and downsample a pose table",
+        lambda p: _stage_arguments(p, "filter", mesh=False),
+        cmd_filter,
+    ),
+    Verb(
+        "transform",
+        "transform rigid-body poses to TCP poses in the object frame",
+        _transform_arguments,
+        cmd_transform,
+    ),
+    Verb(
+        "segment",
+        "find the interaction phases of a TCP table",
+        lambda p: _stage_arguments(p, "segmentation", mesh=True),
+        cmd_segment,
+    ),
+    Verb(
+        "project",
+        "project the interaction phases onto the surface",
+        lambda p: _stage_arguments(p, "projection", mesh=True),
+        cmd_project,
+    ),
+    Verb("surface", "principal curvatures of an object's mesh", _surface_arguments, cmd_surface),
+    Verb(
+        "features",
+        "xi, normalised curvatures and context of a projected trial",
+        _features_arguments,
+        cmd_features,
+    ),
+    Verb("dataset", "collect the trials' features into one table", _dataset_arguments, cmd_dataset),
+    Verb(
+        "check-reference",
+        "compare the dataset with the noise-free reference",
+        _check_reference_arguments,
+        cmd_check_reference,
+    ),
+)

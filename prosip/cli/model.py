@@ -1,0 +1,146 @@
+"""Verbs of paper Section V (``workflow/rules/model.smk``): training the sub-models, generating
+motions on a path, the baselines, and the leave-one-trial-out comparison."""
+
+from __future__ import annotations
+
+import argparse
+import time
+
+from prosip.cli.common import Verb, add_settings, log, naming_file, settings
+
+__all__ = ["VERBS"]
+
+
+def _train_arguments(p: argparse.ArgumentParser) -> None:
+    p.add_argument("--features", required=True, help="the dataset (.parquet)")
+    p.add_argument("--series", required=True, help="a series, or 'all' for the combined k = 0")
+    p.add_argument("--out", required=True, help="model file (.npz; a .json sidecar is written)")
+    p.add_argument(
+        "--time-indexed",
+        action="store_true",
+        help="train the time-indexed ProMP baseline (the phase as the feature) instead",
+    )
+    add_settings(p, "model")
+
+
+def cmd_train(args: argparse.Namespace) -> None:
+    from prosip.cli.modelfiles import save_submodel
+    from prosip.io.tables import read_table
+    from prosip.model.baselines import promp_config
+    from prosip.model.config import ModelConfig
+    from prosip.model.data import training_data
+    from prosip.model.prosip import submodel_data, train_submodel
+
+    config = settings(args, "model", ModelConfig)
+    if args.time_indexed:
+        config = promp_config(config)
+    frame, _ = read_table(args.features)
+    with naming_file(args.features):
+        index, subset = submodel_data(training_data(frame, config.features), args.series)
+    start = time.perf_counter()
+    sub = train_submodel(subset, index, args.series, config)
+    save_submodel(sub, args.out)
+    log(
+        f"sub-model {index} ({args.series}): {subset.n_trials} trials, {subset.n_points} points, "
+        f"{len(sub.history.mle) - 1} MLE + {len(sub.history.map) - 1} MAP iterations, "
+        f"log-likelihood {sub.history.mle[-1]:.1f}, {time.perf_counter() - start:.2f} s"
+    )
+
+
+def _condition_arguments(p: argparse.ArgumentParser) -> None:
+    p.add_argument("--models", nargs="+", required=True, help="every sub-model file (.npz)")
+    p.add_argument("--path", required=True, help="path table with kappa1, kappa2, phi, eta_*")
+    p.add_argument("--out", required=True, help="the motion (.parquet)")
+
+
+def cmd_condition(args: argparse.Namespace) -> None:
+    import pandas as pd
+
+    from prosip.cli.modelfiles import load_model
+    from prosip.io.tables import read_table, write_table
+    from prosip.model.aggregation import generate
+    from prosip.tables.columns import PATH_COLUMNS, XI_COLUMNS
+    from prosip.tables.xi import motion_table
+
+    model = load_model(args.models)
+    path, meta = read_table(args.path, PATH_COLUMNS)
+    motion = generate(model, path)
+    k = range(len(model.submodels))
+    means = motion.means.transpose(1, 0, 2).reshape(len(path), -1)
+    extra = [
+        pd.DataFrame(motion.weights, columns=[f"w_{i}" for i in k]),
+        pd.DataFrame(means, columns=[f"mean_{i}_{c}" for i in k for c in XI_COLUMNS]),
+    ]
+    out = motion_table(path, motion.xi, motion.cov, extra)
+    write_table(out, args.out, {**meta, "series": list(model.series)})
+    log(f"{args.path}: motion on {len(path)} points from {len(model.submodels)} sub-models")
+
+
+def _predict_kernel_arguments(p: argparse.ArgumentParser) -> None:
+    p.add_argument("--features", required=True, help="the dataset (.parquet)")
+    p.add_argument("--path", required=True, help="path table with kappa1, kappa2, phi, eta_*")
+    p.add_argument("--out", required=True, help="the motion (.parquet)")
+    add_settings(p, "model", "evaluation")
+
+
+def cmd_predict_kernel(args: argparse.Namespace) -> None:
+    from prosip.io.tables import read_table, write_table
+    from prosip.model.baselines import fit_kernel_regression, predict_kernel_regression
+    from prosip.model.config import ModelConfig
+    from prosip.model.evaluation import EvaluationConfig
+    from prosip.tables.columns import PATH_COLUMNS
+    from prosip.tables.xi import motion_table
+
+    config = settings(args, "model", ModelConfig)
+    kernel = settings(args, "evaluation", EvaluationConfig).kernel
+    features, _ = read_table(args.features)
+    path, meta = read_table(args.path, PATH_COLUMNS)
+    model = fit_kernel_regression(features, config.features, kernel)
+    prediction = predict_kernel_regression(model, path)
+    write_table(motion_table(path, prediction.xi, prediction.cov), args.out, meta)
+
+
+def _evaluate_model_arguments(p: argparse.ArgumentParser) -> None:
+    p.add_argument("--features", required=True, help="the dataset (.parquet)")
+    p.add_argument("--out", required=True, help="CSV table, a row per method and series")
+    add_settings(p, "model", "evaluation")
+
+
+def cmd_evaluate_model(args: argparse.Namespace) -> None:
+    from prosip.io.atomic import write_atomic
+    from prosip.io.tables import read_table
+    from prosip.model.config import ModelConfig
+    from prosip.model.evaluation import EvaluationConfig, leave_one_trial_out, per_series
+
+    config = settings(args, "model", ModelConfig)
+    evaluation = settings(args, "evaluation", EvaluationConfig)
+    frame, _ = read_table(args.features)
+    table = leave_one_trial_out(frame, config, evaluation, progress=True)
+    summary = per_series(table)
+    write_atomic(args.out, lambda tmp: summary.to_csv(tmp, index=False, float_format="%.6g"))
+    log(summary.to_string(index=False))
+
+
+VERBS = (
+    Verb(
+        "train", "train one sub-model (a series, or 'all' for k = 0)", _train_arguments, cmd_train
+    ),
+    Verb(
+        "condition",
+        "generate the tool motion on a path from the sub-models",
+        _condition_arguments,
+        cmd_condition,
+    ),
+    Verb(
+        "predict-kernel",
+        "the kernel-regression baseline's motion on a path",
+        _predict_kernel_arguments,
+        cmd_predict_kernel,
+    ),
+    Verb(
+        "evaluate-model",
+        "leave-one-trial-out scores of all methods",
+        _evaluate_model_arguments,
+        cmd_evaluate_model,
+    ),
+)

@@ -1,0 +1,125 @@
+"""Verbs that collect results into the report (``workflow/rules/report.smk``): the tables of all
+paths and the figures."""
+
+from __future__ import annotations
+
+import argparse
+from typing import TYPE_CHECKING
+
+from prosip.cli.common import Verb, log
+from prosip.errors import ConfigError, InputFormatError
+
+if TYPE_CHECKING:
+    import pandas as pd
+
+__all__ = ["VERBS"]
+
+_RUN_KEYS = ("object", "path", "trajectory", "limit_ratios")
+"""What a validation record (``prosip simulate``) holds besides the metrics: which run it is."""
+
+
+def _table_arguments(p: argparse.ArgumentParser) -> None:
+    p.add_argument("inputs", nargs="+", help="one result file per path")
+    p.add_argument("--out", required=True, help="the table (.csv)")
+    p.add_argument("--markdown", required=True, help="the same table as Markdown (.md)")
+
+
+def _write_report(table: pd.DataFrame, args: argparse.Namespace) -> None:
+    """A report table to ``args.out`` (CSV) and ``args.markdown``, and the markdown to the log."""
+    from prosip.io.atomic import write_atomic
+
+    write_atomic(args.out, lambda tmp: table.to_csv(tmp, index=False, float_format="%.4g"))
+    markdown = table.to_markdown(index=False, floatfmt=".3g")
+    write_atomic(args.markdown, lambda tmp: tmp.write_text(markdown + "\n", encoding="utf-8"))
+    log(markdown)
+
+
+def cmd_report_generalization(args: argparse.Namespace) -> None:
+    import pandas as pd
+
+    _write_report(pd.concat([pd.read_csv(f) for f in args.inputs], ignore_index=True), args)
+
+
+def cmd_report_validation(args: argparse.Namespace) -> None:
+    import pandas as pd
+
+    from prosip.io.jsonfile import read_json
+    from prosip.sim.metrics import metrics_from_record
+    from prosip.sim.report import validation_row
+
+    rows = []
+    for file in args.inputs:
+        record = read_json(file)
+        if not isinstance(record, dict):
+            raise InputFormatError("not a validation record: the JSON is not an object", path=file)
+        run = {key: record.pop(key, None) for key in _RUN_KEYS}
+        metrics = metrics_from_record(record, file)
+        rows.append(validation_row(metrics, run["object"], run["path"], run["limit_ratios"]))
+    _write_report(pd.DataFrame(rows), args)
+
+
+def _figure_dataset_arguments(p: argparse.ArgumentParser) -> None:
+    p.add_argument("features", help="the dataset (.parquet)")
+    p.add_argument("--out", required=True, help="the figure (.png)")
+
+
+def cmd_figure_dataset(args: argparse.Namespace) -> None:
+    from prosip.io.atomic import write_atomic
+    from prosip.io.tables import read_table
+    from prosip.viz.dataset_figure import dataset_figure
+
+    columns = ["series", "trial", "s", "d_z", "q_z", "kappa1", "kappa2", "eta_px", "eta_py"]
+    dataset, _ = read_table(args.features, [*columns, "eta_pz"])
+    figure = dataset_figure(dataset)
+    write_atomic(args.out, lambda tmp: figure.savefig(tmp, dpi=110))
+
+
+def _figure_motions_arguments(p: argparse.ArgumentParser) -> None:
+    p.add_argument("--motions", nargs="+", required=True, help="motion tables (.parquet)")
+    p.add_argument("--labels", nargs="+", required=True, help="one label per motion")
+    p.add_argument("--xi-out", required=True, help="xi along s (.png)")
+    p.add_argument("--weights-out", required=True, help="sub-model weights along s (.png)")
+
+
+def cmd_figure_motions(args: argparse.Namespace) -> None:
+    from prosip.io.atomic import write_atomic
+    from prosip.io.tables import read_table
+    from prosip.viz.motion_figures import weights_figure, xi_figure
+
+    if len(args.labels) != len(args.motions):
+        raise ConfigError(f"{len(args.motions)} motions but {len(args.labels)} labels")
+    motions = {
+        label: read_table(f, ["s", "w_0"])[0]
+        for label, f in zip(args.labels, args.motions, strict=True)
+    }
+    xi, weights = xi_figure(motions), weights_figure(motions)
+    write_atomic(args.xi_out, lambda tmp: xi.savefig(tmp, dpi=110))
+    write_atomic(args.weights_out, lambda tmp: weights.savefig(tmp, dpi=110))
+
+
+VERBS = (
+    Verb(
+        "report-generalization",
+        "one table of all evaluations",
+        _table_arguments,
+        cmd_report_generalization,
+    ),
+    Verb(
+        "report-validation",
+        "one table of all validation runs",
+        _table_arguments,
+        cmd_report_validation,
+    ),
+    Verb(
+        "figure-dataset",
+        "draw the dataset's contact paths and poses",
+        _figure_dataset_arguments,
+        cmd_figure_dataset,
+    ),
+    Verb(
+        "figure-motions",
+        "draw xi and the sub-model weights along s",
+        _figure_motions_arguments,
+        cmd_figure_motions,
+    ),
+)

@@ -1,0 +1,138 @@
+"""The frame table every tracking reader gives, and the per-frame poses it is made from.
+
+The table's columns are ``TRACKING_COLUMNS`` (see :mod:`prosip.io.tracking`); a reader hands
+its poses as read (``Poses``) to ``frame_table``, which checks the times and the quaternion
+norms the same way for every format. ``pose_arrays`` is the way back, for the writer.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+import pandas as pd
+from numpy.typing import NDArray
+
+from prosip.errors import InputFormatError
+from prosip.geometry.rotations import continuous_quats
+from prosip.tables.columns import pose_columns
+
+__all__ = [
+    "LENGTH_UNITS",
+    "TRACKING_COLUMNS",
+    "Poses",
+    "check_near_one",
+    "frame_table",
+    "pose_arrays",
+]
+
+FloatArray = NDArray[np.float64]
+BoolArray = NDArray[np.bool_]
+
+TRACKING_COLUMNS = ("t", *pose_columns(), "valid")
+
+LENGTH_UNITS = {"Meters": 1.0, "Centimeters": 0.01, "Millimeters": 0.001}
+"""Metres per unit, for each value of the Motive ``Length Units`` setting."""
+
+# Quaternion norms and matrix determinants this far from 1 mean misread columns; the printed
+# precision of real exports keeps them within 1e-4.
+_UNIT_TOLERANCE = 1e-2
+
+
+@dataclass(frozen=True)
+class Poses:
+    """Per-frame poses of one body as read, before the checks shared by all formats.
+
+    Attributes:
+        t: (n,) times [s].
+        p: (n, 3) positions [m].
+        q: (n, 4) scalar-first quaternions, not yet normalised.
+        valid: (n,) False for occluded frames.
+        first_line: 1-based line of the file that holds frame 0.
+        attrs: the ``attrs`` of the table except ``path``.
+    """
+
+    t: FloatArray
+    p: FloatArray
+    q: FloatArray
+    valid: BoolArray
+    first_line: int
+    attrs: dict[str, object]
+
+
+def frame_table(path: Path, poses: Poses) -> pd.DataFrame:
+    """The checked output table of raw poses: unit, sign-continuous quaternions, NaN if occluded."""
+    _check_time(path, poses.t, poses.first_line)
+    if not poses.valid.any():
+        raise InputFormatError(
+            f"all {len(poses.t)} frames of rigid body {poses.attrs['rigid_body']!r} are occluded",
+            path=path,
+        )
+    norms = np.linalg.norm(poses.q, axis=1)
+    check_near_one(path, norms, poses.valid, poses.first_line, "quaternion norm")
+    q = np.full_like(poses.q, np.nan)
+    q[poses.valid] = continuous_quats(poses.q[poses.valid] / norms[poses.valid, None])
+    p = np.where(poses.valid[:, None], poses.p, np.nan)
+    table = pd.DataFrame(np.column_stack([poses.t, p, q]), columns=list(TRACKING_COLUMNS[:-1]))
+    table["valid"] = poses.valid
+    table.attrs.update(poses.attrs, path=str(path))
+    return table
+
+
+def check_near_one(
+    path: Path, values: FloatArray, valid: BoolArray, first_line: int, what: str
+) -> None:
+    """Refuse the first valid frame whose ``what`` (``values``, (n,)) is not 1, naming its row."""
+    bad = valid & ~(np.abs(values - 1.0) <= _UNIT_TOLERANCE)
+    if bad.any():
+        i = _first(bad)
+        raise InputFormatError(
+            f"{what} is {values[i]:.6g}, not 1: are the columns in the documented order?",
+            path=path,
+            row=first_line + i,
+        )
+
+
+def pose_arrays(df: pd.DataFrame) -> tuple[FloatArray, FloatArray, FloatArray, BoolArray]:
+    """Times (n,) [s], positions (n, 3) [m], quaternions (n, 4) and visibility (n,) of a table.
+
+    A frame is visible where ``valid`` (if present) is True and no pose cell is NaN.
+
+    Raises:
+        InputFormatError: ``df`` lacks pose columns or has non-finite times.
+    """
+    missing = [c for c in ("t", *pose_columns()) if c not in df.columns]
+    if missing:
+        raise InputFormatError(f"the frame table has no columns {', '.join(missing)}")
+    t = df["t"].to_numpy(dtype=float)
+    if not np.isfinite(t).all():
+        raise InputFormatError("the frame table has non-finite times t")
+    pose = df[pose_columns()].to_numpy(dtype=float)
+    visible = np.isfinite(pose).all(axis=1)
+    if "valid" in df.columns:
+        visible &= df["valid"].to_numpy(dtype=bool)
+    return t, pose[:, :3], pose[:, 3:], visible
+
+
+def _check_time(path: Path, t: FloatArray, first_line: int) -> None:
+    """Refuse missing or not strictly increasing times (n,) [s], naming the row."""
+    missing = ~np.isfinite(t)
+    if missing.any():
+        raise InputFormatError(
+            "the time cell is empty", path=path, row=first_line + _first(missing)
+        )
+    back = np.diff(t) <= 0.0
+    if back.any():
+        i = _first(back) + 1
+        raise InputFormatError(
+            f"time {t[i]:.6f} s does not come after {t[i - 1]:.6f} s of the row before: "
+            "time must be strictly increasing",
+            path=path,
+            row=first_line + i,
+        )
+
+
+def _first(mask: BoolArray) -> int:
+    """Index of the first True of a boolean mask (n,) that holds at least one."""
+    return int(np.argmax(mask))

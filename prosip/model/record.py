@@ -1,0 +1,94 @@
+"""A sub-model as plain data: its arrays and a JSON-able description, and back.
+
+The arrays are ``mu_z`` (N_z,), ``sigma_z`` (N_z, N_z) and ``sigma_y`` (7,). The description
+holds the sub-model index, the settings, the RBF basis (centres and widths, (7, G, H) each, in
+feature units), the training data summary and the objective of every EM iteration. How the
+pair is stored is the file layer's business (:mod:`prosip.io.record`).
+"""
+
+from __future__ import annotations
+
+from collections.abc import Mapping
+from typing import Any
+
+import numpy as np
+from numpy.typing import NDArray
+
+from prosip.errors import ConfigError, ModelError
+from prosip.model.basis import RBFBasis
+from prosip.model.config import N_Y, ModelConfig
+from prosip.model.em import FitHistory, Params
+from prosip.model.prosip import SubModel, TrainingSummary
+from prosip.settings import dict_from_settings, settings_from_dict
+
+__all__ = ["ARRAY_NAMES", "record_from_submodel", "submodel_from_record"]
+
+FloatArray = NDArray[np.float64]
+
+ARRAY_NAMES = ("mu_z", "sigma_z", "sigma_y")
+"""The arrays of a sub-model, in file order."""
+
+
+def record_from_submodel(sub: SubModel) -> tuple[dict[str, FloatArray], dict[str, Any]]:
+    """The arrays (:data:`ARRAY_NAMES`) and the description of a sub-model."""
+    arrays = {"mu_z": sub.params.mu_z, "sigma_z": sub.params.sigma_z, "sigma_y": sub.params.sigma_y}
+    summary = sub.summary
+    meta = {
+        "index": sub.index,
+        "config": dict_from_settings(sub.config),
+        "basis": {"centres": sub.basis.centres.tolist(), "widths": sub.basis.widths.tolist()},
+        "training": {
+            "series": summary.series,
+            "n_trials": summary.n_trials,
+            "n_points": summary.n_points,
+            "feature_names": list(summary.feature_names),
+            "feature_min": list(summary.feature_min),
+            "feature_max": list(summary.feature_max),
+        },
+        "objective": {"mle": sub.history.mle.tolist(), "map": sub.history.map.tolist()},
+    }
+    return arrays, meta
+
+
+def submodel_from_record(meta: Mapping[str, Any], arrays: Mapping[str, FloatArray]) -> SubModel:
+    """The sub-model of :func:`record_from_submodel`'s output.
+
+    Raises:
+        ModelError: the description is malformed or the array shapes do not fit the basis.
+    """
+    try:
+        return _submodel(meta, arrays)
+    except (KeyError, TypeError, ValueError, ConfigError) as error:
+        raise ModelError(f"malformed sub-model record: {error}") from error
+
+
+def _submodel(meta: Mapping[str, Any], arrays: Mapping[str, FloatArray]) -> SubModel:
+    basis = RBFBasis(
+        centres=np.asarray(meta["basis"]["centres"], dtype=np.float64),
+        widths=np.asarray(meta["basis"]["widths"], dtype=np.float64),
+    )
+    n_latent = basis.n_latent
+    expected = {"mu_z": (n_latent,), "sigma_z": (n_latent, n_latent), "sigma_y": (N_Y,)}
+    shapes = {name: arrays[name].shape for name in ARRAY_NAMES}
+    if basis.centres.ndim != 3 or basis.widths.shape != basis.centres.shape or shapes != expected:
+        raise ValueError(f"array shapes {shapes} do not fit the basis {basis.centres.shape}")
+    training = meta["training"]
+    summary = TrainingSummary(
+        series=str(training["series"]),
+        n_trials=int(training["n_trials"]),
+        n_points=int(training["n_points"]),
+        feature_names=tuple(str(n) for n in training["feature_names"]),
+        feature_min=tuple(float(v) for v in training["feature_min"]),
+        feature_max=tuple(float(v) for v in training["feature_max"]),
+    )
+    return SubModel(
+        index=int(meta["index"]),
+        config=settings_from_dict(ModelConfig, meta["config"], "config"),
+        basis=basis,
+        params=Params(arrays["mu_z"], arrays["sigma_z"], arrays["sigma_y"]),
+        history=FitHistory(
+            mle=np.asarray(meta["objective"]["mle"], dtype=np.float64),
+            map=np.asarray(meta["objective"]["map"], dtype=np.float64),
+        ),
+        summary=summary,
+    )

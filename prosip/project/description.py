@@ -1,0 +1,185 @@
+"""The dataset description ``data/<ds>/dataset.yaml``: tool geometry, calibration, objects,
+series, and where the robot finds the objects (DESIGN.md, input data contract)."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+from numpy.typing import NDArray
+
+from prosip.errors import ConfigError
+from prosip.geometry.rotations import pq_from_transform, transform_from_pq
+from prosip.io.yamlfile import package_schema, read_yaml
+
+__all__ = ["DatasetDescription", "Series", "dict_from_pose", "pose_from_dict", "read_description"]
+
+
+def pose_from_dict(pose: dict[str, list[float]]) -> NDArray[np.float64]:
+    """(4, 4) transform from ``{position: [x, y, z], quaternion_wxyz: [w, x, y, z]}``."""
+    q = np.asarray(pose["quaternion_wxyz"], dtype=float)
+    return transform_from_pq(np.asarray(pose["position"], dtype=float), q / np.linalg.norm(q))
+
+
+def dict_from_pose(T: NDArray[np.float64]) -> dict[str, list[float]]:
+    """The YAML form of a (4, 4) transform (inverse of :func:`pose_from_dict`)."""
+    p, q = pq_from_transform(T)
+    return {
+        "position": [round(float(x), 9) for x in p],
+        "quaternion_wxyz": [round(float(x), 12) for x in q],
+    }
+
+
+@dataclass(frozen=True)
+class Series:
+    """One series of demonstrations: its object and calibration session."""
+
+    name: str
+    description: str
+    object: str
+    session: str
+
+
+@dataclass(frozen=True)
+class DatasetDescription:
+    """A parsed and checked ``dataset.yaml``.
+
+    Attributes:
+        root: the dataset folder.
+        name: short name, also the results folder name.
+        rigid_body: the sponge's rigid body in the tracking exports.
+        training_object: the object the demonstrations were made on.
+        sponge_size: (3,) sponge box size [m].
+        T_body_tool: (4, 4) TCP in the rigid body's frame.
+        sessions: (4, 4) T_object_tracking of each recording session.
+        objects: mesh path of each object.
+        series: the series by name.
+        truth: folder of noise-free poses, if the dataset is simulated.
+        platform: the settings of the robot's gantry and sponge holder that the file gives,
+            keyed by the names of :class:`prosip.robot.platform.PlatformConfig` (the sponge's
+            size always among them); what the file is silent on takes that class's defaults.
+        objects_in_robot: (4, 4) T_robot_object of each object the file places.
+        raw: the YAML content as read.
+    """
+
+    root: Path
+    name: str
+    rigid_body: str
+    training_object: str
+    sponge_size: tuple[float, float, float]
+    T_body_tool: NDArray[np.float64]
+    sessions: dict[str, NDArray[np.float64]]
+    objects: dict[str, Path]
+    series: dict[str, Series]
+    truth: Path | None
+    platform: dict[str, Any]
+    objects_in_robot: dict[str, NDArray[np.float64]]
+    raw: dict[str, Any]
+
+    def mesh_path(self, obj: str) -> Path:
+        """Mesh file of an object.
+
+        Raises:
+            ConfigError: the dataset has no such object.
+        """
+        if obj not in self.objects:
+            raise ConfigError(
+                f"has no object {obj!r} (objects: {', '.join(self.objects)})",
+                path=self.root / "dataset.yaml",
+            )
+        return self.objects[obj]
+
+    def T_robot_object(self, obj: str) -> NDArray[np.float64]:
+        """(4, 4) pose of an object in the robot base frame R.
+
+        Raises:
+            ConfigError: ``robot.objects`` does not place the object.
+        """
+        if obj not in self.objects_in_robot:
+            placed = ", ".join(self.objects_in_robot) or "none"
+            raise ConfigError(
+                f"robot.objects has no pose for object {obj!r} (placed: {placed}); add "
+                f"robot: objects: {obj}: {{position: [x, y, z], quaternion_wxyz: [w, x, y, z]}}",
+                path=self.root / "dataset.yaml",
+            )
+        return self.objects_in_robot[obj]
+
+    def T_object_tracking(self, series: str) -> NDArray[np.float64]:
+        """(4, 4) calibration of the session a series was recorded in."""
+        return self.sessions[self.series[series].session]
+
+
+def _check_references(raw: dict[str, Any], path: Path) -> None:
+    if raw["training_object"] not in raw["objects"]:
+        raise ConfigError(
+            f"training_object {raw['training_object']!r} is not among the objects "
+            f"({', '.join(raw['objects'])})",
+            path=path,
+        )
+    for name, s in raw["series"].items():
+        for key, pool in (("object", raw["objects"]), ("session", raw["sessions"])):
+            if s[key] not in pool:
+                raise ConfigError(
+                    f"series {name!r} names {key} {s[key]!r}, which is not defined "
+                    f"(defined: {', '.join(pool)})",
+                    path=path,
+                )
+
+
+_SCHEMA = package_schema("prosip.project", "dataset")
+
+_GANTRY = {
+    "travel": "gantry_travel",
+    "velocity": "gantry_velocity",
+    "acceleration": "gantry_acceleration",
+    "carriage_mass": "carriage_mass",
+    "force": "gantry_force",
+}
+
+
+def _platform_settings(raw: dict[str, Any]) -> dict[str, Any]:
+    """The platform settings of ``robot`` (schema-checked), the sponge's size from ``tool``."""
+    robot = raw.get("robot", {})
+    values: dict[str, Any] = {_GANTRY[k]: v for k, v in robot.get("gantry", {}).items()}
+    values |= robot.get("holder", {})
+    if "arm_mount" in robot:
+        values["arm_mount"] = list(robot["arm_mount"])
+    values["sponge_size"] = list(raw["tool"]["sponge_size"])
+    return values
+
+
+def read_description(path: str | Path) -> DatasetDescription:
+    """Read and validate ``dataset.yaml`` (or the folder holding it).
+
+    Raises:
+        ConfigError: missing file, invalid YAML, a schema violation (with its location), or a
+            series naming an undefined object or session.
+    """
+    path = Path(path)
+    if path.is_dir():
+        path = path / "dataset.yaml"
+    raw = read_yaml(path, "dataset description", _SCHEMA)
+    _check_references(raw, path)
+    root = path.parent
+    return DatasetDescription(
+        root=root,
+        name=raw["name"],
+        rigid_body=raw["rigid_body"],
+        training_object=raw["training_object"],
+        sponge_size=tuple(raw["tool"]["sponge_size"]),
+        T_body_tool=pose_from_dict(raw["tool"]["T_body_tool"]),
+        sessions={k: pose_from_dict(v["T_object_tracking"]) for k, v in raw["sessions"].items()},
+        objects={k: root / v for k, v in raw["objects"].items()},
+        series={
+            k: Series(k, v.get("description", ""), v["object"], v["session"])
+            for k, v in raw["series"].items()
+        },
+        truth=root / raw["truth"] if "truth" in raw else None,
+        platform=_platform_settings(raw),
+        objects_in_robot={
+            k: pose_from_dict(v) for k, v in raw.get("robot", {}).get("objects", {}).items()
+        },
+        raw=raw,
+    )

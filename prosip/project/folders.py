@@ -1,0 +1,119 @@
+"""Where every file of a dataset and of its results lives.
+
+``data/<ds>/``: ``dataset.yaml``, the meshes it names, ``demos/<series>/<trial>.csv``,
+``paths/<object>/<path>.yaml`` and, for the demo world, ``truth/<series>/<trial>.parquet``.
+``results/<ds>/``: every output of the workflow (see :class:`ResultsFolder`). The Snakemake
+rules and the CLI take their file names from here; the methods accept Snakemake wildcards
+(``"{series}"``) as well as names.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from pathlib import Path
+
+__all__ = ["RESULTS_ROOT", "DataFolder", "ResultsFolder"]
+
+RESULTS_ROOT = Path("results")
+"""The results of dataset ``data/<ds>`` go to ``results/<ds>`` (relative to the workflow)."""
+
+
+@dataclass(frozen=True)
+class DataFolder:
+    """A dataset folder ``data/<ds>``: the user's input files."""
+
+    root: Path
+
+    @property
+    def name(self) -> str:
+        """The dataset's short name: its folder's name, also that of its results folder."""
+        return self.root.name
+
+    @property
+    def description(self) -> Path:
+        return self.root / "dataset.yaml"
+
+    def mesh(self, obj: str) -> Path:
+        """Where ``prosip synth`` puts an object's mesh (a user's dataset.yaml names its own)."""
+        return self.root / "objects" / f"{obj}.ply"
+
+    def tracking_export(self, series: str, trial: str) -> Path:
+        return self.root / "demos" / series / f"{trial}.csv"
+
+    def tracking_exports(self) -> list[Path]:
+        """Every ``demos/<series>/<trial>.csv``, sorted."""
+        return sorted((self.root / "demos").glob("*/*.csv"))
+
+    @property
+    def truth_folder(self) -> Path:
+        return self.root / "truth"
+
+    def truth(self, series: str, trial: str) -> Path:
+        """The noise-free poses of a demo-world trial."""
+        return self.truth_folder / series / f"{trial}.parquet"
+
+    def path_file(self, obj: str, path: str) -> Path:
+        return self.root / "paths" / obj / f"{path}.yaml"
+
+    def path_files(self) -> list[Path]:
+        """Every ``paths/<object>/<path>.yaml``, sorted."""
+        return sorted((self.root / "paths").glob("*/*.yaml"))
+
+
+@dataclass(frozen=True)
+class ResultsFolder:
+    """The results of a dataset, ``results/<ds>``."""
+
+    root: Path
+
+    @classmethod
+    def of(cls, data: DataFolder) -> ResultsFolder:
+        return cls(RESULTS_ROOT / data.name)
+
+    def trial(self, stream: str, series: str, trial: str, stage: str) -> Path:
+        """A trial's table after a dataset stage (``raw``, ``filtered``, ``tool``, ...);
+        ``stream`` is ``demos`` or, in the demo world, ``reference`` (noise-free poses)."""
+        return self.root / stream / series / trial / f"{stage}.parquet"
+
+    def curvature(self, obj: str) -> Path:
+        return self.root / "objects" / obj / "curvature.npz"
+
+    def features(self, stream: str = "demos") -> Path:
+        """The dataset (all trials' features), or the reference stream's."""
+        folder = "dataset" if stream == "demos" else stream
+        return self.root / folder / "features.parquet"
+
+    @property
+    def reference_check(self) -> Path:
+        return self.root / "dataset" / "reference_check.json"
+
+    def model(self, name: str, kind: str = "models") -> Path:
+        """A sub-model file (``.npz``, its ``.json`` sidecar beside it); ``kind`` is
+        ``models`` (ProSIP) or ``models_promp`` (the time-indexed ProMP)."""
+        return self.root / kind / f"{name}.npz"
+
+    def path_table(self, obj: str, path: str) -> Path:
+        return self.root / "paths" / obj / f"{path}.parquet"
+
+    def motion(self, obj: str, path: str, method: str = "prosip") -> Path:
+        """A generated motion: ProSIP's, or a baseline's (``promp_time``, ...)."""
+        suffix = "" if method == "prosip" else f".{method}"
+        return self.root / "motions" / obj / f"{path}{suffix}.parquet"
+
+    def evaluation(self, obj: str, path: str) -> Path:
+        return self.root / "evaluation" / obj / f"{path}.csv"
+
+    def trajectory(self, obj: str, path: str) -> Path:
+        return self.root / "trajectories" / obj / f"{path}.parquet"
+
+    def validation(self, obj: str, path: str) -> Path:
+        return self.root / "validation" / obj / f"{path}.json"
+
+    def report(self, name: str) -> Path:
+        return self.root / "report" / name
+
+    def log(self, rule: str, pattern: str) -> Path:
+        return self.root / "logs" / rule / f"{pattern}.log"
+
+    def benchmark(self, rule: str, pattern: str) -> Path:
+        return self.root / "benchmarks" / rule / f"{pattern}.tsv"

@@ -1,0 +1,134 @@
+"""The metrics of a validation run, and their JSON record.
+
+:class:`ValidationMetrics` is what :func:`prosip.sim.validation.validate_trajectory` measures.
+A field the validation table shows (:func:`prosip.sim.report.validation_row`) is named as its
+column there, so that a run, its JSON record (``prosip simulate``) and the report use one name.
+Every field is JSON-ready (float, int, list, dict, None where undefined):
+:func:`record_from_metrics` and :func:`metrics_from_record` convert.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+from collections.abc import Mapping
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+from prosip.errors import InputFormatError
+
+__all__ = ["ValidationMetrics", "metrics_from_record", "record_from_metrics"]
+
+
+@dataclass(frozen=True)
+class ValidationMetrics:
+    """What a simulated trajectory did to the object, and what the simulation cost.
+
+    Attributes:
+        duration_s: simulated time [s].
+        steps: simulation steps.
+        timestep_s: simulation timestep [s].
+        contact_fraction: fraction of the path points the centre of the pad's face passed
+            within ``contact_radius`` of while the sponge was in contact.
+        contact_time_fraction: fraction of the steps with the sponge in contact.
+        mean_force_n, max_force_n: mean and largest normal force of the sponge over the
+            steps in contact [N]; None without contact.
+        mount_collisions, link_collisions: steps with the mounting plate, with another robot
+            geom (not the sponge) touching the object's faces near the path.
+        mount_collision_first_s, link_collision_first_s: time of the first such step [s];
+            None without any.
+        link_object_hits: checked instants with an arm link holding a vertex of the object,
+            anywhere on it (:func:`prosip.sim.clearance.link_hits`).
+        link_object_hit_first_s: time of the first such instant [s]; None without any.
+        link_object_hit_links: names of the links that did, sorted.
+        link_object_checked_samples: instants checked.
+        tracking_err_mm, tracking_err_max_mm: mean and largest distance of the simulated from
+            the commanded TCP in the commanded tool's x-y plane [mm] (along z the compliance
+            lets the pad stop at the surface).
+        tracking_mm_mean, tracking_mm_max: the same in 3-D [mm].
+        tracking_rotation_deg_mean, tracking_rotation_deg_max: angle between the simulated
+            and the commanded TCP orientation [deg].
+        cleaned_face_ids: sorted ids of the mesh faces the sponge cleaned.
+        cleaned_area_m2: their area [m^2].
+        band_face_count: faces within ``band_distance`` of the path (the target band).
+        band_area_m2: their area [m^2].
+        band_cleaned_fraction: cleaned fraction of the band's area; None for an empty band.
+        torque_saturated_steps: steps with an arm torque command beyond its joint's limit.
+        joint_limit_steps: steps with a joint at or beyond its range (a trajectory the robot
+            cannot follow).
+        initial_pad_retraction_mm: how far the pad was pushed back along its slide at the
+            start to leave an object it started inside [mm].
+        mujoco_warnings: MuJoCo's warnings by name, with their counts; empty for a clean run.
+        prism_count: faces simulated as prisms.
+        degenerate_faces_skipped: faces near the path too small to make a prism.
+        compile_s: wall time to compile the scene [s].
+        step_us: wall time per simulation step [us].
+        realtime_factor: simulated time over wall time of the stepping loop; None when the
+            loop took no measurable time.
+    """
+
+    duration_s: float
+    steps: int
+    timestep_s: float
+    contact_fraction: float
+    contact_time_fraction: float
+    mean_force_n: float | None
+    max_force_n: float | None
+    mount_collisions: int
+    mount_collision_first_s: float | None
+    link_collisions: int
+    link_collision_first_s: float | None
+    link_object_hits: int
+    link_object_hit_first_s: float | None
+    link_object_hit_links: list[str]
+    link_object_checked_samples: int
+    tracking_err_mm: float
+    tracking_err_max_mm: float
+    tracking_mm_mean: float
+    tracking_mm_max: float
+    tracking_rotation_deg_mean: float
+    tracking_rotation_deg_max: float
+    cleaned_face_ids: list[int]
+    cleaned_area_m2: float
+    band_face_count: int
+    band_area_m2: float
+    band_cleaned_fraction: float | None
+    torque_saturated_steps: int
+    joint_limit_steps: int
+    initial_pad_retraction_mm: float
+    mujoco_warnings: dict[str, int]
+    prism_count: int
+    degenerate_faces_skipped: int
+    compile_s: float
+    step_us: float
+    realtime_factor: float | None
+
+
+def record_from_metrics(metrics: ValidationMetrics) -> dict[str, Any]:
+    """The metrics as a JSON object: one key per field, in field order."""
+    return dataclasses.asdict(metrics)
+
+
+def metrics_from_record(
+    record: Mapping[str, Any], source: str | Path | None = None
+) -> ValidationMetrics:
+    """The metrics of a JSON object as :func:`record_from_metrics` writes it.
+
+    Args:
+        record: one key per field of :class:`ValidationMetrics`.
+        source: the file the record was read from, for the error message.
+
+    Raises:
+        InputFormatError: a field is missing or a key is not a field; names them all.
+    """
+    names = [field.name for field in dataclasses.fields(ValidationMetrics)]
+    missing = [name for name in names if name not in record]
+    unknown = [key for key in record if key not in names]
+    if missing or unknown:
+        faults = [f"missing {', '.join(missing)}"] if missing else []
+        faults += [f"unknown {', '.join(map(str, unknown))}"] if unknown else []
+        raise InputFormatError(
+            f"validation metrics: {'; '.join(faults)} (expected the keys {', '.join(names)})",
+            path=source,
+        )
+    return ValidationMetrics(**record)

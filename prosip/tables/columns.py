@@ -1,0 +1,47 @@
+"""Column names of the tables between stages (the data contract of DESIGN.md)."""
+
+from __future__ import annotations
+
+__all__ = [
+    "FEATURE_COLUMNS",
+    "N_JOINTS",
+    "PATH_COLUMNS",
+    "POSE_SUFFIXES",
+    "TRAJECTORY_COLUMNS",
+    "XI_COLUMNS",
+    "joint_columns",
+    "pose_columns",
+]
+
+POSE_SUFFIXES = ("px", "py", "pz", "qw", "qx", "qy", "qz")
+XI_COLUMNS = ("d_x", "d_y", "d_z", "q_x", "q_y", "q_z")
+FEATURE_COLUMNS = ("kappa1", "kappa2", "phi")
+
+
+def pose_columns(prefix: str = "") -> list[str]:
+    """The seven columns of a pose: ``<prefix>_px ... <prefix>_qz`` (no prefix: ``px ... qz``)."""
+    return [f"{prefix}_{s}" if prefix else s for s in POSE_SUFFIXES]
+
+
+PATH_COLUMNS = [*FEATURE_COLUMNS, *pose_columns("eta")]
+"""What a path table must have for a model to be conditioned on it: the features and the
+contact frame C in the object frame (``eta_*``)."""
+
+N_JOINTS = 9
+"""q_0, q_1: the x and y axes [m]; q_2 .. q_8: the iiwa joints 1..7 [rad]."""
+
+
+def joint_columns(prefix: str) -> list[str]:
+    """``<prefix>_0 .. <prefix>_8`` (prefix ``q``, ``qd``, ``qdd`` or ``tau``)."""
+    return [f"{prefix}_{j}" for j in range(N_JOINTS)]
+
+
+TRAJECTORY_COLUMNS = [
+    "t",
+    "s",
+    "segment",
+    "path_point",
+    *(c for p in ("q", "qd", "qdd", "tau") for c in joint_columns(p)),
+    *pose_columns("tcp"),
+]
+"""Columns every trajectory table has (``eta_p*`` follow: the path's contact point in O)."""

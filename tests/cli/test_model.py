@@ -1,0 +1,165 @@
+"""The model verbs of the command line: train, condition, evaluate-model."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+import pandas as pd
+import pytest
+
+from prosip.cli import main
+from prosip.io.tables import read_table, write_table
+from prosip.tables.columns import pose_columns
+from tests.model.synthetic_demos import path_table, synthetic_frame
+
+FAST = '{"model": {"mle_max_iter": 30, "map_max_iter": 5}}'
+
+
+@pytest.fixture(scope="module")
+def features(tmp_path_factory: pytest.TempPathFactory) -> Path:
+    path = tmp_path_factory.mktemp("cli") / "features.parquet"
+    write_table(synthetic_frame(seed=5, trials_per_series=(3, 3), n_points=80), path)
+    return path
+
+
+@pytest.fixture(scope="module")
+def models(features: Path) -> list[Path]:
+    out = []
+    for series in ("all", "S1", "S2"):
+        model = features.parent / f"{series}.npz"
+        assert (
+            main(
+                [
+                    "train",
+                    "--features",
+                    str(features),
+                    "--series",
+                    series,
+                    "--out",
+                    str(model),
+                    "--settings",
+                    FAST,
+                ]
+            )
+            == 0
+        )
+        out.append(model)
+    return out
+
+
+def _path(folder: Path) -> Path:
+    table = path_table(40)
+    identity = np.tile([0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0], (len(table), 1))
+    identity[:, 0] = np.linspace(0.0, 0.3, len(table))
+    table[pose_columns("eta")] = identity
+    path = folder / "path.parquet"
+    write_table(table, path)
+    return path
+
+
+def test_trained_sub_models_are_written_with_their_sidecars(models: list[Path]) -> None:
+    for model in models:
+        assert model.is_file() and model.with_suffix(".json").is_file()
+
+
+def test_condition_writes_the_aggregated_motion_with_weights_and_tool_poses(
+    models: list[Path], tmp_path: Path
+) -> None:
+    out = tmp_path / "motion.parquet"
+    assert (
+        main(
+            [
+                "condition",
+                "--models",
+                *map(str, models),
+                "--path",
+                str(_path(tmp_path)),
+                "--out",
+                str(out),
+            ]
+        )
+        == 0
+    )
+    motion, _ = read_table(
+        out, ["d_x", "q_z", "var_d_z", "w_0", "w_2", "mean_1_d_z", *pose_columns("tool")]
+    )
+    weights = motion[["w_0", "w_1", "w_2"]].to_numpy()
+    np.testing.assert_allclose(weights.sum(axis=1), 1.0)
+    # With C at the identity orientation, T in O is the path point plus xi's position.
+    np.testing.assert_allclose(motion["tool_px"], motion["eta_px"] + motion["d_x"], atol=1e-12)
+    quat = motion[pose_columns("tool")[3:]].to_numpy()
+    np.testing.assert_allclose(np.linalg.norm(quat, axis=1), 1.0)
+
+
+def test_train_refuses_a_table_missing_columns_and_writes_no_model(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    table = tmp_path / "bad.parquet"
+    write_table(synthetic_frame(seed=1).drop(columns=["kappa2"]), table)
+    out = tmp_path / "model.npz"
+    assert main(["train", "--features", str(table), "--series", "all", "--out", str(out)]) == 1
+    assert "kappa2" in capsys.readouterr().err
+    assert not out.exists() and not out.with_suffix(".json").exists()
+
+
+def test_train_refuses_a_series_with_one_trial(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    table = tmp_path / "one.parquet"
+    write_table(synthetic_frame(seed=1, trials_per_series=(1, 3)), table)
+    assert (
+        main(
+            ["train", "--features", str(table), "--series", "S1", "--out", str(tmp_path / "m.npz")]
+        )
+        == 1
+    )
+    assert "S1" in capsys.readouterr().err
+
+
+def test_condition_refuses_a_truncated_model_file_naming_it(
+    models: list[Path], tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    broken = tmp_path / "S1.npz"
+    broken.write_bytes(models[1].read_bytes()[:100])
+    broken.with_suffix(".json").write_bytes(models[1].with_suffix(".json").read_bytes())
+    out = tmp_path / "motion.parquet"
+    code = main(
+        [
+            "condition",
+            "--models",
+            str(models[0]),
+            str(broken),
+            str(models[2]),
+            "--path",
+            str(_path(tmp_path)),
+            "--out",
+            str(out),
+        ]
+    )
+    assert code == 1 and str(broken) in capsys.readouterr().err
+    assert not out.exists()
+
+
+def test_evaluate_model_writes_a_row_per_method_and_series(tmp_path: Path) -> None:
+    table = tmp_path / "features.parquet"
+    write_table(synthetic_frame(seed=2, trials_per_series=(3, 3), n_points=60), table)
+    out = tmp_path / "evaluation.csv"
+    assert (
+        main(
+            [
+                "evaluate-model",
+                "--features",
+                str(table),
+                "--out",
+                str(out),
+                "--settings",
+                FAST.removesuffix("}") + ', "evaluation": {"point_stride": 3}}',
+            ]
+        )
+        == 0
+    )
+    scores = pd.read_csv(out)
+    assert set(scores["method"]) == {"prosip", "promp_time", "kernel_regression"}
+    assert set(scores["series"]) == {"S1", "S2"}
+    assert scores["rmse_xi"].notna().all()

@@ -1,0 +1,163 @@
+"""The path verbs of the command line: annotate, and its refusals of bad path files."""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+
+import numpy as np
+import pytest
+import yaml
+
+from prosip.cli import main
+from prosip.dataset.annotation import path_table
+from prosip.dataset.projection import ProjectionConfig
+from prosip.geometry.curvature import principal_curvatures
+from prosip.geometry.geodesic import geodesic_through
+from prosip.io.mesh import write_mesh
+from prosip.io.tables import read_table
+from prosip.project.objects import load_mesh
+from prosip.project.pathfile import format_path_spec
+from tests.dataset.shapes import cylinder
+
+POSE = {"position": [0.0, 0.0, 0.0], "quaternion_wxyz": [1.0, 0.0, 0.0, 0.0]}
+
+
+@pytest.fixture
+def dataset(tmp_path: Path) -> Path:
+    """A dataset with a cylinder, a copy of it rotated, and two separate cylinders in one mesh."""
+    tube = cylinder()
+    write_mesh(tmp_path / "objects/tube.ply", tube.vertices, tube.faces)
+    turned = tube.vertices @ np.array([[0.0, -1.0, 0.0], [1.0, 0.0, 0.0], [0.0, 0.0, 1.0]]).T
+    write_mesh(tmp_path / "objects/turned.ply", turned, tube.faces)
+    apart = np.vstack([tube.vertices, tube.vertices + np.array([0.0, 0.5, 0.0])])
+    write_mesh(
+        tmp_path / "objects/pair.ply",
+        apart,
+        np.vstack([tube.faces, tube.faces + len(tube.vertices)]),
+    )
+    description = {
+        "name": "lab",
+        "rigid_body": "sponge",
+        "training_object": "tube",
+        "tool": {"sponge_size": [0.09, 0.06, 0.03], "T_body_tool": POSE},
+        "sessions": {"s": {"T_object_tracking": POSE}},
+        "objects": {o: f"objects/{o}.ply" for o in ("tube", "turned", "pair")},
+        "series": {"ltr": {"object": "tube", "session": "s"}},
+    }
+    (tmp_path / "dataset.yaml").write_text(yaml.safe_dump(description))
+    return tmp_path
+
+
+def _path_file(dataset: Path, obj: str, name: str, **spec: object) -> Path:
+    file = dataset / "paths" / obj / f"{name}.yaml"
+    file.parent.mkdir(parents=True, exist_ok=True)
+    file.write_text(format_path_spec("ltr", **spec))  # type: ignore[arg-type]
+    return file
+
+
+def _annotate(
+    dataset: Path, file: Path, out: Path, capsys: pytest.CaptureFixture[str]
+) -> tuple[int, str]:
+    code = main(
+        ["annotate", "--dataset", str(dataset), "--path-file", str(file), "--out", str(out)]
+    )
+    return code, capsys.readouterr().err
+
+
+SECTIONS, RINGS = 192, 101  # the test cylinder's vertices per ring, and rings along its axis
+
+
+def _ring_vertex(k: int, ring: int) -> int:
+    """Vertex k of a ring of the test cylinder."""
+    return ring * SECTIONS + k
+
+
+def test_annotate_writes_a_path_through_the_picked_vertices(
+    dataset: Path, tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    picks = [_ring_vertex(0, 2), _ring_vertex(0, 30), _ring_vertex(0, 60)]
+    file = _path_file(dataset, "tube", "along", vertices=picks)
+    out = tmp_path / "along.parquet"
+    code, err = _annotate(dataset, file, out, capsys)
+    assert code == 0, err
+    table, meta = read_table(out, ["s", "kappa1", "eta_px", "face"])
+    assert meta["series"] == "ltr" and set(table["object"]) == {"tube"}
+    assert np.all(np.diff(table["s"]) > 0)
+
+
+def test_a_configured_tangent_window_reaches_the_path_features(
+    dataset: Path, tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    # round the tube and up it: the kink at the middle pick makes the tangent depend on the window
+    picks = [_ring_vertex(0, 20), _ring_vertex(40, 20), _ring_vertex(40, 60)]
+    file = _path_file(dataset, "tube", "kinked", vertices=picks)
+    tables = {}
+    for window in (ProjectionConfig().tangent_window, 0.02):
+        out = tmp_path / f"{window}.parquet"
+        settings = json.dumps({"projection": {"tangent_window": window}})
+        args = ["--dataset", str(dataset), "--path-file", str(file), "--out", str(out)]
+        code = main(["annotate", *args, "--settings", settings])
+        assert code == 0, capsys.readouterr().err
+        tables[window] = read_table(out)[0]
+        # exactly the features that the projection stage's window gives
+        mesh = load_mesh(dataset / "objects/tube.ply")
+        points = geodesic_through(mesh, picks)
+        expected = path_table(mesh, principal_curvatures(mesh), points, 0.001, window)
+        np.testing.assert_array_equal(tables[window]["phi"], expected["phi"])
+        np.testing.assert_array_equal(tables[window]["eta_qw"], expected["eta_qw"])
+    default, wide = tables.values()
+    assert np.abs(default["phi"] - wide["phi"]).max() > 0.01
+
+
+def test_a_transferred_path_follows_its_source_onto_the_moved_object(
+    dataset: Path, tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    _path_file(dataset, "tube", "along", vertices=[_ring_vertex(3, 2), _ring_vertex(3, 60)])
+    moved = _path_file(dataset, "turned", "along", transfer=("tube", "along"))
+    assert (
+        _annotate(dataset, dataset / "paths/tube/along.yaml", tmp_path / "a.parquet", capsys)[0]
+        == 0
+    )
+    assert _annotate(dataset, moved, tmp_path / "b.parquet", capsys)[0] == 0
+    a, _ = read_table(tmp_path / "a.parquet")
+    b, _ = read_table(tmp_path / "b.parquet")
+    rotated = (
+        a[["eta_px", "eta_py", "eta_pz"]].to_numpy()
+        @ np.array([[0.0, -1.0, 0.0], [1.0, 0.0, 0.0], [0.0, 0.0, 1.0]]).T
+    )
+    np.testing.assert_allclose(b[["eta_px", "eta_py", "eta_pz"]].to_numpy(), rotated, atol=1e-9)
+
+
+@pytest.mark.parametrize(
+    ("obj", "picks", "needle"),
+    [
+        ("tube", [5, 10**7], "10000000"),
+        ("pair", [_ring_vertex(0, 2), SECTIONS * RINGS + _ring_vertex(0, 2)], "component"),
+        ("teapot", [1, 2], "teapot"),
+    ],
+    ids=["out-of-range", "different-components", "missing-object"],
+)
+def test_annotate_refuses_bad_picks_naming_the_path_file_and_writes_nothing(
+    dataset: Path,
+    tmp_path: Path,
+    capsys: pytest.CaptureFixture[str],
+    obj: str,
+    picks: list[int],
+    needle: str,
+) -> None:
+    file = _path_file(dataset, obj, "bad", vertices=picks)
+    out = tmp_path / "bad.parquet"
+    code, err = _annotate(dataset, file, out, capsys)
+    assert code == 1 and str(file) in err and needle in err
+    assert not out.exists()
+
+
+def test_a_path_file_with_a_single_vertex_is_refused(
+    dataset: Path, tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    file = dataset / "paths/tube/one.yaml"
+    file.parent.mkdir(parents=True, exist_ok=True)
+    file.write_text("series: ltr\nvertices: [5]\n")
+    code, err = _annotate(dataset, file, tmp_path / "one.parquet", capsys)
+    assert code == 1 and str(file) in err

@@ -1,0 +1,53 @@
+"""The validation table's row: its columns, and every target missed spelled out."""
+
+from __future__ import annotations
+
+from prosip.sim.report import validation_row
+from tests.sim.examples import clean_metrics
+
+RATIOS = {"velocity": 0.5, "acceleration": 1.2, "torque": 0.3, "tcp_speed": 1.0}
+
+
+def test_the_row_has_the_table_columns_and_the_metrics_values() -> None:
+    metrics = clean_metrics()
+    row = validation_row(metrics, "sink", "edge", RATIOS)
+    assert list(row) == [
+        "object", "path", "duration_s", "contact_fraction", "mean_force_n", "max_force_n",
+        "mount_collisions", "link_collisions", "link_object_hits", "tracking_err_mm",
+        "tracking_err_max_mm", "cleaned_area_m2", "band_cleaned_fraction", "realtime_factor",
+        "velocity_ratio", "acceleration_ratio", "torque_ratio", "tcp_speed_ratio", "shortfall",
+    ]  # fmt: skip
+    assert (row["object"], row["path"]) == ("sink", "edge")
+    for column in list(row)[2:14]:
+        assert row[column] == getattr(metrics, column)
+    assert row["acceleration_ratio"] == 1.2
+
+
+def test_a_run_that_meets_every_target_without_limit_ratios_has_no_shortfall() -> None:
+    row = validation_row(clean_metrics(), "sink", "edge")
+    assert row["shortfall"] == ""
+    assert not any(column.endswith("_ratio") for column in row)
+
+
+def test_every_target_missed_is_listed_with_its_value_and_first_time() -> None:
+    metrics = clean_metrics(
+        contact_fraction=0.9,
+        band_cleaned_fraction=None,
+        mount_collisions=500,
+        mount_collision_first_s=2.384,
+        link_collisions=2,
+        link_collision_first_s=0.5,
+        link_object_hits=102,
+        link_object_hit_first_s=0.0,
+        link_object_hit_links=["iiwa_link_3", "iiwa_link_4"],
+    )
+    assert validation_row(metrics, "sink", "edge", RATIOS)["shortfall"] == (
+        "contact_fraction 0.900 < 0.95 (by 0.050); "
+        # a band of no faces counts as missed by the whole target
+        "band_cleaned_fraction 0.000 < 0.90 (by 0.900); "
+        "mount collisions in 500 steps, first at 2.384 s; "
+        "link collisions in 2 steps, first at 0.500 s; "
+        "links iiwa_link_3, iiwa_link_4 inside the object at 102 checked instants, first at "
+        "0.000 s; "
+        "acceleration 1.200 x its limit"
+    )

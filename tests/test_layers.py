@@ -1,0 +1,49 @@
+"""The package's layers (README, layout) are a contract that ``lint-imports`` enforces: it holds
+on the package as it is and breaks as soon as a lower layer imports a higher one."""
+
+from __future__ import annotations
+
+import os
+import shutil
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+
+ROOT = Path(__file__).resolve().parents[1]
+LINT_IMPORTS = Path(sys.executable).with_name("lint-imports")
+
+
+def _lint(package_parent: Path) -> subprocess.CompletedProcess[str]:
+    """lint-imports with the project's contracts on the ``prosip`` package in a folder."""
+    env = {**os.environ, "PYTHONPATH": str(package_parent)}
+    return subprocess.run(
+        [str(LINT_IMPORTS), "--config", str(ROOT / "pyproject.toml"), "--no-cache"],
+        cwd=package_parent,
+        env=env,
+        capture_output=True,
+        text=True,
+        check=False,
+    )
+
+
+@pytest.fixture
+def copy(tmp_path: Path) -> Path:
+    shutil.copytree(
+        ROOT / "prosip", tmp_path / "prosip", ignore=shutil.ignore_patterns("__pycache__")
+    )
+    return tmp_path
+
+
+def test_the_package_keeps_its_layer_contract(copy: Path) -> None:
+    result = _lint(copy)
+    assert result.returncode == 0, result.stdout
+
+
+def test_io_importing_the_model_breaks_the_layer_contract(copy: Path) -> None:
+    module = copy / "prosip/io/atomic.py"
+    module.write_text(module.read_text() + "\nimport prosip.model  # noqa: E402\n")
+    result = _lint(copy)
+    assert result.returncode != 0
+    assert "prosip.io is not allowed to import prosip.model" in result.stdout

@@ -1,0 +1,60 @@
+# The report: one table per result kind over all paths, and the figures.
+
+
+rule figure_dataset:
+    input:
+        RESULTS.features(),
+    output:
+        RESULTS.report("dataset.png"),
+    log:
+        logfile("figure_dataset", "figure_dataset"),
+    benchmark:
+        benchfile("figure_dataset", "figure_dataset")
+    shell:
+        "prosip figure-dataset {input} --out {output} > {log} 2>&1"
+
+
+rule generalization:
+    input:
+        [RESULTS.evaluation(o, p) for o, p in PATHS],
+    output:
+        table=RESULTS.report("generalization.csv"),
+        markdown=RESULTS.report("generalization.md"),
+    log:
+        logfile("generalization", "generalization"),
+    benchmark:
+        benchfile("generalization", "generalization")
+    shell:
+        "prosip report-generalization {input} --out {output.table} --markdown {output.markdown} > {log} 2>&1"
+
+
+rule validation:
+    input:
+        [RESULTS.validation(o, p) for o, p in PATHS],
+    output:
+        table=RESULTS.report("validation.csv"),
+        markdown=RESULTS.report("validation.md"),
+    log:
+        logfile("validation", "validation"),
+    benchmark:
+        benchfile("validation", "validation")
+    shell:
+        "prosip report-validation {input} --out {output.table} --markdown {output.markdown} > {log} 2>&1"
+
+
+if GENERATED:
+
+    rule figure_motions:
+        # Paper Fig. 7 and 8: the training edge on the original and on the twisted sink.
+        input:
+            RESULTS.motion("sink_a", "front_edge_ltr"),
+            RESULTS.motion("sink_a_twisted", "front_edge_ltr"),
+        output:
+            xi=RESULTS.report("motion_xi.png"),
+            weights=RESULTS.report("motion_weights.png"),
+        log:
+            logfile("figure_motions", "figure_motions"),
+        benchmark:
+            benchfile("figure_motions", "figure_motions")
+        shell:
+            "prosip figure-motions --motions {input} --labels sink_a sink_a_twisted --xi-out {output.xi} --weights-out {output.weights} > {log} 2>&1"
