@@ -19,14 +19,15 @@ include: "workflow/rules/robot.smk"
 include: "workflow/rules/report.smk"
 
 
+TRAINED_HERE = SOURCE.layout is LAYOUT
+
+
 rule all:
     input:
-        RESULTS.features(),
-        RESULTS.report("dataset.png"),
-        [RESULTS.model(m) for m in MODELS],
-        RESULTS.report("model_evaluation.csv"),
+        [RESULTS.features(), RESULTS.report("dataset.png")] if TRAINED_HERE else [],
+        [RESULTS.report("model_evaluation.csv"), *SOURCE.files()] if TRAINED_HERE else [],
         [RESULTS.motion(o, p) for o, p in PATHS],
-        RESULTS.report("validation.csv"),
+        [RESULTS.report("validation.csv")] if PATHS else [],
         [RESULTS.report("generalization.csv")] if GENERATED else [],
         [RESULTS.report("motion_xi.png")] if GENERATED else [],
         [DATA.mesh(o) for o in OBJECTS] if GENERATED else [],

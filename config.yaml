@@ -6,6 +6,12 @@ dataset: data/demo
 # The demo world (a simulated lab; see README): when `dataset` is this folder, the first rule
 # builds it with `prosip synth`. Any other dataset folder is read as it is.
 demo: data/demo
+
+# Where the models come from: null trains them on the dataset's own demonstrations; a dataset
+# folder (e.g. data/demo) trains them on that dataset's first; any other folder is read as a
+# folder of sub-model files (<name>.npz + <name>.json, e.g. a copy of results/demo/models).
+models: null
+
 synth:
   seed: 7
   trials: [12, 11, 11, 11]
@@ -40,10 +46,14 @@ surface:
 # New surface paths (data/<ds>/paths/<object>/<path>.yaml) are resampled at this spacing [m].
 paths:
   spacing: 0.001
+  snap_tolerance: 0.005
 
 # The ProSIP model (paper Section V); see workflow/schemas/config.schema.yaml.
 model:
   features: mean
+  # object: curvature normalised by each object's min and max (the paper); tool: curvature times
+  # the sponge's half-width, the same for the same physical edge on any object (README, model).
+  curvature: tool
   n_basis: 8
   width_scale: 0.5
   k0: 1.0
@@ -52,6 +62,11 @@ model:
   tol: 1.0e-06
   eps_p: [0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0]
   jitter: 1.0e-10
+
+# Generating a motion on a path: intent weighs the sub-model of the path's declared series
+# against the combined one; paper weighs all N + 1 by their likelihood (eq. 12).
+conditioning:
+  aggregation: intent
 
 # Leave-one-trial-out comparison of ProSIP with the two baselines.
 evaluation:

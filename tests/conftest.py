@@ -50,7 +50,11 @@ def dataset_of(world: World, raw: dict[tuple[str, str], pd.DataFrame]) -> pd.Dat
         tool = tool_in_object(filtered, world.lab.T_object_tracking, world.lab.T_body_tool)
         segmented = segment(tool, mesh, config.target_rate_hz, SegmentationConfig())
         projected = project(segmented, mesh, config.target_rate_hz, ProjectionConfig())
-        tables.append(trial_features(projected, mesh, curvature).assign(series=series, trial=trial))
+        tables.append(
+            trial_features(projected, mesh, curvature, world.lab.half_width).assign(
+                series=series, trial=trial
+            )
+        )
     return pd.concat(tables, ignore_index=True)
 
 

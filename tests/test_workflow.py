@@ -4,14 +4,19 @@ from __future__ import annotations
 
 import json
 import os
+import shutil
 import subprocess
 import sys
 from pathlib import Path
 
+import numpy as np
 import pandas as pd
 import pytest
 import yaml
 
+from prosip.io.mesh import write_mesh
+from prosip.project.pathfile import format_path_spec
+from prosip.synth.sink import SinkSpec, make_sink, sink_profile, sink_surface_point
 from prosip.tables.columns import XI_COLUMNS, pose_columns
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -63,17 +68,20 @@ def test_dry_run_of_the_default_config_plans_every_stage_for_45_trials(tmp_path:
     for stage in ("filter", "transform", "segment", "project", "features"):
         assert counts[stage] == 90  # the tracking exports and the noise-free reference
     assert counts["surface"] == 5
-    assert counts["train"] == counts["train_promp"] == 5
+    assert counts["train"] == counts["train_promp"] == counts["train_curvature"] == 5
     for stage in (
         "annotate",
         "condition",
         "condition_promp",
         "predict_kernel",
+        "predict_constant",
         "evaluate",
         "plan",
         "simulate",
     ):
-        assert counts[stage] == 8
+        assert counts[stage] == 10
+    # the three other pairs of curvature scale and aggregation, for the generalization table
+    assert counts["condition_variant"] == 3 * 10
     assert not (tmp_path / "data").exists()
 
 
@@ -85,14 +93,26 @@ TARGETS = (
 )
 
 
-@pytest.mark.slow
-def test_workflow_turns_the_demo_world_into_a_dataset_models_and_motions(tmp_path: Path) -> None:
+@pytest.fixture(scope="module")
+def demo_run(tmp_path_factory: pytest.TempPathFactory) -> Path:
+    """A copy of the project in which the small demo world went through the workflow."""
+    project = tmp_path_factory.mktemp("project")
+    for name in ("Snakefile", "config.yaml"):
+        shutil.copy(ROOT / name, project / name)
+    shutil.copytree(ROOT / "workflow", project / "workflow")
     # Two trials a series: enough to train; the leave-one-out report needs three (not run here).
-    small = tmp_path / "small.yaml"
+    small = project / "small.yaml"
     small.write_text(yaml.safe_dump({"synth": {"trials": [2, 2, 2, 2]}}))
     config = [str(small)]  # a second config file, after the default one
-    result = _snakemake(tmp_path, *config, "--cores", "2", targets=TARGETS)
+    result = _snakemake(project, *config, "--cores", "2", targets=TARGETS)
     assert result.returncode == 0, result.stderr[-3000:]
+    return project
+
+
+@pytest.mark.slow
+def test_workflow_turns_the_demo_world_into_a_dataset_models_and_motions(demo_run: Path) -> None:
+    tmp_path = demo_run
+    config = [str(demo_run / "small.yaml")]
 
     features = pd.read_parquet(tmp_path / "results/demo/dataset/features.parquet")
     assert set(REQUIRED) <= set(features.columns)
@@ -110,19 +130,105 @@ def test_workflow_turns_the_demo_world_into_a_dataset_models_and_motions(tmp_pat
     assert check["switch_start_max_samples"] <= 3 and check["switch_end_max_samples"] <= 3
 
     table = pd.read_csv(tmp_path / "results/demo/report/generalization.csv")
-    assert len(table) == 8 * 3
-    assert set(table["method"]) == {"prosip", "promp_time", "kernel_regression"}
+    variants = {f"prosip-{c}-{a}" for c in ("object", "tool") for a in ("paper", "intent")}
+    assert len(table) == 10 * 7
+    assert set(table["method"]) - variants == {
+        "prosip",
+        "promp_time",
+        "kernel_regression",
+        "constant",
+    }
+    assert table["out_of_range"].between(0.0, 1.0).all()
     assert table[["pos_err_median_mm", "rot_err_median_deg", "smoothness"]].notna().all().all()
     heldout = set(table.loc[table["heldout"], "object"])
     assert heldout == {"sink_b", "sink_a_twisted", "sink_b_twisted", "rabbit"}
+    assert table.loc[table["path"] == "inner_rim", "extrapolated"].all()
+    # the benchmark can fail: a constant motion (the series' mean) is clearly worse than the
+    # trained ProSIP on the held-out paths within the training range
+    inside = table[table["heldout"] & ~table["extrapolated"]].set_index(["object", "path"])
+    for error in ("pos_err_median_mm", "rot_err_median_deg"):
+        prosip = inside.loc[inside["method"] == "prosip", error]
+        constant = inside.loc[inside["method"] == "constant", error]
+        assert (constant > 1.3 * prosip).mean() >= 0.75, (error, prosip, constant)
 
     validation = pd.read_csv(tmp_path / "results/demo/report/validation.csv")
-    assert len(validation) == 8
+    assert len(validation) == 10
     assert (validation["contact_fraction"] > 0.5).all()
     assert (validation[[c for c in validation if c.endswith("_ratio")]] <= 1.0).all().all()
     edge = validation[(validation["object"] == "sink_a") & (validation["path"] == "front_edge_ltr")]
     assert edge["band_cleaned_fraction"].iloc[0] >= 0.9
     assert edge["mount_collisions"].iloc[0] == 0
 
-    rerun = _snakemake(tmp_path, *config, "-n", "--cores", "1", targets=TARGETS)
+    rerun = _snakemake(demo_run, *config, "-n", "--cores", "1", targets=TARGETS)
     assert "Nothing to be done" in rerun.stdout + rerun.stderr
+
+
+def _readme_command(start: str) -> str:
+    """The README's command line that starts with ``start``."""
+    lines = [line.strip() for line in (ROOT / "README.md").read_text().splitlines()]
+    found = [line for line in lines if line.startswith(start)]
+    assert found, f"the README has no command starting {start!r}"
+    return found[0]
+
+
+def _shell(command: str, cwd: Path) -> subprocess.CompletedProcess[str]:
+    env = {**os.environ, "PATH": f"{Path(sys.executable).parent}{os.pathsep}{os.environ['PATH']}"}
+    return subprocess.run(
+        command, shell=True, cwd=cwd, env=env, capture_output=True, text=True, check=False
+    )
+
+
+def _own_dataset(root: Path) -> None:
+    """data/mylab: one sink as an OBJ in millimetres, no demonstrations, a path by points."""
+    spec = SinkSpec(
+        a=0.2,
+        b=0.15,
+        B=0.225,
+        D=0.13,
+        z_top=0.18,
+        r_in=0.012,
+        R_edge=0.018,
+        n_theta=160,
+        fine_spacing=0.003,
+        coarse_spacing=0.01,
+    )
+    vertices, faces = make_sink(spec)
+    write_mesh(root / "objects/basin.obj", vertices * 1000.0, faces)
+    start, end = sink_profile(spec).parts["front_edge"]
+    theta = np.deg2rad([260.0, 270.0, 280.0])
+    points = sink_surface_point(spec, theta, np.full(3, start + 0.35 * (end - start)))
+    path = root / "paths/basin/front.yaml"
+    path.parent.mkdir(parents=True)
+    path.write_text(format_path_spec("front_edge_ltr", points=(points * 1000.0).round(3)))
+    description = {
+        "name": "mylab",
+        "tool": {"sponge_size": [0.09, 0.06, 0.03]},
+        "objects": {"basin": {"file": "objects/basin.obj", "units": "mm"}},
+    }
+    (root / "dataset.yaml").write_text(yaml.safe_dump(description, sort_keys=False))
+
+
+@pytest.mark.slow
+def test_the_readmes_own_data_commands_clean_a_users_object_with_the_demo_models(
+    demo_run: Path,
+) -> None:
+    mylab = demo_run / "data/mylab"
+    _own_dataset(mylab)
+    placed = _shell(_readme_command("prosip place --dataset data/mylab --object"), demo_run)
+    assert placed.returncode == 0, placed.stderr
+    assert "reaches every point" in placed.stderr
+    description = yaml.safe_load((mylab / "dataset.yaml").read_text())
+    description |= yaml.safe_load(placed.stdout)  # the README: add it to dataset.yaml
+    (mylab / "dataset.yaml").write_text(yaml.safe_dump(description, sort_keys=False))
+    run = _shell(
+        _readme_command("snakemake --cores all --config dataset=data/mylab models="), demo_run
+    )
+    assert run.returncode == 0, run.stderr[-3000:]
+    results = demo_run / "results/mylab"
+    motion = pd.read_parquet(results / "motions/basin/front.parquet")
+    assert len(motion) > 10 and not motion["extrapolated"].all()
+    assert (results / "trajectories/basin/front.parquet").is_file()
+    validation = pd.read_csv(results / "report/validation.csv")
+    assert list(validation["path"]) == ["front"]
+    assert validation["contact_fraction"].iloc[0] > 0.5
+    assert not (demo_run / "results/mylab/dataset").exists()  # nothing was trained on mylab

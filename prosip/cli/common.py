@@ -21,10 +21,11 @@ if TYPE_CHECKING:
 
 __all__ = [
     "Verb",
+    "add_object",
     "add_settings",
     "log",
-    "mesh_from",
     "naming_file",
+    "object_mesh_of",
     "progress_bar",
     "settings",
 ]
@@ -87,11 +88,18 @@ def _sections(args: argparse.Namespace) -> dict[str, Any]:
     return values
 
 
-def mesh_from(path: str | Path) -> Mesh:
-    """The mesh of a file, as the stages use it (see :func:`prosip.project.objects.load_mesh`)."""
-    from prosip.project.objects import load_mesh
+def add_object(parser: argparse.ArgumentParser) -> None:
+    """The ``--dataset`` and ``--object`` options of a verb that works on an object's mesh."""
+    parser.add_argument("--dataset", required=True, help="dataset.yaml or its folder")
+    parser.add_argument("--object", required=True, help="the object (its mesh and units)")
 
-    return load_mesh(path)
+
+def object_mesh_of(args: argparse.Namespace) -> Mesh:
+    """The mesh of the verb's ``--object``, in metres and repaired, as the stages use it."""
+    from prosip.project.description import read_description
+    from prosip.project.objects import object_mesh
+
+    return object_mesh(read_description(args.dataset), args.object).mesh
 
 
 @contextmanager

@@ -6,7 +6,7 @@ from prosip.settings import Settings
 
 __all__ = ["WORKFLOW_KEYS", "section_classes"]
 
-WORKFLOW_KEYS = ("dataset", "demo")
+WORKFLOW_KEYS = ("dataset", "demo", "models")
 """Top-level keys that are no stage's settings: what the workflow runs on."""
 
 
@@ -18,6 +18,7 @@ def section_classes() -> dict[str, type[Settings]]:
     from prosip.dataset.projection import ProjectionConfig
     from prosip.dataset.segmentation import SegmentationConfig
     from prosip.geometry.curvature import SurfaceConfig
+    from prosip.model.aggregation import ConditioningConfig
     from prosip.model.config import ModelConfig
     from prosip.model.evaluation import EvaluationConfig
     from prosip.robot.planning import PlanConfig
@@ -32,6 +33,7 @@ def section_classes() -> dict[str, type[Settings]]:
         "surface": SurfaceConfig,
         "paths": PathsConfig,
         "model": ModelConfig,
+        "conditioning": ConditioningConfig,
         "evaluation": EvaluationConfig,
         "robot": PlanConfig,
         "simulation": ValidationConfig,

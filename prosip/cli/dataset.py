@@ -7,7 +7,15 @@ import argparse
 import json
 import time
 
-from prosip.cli.common import Verb, add_settings, log, mesh_from, naming_file, settings
+from prosip.cli.common import (
+    Verb,
+    add_object,
+    add_settings,
+    log,
+    naming_file,
+    object_mesh_of,
+    settings,
+)
 from prosip.errors import ConfigError, MeshError
 
 __all__ = ["VERBS"]
@@ -40,7 +48,7 @@ def _stage_arguments(p: argparse.ArgumentParser, section: str, mesh: bool) -> No
     p.add_argument("input", help="the previous stage's table (.parquet)")
     p.add_argument("--out", required=True, help="this stage's table (.parquet)")
     if mesh:
-        p.add_argument("--mesh", required=True, help="the object's mesh")
+        add_object(p)
     add_settings(p, section)
 
 
@@ -72,16 +80,9 @@ def cmd_transform(args: argparse.Namespace) -> None:
     from prosip.io.tables import read_table, write_table
     from prosip.project.description import read_description
 
-    description = read_description(args.dataset)
-    if args.series not in description.series:
-        raise ConfigError(
-            f"series {args.series!r} is not in the dataset ({', '.join(description.series)})",
-            path=args.dataset,
-        )
+    T_object_tracking, T_body_tool = read_description(args.dataset).calibration(args.series)
     filtered, meta = read_table(args.input, ["part", "t", "px", "py", "pz", "qw", "qx", "qy", "qz"])
-    tool = tool_in_object(
-        filtered, description.T_object_tracking(args.series), description.T_body_tool
-    )
+    tool = tool_in_object(filtered, T_object_tracking, T_body_tool)
     write_table(tool, args.out, meta)
 
 
@@ -92,7 +93,7 @@ def cmd_segment(args: argparse.Namespace) -> None:
 
     config = settings(args, "segmentation", SegmentationConfig)
     tool, meta = read_table(args.input, ["part", "t", *pose_columns("tool")])
-    segmented = segment(tool, mesh_from(args.mesh), float(meta["rate_hz"]), config)
+    segmented = segment(tool, object_mesh_of(args), float(meta["rate_hz"]), config)
     write_table(segmented, args.out, meta)
     log(
         f"{args.input}: {int(segmented['contact'].sum())} of {len(segmented)} samples in "
@@ -107,14 +108,14 @@ def cmd_project(args: argparse.Namespace) -> None:
 
     config = settings(args, "projection", ProjectionConfig)
     segmented, meta = read_table(args.input, ["part", "t", "phase", *pose_columns("tool")])
-    mesh = mesh_from(args.mesh)
+    mesh = object_mesh_of(args)
     with naming_file(args.input):
         projected = project(segmented, mesh, float(meta["rate_hz"]), config)
     write_table(projected, args.out, meta)
 
 
 def _surface_arguments(p: argparse.ArgumentParser) -> None:
-    p.add_argument("mesh", help="the object's mesh")
+    add_object(p)
     p.add_argument("--out", required=True, help="curvature file (.npz)")
     add_settings(p, "surface")
 
@@ -122,28 +123,32 @@ def _surface_arguments(p: argparse.ArgumentParser) -> None:
 def cmd_surface(args: argparse.Namespace) -> None:
     from prosip.geometry.curvature import SurfaceConfig, principal_curvatures
     from prosip.io.curvature import write_curvature
+    from prosip.project.description import read_description
+    from prosip.project.objects import object_mesh
 
     config = settings(args, "surface", SurfaceConfig)
-    mesh = mesh_from(args.mesh)
+    loaded = object_mesh(read_description(args.dataset), args.object)
+    mesh = loaded.mesh
+    for line in loaded.report.lines():
+        log(f"{loaded.path}: {line}")
     start = time.perf_counter()
     curvature = principal_curvatures(mesh, config)
     lo, hi = curvature.bounds
     if not hi > lo:
-        raise MeshError(f"no curvature to normalise by: range [{lo}, {hi}] 1/m", path=args.mesh)
+        raise MeshError(f"no curvature to normalise by: range [{lo}, {hi}] 1/m", path=loaded.path)
     write_curvature(args.out, curvature)
     log(
-        f"{args.mesh}: {len(mesh.faces)} faces, curvature in [{lo:.2f}, {hi:.2f}] 1/m "
-        f"({time.perf_counter() - start:.1f} s)"
+        f"{loaded.path}: {len(mesh.vertices)} vertices and {len(mesh.faces)} faces used, "
+        f"curvature in [{lo:.2f}, {hi:.2f}] 1/m ({time.perf_counter() - start:.1f} s)"
     )
 
 
 def _features_arguments(p: argparse.ArgumentParser) -> None:
     p.add_argument("input", help="projected table (.parquet)")
-    p.add_argument("--mesh", required=True, help="the object's mesh")
+    add_object(p)
     p.add_argument("--surface", required=True, help="the object's curvature file")
     p.add_argument("--series", required=True)
     p.add_argument("--trial", required=True)
-    p.add_argument("--object", required=True)
     p.add_argument("--out", required=True, help="the trial's dataset rows (.parquet)")
 
 
@@ -151,12 +156,15 @@ def cmd_features(args: argparse.Namespace) -> None:
     from prosip.dataset.features import dataset_rows, trial_features
     from prosip.io.curvature import read_curvature
     from prosip.io.tables import read_table, write_table
+    from prosip.project.description import read_description
 
+    half_width = read_description(args.dataset).sponge_half_width
     projected, meta = read_table(
         args.input, ["sample", "part", "phase", "t", "s", "face", "bary_0", "bary_1", "bary_2"]
     )
-    mesh = mesh_from(args.mesh)
-    features = trial_features(projected, mesh, read_curvature(args.surface, len(mesh.vertices)))
+    mesh = object_mesh_of(args)
+    curvature = read_curvature(args.surface, len(mesh.vertices))
+    features = trial_features(projected, mesh, curvature, half_width)
     write_table(dataset_rows(features, args.series, args.trial, args.object), args.out, meta)
 
 

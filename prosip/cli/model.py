@@ -4,6 +4,7 @@ motions on a path, the baselines, and the leave-one-trial-out comparison."""
 from __future__ import annotations
 
 import argparse
+import dataclasses
 import time
 
 from prosip.cli.common import Verb, add_settings, log, naming_file, settings
@@ -20,11 +21,17 @@ def _train_arguments(p: argparse.ArgumentParser) -> None:
         action="store_true",
         help="train the time-indexed ProMP baseline (the phase as the feature) instead",
     )
+    p.add_argument(
+        "--curvature",
+        choices=["object", "tool"],
+        help="the curvature scale, instead of model.curvature (to compare both)",
+    )
     add_settings(p, "model")
 
 
 def cmd_train(args: argparse.Namespace) -> None:
     from prosip.cli.modelfiles import save_submodel
+    from prosip.dataset.speed import process_speed
     from prosip.io.tables import read_table
     from prosip.model.baselines import promp_config
     from prosip.model.config import ModelConfig
@@ -32,13 +39,17 @@ def cmd_train(args: argparse.Namespace) -> None:
     from prosip.model.prosip import submodel_data, train_submodel
 
     config = settings(args, "model", ModelConfig)
+    if args.curvature is not None:
+        config = dataclasses.replace(config, curvature=args.curvature)
     if args.time_indexed:
         config = promp_config(config)
     frame, _ = read_table(args.features)
     with naming_file(args.features):
-        index, subset = submodel_data(training_data(frame, config.features), args.series)
+        index, subset = submodel_data(training_data(frame, config.feature_map), args.series)
+        trials = frame if index == 0 else frame[frame["series"].astype(str) == args.series]
+        speed = process_speed(trials)
     start = time.perf_counter()
-    sub = train_submodel(subset, index, args.series, config)
+    sub = train_submodel(subset, index, args.series, config, speed)
     save_submodel(sub, args.out)
     log(
         f"sub-model {index} ({args.series}): {subset.n_trials} trials, {subset.n_points} points, "
@@ -49,8 +60,14 @@ def cmd_train(args: argparse.Namespace) -> None:
 
 def _condition_arguments(p: argparse.ArgumentParser) -> None:
     p.add_argument("--models", nargs="+", required=True, help="every sub-model file (.npz)")
-    p.add_argument("--path", required=True, help="path table with kappa1, kappa2, phi, eta_*")
+    p.add_argument("--path", required=True, help="path table (prosip annotate)")
     p.add_argument("--out", required=True, help="the motion (.parquet)")
+    p.add_argument(
+        "--aggregation",
+        choices=["paper", "intent"],
+        help="the aggregation, instead of conditioning.aggregation (to compare both)",
+    )
+    add_settings(p, "conditioning")
 
 
 def cmd_condition(args: argparse.Namespace) -> None:
@@ -58,22 +75,48 @@ def cmd_condition(args: argparse.Namespace) -> None:
 
     from prosip.cli.modelfiles import load_model
     from prosip.io.tables import read_table, write_table
-    from prosip.model.aggregation import generate
+    from prosip.model.aggregation import ConditioningConfig, generate
     from prosip.tables.columns import PATH_COLUMNS, XI_COLUMNS
     from prosip.tables.xi import motion_table
 
+    aggregation = args.aggregation or settings(args, "conditioning", ConditioningConfig).aggregation
     model = load_model(args.models)
     path, meta = read_table(args.path, PATH_COLUMNS)
-    motion = generate(model, path)
+    series = str(path["series"].iloc[0]) if "series" in path.columns and len(path) else None
+    with naming_file(args.path):
+        motion = generate(model, path, aggregation=aggregation, series=series)
     k = range(len(model.submodels))
     means = motion.means.transpose(1, 0, 2).reshape(len(path), -1)
     extra = [
         pd.DataFrame(motion.weights, columns=[f"w_{i}" for i in k]),
         pd.DataFrame(means, columns=[f"mean_{i}_{c}" for i in k for c in XI_COLUMNS]),
+        pd.DataFrame(motion.in_range, columns=[f"in_range_{i}" for i in k]),
+        pd.DataFrame({"extrapolated": motion.extrapolated}),
     ]
     out = motion_table(path, motion.xi, motion.cov, extra)
-    write_table(out, args.out, {**meta, "series": list(model.series)})
-    log(f"{args.path}: motion on {len(path)} points from {len(model.submodels)} sub-models")
+    outside = float(motion.extrapolated.mean()) if len(path) else 0.0
+    used = [sub.name for sub, use in zip(model.submodels, motion.used, strict=True) if use]
+    info = {
+        **meta,
+        "series": list(model.series),
+        "aggregation": aggregation,
+        "used": used,
+        "features": model.config.features,
+        "curvature": model.config.curvature,
+        "in_range_fraction": [float(f) for f in motion.in_range.mean(axis=0)],
+        "extrapolated_fraction": outside,
+    }
+    write_table(out, args.out, info)
+    log(
+        f"{args.path}: motion on {len(path)} points from sub-models {', '.join(used)} "
+        f"({aggregation} aggregation)"
+    )
+    if outside > 0.5:
+        log(
+            f"warning: {outside:.0%} of the path lies outside the training range of every "
+            f"sub-model used ({', '.join(used)}): there the motion is the models held at the "
+            "edge of what they were trained on, an extrapolation (column 'extrapolated')"
+        )
 
 
 def _predict_kernel_arguments(p: argparse.ArgumentParser) -> None:
@@ -95,8 +138,28 @@ def cmd_predict_kernel(args: argparse.Namespace) -> None:
     kernel = settings(args, "evaluation", EvaluationConfig).kernel
     features, _ = read_table(args.features)
     path, meta = read_table(args.path, PATH_COLUMNS)
-    model = fit_kernel_regression(features, config.features, kernel)
+    model = fit_kernel_regression(features, config.feature_map, kernel)
     prediction = predict_kernel_regression(model, path)
+    write_table(motion_table(path, prediction.xi, prediction.cov), args.out, meta)
+
+
+def _predict_constant_arguments(p: argparse.ArgumentParser) -> None:
+    p.add_argument("--features", required=True, help="the dataset (.parquet)")
+    p.add_argument("--path", required=True, help="path table (prosip annotate)")
+    p.add_argument("--out", required=True, help="the motion (.parquet)")
+
+
+def cmd_predict_constant(args: argparse.Namespace) -> None:
+    from prosip.io.tables import read_table, write_table
+    from prosip.model.baselines import fit_constant, predict_constant
+    from prosip.tables.columns import PATH_COLUMNS
+    from prosip.tables.xi import motion_table
+
+    path, meta = read_table(args.path, [*PATH_COLUMNS, "series"])
+    features, _ = read_table(args.features)
+    with naming_file(args.features):
+        model = fit_constant(features, str(path["series"].iloc[0]))
+    prediction = predict_constant(model, len(path))
     write_table(motion_table(path, prediction.xi, prediction.cov), args.out, meta)
 
 
@@ -136,6 +199,12 @@ VERBS = (
         "the kernel-regression baseline's motion on a path",
         _predict_kernel_arguments,
         cmd_predict_kernel,
+    ),
+    Verb(
+        "predict-constant",
+        "the constant baseline's motion on a path: its series' mean xi",
+        _predict_constant_arguments,
+        cmd_predict_constant,
     ),
     Verb(
         "evaluate-model",

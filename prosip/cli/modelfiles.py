@@ -13,8 +13,9 @@ from prosip.model.record import ARRAY_NAMES, record_from_submodel, submodel_from
 
 __all__ = ["SUBMODEL_FORMAT", "load_model", "load_submodel", "save_submodel"]
 
-SUBMODEL_FORMAT = RecordFormat("prosip-submodel", 1, "prosip sub-model", ARRAY_NAMES)
-"""Format tag and version of a sub-model file; the version rises when the record changes."""
+SUBMODEL_FORMAT = RecordFormat("prosip-submodel", 2, "prosip sub-model", ARRAY_NAMES)
+"""Format tag and version of a sub-model file; the version rises when the record changes
+(2: the settings name the curvature scale)."""
 
 
 def save_submodel(sub: SubModel, path: str | Path) -> Path:

@@ -32,7 +32,7 @@ def cmd_annotate(args: argparse.Namespace) -> None:
     from prosip.project.pathfile import read_path_spec
     from prosip.project.polylines import path_points
 
-    spacing = settings(args, "paths", PathsConfig).spacing
+    paths = settings(args, "paths", PathsConfig)
     window = settings(args, "projection", ProjectionConfig).tangent_window
     surface = settings(args, "surface", SurfaceConfig)
     description = read_description(args.dataset)
@@ -43,21 +43,30 @@ def cmd_annotate(args: argparse.Namespace) -> None:
             f"({', '.join(description.objects)})",
             path=spec.file,
         )
-    points = path_points(spec, description)
+    polyline = path_points(spec, description, paths.snap_tolerance)
+    points = polyline.points
     with naming_file(spec.file):
-        mesh = object_mesh(description, spec.object)
+        mesh = object_mesh(description, spec.object).mesh
         curvature = (
             read_curvature(args.surface, len(mesh.vertices))
             if args.surface
             else principal_curvatures(mesh, surface)
         )
-        table = path_table(mesh, curvature, points, spacing, window)
+        half_width = description.sponge_half_width
+        table = path_table(mesh, curvature, points, paths.spacing, window, half_width)
     table.insert(0, "path", spec.name)
     table.insert(0, "object", spec.object)
     table["series"] = spec.series
-    write_table(table, args.out, {"path_file": str(spec.file), "series": spec.series})
+    snaps = [float(d) for d in polyline.snaps]
+    meta = {"path_file": str(spec.file), "series": spec.series, "snap_distances": snaps}
+    write_table(table, args.out, meta)
     length = float(np.sum(np.linalg.norm(np.diff(points, axis=0), axis=1)))
     log(f"{spec.file}: {len(table)} points along {length * 1000:.1f} mm")
+    if snaps:
+        log(
+            f"{spec.file}: {len(snaps)} picked points snapped to the nearest vertices, "
+            f"at most {max(snaps) * 1000:.2f} mm away"
+        )
 
 
 def _evaluate_arguments(p: argparse.ArgumentParser) -> None:
@@ -81,7 +90,7 @@ def cmd_evaluate(args: argparse.Namespace) -> None:
     from prosip.project.objects import object_mesh
     from prosip.project.pathfile import read_path_spec
     from prosip.synth.policy import SERIES
-    from prosip.synth.truth import motion_errors, true_xi
+    from prosip.synth.truth import extrapolation_flags, motion_errors, true_xi
     from prosip.tables.columns import PATH_COLUMNS, XI_COLUMNS
 
     projection = settings(args, "projection", ProjectionConfig)
@@ -96,20 +105,28 @@ def cmd_evaluate(args: argparse.Namespace) -> None:
         )
     methods = [item.partition("=") for item in args.motion]
     path, _ = read_table(args.path, PATH_COLUMNS)
-    mesh = object_mesh(description, spec.object)
+    mesh = object_mesh(description, spec.object).mesh
     curvature = read_curvature(args.surface, len(mesh.vertices))
     points = path[["eta_px", "eta_py", "eta_pz"]].to_numpy()
-    truth = true_xi(mesh, curvature, points, styles[spec.series], projection)
+    style = styles[spec.series]
+    truth = true_xi(mesh, curvature, points, style, description.sponge_half_width, projection)
     rows = []
     for method, _, file in methods:
-        motion, _ = read_table(file, list(XI_COLUMNS))
+        motion, meta = read_table(file, list(XI_COLUMNS))
         errors = motion_errors(motion[list(XI_COLUMNS)].to_numpy(), truth, points)
-        heldout = spec.object != description.training_object
         rows.append(
-            {"object": spec.object, "path": spec.name, "method": method, "heldout": heldout}
+            {
+                "object": spec.object,
+                "path": spec.name,
+                "method": method,
+                "heldout": spec.object != description.training_object,
+                "curvature": meta.get("curvature"),
+                "aggregation": meta.get("aggregation"),
+                "out_of_range": motion["extrapolated"].mean() if "extrapolated" in motion else None,
+            }
             | errors
         )
-    table = pd.DataFrame(rows)
+    table = extrapolation_flags(pd.DataFrame(rows))
     write_atomic(args.out, lambda tmp: table.to_csv(tmp, index=False, float_format="%.6g"))
     log(table.to_string(index=False))
 

@@ -24,20 +24,36 @@ def _table_arguments(p: argparse.ArgumentParser) -> None:
     p.add_argument("--markdown", required=True, help="the same table as Markdown (.md)")
 
 
-def _write_report(table: pd.DataFrame, args: argparse.Namespace) -> None:
-    """A report table to ``args.out`` (CSV) and ``args.markdown``, and the markdown to the log."""
+def _write_report(
+    table: pd.DataFrame, args: argparse.Namespace, markdown: str | None = None
+) -> None:
+    """A report table to ``args.out`` (CSV) and ``args.markdown`` (the table itself unless
+    ``markdown`` is given), and the markdown to the log."""
     from prosip.io.atomic import write_atomic
 
     write_atomic(args.out, lambda tmp: table.to_csv(tmp, index=False, float_format="%.4g"))
-    markdown = table.to_markdown(index=False, floatfmt=".3g")
-    write_atomic(args.markdown, lambda tmp: tmp.write_text(markdown + "\n", encoding="utf-8"))
-    log(markdown)
+    text = _markdown(table) if markdown is None else markdown
+    write_atomic(args.markdown, lambda tmp: tmp.write_text(text + "\n", encoding="utf-8"))
+    log(text)
+
+
+def _markdown(table: pd.DataFrame) -> str:
+    return str(table.to_markdown(index=False, floatfmt=".3g"))
 
 
 def cmd_report_generalization(args: argparse.Namespace) -> None:
     import pandas as pd
 
-    _write_report(pd.concat([pd.read_csv(f) for f in args.inputs], ignore_index=True), args)
+    table = pd.concat([pd.read_csv(f) for f in args.inputs], ignore_index=True)
+    inside, outside = table[~table["extrapolated"]], table[table["extrapolated"]]
+    markdown = (
+        "Paths within the training range of the default ProSIP motion's sub-models:\n\n"
+        + _markdown(inside.drop(columns="extrapolated"))
+        + "\n\nPaths mostly outside it, where every motion is an extrapolation and no method "
+        "can know the truth (reported apart):\n\n"
+        + (_markdown(outside.drop(columns="extrapolated")) if len(outside) else "none")
+    )
+    _write_report(table, args, markdown)
 
 
 def cmd_report_validation(args: argparse.Namespace) -> None:

@@ -8,13 +8,15 @@ from typing import TYPE_CHECKING
 
 from prosip.cli.common import (
     Verb,
+    add_object,
     add_settings,
     log,
-    mesh_from,
     naming_file,
+    object_mesh_of,
     progress_bar,
     settings,
 )
+from prosip.errors import ConfigError, ReachError
 
 if TYPE_CHECKING:
     from prosip.project.description import DatasetDescription
@@ -37,13 +39,18 @@ def _plan_arguments(p: argparse.ArgumentParser) -> None:
     p.add_argument("--dataset", required=True, help="dataset.yaml or its folder")
     p.add_argument("--motion", required=True, help="a motion table (prosip condition)")
     p.add_argument("--out", required=True, help="trajectory table (.parquet)")
-    p.add_argument("--features", help="dataset features: the default TCP speed is their median")
+    p.add_argument(
+        "--models",
+        nargs="+",
+        help="the sub-model files: the default TCP speed is the demonstrations' they record",
+    )
     add_settings(p, "robot")
 
 
 def cmd_plan(args: argparse.Namespace) -> None:
     import dataclasses
 
+    from prosip.cli.modelfiles import load_model
     from prosip.dataset.speed import tcp_speed_limit
     from prosip.io.tables import read_table, write_table
     from prosip.project.description import read_description
@@ -55,8 +62,8 @@ def cmd_plan(args: argparse.Namespace) -> None:
     config = settings(args, "robot", PlanConfig)
     motion, meta = read_table(args.motion, ["object", "eta_px", "eta_py", "eta_pz"])
     obj = str(motion["object"].iloc[0])
-    features = None if args.features is None else read_table(args.features)[0]
-    speed = tcp_speed_limit(config.tcp_speed, features)
+    combined = load_model(args.models).submodels[0].summary if args.models else None
+    speed = tcp_speed_limit(config.tcp_speed, combined.process_speed if combined else None)
     config = dataclasses.replace(config, tcp_speed=speed)
     T_robot_tcp = description.T_robot_object(obj) @ poses_from_table(motion, "tool")
     platform = _platform(description)
@@ -87,8 +94,7 @@ def cmd_plan(args: argparse.Namespace) -> None:
 
 def _simulate_arguments(p: argparse.ArgumentParser) -> None:
     p.add_argument("--dataset", required=True, help="dataset.yaml or its folder")
-    p.add_argument("--object", required=True, help="the object (its pose in R: dataset.yaml)")
-    p.add_argument("--mesh", required=True, help="the object's mesh")
+    p.add_argument("--object", required=True, help="the object (its mesh, its pose in R)")
     p.add_argument("--trajectory", required=True, help="trajectory table (prosip plan)")
     p.add_argument("--out", required=True, help="validation metrics (.json)")
     add_settings(p, "simulation")
@@ -114,7 +120,7 @@ def cmd_simulate(args: argparse.Namespace) -> None:
     trajectory = trajectory_from_table(table)
     T_robot_object = description.T_robot_object(args.object)
     platform = _platform(description)
-    mesh = mesh_from(args.mesh)
+    mesh = object_mesh_of(args)
     with progress_bar("simulation", "sample", len(table)) as bar:
         # the simulation steps at its own rate: show its progress in trajectory samples
         scale = float(config.scene.timestep * meta.get("rate_hz", 500.0))
@@ -142,7 +148,109 @@ def cmd_simulate(args: argparse.Namespace) -> None:
     )
 
 
+def _place_arguments(p: argparse.ArgumentParser) -> None:
+    add_object(p)
+    p.add_argument(
+        "--check",
+        action="store_true",
+        help="check the placement dataset.yaml gives (robot.objects) instead of proposing one",
+    )
+    p.add_argument(
+        "--up",
+        choices=list(_UP),
+        help="the axis of the mesh that points up when the object stands (not given: z, as "
+        "prosip's object frame has it; SweetHome3D models are y-up)",
+    )
+    add_settings(p, "paths", "projection")
+
+
+_UP = {"x": (1, 0, 0), "y": (0, 1, 0), "z": (0, 0, 1), "-x": (-1, 0, 0), "-y": (0, -1, 0)}
+"""The up axes ``prosip place --up`` takes."""
+
+_NOMINAL_DEPTH = 0.003
+"""How far the sponge is pressed in for the reach check [m]: about what the demonstrations do."""
+
+_CHECK_SPACING = 0.005
+"""Path points are checked this far apart [m]."""
+
+
+def cmd_place(args: argparse.Namespace) -> None:
+    import numpy as np
+    import yaml
+
+    from prosip.dataset.annotation import PathsConfig, path_frames
+    from prosip.dataset.projection import ProjectionConfig
+    from prosip.project.description import dict_from_pose, read_description
+    from prosip.project.folders import DataFolder
+    from prosip.project.objects import object_mesh
+    from prosip.project.pathfile import find_path_specs
+    from prosip.project.polylines import path_points
+    from prosip.robot.placement import check_placement, propose_placement
+
+    paths = settings(args, "paths", PathsConfig)
+    window = settings(args, "projection", ProjectionConfig).tangent_window
+    description = read_description(args.dataset)
+    mesh = object_mesh(description, args.object).mesh
+    specs = [s for s in find_path_specs(DataFolder(description.root)) if s.object == args.object]
+    if not specs:
+        raise ConfigError(
+            f"has no path on object {args.object!r} to place it for (paths/{args.object}/*.yaml)",
+            path=description.root,
+        )
+    press = np.eye(4)
+    press[2, 3] = _NOMINAL_DEPTH
+    poses, names = [], []
+    for spec in specs:
+        polyline = path_points(spec, description, paths.snap_tolerance)
+        with naming_file(spec.file):
+            _, _, T_object_contact = path_frames(mesh, polyline.points, _CHECK_SPACING, window)
+        poses.append(T_object_contact @ press)
+        names += [(spec.name, i) for i in range(len(T_object_contact))]
+    T_object_tool = np.concatenate(poses)
+    platform = _platform(description)
+    if args.check:
+        placement = check_placement(
+            platform, T_object_tool, description.T_robot_object(args.object)
+        )
+    else:
+        centre = 0.5 * (mesh.vertices.min(axis=0) + mesh.vertices.max(axis=0))
+        up = np.asarray(_UP[args.up or "z"], dtype=float)
+        placement = propose_placement(platform, T_object_tool, centre, up)
+    missed = [names[i] for i in np.flatnonzero(~placement.reached)]
+    print(
+        yaml.safe_dump(
+            {"robot": {"objects": {args.object: dict_from_pose(placement.T_robot_object)}}},
+            sort_keys=False,
+        ),
+        end="",
+    )
+    verdict = "reaches" if placement.reachable else "does not reach"
+    log(
+        f"{args.object}: the placement {verdict} every point of its {len(specs)} path(s) "
+        f"({int(placement.reached.sum())} of {len(names)} checked, {_CHECK_SPACING * 1e3:g} mm "
+        "apart)"
+    )
+    for path_name in dict.fromkeys(name for name, _ in missed):
+        points = [i for name, i in missed if name == path_name]
+        log(
+            f"  path {path_name}: out of reach at checked points {points[:10]}"
+            + (f" ... ({len(points)} in all)" if len(points) > 10 else "")
+        )
+    if args.check and not placement.reachable:
+        raise ReachError(
+            f"the robot does not reach {len(missed)} path point(s) of {args.object!r} placed as "
+            "dataset.yaml says; `prosip place` without --check proposes a placement",
+            path=description.root / "dataset.yaml",
+        )
+
+
 VERBS = (
+    Verb(
+        "place",
+        "propose where to put an object so that the robot reaches its paths (or check it)",
+        _place_arguments,
+        cmd_place,
+    ),
     Verb(
         "plan",
         "IK and time-optimal trajectory of a motion for the robot",

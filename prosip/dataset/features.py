@@ -3,7 +3,9 @@
 - ``xi = [d, q_vec]``: the TCP pose in the contact frame C, position [m] and the vector part of
   its unit quaternion (``w >= 0``).
 - ``kappa1, kappa2``: the maximum and minimum principal curvature at the contact point,
-  normalised by the object's minimum and maximum principal curvature to [0, 1].
+  normalised by the object's minimum and maximum principal curvature to [0, 1] (the paper's);
+  ``kappa1_tool, kappa2_tool``: the same curvatures times the sponge's half-width, which is the
+  same for the same physical edge on any object (1: the edge's radius is the half-width).
 - ``phi``: the angle between the path tangent and the maximum principal direction [rad], an
   angle between lines, in [0, pi/2].
 """
@@ -16,7 +18,7 @@ from numpy.typing import NDArray
 
 from prosip.geometry.curvature import Curvature, curvature_at, normalise_curvature
 from prosip.geometry.mesh import Mesh, SurfacePoints
-from prosip.tables.columns import XI_COLUMNS
+from prosip.tables.columns import CURVATURE_COLUMNS, XI_COLUMNS
 from prosip.tables.poses import poses_from_table
 from prosip.tables.xi import xi_from_transforms
 
@@ -38,30 +40,41 @@ def context_angle(tangents: FloatArray, d_max: FloatArray) -> FloatArray:
 
 
 def surface_features(
-    mesh: Mesh, curvature: Curvature, surface: SurfacePoints, tangents: FloatArray
+    mesh: Mesh,
+    curvature: Curvature,
+    surface: SurfacePoints,
+    tangents: FloatArray,
+    half_width: float,
 ) -> pd.DataFrame:
-    """``kappa1, kappa2, phi`` at surface points with the given path tangents (n, 3)."""
+    """``kappa1, kappa2, phi, kappa1_tool, kappa2_tool`` at surface points with the given path
+    tangents (n, 3), for a sponge of half-width ``half_width`` [m]."""
     at = curvature_at(mesh, curvature, surface)
     bounds = curvature.bounds
+    object_scale, tool_scale = CURVATURE_COLUMNS["object"], CURVATURE_COLUMNS["tool"]
     return pd.DataFrame(
         {
-            "kappa1": normalise_curvature(at.k_max, bounds),
-            "kappa2": normalise_curvature(at.k_min, bounds),
+            object_scale[0]: normalise_curvature(at.k_max, bounds),
+            object_scale[1]: normalise_curvature(at.k_min, bounds),
             "phi": context_angle(tangents, at.d_max),
+            tool_scale[0]: at.k_max * half_width,
+            tool_scale[1]: at.k_min * half_width,
         }
     )
 
 
-def trial_features(projected: pd.DataFrame, mesh: Mesh, curvature: Curvature) -> pd.DataFrame:
+def trial_features(
+    projected: pd.DataFrame, mesh: Mesh, curvature: Curvature, half_width: float
+) -> pd.DataFrame:
     """The dataset rows of one trial's projected table.
 
     Args:
         projected: output of :func:`prosip.dataset.projection.project`.
         mesh, curvature: the object and its per-vertex curvature.
+        half_width: the sponge's half-width [m].
 
     Returns:
-        ``sample, part, phase, t, s``, xi ``d_x..q_z``, ``kappa1, kappa2, phi`` and the
-        contact frame ``eta_*``.
+        ``sample, part, phase, t, s``, xi ``d_x..q_z``, ``kappa1, kappa2, phi,
+        kappa1_tool, kappa2_tool`` and the contact frame ``eta_*``.
     """
     T_oc = poses_from_table(projected, "eta")
     xi = xi_from_transforms(T_oc, poses_from_table(projected, "tool"))
@@ -70,7 +83,7 @@ def trial_features(projected: pd.DataFrame, mesh: Mesh, curvature: Curvature) ->
         projected["face"].to_numpy(dtype=np.int64),
         projected[["bary_0", "bary_1", "bary_2"]].to_numpy(dtype=float),
     )
-    feats = surface_features(mesh, curvature, surface, T_oc[:, :3, 0])
+    feats = surface_features(mesh, curvature, surface, T_oc[:, :3, 0], half_width)
     keep = ["sample", "part", "phase", "t", "s"]
     eta = [c for c in projected.columns if c.startswith("eta_")]
     return pd.concat(

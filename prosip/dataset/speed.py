@@ -46,18 +46,18 @@ def _phase_speeds(phase: pd.DataFrame) -> NDArray[np.float64]:
     return step[dt > 0] / dt[dt > 0]
 
 
-def tcp_speed_limit(configured: float | None, features: pd.DataFrame | None) -> float:
+def tcp_speed_limit(configured: float | None, demonstrated: float | None) -> float:
     """The robot's TCP speed limit [m/s]: the configured one, else the demonstrations' median
-    speed (:func:`process_speed` of ``features``).
+    speed (:func:`process_speed`, as the models record it).
 
     Raises:
         ConfigError: neither is given.
     """
     if configured is not None:
         return configured
-    if features is None:
+    if demonstrated is None:
         raise ConfigError(
-            "no TCP speed limit: set robot.tcp_speed, or give the dataset's features to take "
-            "the demonstrations' median speed"
+            "no TCP speed limit: set robot.tcp_speed, or give models that record the "
+            "demonstrations' median speed"
         )
-    return process_speed(features)
+    return demonstrated

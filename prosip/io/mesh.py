@@ -1,8 +1,11 @@
 """Reading and writing triangle meshes (.ply, .obj, .stl).
 
-Vertices and faces are returned as the file holds them, ids included (paths are transferred
-between a sink and its distorted copy by id). OBJ and STL files split vertices (per texture
-coordinate or normal, or per triangle in STL): :func:`prosip.geometry.weld.weld` joins them.
+Vertices and faces are returned as the file holds them, ids included: vertex k is the k-th
+vertex of a PLY's vertex element and the k-th ``v`` line of an OBJ (0-based, as mesh viewers
+number them); an STL holds one triangle after another, so its vertex k is corner k % 3 of
+triangle k // 3. Paths picked in another tool, and paths transferred between a sink and its
+distorted copy, rely on these ids. OBJ and STL files repeat vertices (per texture coordinate or
+normal, per triangle): :func:`prosip.geometry.repair.weld` joins them.
 """
 
 from __future__ import annotations
@@ -28,7 +31,7 @@ MESH_SUFFIXES: tuple[str, ...] = (".ply", ".obj", ".stl")
 def read_mesh(path: str | Path) -> tuple[FloatArray, IntArray]:
     """Read a triangle mesh as written; multi-part files (OBJ scenes) become one mesh.
 
-    Polygons are triangulated.
+    Polygons are triangulated as fans from their first vertex.
 
     Args:
         path: a .ply, .obj or .stl file.
@@ -44,16 +47,58 @@ def read_mesh(path: str | Path) -> tuple[FloatArray, IntArray]:
     suffix = _checked_suffix(path)
     if not path.is_file():
         raise MeshError("mesh file not found", path=path)
+    if suffix == ".obj":
+        vertices, faces = _read_obj(path)
+    else:
+        vertices, faces = _read_with_trimesh(path, suffix)
+    _check_mesh(vertices, faces, path)
+    return vertices, faces
+
+
+def _read_with_trimesh(path: Path, suffix: str) -> tuple[FloatArray, IntArray]:
+    """Vertices and faces of a PLY or STL file, in the file's order."""
     try:
         loaded = trimesh.load(path, file_type=suffix[1:], force="mesh", process=False)
     except Exception as error:  # trimesh's loaders raise anything from ValueError to KeyError
         raise MeshError(f"cannot read as a {suffix} mesh: {error}", path=path) from error
     if not isinstance(loaded, trimesh.Trimesh) or len(loaded.faces) == 0:
         raise MeshError(f"no faces: the file is empty or not a {suffix} triangle mesh", path=path)
-    vertices = np.asarray(loaded.vertices, dtype=np.float64)
-    faces = np.asarray(loaded.faces, dtype=np.int64)
-    _check_mesh(vertices, faces, path)
-    return vertices, faces
+    return np.asarray(loaded.vertices, dtype=np.float64), np.asarray(loaded.faces, dtype=np.int64)
+
+
+def _read_obj(path: Path) -> tuple[FloatArray, IntArray]:
+    """Vertices (``v`` lines, in order) and fan-triangulated faces (``f`` lines) of an OBJ.
+
+    trimesh's OBJ loader reorders and splits vertices; the ids of the file are what a user
+    picks in a mesh viewer, so the two line kinds that matter are read here.
+    """
+    vertices: list[list[float]] = []
+    faces: list[list[int]] = []
+    text = path.read_bytes().decode("utf-8", errors="replace")
+    for number, line in enumerate(text.splitlines(), start=1):
+        kind, _, rest = line.strip().partition(" ")
+        try:
+            if kind == "v":
+                vertices.append([float(x) for x in rest.split()[:3]])
+            elif kind == "f":
+                corners = [_obj_index(token, len(vertices)) for token in rest.split()]
+                faces += [
+                    [corners[0], corners[k], corners[k + 1]] for k in range(1, len(corners) - 1)
+                ]
+        except ValueError as error:
+            raise MeshError(f"malformed {kind!r} line: {error}", path=path, row=number) from error
+        if kind == "v" and len(vertices[-1]) != 3:
+            raise MeshError("a 'v' line needs three coordinates", path=path, row=number)
+    if not faces:
+        raise MeshError("no faces: the file is empty or not an .obj triangle mesh", path=path)
+    return np.asarray(vertices, dtype=np.float64).reshape(-1, 3), np.asarray(faces, dtype=np.int64)
+
+
+def _obj_index(token: str, n_vertices: int) -> int:
+    """The 0-based vertex id of a face corner ``v``, ``v/vt``, ``v//vn`` or ``v/vt/vn`` (1-based,
+    negative counting back from the last vertex read)."""
+    index = int(token.split("/")[0])
+    return index - 1 if index > 0 else n_vertices + index
 
 
 def write_mesh(path: str | Path, vertices: ArrayLike, faces: ArrayLike) -> Path:

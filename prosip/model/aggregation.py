@@ -1,23 +1,56 @@
-"""Generating a tool motion on a path: condition every sub-model, weight by likelihood (eq. 12)."""
+"""Generating a tool motion on a path: condition the sub-models, weight them by likelihood
+(eq. 12), and say where the path lies beyond what they were trained on.
+
+Two aggregation modes: the paper's weighs all N + 1 sub-models by their likelihood; ``intent``
+weighs only the sub-model of the series the path file declares (how the path is meant to be
+cleaned) against the combined model k = 0. The paper's mode follows whichever sub-model is
+sharpest at a point, which on a path unlike the demonstrations need not be the intended style.
+"""
 
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import Literal
 
 import numpy as np
 import pandas as pd
 from numpy.typing import NDArray
 from scipy.special import softmax
 
-from prosip.errors import ModelError
+from prosip.errors import ConfigError, ModelError
 from prosip.model.conditioning import condition, marginal
 from prosip.model.data import N_XI, context_mask, path_features, path_observation
 from prosip.model.linalg import gaussian_logpdf
 from prosip.model.prosip import ProSIPModel, SubModel
+from prosip.settings import Settings
 
-__all__ = ["Motion", "aggregate", "generate", "unit_quaternion"]
+__all__ = [
+    "AggregationMode",
+    "ConditioningConfig",
+    "Motion",
+    "aggregate",
+    "generate",
+    "unit_quaternion",
+    "used_submodels",
+]
 
 FloatArray = NDArray[np.float64]
+BoolArray = NDArray[np.bool_]
+
+AggregationMode = Literal["paper", "intent"]
+
+
+@dataclass(frozen=True)
+class ConditioningConfig(Settings):
+    """How a motion is generated on a path.
+
+    Attributes:
+        aggregation: ``"paper"``: all N + 1 sub-models, weighted by their likelihood (eq. 12);
+            ``"intent"``: the sub-model of the path's declared series and the combined model,
+            weighted by their likelihood between the two.
+    """
+
+    aggregation: AggregationMode = "intent"
 
 
 @dataclass(frozen=True)
@@ -28,8 +61,12 @@ class Motion:
         xi: (N_p, 6) pose of the TCP in the contact frame, [d (m), q_vec], |q_vec| <= 1.
         quat: (N_p, 4) the orientation as unit quaternion (w, x, y, z), w >= 0.
         cov: (N_p, 6, 6) covariance of xi: the moment-matched mixture of the sub-models'.
-        weights: (N_p, K) weight w_i^k of each sub-model, summing to 1 per point.
+        weights: (N_p, K) weight w_i^k of each sub-model, summing to 1 per point (0 for a
+            sub-model the aggregation does not use).
         means: (K, N_p, 6) each sub-model's conditioned mean of xi.
+        used: (K,) the sub-models the aggregation weighs.
+        in_range: (N_p, K) whether the point's features lie within the range of the sub-model's
+            training data; beyond it the sub-model holds them at the edge of that range.
     """
 
     xi: FloatArray
@@ -37,35 +74,82 @@ class Motion:
     cov: FloatArray
     weights: FloatArray
     means: FloatArray
+    used: BoolArray
+    in_range: BoolArray
+
+    @property
+    def extrapolated(self) -> BoolArray:
+        """(N_p,) points outside the training range of every sub-model the motion uses."""
+        return np.asarray(~self.in_range[:, self.used].any(axis=1))
 
 
-def generate(model: ProSIPModel, path: pd.DataFrame, *, observation_noise: bool = False) -> Motion:
-    """Condition all sub-models on the path's context phi and aggregate them (eqs. 9-12).
+def generate(
+    model: ProSIPModel,
+    path: pd.DataFrame,
+    *,
+    observation_noise: bool = False,
+    aggregation: AggregationMode = "paper",
+    series: str | None = None,
+) -> Motion:
+    """Condition the sub-models on the path's context phi and aggregate them (eqs. 9-12).
 
     Args:
         model: the trained sub-models.
-        path: table with ``kappa1, kappa2, phi`` per point (``s`` for phase features).
+        path: table with the curvatures of the model's feature map and ``phi`` per point (``s``
+            for phase features).
         observation_noise: add each sub-model's Sigma_y to its eq.-10 covariance, giving the
             spread of a new demonstration rather than that of the mean motion.
+        aggregation: which sub-models are weighed (see :func:`used_submodels`).
+        series: the series the path is meant to be cleaned in (needed by ``"intent"``).
 
     Raises:
+        ConfigError: the series is not one of the model's, or ``"intent"`` has none.
         ModelError: the path table is bad, or a sub-model's covariance is singular.
     """
-    x = path_features(path, model.config.features)
+    used = used_submodels(model, aggregation, series)
+    x = path_features(path, model.config.feature_map)
     y = path_observation(path)
     parts = [_conditioned_xi(sub, x, y, observation_noise) for sub in model.submodels]
     means, covs, log_lik = (np.stack(column) for column in zip(*parts, strict=True))
-    return aggregate(means, covs, log_lik)
+    in_range = np.stack([_in_range(sub, x) for sub in model.submodels], axis=1)
+    return aggregate(means, covs, np.where(used[:, None], log_lik, -np.inf), in_range)
 
 
-def aggregate(means: FloatArray, covs: FloatArray, log_lik: FloatArray) -> Motion:
+def used_submodels(
+    model: ProSIPModel, aggregation: AggregationMode, series: str | None
+) -> BoolArray:
+    """(K,) the sub-models an aggregation weighs: all for ``"paper"``; the combined model and
+    the one of ``series`` for ``"intent"``.
+
+    Raises:
+        ConfigError: ``series`` is given but not a series of the model (the message lists
+            them), or ``"intent"`` is asked for without one.
+    """
+    if series is not None and series not in model.series:
+        raise ConfigError(
+            f"the path is meant for series {series!r}, which the models do not have "
+            f"(they have {', '.join(model.series)})"
+        )
+    if aggregation == "paper":
+        return np.ones(len(model.submodels), dtype=bool)
+    if series is None:
+        raise ConfigError("the intent aggregation needs the series the path is meant for")
+    return np.array([k == 0 or sub.name == series for k, sub in enumerate(model.submodels)], bool)
+
+
+def aggregate(
+    means: FloatArray, covs: FloatArray, log_lik: FloatArray, in_range: BoolArray
+) -> Motion:
     """Eq. 12: xi_i = sum_k w_i^k mu_xi,i^k with w_i^k proportional to exp(log_lik[k, i]).
 
     Args:
         means: (K, N_p, 6) conditioned means of xi.
         covs: (K, N_p, 6, 6) their covariances.
-        log_lik: (K, N_p) log-likelihood of each sub-model's conditioned mean.
+        log_lik: (K, N_p) log-likelihood of each sub-model's conditioned mean; -inf for every
+            point of a sub-model that is not to be used.
+        in_range: (N_p, K) whether each point lies within each sub-model's training range.
     """
+    used = np.asarray(np.isfinite(log_lik).any(axis=1))
     weights = softmax(log_lik, axis=0)
     xi = np.einsum("kn,kna->na", weights, means)
     spread = means - xi
@@ -79,6 +163,8 @@ def aggregate(means: FloatArray, covs: FloatArray, log_lik: FloatArray) -> Motio
         cov=cov,
         weights=weights.T,
         means=means,
+        used=used,
+        in_range=in_range,
     )
 
 
@@ -108,3 +194,10 @@ def _conditioned_xi(
         raise ModelError(f"sub-model {sub.index} ('{sub.name}'): {error.message}") from error
     cov_y = conditioned.cov + np.diag(sub.params.sigma_y) * observation_noise
     return conditioned.mean[:, :N_XI], cov_y[:, :N_XI, :N_XI], log_lik
+
+
+def _in_range(sub: SubModel, x: FloatArray) -> BoolArray:
+    """(N_p,) whether features x (N_p, H) lie within the sub-model's training data's range."""
+    low = np.asarray(sub.summary.feature_min)
+    high = np.asarray(sub.summary.feature_max)
+    return np.asarray(((x >= low) & (x <= high)).all(axis=1))

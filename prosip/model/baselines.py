@@ -10,6 +10,9 @@
     would need O(n^2) work per conjugate-gradient iteration (4e10 kernel values for the
     paper's 202 306 points), inducing points would change the method; Nadaraya-Watson is the
     exact zero-order kernel regression and also gives a local predictive covariance.
+(c) The constant motion: the mean xi of the series the path declares, over all its
+    demonstrations, everywhere on the path. It knows the intended style and nothing of the
+    geometry: a benchmark on which it scores as well as ProSIP measures nothing.
 """
 
 from __future__ import annotations
@@ -22,18 +25,21 @@ import pandas as pd
 from numpy.typing import NDArray
 from scipy.special import softmax
 
-from prosip.errors import ModelError
-from prosip.model.config import FeatureKind, ModelConfig
+from prosip.errors import ConfigError, ModelError
+from prosip.model.config import FeatureMap, ModelConfig
 from prosip.model.data import CONTEXT_COLUMNS, N_XI, path_features, path_observation, training_data
 from prosip.model.prosip import ProSIPModel, train
 from prosip.settings import Settings, setting
 
 __all__ = [
+    "ConstantMotion",
     "KernelConfig",
     "KernelRegression",
     "Prediction",
+    "fit_constant",
     "fit_kernel_regression",
     "fit_promp",
+    "predict_constant",
     "predict_kernel_regression",
     "promp_config",
 ]
@@ -67,7 +73,7 @@ class KernelRegression:
         outputs: (n, 6) training xi [m, -].
         offset: (H + 1,) input means used for the standardisation.
         scale: (H + 1,) input standard deviations used for the standardisation.
-        features: the feature kind of the inputs.
+        features: the feature map of the inputs.
         config: kernel settings.
     """
 
@@ -75,7 +81,7 @@ class KernelRegression:
     outputs: FloatArray
     offset: FloatArray
     scale: FloatArray
-    features: FeatureKind
+    features: FeatureMap
     config: KernelConfig
 
 
@@ -90,6 +96,40 @@ class Prediction:
 
     xi: FloatArray
     cov: FloatArray
+
+
+@dataclass(frozen=True)
+class ConstantMotion:
+    """One pose for every point: a series' mean xi and the spread of its samples about it.
+
+    Attributes:
+        series: the series.
+        xi: (6,) mean xi [m, -].
+        cov: (6, 6) covariance of the series' samples.
+    """
+
+    series: str
+    xi: FloatArray
+    cov: FloatArray
+
+
+def fit_constant(frame: pd.DataFrame, series: str) -> ConstantMotion:
+    """The mean xi of one series' samples.
+
+    Raises:
+        ConfigError: the table has no such series (the message lists its series).
+        ModelError: the table lacks xi columns or holds non-finite xi.
+    """
+    data = training_data(frame, FeatureMap("phase", "object"))
+    if series not in data.series:
+        raise ConfigError(f"series {series!r} is not in the table (has {', '.join(data.series)})")
+    xi = data.select(data.series.index(series)).y[:, :N_XI]
+    return ConstantMotion(series, xi.mean(axis=0), np.atleast_2d(np.cov(xi, rowvar=False)))
+
+
+def predict_constant(model: ConstantMotion, n_points: int) -> Prediction:
+    """The constant motion on a path of ``n_points`` points."""
+    return Prediction(xi=np.tile(model.xi, (n_points, 1)), cov=np.tile(model.cov, (n_points, 1, 1)))
 
 
 def promp_config(config: ModelConfig | None = None) -> ModelConfig:
@@ -107,7 +147,7 @@ def fit_promp(frame: pd.DataFrame, config: ModelConfig | None = None) -> ProSIPM
 
 
 def fit_kernel_regression(
-    frame: pd.DataFrame, features: FeatureKind = "mean", config: KernelConfig | None = None
+    frame: pd.DataFrame, features: FeatureMap, config: KernelConfig | None = None
 ) -> KernelRegression:
     """Store the standardised training set.
 

@@ -7,14 +7,36 @@ from typing import Literal, get_args
 
 from prosip.errors import SettingError
 from prosip.settings import Settings, setting
+from prosip.tables.columns import CURVATURE_COLUMNS
 
-__all__ = ["FEATURE_KINDS", "N_Y", "FeatureKind", "ModelConfig"]
+__all__ = ["FEATURE_KINDS", "N_Y", "CurvatureScale", "FeatureKind", "FeatureMap", "ModelConfig"]
 
 FeatureKind = Literal["mean", "k1k2", "phase"]
 FEATURE_KINDS: tuple[str, ...] = get_args(FeatureKind)
 
+CurvatureScale = Literal["object", "tool"]
+"""Which principal curvatures the features are made of (:data:`CURVATURE_COLUMNS`)."""
+
 N_Y = 7
 """Size of the observation y = [d_x, d_y, d_z, q_x, q_y, q_z, phi]."""
+
+
+@dataclass(frozen=True)
+class FeatureMap:
+    """What the basis of a model reads from a table.
+
+    Attributes:
+        kind: mean curvature, both principal curvatures, or the phase (see ModelConfig).
+        curvature: the scale of the curvatures (unused by the phase).
+    """
+
+    kind: FeatureKind
+    curvature: CurvatureScale
+
+    @property
+    def columns(self) -> list[str]:
+        """The table columns the features are computed from."""
+        return ["t"] if self.kind == "phase" else list(CURVATURE_COLUMNS[self.curvature])
 
 
 @dataclass(frozen=True)
@@ -26,6 +48,9 @@ class ModelConfig(Settings):
             paper's choice); ``"k1k2"``: [kappa1, kappa2] with the element-wise product of the
             per-feature RBFs (eq. 3); ``"phase"``: the normalised time of each trial, 0..1 (the
             classical time-indexed ProMP baseline).
+        curvature: the scale of those curvatures: ``"object"``, normalised by each object's
+            own minimum and maximum (the paper's), or ``"tool"``, times the sponge's
+            half-width, which is the same for the same physical edge on any object.
         n_basis: RBFs per output dimension, G (so N_z = 7 G).
         width_scale: RBF width sigma = width_scale * standard deviation of the feature in the
             sub-model's data. Below 1 because 8 RBFs as wide as the feature's spread overlap so
@@ -40,6 +65,7 @@ class ModelConfig(Settings):
     """
 
     features: FeatureKind = "mean"
+    curvature: CurvatureScale = "tool"
     n_basis: int = setting(8, low=1)
     width_scale: float = setting(0.5, low=0, low_open=True)
     k0: float = setting(1.0, low=0, low_open=True)
@@ -52,3 +78,8 @@ class ModelConfig(Settings):
     def check(self) -> None:
         if len(self.eps_p) != N_Y:
             raise SettingError("eps_p", f"has {len(self.eps_p)} entries; it needs one per y: {N_Y}")
+
+    @property
+    def feature_map(self) -> FeatureMap:
+        """What the basis reads."""
+        return FeatureMap(self.features, self.curvature)

@@ -2,9 +2,10 @@
 
 The table has one row per sample with columns ``series``, ``trial``, xi = ``d_x, d_y, d_z``
 [m] and ``q_x, q_y, q_z`` (vector part of a unit quaternion, w >= 0), the context ``phi``
-[rad], the normalised principal curvatures ``kappa1, kappa2`` and the time ``t`` [s] since the
-trial's first sample. A path table has ``kappa1, kappa2, phi`` per point and optionally its arc
-length ``s`` (0..1).
+[rad], the principal curvatures in the scale of the feature map (``kappa1, kappa2`` normalised
+by the object, or ``kappa1_tool, kappa2_tool`` times the sponge's half-width) and the time ``t``
+[s] since the trial's first sample. A path table has the curvatures and ``phi`` per point and
+optionally its arc length ``s`` (0..1).
 """
 
 from __future__ import annotations
@@ -16,7 +17,7 @@ import pandas as pd
 from numpy.typing import NDArray
 
 from prosip.errors import ModelError
-from prosip.model.config import FeatureKind
+from prosip.model.config import FeatureMap
 from prosip.tables.columns import XI_COLUMNS
 
 __all__ = [
@@ -41,7 +42,6 @@ FEATURE_NAMES: dict[str, tuple[str, ...]] = {
     "k1k2": ("kappa1", "kappa2"),
     "phase": ("phase",),
 }
-_CURVATURES = ["kappa1", "kappa2"]
 
 FloatArray = NDArray[np.float64]
 IntArray = NDArray[np.intp]
@@ -95,14 +95,14 @@ class TrainingData:
         )
 
 
-def training_data(frame: pd.DataFrame, kind: FeatureKind) -> TrainingData:
-    """Validate the feature table and turn it into arrays for ``kind`` features.
+def training_data(frame: pd.DataFrame, features: FeatureMap) -> TrainingData:
+    """Validate the feature table and turn it into arrays of the ``features`` it maps to.
 
     Raises:
         ModelError: a column is missing, a value is not finite, the table is empty, a series
             has fewer than 2 trials, or (phase) a trial has no duration.
     """
-    sources = ["t"] if kind == "phase" else _CURVATURES
+    sources = features.columns
     _require_columns(frame, ["series", "trial", *Y_COLUMNS, *sources], "feature table")
     if frame.empty:
         raise ModelError("the feature table has no rows; training needs at least 2 trials")
@@ -118,14 +118,14 @@ def training_data(frame: pd.DataFrame, kind: FeatureKind) -> TrainingData:
     _require_two_trials(series, trial_series)
     trials = tuple(str(trial_names[k % len(trial_names)]) for k in key[starts])
     sorted_frame = frame[[*Y_COLUMNS, *sources]].iloc[order]
-    if kind == "phase":
+    if features.kind == "phase":
         labels = [
             f"trial '{t}' of series '{series[k]}'"
             for t, k in zip(trials, trial_series, strict=True)
         ]
         x = _phase(sorted_frame["t"].to_numpy(dtype=float), starts, labels)
     else:
-        x = _curvature_features(sorted_frame, kind)
+        x = _curvature_features(sorted_frame, features)
     return TrainingData(
         x=x,
         y=sorted_frame[list(Y_COLUMNS)].to_numpy(dtype=float),
@@ -133,21 +133,21 @@ def training_data(frame: pd.DataFrame, kind: FeatureKind) -> TrainingData:
         trial_series=trial_series,
         series=series,
         trials=trials,
-        feature_names=FEATURE_NAMES[kind],
+        feature_names=FEATURE_NAMES[features.kind],
     )
 
 
-def path_features(path: pd.DataFrame, kind: FeatureKind) -> FloatArray:
+def path_features(path: pd.DataFrame, features: FeatureMap) -> FloatArray:
     """Features of every path point: (N_p, H).
 
     A path has no time, so the phase of the time-indexed baseline is the path's arc length
     ``s`` (0..1) when given, else the point index spread evenly over 0..1: a robot runs the
     path at constant speed.
     """
-    if kind != "phase":
-        _require_columns(path, _CURVATURES, "path table")
-        _require_finite(path, _CURVATURES, "path table")
-        return _curvature_features(path, kind)
+    if features.kind != "phase":
+        _require_columns(path, features.columns, "path table")
+        _require_finite(path, features.columns, "path table")
+        return _curvature_features(path, features)
     if "s" not in path.columns:
         return np.linspace(0.0, 1.0, len(path))[:, None]
     _require_finite(path, ["s"], "path table")
@@ -168,9 +168,9 @@ def context_mask() -> NDArray[np.bool_]:
     return np.arange(len(Y_COLUMNS)) >= N_XI
 
 
-def _curvature_features(frame: pd.DataFrame, kind: FeatureKind) -> FloatArray:
-    kappa = frame[_CURVATURES].to_numpy(dtype=float)
-    return kappa.mean(axis=1, keepdims=True) if kind == "mean" else kappa
+def _curvature_features(frame: pd.DataFrame, features: FeatureMap) -> FloatArray:
+    kappa = frame[features.columns].to_numpy(dtype=float)
+    return kappa.mean(axis=1, keepdims=True) if features.kind == "mean" else kappa
 
 
 def _phase(t: FloatArray, starts: IntArray, labels: list[str]) -> FloatArray:

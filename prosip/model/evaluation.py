@@ -88,7 +88,7 @@ def leave_one_trial_out(
         truth = test[list(XI_COLUMNS)].to_numpy(dtype=float)
         prosip = generate(train(rest, config), test, observation_noise=True)
         promp = generate(fit_promp(rest, config), test, observation_noise=True)
-        kernel_model = fit_kernel_regression(rest, config.features, evaluation.kernel)
+        kernel_model = fit_kernel_regression(rest, config.feature_map, evaluation.kernel)
         regression = predict_kernel_regression(kernel_model, test)
         predictions = [
             (prosip.xi, prosip.cov),

@@ -38,6 +38,8 @@ class TrainingSummary:
         feature_names: (H,) names of the features.
         feature_min: (H,) smallest value of each feature in the data.
         feature_max: (H,) largest value of each feature in the data.
+        process_speed: the demonstrations' median speed along the surface [m/s], the robot's
+            default speed limit (None if it was not recorded).
     """
 
     series: str
@@ -46,6 +48,7 @@ class TrainingSummary:
     feature_names: tuple[str, ...]
     feature_min: tuple[float, ...]
     feature_max: tuple[float, ...]
+    process_speed: float | None = None
 
 
 @dataclass(frozen=True)
@@ -111,7 +114,7 @@ def train(frame: pd.DataFrame, config: ModelConfig | None = None) -> ProSIPModel
             feature) or a covariance that became singular; the message names the sub-model.
     """
     config = config or ModelConfig()
-    data = training_data(frame, config.features)
+    data = training_data(frame, config.feature_map)
     combined = train_submodel(data, 0, ALL_SERIES, config)
     per_series = [
         train_submodel(data.select(k), k + 1, name, config) for k, name in enumerate(data.series)
@@ -137,8 +140,15 @@ def submodel_data(data: TrainingData, series: str) -> tuple[int, TrainingData]:
     return k + 1, data.select(k)
 
 
-def train_submodel(data: TrainingData, index: int, name: str, config: ModelConfig) -> SubModel:
-    """Fit the basis to the data's features, then run the MLE-then-MAP EM schedule.
+def train_submodel(
+    data: TrainingData,
+    index: int,
+    name: str,
+    config: ModelConfig,
+    process_speed: float | None = None,
+) -> SubModel:
+    """Fit the basis to the data's features, then run the MLE-then-MAP EM schedule;
+    ``process_speed`` [m/s] is recorded in the summary.
 
     Raises:
         ModelError: as :func:`train`, prefixed with the sub-model's index and name.
@@ -156,5 +166,6 @@ def train_submodel(data: TrainingData, index: int, name: str, config: ModelConfi
         feature_names=data.feature_names,
         feature_min=tuple(float(v) for v in np.min(data.x, axis=0)),
         feature_max=tuple(float(v) for v in np.max(data.x, axis=0)),
+        process_speed=process_speed,
     )
     return SubModel(index, config, basis, params, history, summary)

@@ -44,6 +44,7 @@ def record_from_submodel(sub: SubModel) -> tuple[dict[str, FloatArray], dict[str
             "feature_names": list(summary.feature_names),
             "feature_min": list(summary.feature_min),
             "feature_max": list(summary.feature_max),
+            "process_speed": summary.process_speed,
         },
         "objective": {"mle": sub.history.mle.tolist(), "map": sub.history.map.tolist()},
     }
@@ -51,7 +52,8 @@ def record_from_submodel(sub: SubModel) -> tuple[dict[str, FloatArray], dict[str
 
 
 def submodel_from_record(meta: Mapping[str, Any], arrays: Mapping[str, FloatArray]) -> SubModel:
-    """The sub-model of :func:`record_from_submodel`'s output.
+    """The sub-model of :func:`record_from_submodel`'s output. A record of format version 1
+    predates the curvature setting: its sub-model read the object-normalised curvatures.
 
     Raises:
         ModelError: the description is malformed or the array shapes do not fit the basis.
@@ -80,10 +82,11 @@ def _submodel(meta: Mapping[str, Any], arrays: Mapping[str, FloatArray]) -> SubM
         feature_names=tuple(str(n) for n in training["feature_names"]),
         feature_min=tuple(float(v) for v in training["feature_min"]),
         feature_max=tuple(float(v) for v in training["feature_max"]),
+        process_speed=_optional_float(training.get("process_speed")),
     )
     return SubModel(
         index=int(meta["index"]),
-        config=settings_from_dict(ModelConfig, meta["config"], "config"),
+        config=settings_from_dict(ModelConfig, _config(meta), "config"),
         basis=basis,
         params=Params(arrays["mu_z"], arrays["sigma_z"], arrays["sigma_y"]),
         history=FitHistory(
@@ -92,3 +95,15 @@ def _submodel(meta: Mapping[str, Any], arrays: Mapping[str, FloatArray]) -> SubM
         ),
         summary=summary,
     )
+
+
+def _config(meta: Mapping[str, Any]) -> dict[str, Any]:
+    """The settings of a record, as the current version names them."""
+    config = dict(meta["config"])
+    if meta.get("format_version", 1) < 2:
+        config.setdefault("curvature", "object")
+    return config
+
+
+def _optional_float(value: Any) -> float | None:
+    return None if value is None else float(value)

@@ -14,7 +14,14 @@ from prosip.errors import ConfigError
 from prosip.geometry.rotations import pq_from_transform, transform_from_pq
 from prosip.io.yamlfile import package_schema, read_yaml
 
-__all__ = ["DatasetDescription", "Series", "dict_from_pose", "pose_from_dict", "read_description"]
+__all__ = [
+    "UNITS",
+    "DatasetDescription",
+    "Series",
+    "dict_from_pose",
+    "pose_from_dict",
+    "read_description",
+]
 
 
 def pose_from_dict(pose: dict[str, list[float]]) -> NDArray[np.float64]:
@@ -49,13 +56,15 @@ class DatasetDescription:
     Attributes:
         root: the dataset folder.
         name: short name, also the results folder name.
-        rigid_body: the sponge's rigid body in the tracking exports.
-        training_object: the object the demonstrations were made on.
+        rigid_body: the sponge's rigid body in the tracking exports (None without
+            demonstrations).
+        training_object: the object the demonstrations were made on (None without them).
         sponge_size: (3,) sponge box size [m].
-        T_body_tool: (4, 4) TCP in the rigid body's frame.
+        T_body_tool: (4, 4) TCP in the rigid body's frame (None without demonstrations).
         sessions: (4, 4) T_object_tracking of each recording session.
         objects: mesh path of each object.
-        series: the series by name.
+        object_scales: metres per unit of each object's mesh file (its units times its scale).
+        series: the series by name (none: a dataset of objects and paths only).
         truth: folder of noise-free poses, if the dataset is simulated.
         platform: the settings of the robot's gantry and sponge holder that the file gives,
             keyed by the names of :class:`prosip.robot.platform.PlatformConfig` (the sponge's
@@ -66,17 +75,24 @@ class DatasetDescription:
 
     root: Path
     name: str
-    rigid_body: str
-    training_object: str
+    rigid_body: str | None
+    training_object: str | None
     sponge_size: tuple[float, float, float]
-    T_body_tool: NDArray[np.float64]
+    T_body_tool: NDArray[np.float64] | None
     sessions: dict[str, NDArray[np.float64]]
     objects: dict[str, Path]
+    object_scales: dict[str, float]
     series: dict[str, Series]
     truth: Path | None
     platform: dict[str, Any]
     objects_in_robot: dict[str, NDArray[np.float64]]
     raw: dict[str, Any]
+
+    @property
+    def sponge_half_width(self) -> float:
+        """Half the sponge's width (its size along the tool y) [m]: the length against which the
+        tool-scaled curvatures are measured."""
+        return 0.5 * float(self.sponge_size[1])
 
     def mesh_path(self, obj: str) -> Path:
         """Mesh file of an object.
@@ -106,12 +122,24 @@ class DatasetDescription:
             )
         return self.objects_in_robot[obj]
 
-    def T_object_tracking(self, series: str) -> NDArray[np.float64]:
-        """(4, 4) calibration of the session a series was recorded in."""
-        return self.sessions[self.series[series].session]
+    def calibration(self, series: str) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
+        """T_object_tracking (4, 4), the calibration of the session a series was recorded in,
+        and T_body_tool (4, 4), the TCP on the tracked rigid body.
+
+        Raises:
+            ConfigError: the dataset has no such series.
+        """
+        if series not in self.series or self.T_body_tool is None:
+            raise ConfigError(
+                f"series {series!r} is not in the dataset ({', '.join(self.series) or 'none'})",
+                path=self.root / "dataset.yaml",
+            )
+        return self.sessions[self.series[series].session], self.T_body_tool
 
 
 def _check_references(raw: dict[str, Any], path: Path) -> None:
+    if "series" not in raw:
+        return
     if raw["training_object"] not in raw["objects"]:
         raise ConfigError(
             f"training_object {raw['training_object']!r} is not among the objects "
@@ -129,6 +157,9 @@ def _check_references(raw: dict[str, Any], path: Path) -> None:
 
 
 _SCHEMA = package_schema("prosip.project", "dataset")
+
+UNITS = {"m": 1.0, "cm": 0.01, "mm": 0.001}
+"""Metres per unit of a mesh file's declared ``units``."""
 
 _GANTRY = {
     "travel": "gantry_travel",
@@ -163,18 +194,25 @@ def read_description(path: str | Path) -> DatasetDescription:
     raw = read_yaml(path, "dataset description", _SCHEMA)
     _check_references(raw, path)
     root = path.parent
+    files = {k: v if isinstance(v, dict) else {"file": v} for k, v in raw["objects"].items()}
+    tool = raw["tool"]
     return DatasetDescription(
         root=root,
         name=raw["name"],
-        rigid_body=raw["rigid_body"],
-        training_object=raw["training_object"],
-        sponge_size=tuple(raw["tool"]["sponge_size"]),
-        T_body_tool=pose_from_dict(raw["tool"]["T_body_tool"]),
-        sessions={k: pose_from_dict(v["T_object_tracking"]) for k, v in raw["sessions"].items()},
-        objects={k: root / v for k, v in raw["objects"].items()},
+        rigid_body=raw.get("rigid_body"),
+        training_object=raw.get("training_object"),
+        sponge_size=tuple(tool["sponge_size"]),
+        T_body_tool=pose_from_dict(tool["T_body_tool"]) if "T_body_tool" in tool else None,
+        sessions={
+            k: pose_from_dict(v["T_object_tracking"]) for k, v in raw.get("sessions", {}).items()
+        },
+        objects={k: root / v["file"] for k, v in files.items()},
+        object_scales={
+            k: UNITS[v.get("units", "m")] * float(v.get("scale", 1.0)) for k, v in files.items()
+        },
         series={
             k: Series(k, v.get("description", ""), v["object"], v["session"])
-            for k, v in raw["series"].items()
+            for k, v in raw.get("series", {}).items()
         },
         truth=root / raw["truth"] if "truth" in raw else None,
         platform=_platform_settings(raw),

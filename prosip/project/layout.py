@@ -42,10 +42,11 @@ class Layout:
 
 def discover_layout(root: str | Path) -> Layout:
     """The layout of a dataset folder that holds its files (``dataset.yaml``, exports, paths).
+    A dataset of objects and paths only has no tracking exports (its models come from
+    elsewhere, :mod:`prosip.project.sources`).
 
     Raises:
-        ConfigError: dataset.yaml is invalid, ``demos/`` has a folder that is not a series, or
-            there are no tracking exports.
+        ConfigError: dataset.yaml is invalid, or ``demos/`` has a folder that is not a series.
     """
     data = DataFolder(Path(root))
     description = read_description(data.description)
@@ -57,10 +58,6 @@ def discover_layout(root: str | Path) -> Layout:
             f"demos/ has folder(s) {', '.join(unknown)} that dataset.yaml does not list as series "
             f"({', '.join(description.series)})",
             path=demos,
-        )
-    if not files:
-        raise ConfigError(
-            "no tracking exports found (expected demos/<series>/<trial>.csv)", path=demos
         )
     specs = find_path_specs(data)
     return Layout(

@@ -1,13 +1,15 @@
 """Path files ``data/<ds>/paths/<object>/<path>.yaml``: where on an object a skill is to be
 executed, and in which demonstration style.
 
-A path is given either as the vertex ids it runs through (picked on that object), or as the
-path ``<object>/<path>`` of another object with the same vertex and face ids (a distorted copy),
-to be transferred from there::
+A path is given as the points it runs through (in the object frame and the object's units, as
+in the mesh file), as the vertex ids it runs through (the file's own ids, as a mesh viewer
+shows them), or as the path ``<object>/<path>`` of another object with the same vertex and face
+ids (a distorted copy), to be transferred from there::
 
     description: front edge of sink_a, left to right   # optional
     series: front_edge_ltr
-    vertices: [1203, 5512, 9034]                       # or: transfer: sink_a/front_edge_ltr
+    points: [[-0.1, -0.21, 0.17], [0.1, -0.21, 0.17]]  # or: vertices: [1203, 5512, 9034]
+                                                       # or: transfer: sink_a/front_edge_ltr
 
 This module only parses and writes the files; turning a spec into points on a mesh is the
 geometry layer's job (:mod:`prosip.geometry.geodesic`).
@@ -33,14 +35,17 @@ __all__ = [
     "find_path_specs",
     "format_path_spec",
     "read_path_spec",
-    "transfer_picks",
+    "transfer_source",
 ]
 
 _SCHEMA = package_schema("prosip.project", "path")
 
 # The clear wording of the one rule whose jsonschema message ("... is valid under each of ...")
 # does not say what to do.
-_EXACTLY_ONE = "give exactly one of 'vertices' (picked vertex ids) or 'transfer' (<object>/<path>)"
+_EXACTLY_ONE = (
+    "give exactly one of 'points' ([[x, y, z], ...] on the object), 'vertices' (picked vertex "
+    "ids) or 'transfer' (<object>/<path>)"
+)
 
 
 def _message(err: jsonschema.ValidationError) -> str:
@@ -57,8 +62,10 @@ class PathSpec:
         file: the path file.
         series: the demonstration style the path is meant to be cleaned in.
         description: free text ("" if the file has none).
-        vertices: the picked vertex ids in order, or None for a transferred path.
-        transfer: (object, path) of the path to transfer from, or None for picked vertices.
+        vertices: the picked vertex ids in order (the file's ids), or None.
+        points: (k, 3) the picked points in order, in the object frame and the mesh file's
+            units, or None.
+        transfer: (object, path) of the path to transfer from, or None.
     """
 
     name: str
@@ -67,6 +74,7 @@ class PathSpec:
     series: str
     description: str
     vertices: tuple[int, ...] | None
+    points: tuple[tuple[float, float, float], ...] | None
     transfer: tuple[str, str] | None
 
     @property
@@ -104,6 +112,9 @@ def read_path_spec(file: str | Path) -> PathSpec:
         series=raw["series"],
         description=raw.get("description", ""),
         vertices=tuple(int(v) for v in raw["vertices"]) if "vertices" in raw else None,
+        points=tuple((float(x), float(y), float(z)) for x, y, z in raw["points"])
+        if "points" in raw
+        else None,
         transfer=_transfer_source(raw["transfer"], obj, file) if "transfer" in raw else None,
     )
 
@@ -135,9 +146,8 @@ def find_path_specs(data: DataFolder) -> list[PathSpec]:
     return sorted((read_path_spec(f) for f in data.path_files()), key=lambda spec: spec.key)
 
 
-def transfer_picks(spec: PathSpec, data: DataFolder) -> tuple[str, tuple[int, ...]]:
-    """The object and the picked vertex ids of the path that the transferred path ``spec``
-    comes from.
+def transfer_source(spec: PathSpec, data: DataFolder) -> PathSpec:
+    """The path file that the transferred path ``spec`` comes from.
 
     Raises:
         ConfigError: ``spec`` is not transferred, the source has no path file, or the source
@@ -151,11 +161,11 @@ def transfer_picks(spec: PathSpec, data: DataFolder) -> tuple[str, tuple[int, ..
             f"transfers from {'/'.join(spec.transfer)}, which has no path file", path=spec.file
         )
     source = read_path_spec(source_file)
-    if source.vertices is None:
+    if source.transfer is not None:
         raise ConfigError(
             f"transfers from {source_file}, itself a transferred path", path=spec.file
         )
-    return source.object, source.vertices
+    return source
 
 
 def format_path_spec(
@@ -163,14 +173,16 @@ def format_path_spec(
     vertices: Iterable[SupportsIndex] | None = None,
     transfer: tuple[str, str] | None = None,
     description: str | None = None,
+    points: Iterable[Iterable[float]] | None = None,
 ) -> str:
     """The YAML text of a path file (what :func:`read_path_spec` reads back).
 
     Args:
         series: the demonstration style.
-        vertices: picked vertex ids; give this or ``transfer``.
-        transfer: (object, path) to transfer from; give this or ``vertices``.
+        vertices: picked vertex ids; give this, ``points`` or ``transfer``.
+        transfer: (object, path) to transfer from.
         description: free text, left out if None.
+        points: (k, 3) picked points in the object frame and the mesh file's units.
 
     Raises:
         ConfigError: the content would not be a valid path file.
@@ -182,6 +194,8 @@ def format_path_spec(
     if vertices is not None:
         # The safe dumper cannot represent numpy integers; index() converts them but no floats.
         raw["vertices"] = [operator.index(v) for v in vertices]
+    if points is not None:
+        raw["points"] = [[float(x) for x in point] for point in points]
     if transfer is not None:
         raw["transfer"] = "/".join(transfer)
     validate(raw, _SCHEMA, None, _message)

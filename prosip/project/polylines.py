@@ -1,37 +1,88 @@
-"""Where a path file's path runs on its object: the geodesic polyline through its picks, or
-the path it is transferred from, carried over by face and barycentric coordinates."""
+"""Where a path file's path runs on its object: the geodesic polyline through its picks (the
+file's vertex ids, or points snapped to the nearest vertices), or the path it is transferred
+from, carried over by face and barycentric coordinates."""
 
 from __future__ import annotations
 
+from dataclasses import dataclass
+
 import numpy as np
 from numpy.typing import NDArray
+from scipy.spatial import cKDTree
 
 from prosip.errors import ConfigError, ProsipError
 from prosip.geometry.geodesic import geodesic_through, transfer
 from prosip.project.description import DatasetDescription
 from prosip.project.folders import DataFolder
-from prosip.project.objects import object_mesh
-from prosip.project.pathfile import PathSpec, transfer_picks
+from prosip.project.objects import ObjectMesh, object_mesh
+from prosip.project.pathfile import PathSpec, transfer_source
 
-__all__ = ["path_points"]
+__all__ = ["Polyline", "path_points"]
+
+FloatArray = NDArray[np.float64]
 
 
-def path_points(spec: PathSpec, description: DatasetDescription) -> NDArray[np.float64]:
-    """The path's polyline (n, 3) on its object, in the object frame [m].
+@dataclass(frozen=True)
+class Polyline:
+    """A path's polyline on its object.
+
+    Attributes:
+        points: (n, 3) in the object frame [m].
+        snaps: (k,) how far each picked point of a path given by points was from the vertex it
+            was snapped to [m]; empty for picks by vertex id.
+    """
+
+    points: FloatArray
+    snaps: FloatArray
+
+
+def path_points(spec: PathSpec, description: DatasetDescription, snap_tolerance: float) -> Polyline:
+    """The path's polyline on its object.
+
+    Args:
+        spec: the path file.
+        description: its dataset.
+        snap_tolerance: a picked point farther than this from every vertex is refused [m].
 
     Raises:
-        ConfigError: the object (or the transfer's source object) is not in the dataset, or
-            the transfer's source is missing or itself transferred; every error names the
-            path file unless it names a file of its own.
+        ConfigError: the object (or the transfer's source object) is not in the dataset, a
+            vertex id is out of range, a point is too far from the mesh, or the transfer's
+            source is missing or itself transferred; every error names the path file unless
+            it names a file of its own.
     """
     try:
-        mesh = object_mesh(description, spec.object)
-        if spec.vertices is not None:
-            return geodesic_through(mesh, spec.vertices)
-        source_object, picks = transfer_picks(spec, DataFolder(description.root))
-        if source_object not in description.objects:
-            raise ConfigError(f"transfers from object {source_object!r}, which the dataset lacks")
-        source_mesh = object_mesh(description, source_object)
-        return transfer(source_mesh, mesh, geodesic_through(source_mesh, picks))
+        target = object_mesh(description, spec.object)
+        if spec.transfer is None:
+            return _through_picks(spec, target, description, snap_tolerance)
+        source = transfer_source(spec, DataFolder(description.root))
+        if source.object not in description.objects:
+            raise ConfigError(f"transfers from object {source.object!r}, which the dataset lacks")
+        origin = object_mesh(description, source.object)
+        picked = _through_picks(source, origin, description, snap_tolerance)
+        return Polyline(transfer(origin.mesh, target.mesh, picked.points), picked.snaps)
     except ProsipError as error:
         raise error.located(spec.file) from error
+
+
+def _through_picks(
+    spec: PathSpec, loaded: ObjectMesh, description: DatasetDescription, tolerance: float
+) -> Polyline:
+    """The geodesic polyline through a path file's picked vertices or snapped points."""
+    if spec.points is None:
+        assert spec.vertices is not None  # the schema asks for exactly one of them
+        ids = loaded.vertices(np.asarray(spec.vertices))
+        return Polyline(geodesic_through(loaded.mesh, ids), np.zeros(0))
+    points = np.asarray(spec.points, dtype=float) * description.object_scales[spec.object]
+    found = cKDTree(loaded.mesh.vertices).query(points)
+    distances = np.asarray(found[0], dtype=float)
+    ids = np.asarray(found[1], dtype=np.int64)
+    far = np.flatnonzero(distances > tolerance)
+    if len(far):
+        k = int(far[0])
+        raise ConfigError(
+            f"point {k} {list(spec.points[k])} is {distances[k] * 1e3:.2f} mm from the nearest "
+            f"vertex of {spec.object!r}, more than paths.snap_tolerance "
+            f"({tolerance * 1e3:g} mm): is it on the object, in the object frame and the "
+            "mesh file's units?"
+        )
+    return Polyline(geodesic_through(loaded.mesh, ids), distances)

@@ -19,7 +19,6 @@ from numpy.typing import NDArray
 from scipy.spatial.transform import Rotation
 from tqdm import tqdm
 
-from prosip.dataset.features import surface_features
 from prosip.dataset.filtering import lowpass
 from prosip.dataset.projection import ProjectionConfig, contact_frames, path_tangents
 from prosip.errors import SettingError
@@ -27,7 +26,14 @@ from prosip.geometry.curvature import Curvature, curvature_at
 from prosip.geometry.mesh import Mesh, SurfacePoints
 from prosip.geometry.polyline import arc_length
 from prosip.geometry.rotations import invert_transform
-from prosip.synth.policy import MIN_DEPTH, SeriesStyle, TrialVariation, draw_variation, policy_xi
+from prosip.synth.policy import (
+    MIN_DEPTH,
+    SeriesStyle,
+    TrialVariation,
+    draw_variation,
+    edge_sharpness,
+    policy_xi,
+)
 from prosip.synth.sink import SinkSpec, sink_profile, sink_surface_point
 from prosip.tables.columns import pose_columns
 from prosip.tables.poses import table_from_poses
@@ -88,6 +94,11 @@ class Lab:
             [[0.03, 0.01, 0.0], [-0.025, 0.015, 0.005], [0.0, -0.02, 0.01], [0.04, -0.012, 0.0]]
         )
     )
+
+    @property
+    def half_width(self) -> float:
+        """Half the sponge's width (its size along the tool y) [m]."""
+        return 0.5 * self.sponge_size[1]
 
 
 @dataclass(frozen=True)
@@ -207,6 +218,7 @@ def trial_motion(
     spec: SinkSpec,
     style: SeriesStyle,
     variation: TrialVariation,
+    lab: Lab,
     config: DemoConfig,
     rng: np.random.Generator,
 ) -> tuple[FloatArray, FloatArray, FloatArray, float, float]:
@@ -218,7 +230,7 @@ def trial_motion(
         touching and leaving the surface [s].
     """
     times, surface = _contact_path(mesh, spec, style, config, rng)
-    T_oc, xi = sponge_on_path(mesh, curvature, surface, style, variation)
+    T_oc, xi = sponge_on_path(mesh, curvature, surface, style, lab.half_width, variation)
     n = len(times)
     xi[:, 1] += _jitter(n, config.rate_hz, config.jitter_hz, config.jitter_position, rng)
     xi[:, 2] = np.maximum(
@@ -245,6 +257,7 @@ def sponge_on_path(
     curvature: Curvature,
     surface: SurfacePoints,
     style: SeriesStyle,
+    half_width: float,
     variation: TrialVariation | None = None,
 ) -> tuple[FloatArray, FloatArray]:
     """Where the person puts the sponge along a contact path, without the hand's jitter.
@@ -252,7 +265,10 @@ def sponge_on_path(
     Args:
         mesh, curvature: the object.
         surface: (n) points of the contact path, in order.
-        style, variation: the series, and the trial's deviation from it (none: its mean).
+        style: the series.
+        half_width: the sponge's half-width [m] (its size across the tool x axis, halved),
+            against which the person judges how sharp an edge is.
+        variation: the trial's deviation from the series (none: its mean).
 
     Returns:
         ``T_object_contact`` (n, 4, 4), the contact frames along the path, and ``xi`` (n, 6),
@@ -262,17 +278,20 @@ def sponge_on_path(
     T_oc = np.tile(np.eye(4), (len(tangents), 1, 1))
     T_oc[:, :3, :3] = contact_frames(mesh.normals_at(surface), tangents)
     T_oc[:, :3, 3] = surface.points
-    features = surface_features(mesh, curvature, surface, tangents)
-    across = _across(T_oc[:, :3, :3], curvature_at(mesh, curvature, surface).d_max)
-    xi = policy_xi(features["kappa1"], features["kappa2"], across, style, variation)
+    at = curvature_at(mesh, curvature, surface)
+    across = _across(T_oc[:, :3, :3], at.d_max)
+    xi = policy_xi(edge_sharpness(at.k_max, half_width), across, style, variation)
     return T_oc, xi
 
 
 def _across(R_object_contact: FloatArray, d_max: FloatArray) -> FloatArray:
-    """(n, 2) the maximum principal directions (n, 3) in C's x-y plane, unit, on C's +y side."""
+    """(n, 2) the maximum principal directions (n, 3) in C's x-y plane, unit, on C's +y side;
+    C's y where the surface is flat and has no principal direction (the edge response is 0
+    there, so the direction does not matter)."""
     local = np.einsum("nji,nj->ni", R_object_contact[:, :, :2], d_max)
     local *= np.where(local[:, 1:] < 0.0, -1.0, 1.0)
-    return local / np.linalg.norm(local, axis=1, keepdims=True)
+    norm = np.linalg.norm(local, axis=1, keepdims=True)
+    return np.where(norm > 1e-12, local / np.maximum(norm, 1e-300), [0.0, 1.0])
 
 
 def _free_motion(
@@ -377,7 +396,7 @@ def _demonstration(
 ) -> Demonstration:
     """One trial: the true motion, seen by the tracking system with noise and occlusions."""
     t, T_object_tool, aimed, t_touch, t_leave = trial_motion(
-        mesh, curvature, spec, style, draw_variation(rng), config, rng
+        mesh, curvature, spec, style, draw_variation(rng), lab, config, rng
     )
     T_body = (
         invert_transform(lab.T_object_tracking) @ T_object_tool @ invert_transform(lab.T_body_tool)

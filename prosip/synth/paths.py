@@ -11,7 +11,7 @@ from numpy.typing import NDArray
 
 from prosip.synth.sink import SinkSpec, ring_vertex_ids, sink_profile, sink_surface_point
 
-__all__ = ["DEMO_PATHS", "DemoPath", "demo_paths", "edge_picks", "ridge_picks"]
+__all__ = ["DEMO_PATHS", "DemoPath", "crossing_picks", "demo_paths", "edge_picks", "ridge_picks"]
 
 FloatArray = NDArray[np.float64]
 
@@ -64,6 +64,18 @@ def edge_picks(
     return tuple(int(i) for i in ring_vertex_ids(spec, v, theta))
 
 
+def crossing_picks(spec: SinkSpec, degrees: tuple[float, float]) -> tuple[int, ...]:
+    """Vertices of a path from the deck, down over the front edge obliquely, onto the outer
+    wall: a deck vertex at plan angle ``degrees[0]`` and a wall vertex at ``degrees[1]``."""
+    parts = sink_profile(spec).parts
+    deck, wall = parts["deck"], parts["outer_wall"]
+    on_deck = deck[0] + 0.85 * (deck[1] - deck[0])
+    on_wall = wall[0] + 0.1 * (wall[1] - wall[0])
+    start = ring_vertex_ids(spec, on_deck, np.deg2rad([degrees[0]]))
+    end = ring_vertex_ids(spec, on_wall, np.deg2rad([degrees[1]]))
+    return int(start[0]), int(end[0])
+
+
 def ridge_picks(vertices: FloatArray, x_range: tuple[float, float], count: int) -> tuple[int, ...]:
     """Vertices along the top of an object's y = 0 section (a rabbit's back), from x_range[0]."""
     near_plane = np.abs(vertices[:, 1]) < 0.004
@@ -84,6 +96,12 @@ DEMO_PATHS: tuple[DemoPath, ...] = (
     DemoPath("sink_a", "inner_rim", _LTR, "inner bowl edge at the front, left to right"),
     DemoPath("sink_a", "side_corner", _LTR, "left side edge round the front-left corner"),
     DemoPath("sink_b", "front_edge_ltr", _LTR, "front edge of the second sink, left to right"),
+    DemoPath(
+        "sink_b", "crossing", _LTR, "from the deck over the front edge, obliquely, down the wall"
+    ),
+    DemoPath(
+        "sink_b", "inner_rim", _LTR, "inner bowl edge at the front, sharper than any demonstrated"
+    ),
     DemoPath(
         "sink_a_twisted",
         "front_edge_ltr",
@@ -116,6 +134,8 @@ def _picks(
         ("sink_a", "inner_rim"): edge_picks(a, "inner_rim", 0.5, (240.0, 300.0)),
         ("sink_a", "side_corner"): edge_picks(a, "front_edge", 0.35, (170.0, 250.0)),
         ("sink_b", "front_edge_ltr"): edge_picks(b, "front_edge", 0.35, _FRONT),
+        ("sink_b", "crossing"): crossing_picks(b, (255.0, 265.0)),
+        ("sink_b", "inner_rim"): edge_picks(b, "inner_rim", 0.5, (240.0, 300.0)),
         # Nearer the tail the face of a flat sponge would hit it (the projection then finds its
         # contact there); beyond x = -0.025 m the robot's wrist, 9 cm above the sponge, would
         # hit the head (x >= 0.04 m, 0.23 m high): the path stays on the open part of the back.

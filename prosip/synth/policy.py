@@ -1,13 +1,18 @@
 """The simulated demonstrator's hidden cleaning policy.
 
-The person places the sponge relative to the contact frame C as a function of the local surface
-features and the series: ``xi = pi(kappa1, kappa2, phi; series) + per-trial variation``. Over the
-rounded edge the sponge is pressed harder, pushed a few millimetres over the edge (along the
-direction of maximum curvature, across the edge) and turned a little about the normal. The
-sponge face stays tangent to the surface at the contact point (its tilt over the edge is *where*
-on the edge the contact runs, chosen by the path), so the rotation in C is about the normal
-only; an offset of the TCP along the edge, or anywhere on a flat patch, would not be observable
-from the sponge's pose, so the person makes none.
+The person places the sponge relative to the contact frame C as a function of the physical
+geometry under it and the series: ``xi = pi(sharpness, phi; series) + per-trial variation``,
+where the sharpness is the edge's curvature relative to the sponge (its maximum principal
+curvature times the sponge's half-width: 1 when the edge's radius equals the half-width), not
+a curvature normalised by the object. The sharper the edge, the harder the sponge is pressed,
+the further it is pushed over the edge (along the direction of maximum curvature, across the
+edge) and the more it is turned about the normal; crossing an edge obliquely the person turns
+it further with the edge. The response keeps growing over every sharpness an object here has
+(it flattens only slowly, :func:`edge_response`), so no constant motion matches it. The sponge
+face stays tangent to the surface at the contact point (its tilt over the edge is *where* on
+the edge the contact runs, chosen by the path), so the rotation in C is about the normal only;
+an offset of the TCP along the edge, or anywhere on a flat patch, would not be observable from
+the sponge's pose, so the person makes none.
 
 This module is the ground truth of the demo world: only the synthesiser and the evaluation
 against the truth use it, never the learning code.
@@ -26,7 +31,8 @@ __all__ = [
     "SeriesStyle",
     "TrialVariation",
     "draw_variation",
-    "edge_weight",
+    "edge_response",
+    "edge_sharpness",
     "policy_xi",
 ]
 
@@ -109,20 +115,22 @@ def draw_variation(rng: np.random.Generator) -> TrialVariation:
     )
 
 
-def edge_weight(kappa1: ArrayLike, kappa2: ArrayLike) -> FloatArray:
-    """How much of an edge the person feels, 0 on flat patches to 1 on a rounded edge.
+def edge_sharpness(k_max: ArrayLike, half_width: float) -> FloatArray:
+    """How sharp an edge feels under the sponge [-]: the maximum principal curvature k_max
+    (n,) [1/m] times the sponge's half-width [m]; 0 on flat and concave patches."""
+    return np.maximum(np.asarray(k_max, dtype=float), 0.0) * half_width
 
-    A smoothstep of the normalised mean curvature between 0.1 (the flat deck of the demo
-    sinks is at about 0.07) and 0.2 (their rounded front edges are at 0.2 to 0.3).
-    """
-    mean = 0.5 * (np.asarray(kappa1, dtype=float) + np.asarray(kappa2, dtype=float))
-    u = np.clip((mean - 0.1) / 0.1, 0.0, 1.0)
-    return u * u * (3.0 - 2.0 * u)
+
+def edge_response(sharpness: ArrayLike) -> FloatArray:
+    """How strongly the person reacts to an edge of this sharpness (n,): ``c / (1 + c / 4)``,
+    0 on a flat patch, still growing by half its slope at c = 1.7 (a 13 mm edge under a 6 cm
+    wide sponge is at c = 2.3)."""
+    c = np.asarray(sharpness, dtype=float)
+    return c / (1.0 + c / 4.0)
 
 
 def policy_xi(
-    kappa1: ArrayLike,
-    kappa2: ArrayLike,
+    sharpness: ArrayLike,
     across: ArrayLike,
     style: SeriesStyle,
     variation: TrialVariation | None = None,
@@ -130,7 +138,7 @@ def policy_xi(
     """The sponge pose in C the person chooses at each contact point.
 
     Args:
-        kappa1, kappa2: (n,) normalised principal curvatures at the contact points.
+        sharpness: (n,) :func:`edge_sharpness` at the contact points.
         across: (n, 2) the maximum principal direction in C's x-y plane, unit, oriented to
             C's +y side: ``(cos phi, sin phi)`` up to the sign of the first entry, with phi the
             angle between the path tangent and that direction.
@@ -141,15 +149,15 @@ def policy_xi(
         (n, 6) xi = ``d_x, d_y, d_z`` [m] and ``q_x, q_y, q_z`` (unit quaternion, w >= 0).
     """
     v = variation or TrialVariation()
-    edge = edge_weight(kappa1, kappa2)
+    response = edge_response(sharpness)
     direction = np.asarray(across, dtype=float)
-    # Crossing the edge obliquely (phi away from 90 deg) the person turns the sponge with it.
-    oblique = direction[:, 0] ** 2
-    depth = np.maximum(0.002 + v.depth + v.gain * 0.003 * edge, MIN_DEPTH)
-    offset = edge * (v.offset + v.gain * 0.004)
-    # On a flat patch the principal directions are undefined, so obliqueness only counts on edges.
-    yaw = style.yaw + v.yaw + edge * (v.gain * np.deg2rad(8.0) + np.deg2rad(10.0) * oblique)
-    xi = np.zeros((len(edge), 6))
+    # Crossing the edge obliquely (phi away from 90 deg) the person turns the sponge with it; on
+    # a flat patch the principal directions are undefined, so obliqueness only counts on edges.
+    oblique = direction[:, 0] ** 2 * np.minimum(response, 1.0)
+    depth = np.maximum(0.002 + v.depth + v.gain * 0.0015 * response, MIN_DEPTH)
+    offset = response * (v.offset + v.gain * 0.003)
+    yaw = style.yaw + v.yaw + v.gain * np.deg2rad(6.0) * response + np.deg2rad(10.0) * oblique
+    xi = np.zeros((len(response), 6))
     xi[:, :2] = offset[:, None] * direction
     xi[:, 2] = depth
     xi[:, 5] = np.sin(yaw / 2.0)

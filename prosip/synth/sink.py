@@ -11,6 +11,11 @@ point becomes a superellipse ring in plan, so the sink is one closed, outward-or
 surface, and the plan angle theta [rad] together with the profile arc length v [m] parametrise
 it exactly: a simulated demonstrator places paths on named parts of the sink through
 :func:`sink_profile` and :func:`sink_surface_point`.
+
+The front-edge fillet may change its radius along the sink (``SinkSpec.R_swing``): blunter on
+one side of the front, sharper on the other. Its profile then depends on the plan angle, and v
+is the arc length of the profile at the nominal radius ``R_edge``: a point keeps its fraction
+of every part (the deck, the fillet, the wall) whatever the local radius.
 """
 
 from __future__ import annotations
@@ -69,7 +74,13 @@ class SinkSpec:
         D: bowl depth from the deck down to the drain centre.
         z_top: height of the flat deck above the underside.
         r_in: radius of the inner-rim fillet between bowl wall and deck.
-        R_edge: radius of the front-edge fillet between deck and outer wall.
+        R_edge: radius of the front-edge fillet between deck and outer wall, at the front
+            centre (its nominal radius).
+        R_swing: how much that radius changes along the front: it runs from ``R_edge -
+            R_swing`` at ``R_span`` to the left of the front centre to ``R_edge + R_swing`` at
+            ``R_span`` to its right (a quarter sine), stays there along the sides and returns
+            symmetrically along the back (see :meth:`edge_radius`).
+        R_span: plan angle from the front centre over which the radius changes [rad].
         n_out: superellipse exponent of the outer plan (2 is an ellipse; larger is boxier).
         r_bottom: radius of the fillet between outer wall and underside.
         n_theta: number of plan angles per ring.
@@ -87,6 +98,8 @@ class SinkSpec:
     z_top: float
     r_in: float
     R_edge: float
+    R_swing: float = 0.0
+    R_span: float = np.deg2rad(40.0)
     n_out: float = 4.0
     r_bottom: float = 0.005
     n_theta: int = 640
@@ -106,17 +119,24 @@ class SinkSpec:
             self.fine_spacing,
             self.coarse_spacing,
         )
+        R_max = self.R_edge + abs(self.R_swing)
         checks = (
             (min(lengths) > 0.0, "every length must be positive"),
+            (
+                abs(self.R_swing) < self.R_edge,
+                "the edge radius must stay positive: |R_swing| < R_edge",
+            ),
+            (0.0 < self.R_span <= 0.5 * np.pi, "R_span must lie in (0, pi/2]"),
             (self.r_in < self.D, "the bowl depth D must exceed the inner-rim radius r_in"),
             (self.z_top > self.D, "the drain must lie above the underside: z_top > D"),
             (
-                self.b + self.r_in < self.B - self.R_edge,
-                "the deck must have a positive width: b + r_in < B - R_edge",
+                self.b + self.r_in < self.B - R_max,
+                "the deck must have a positive width: b + r_in < B - (R_edge + |R_swing|)",
             ),
             (
-                self.z_top - self.R_edge > self.r_bottom,
-                "the outer wall must have a positive height: z_top - R_edge > r_bottom",
+                self.z_top - R_max > self.r_bottom,
+                "the outer wall must have a positive height: z_top - (R_edge + |R_swing|) > "
+                "r_bottom",
             ),
             (self.n_out >= 2.0, "n_out must be >= 2 so that the plan stays convex"),
             (self.n_theta >= 8, "n_theta must be >= 8"),
@@ -135,12 +155,30 @@ class SinkSpec:
         """Height of the drain centre, the lowest point of the bowl [m]."""
         return self.z_top - self.D
 
+    def edge_radius(self, theta: ArrayLike) -> FloatArray:
+        """Radius of the front-edge fillet [m] at plan angles ``theta`` [rad] (any shape).
 
-SINK_A = SinkSpec(a=0.20, b=0.15, B=0.225, D=0.13, z_top=0.18, r_in=0.012, R_edge=0.020)
-"""Training sink: outer 0.55 x 0.45 m, bowl 0.40 x 0.30 m, 0.18 m high, bowl 0.13 m deep."""
+        With alpha the plan angle from the front centre (theta + pi/2, wrapped to (-pi, pi]),
+        the radius is ``R_edge + R_swing sin(pi/2 clip(alpha / R_span, -1, 1))`` on the front
+        half and its mirror image about the x axis on the back half, so that it is smooth all
+        round: flat (zero slope) where it stops changing.
+        """
+        alpha = np.angle(np.exp(1j * (np.asarray(theta, dtype=float) + 0.5 * np.pi)))
+        front = np.where(np.abs(alpha) <= 0.5 * np.pi, alpha, np.sign(alpha) * np.pi - alpha)
+        swing = np.sin(0.5 * np.pi * np.clip(front / self.R_span, -1.0, 1.0))
+        return np.asarray(self.R_edge + self.R_swing * swing, dtype=np.float64)
 
-SINK_B = SinkSpec(a=0.22, b=0.15, B=0.24, D=0.14, z_top=0.20, r_in=0.018, R_edge=0.012)
-"""Test sink: outer 0.62 x 0.48 m, bowl 0.44 x 0.30 m, 0.20 m high, a sharper front edge."""
+
+SINK_A = SinkSpec(
+    a=0.20, b=0.15, B=0.225, D=0.13, z_top=0.18, r_in=0.012, R_edge=0.020, R_swing=0.007
+)
+"""Training sink: outer 0.55 x 0.45 m, bowl 0.40 x 0.30 m, 0.18 m high, bowl 0.13 m deep; its
+front edge runs from a 13 mm radius (left of the front) to 27 mm (right of it)."""
+
+SINK_B = SinkSpec(a=0.22, b=0.15, B=0.24, D=0.14, z_top=0.20, r_in=0.008, R_edge=0.025)
+"""Test sink: outer 0.62 x 0.48 m, bowl 0.44 x 0.30 m, 0.20 m high, a constant 25 mm front
+edge (blunter than most of the training sink's, in another sink) and an 8 mm inner rim,
+sharper than any edge demonstrated."""
 
 
 @dataclass(frozen=True, eq=False)
@@ -171,11 +209,15 @@ class SinkProfile:
         return float(self.v[-1])
 
 
+Scalar = float | FloatArray
+"""A length that is one number for the whole profile, or one per point being evaluated."""
+
+
 class _Curve(Protocol):
     """A profile piece in the (r, z) plane, parametrised by arc length."""
 
     @property
-    def length(self) -> float:
+    def length(self) -> Scalar:
         """Arc length [m]."""
         ...
 
@@ -186,12 +228,12 @@ class _Curve(Protocol):
 
 @dataclass(frozen=True)
 class _Line:
-    start: tuple[float, float]
-    end: tuple[float, float]
+    start: tuple[Scalar, Scalar]
+    end: tuple[Scalar, Scalar]
 
     @property
-    def length(self) -> float:
-        return math.dist(self.start, self.end)
+    def length(self) -> Scalar:
+        return np.hypot(self.end[0] - self.start[0], self.end[1] - self.start[1])
 
     def at(self, s: FloatArray) -> tuple[FloatArray, FloatArray]:
         t = s / self.length
@@ -205,13 +247,13 @@ class _Line:
 class _Arc:
     """Circle arc from polar angle ``start_angle`` [rad] about ``centre``, turning clockwise."""
 
-    centre: tuple[float, float]
-    radius: float
+    centre: tuple[Scalar, Scalar]
+    radius: Scalar
     start_angle: float
     sweep: float
 
     @property
-    def length(self) -> float:
+    def length(self) -> Scalar:
         return self.radius * self.sweep
 
     def at(self, s: FloatArray) -> tuple[FloatArray, FloatArray]:
@@ -246,10 +288,34 @@ class _QuarterEllipse:
         return self._semi_r * np.sin(phi), self._z_rim - self._semi_z * np.cos(phi)
 
 
+def _curves(spec: SinkSpec, R: Scalar) -> tuple[_Curve, ...]:
+    """The profile's parts, in :data:`PART_NAMES` order, for a front-edge radius R [m]."""
+    s = spec
+    quarter = 0.5 * np.pi
+    rim_z = s.z_top - s.r_in
+    return (
+        # The ellipse stops r_in below the deck so that the rim fillet meets it where it is
+        # vertical; drain to deck is still exactly D.
+        _QuarterEllipse(s.b, s.D - s.r_in, rim_z),
+        _Arc((s.b + s.r_in, rim_z), s.r_in, np.pi, quarter),
+        _Line((s.b + s.r_in, s.z_top), (s.B - R, s.z_top)),
+        _Arc((s.B - R, s.z_top - R), R, quarter, quarter),
+        _Line((s.B, s.z_top - R), (s.B, s.r_bottom)),
+        _Arc((s.B - s.r_bottom, s.r_bottom), s.r_bottom, 0.0, quarter),
+        _Line((s.B - s.r_bottom, 0.0), (0.0, 0.0)),
+    )
+
+
+_EDGE_PARTS = frozenset(PART_NAMES.index(name) for name in ("deck", "front_edge", "outer_wall"))
+"""The parts whose shape depends on the front-edge radius."""
+
+
 @dataclass(frozen=True, eq=False)
 class _Profile:
-    """The analytic profile: its parts in order, their start arc lengths and sample spacings."""
+    """The analytic profile at the nominal edge radius: its parts in order, their start arc
+    lengths and sample spacings, and where a point lies at another radius."""
 
+    spec: SinkSpec
     curves: tuple[_Curve, ...]
     spacings: tuple[float, ...]
     starts: FloatArray
@@ -262,37 +328,35 @@ class _Profile:
         k = PART_NAMES.index(name)
         return float(self.starts[k]), float(self.starts[k] + self.curves[k].length)
 
-    def at(self, v: FloatArray) -> tuple[FloatArray, FloatArray]:
-        """(r, z) [m] at profile arc lengths ``v`` (n,) in [0, length]."""
+    def at(self, v: FloatArray, theta: FloatArray) -> tuple[FloatArray, FloatArray]:
+        """(r, z) [m] at profile arc lengths ``v`` in [0, length] and plan angles ``theta``
+        [rad], broadcast against each other; on the parts next to the front edge a point keeps
+        its fraction of the part at the local edge radius."""
+        v, theta = np.broadcast_arrays(np.asarray(v, dtype=float), np.asarray(theta, dtype=float))
         part = np.clip(np.searchsorted(self.starts, v, side="right") - 1, 0, len(self.curves) - 1)
-        r = np.empty_like(v)
-        z = np.empty_like(v)
-        for k, curve in enumerate(self.curves):
+        radius = self.spec.edge_radius(theta)
+        r = np.empty(v.shape)
+        z = np.empty(v.shape)
+        for k, nominal in enumerate(self.curves):
             mask = part == k
-            r[mask], z[mask] = curve.at(v[mask] - self.starts[k])
+            s = v[mask] - self.starts[k]
+            if k in _EDGE_PARTS and self.spec.R_swing != 0.0:
+                local = _curves(self.spec, radius[mask])[k]
+                r[mask], z[mask] = local.at(s / nominal.length * local.length)
+            else:
+                r[mask], z[mask] = nominal.at(s)
         return r, z
 
 
 @lru_cache(maxsize=16)
 def _profile(spec: SinkSpec) -> _Profile:
-    s = spec
-    quarter = 0.5 * np.pi
-    rim_z = s.z_top - s.r_in
-    curves: tuple[_Curve, ...] = (
-        # The ellipse stops r_in below the deck so that the rim fillet meets it where it is
-        # vertical; drain to deck is still exactly D.
-        _QuarterEllipse(s.b, s.D - s.r_in, rim_z),
-        _Arc((s.b + s.r_in, rim_z), s.r_in, np.pi, quarter),
-        _Line((s.b + s.r_in, s.z_top), (s.B - s.R_edge, s.z_top)),
-        _Arc((s.B - s.R_edge, s.z_top - s.R_edge), s.R_edge, quarter, quarter),
-        _Line((s.B, s.z_top - s.R_edge), (s.B, s.r_bottom)),
-        _Arc((s.B - s.r_bottom, s.r_bottom), s.r_bottom, 0.0, quarter),
-        _Line((s.B - s.r_bottom, 0.0), (0.0, 0.0)),
+    curves = _curves(spec, spec.R_edge)
+    spacings = tuple(
+        spec.fine_spacing if isinstance(c, _Arc) else spec.coarse_spacing for c in curves
     )
-    spacings = tuple(s.fine_spacing if isinstance(c, _Arc) else s.coarse_spacing for c in curves)
-    lengths = np.array([c.length for c in curves])
+    lengths = np.array([float(c.length) for c in curves])
     starts = np.concatenate([[0.0], np.cumsum(lengths[:-1])])
-    return _Profile(curves, spacings, starts)
+    return _Profile(spec, curves, spacings, starts)
 
 
 def _exponent(spec: SinkSpec, deck: tuple[float, float], v: FloatArray) -> FloatArray:
@@ -324,24 +388,27 @@ def sink_profile(spec: SinkSpec) -> SinkProfile:
     """The front-section profile samples of a sink, as used by :func:`make_sink`.
 
     Every part is sampled uniformly by arc length with ``spec.fine_spacing`` (fillets) or
-    ``spec.coarse_spacing`` (bowl, deck, walls, underside) or finer, including both its end
-    points.
+    ``spec.coarse_spacing`` (bowl, deck, walls, underside) or finer, at every edge radius the
+    sink has, including both its end points.
 
     Args:
         spec: the sink's shape.
 
     Returns:
-        The profile arrays and the arc-length interval of every named part.
+        The profile arrays (r and z at the nominal edge radius) and the arc-length interval of
+        every named part.
     """
     profile = _profile(spec)
+    extremes = [_curves(spec, spec.R_edge + sign * spec.R_swing) for sign in (-1.0, 1.0)]
     pieces = []
     for k, (curve, spacing) in enumerate(zip(profile.curves, profile.spacings, strict=True)):
-        count = max(1, math.ceil(curve.length / spacing - 1e-9))
+        longest = max(float(curves[k].length) for curves in extremes)
+        count = max(1, math.ceil(longest / spacing - 1e-9))
         # Each part keeps its end points exactly; the shared start is taken from the previous part.
-        s = np.linspace(0.0, curve.length, count + 1)[(k > 0) :]
+        s = np.linspace(0.0, float(curve.length), count + 1)[(k > 0) :]
         pieces.append(profile.starts[k] + s)
     v = np.concatenate(pieces)
-    r, z = profile.at(v)
+    r, z = profile.at(v, np.full_like(v, -0.5 * np.pi))
     parts = {name: profile.part_interval(name) for name in PART_NAMES}
     # Rounding in v - start can leave r ~ 1e-17 at the poles, which lie exactly on the axis.
     r[[0, -1]] = 0.0
@@ -374,7 +441,7 @@ def sink_surface_point(spec: SinkSpec, theta: ArrayLike, v: ArrayLike) -> FloatA
             f"profile arc length v={v_arr[outside][0]!r} at index {int(np.argmax(outside))} is "
             f"outside the profile [0, {profile.length:.6f}] m"
         )
-    r, z = profile.at(v_arr)
+    r, z = profile.at(v_arr, theta_arr)
     n = _exponent(spec, profile.part_interval("deck"), v_arr)
     return _sweep_points(spec, theta_arr, r, z, n)
 
@@ -420,13 +487,8 @@ def make_sink(spec: SinkSpec) -> tuple[FloatArray, IntArray]:
     profile = sink_profile(spec)
     theta = 2.0 * np.pi * np.arange(spec.n_theta) / spec.n_theta
     inner = slice(1, -1)
-    rings = _sweep_points(
-        spec,
-        theta[None, :],
-        profile.r[inner, None],
-        profile.z[inner, None],
-        profile.n[inner, None],
-    ).reshape(-1, 3)
+    r, z = _profile(spec).at(profile.v[inner, None], theta[None, :])
+    rings = _sweep_points(spec, theta[None, :], r, z, profile.n[inner, None]).reshape(-1, 3)
     poles = np.column_stack([np.zeros(2), np.zeros(2), profile.z[[0, -1]]])
     vertices = np.concatenate([poles[:1], rings, poles[1:]])
     return vertices, _sweep_faces(len(profile.v) - 2, spec.n_theta)

@@ -4,6 +4,7 @@ series, run through the same projection and feature stages as the demonstrations
 from __future__ import annotations
 
 import numpy as np
+import pandas as pd
 from numpy.typing import NDArray
 
 from prosip.dataset.features import trial_features
@@ -18,9 +19,13 @@ from prosip.tables.columns import XI_COLUMNS
 from prosip.tables.poses import table_from_poses
 from prosip.tables.xi import transform_from_xi
 
-__all__ = ["motion_errors", "true_xi"]
+__all__ = ["EXTRAPOLATED", "extrapolation_flags", "motion_errors", "true_xi"]
 
 FloatArray = NDArray[np.float64]
+
+EXTRAPOLATED = 0.5
+"""A path of which more than this fraction lies outside the training range of the default
+ProSIP motion's sub-models is reported apart: there no method can know the truth."""
 
 
 def true_xi(
@@ -28,13 +33,15 @@ def true_xi(
     curvature: Curvature,
     path_points: FloatArray,
     style: SeriesStyle,
+    half_width: float,
     projection: ProjectionConfig | None = None,
     rate_hz: float = 200.0,
     speed: float = 0.022,
 ) -> FloatArray:
     """xi (n, 6) the dataset stages find when the person cleans along the path's points (n, 3).
 
-    The person follows the path at ``speed`` [m/s], recorded at ``rate_hz`` [Hz] as the
+    The person, with a sponge of half-width ``half_width`` [m], follows the path at ``speed``
+    [m/s], recorded at ``rate_hz`` [Hz] as the
     demonstrations are, and the recording is projected with the dataset's ``projection``
     settings (defaults if None); the result is interpolated back at the path's points by arc
     length.
@@ -43,13 +50,13 @@ def true_xi(
     dense_s = np.arange(0.0, s[-1], speed / rate_hz)
     dense = np.column_stack([np.interp(dense_s, s, path_points[:, k]) for k in range(3)])
     surface = mesh.closest_points(dense)
-    T_oc, xi = sponge_on_path(mesh, curvature, surface, style)
+    T_oc, xi = sponge_on_path(mesh, curvature, surface, style, half_width)
     tool = table_from_poses(T_oc @ transform_from_xi(xi), "tool")
     tool.insert(0, "t", np.arange(len(tool)) / rate_hz)
     tool.insert(0, "part", 0)
     tool["phase"] = 0
     projected = project(tool, mesh, rate_hz, projection or ProjectionConfig())
-    features = trial_features(projected, mesh, curvature)
+    features = trial_features(projected, mesh, curvature, half_width)
     found_s = dense_s[features["sample"].to_numpy()]
     return np.column_stack([np.interp(s, found_s, features[c]) for c in XI_COLUMNS])
 
@@ -71,3 +78,24 @@ def motion_errors(xi: FloatArray, truth: FloatArray, path_points: FloatArray) ->
         "smoothness": float(np.max(moved * 1e3 / step)),
         "smoothness_rot_deg_per_mm": float(np.max(np.rad2deg(turned) / step)),
     }
+
+
+def extrapolation_flags(rows: pd.DataFrame) -> pd.DataFrame:
+    """The evaluation rows of one path with ``out_of_range`` filled in and ``extrapolated``.
+
+    Args:
+        rows: a row per method with ``method`` and ``out_of_range`` (the fraction of the path
+            outside the training range of the sub-models a ProSIP motion used; empty for the
+            baselines, which flag nothing).
+
+    Returns:
+        The rows with the baselines' ``out_of_range`` taken from the default ``prosip`` motion,
+        and ``extrapolated``: whether that motion lies mostly outside (:data:`EXTRAPOLATED`).
+    """
+    out = rows.copy()
+    default = out.loc[out["method"] == "prosip", "out_of_range"]
+    fraction = float(default.iloc[0]) if len(default) and pd.notna(default.iloc[0]) else 0.0
+    out["out_of_range"] = out["out_of_range"].astype(float).fillna(fraction)
+    position = int(out.columns.get_loc("out_of_range")) + 1  # type: ignore[arg-type]
+    out.insert(position, "extrapolated", fraction > EXTRAPOLATED)
+    return out

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 __all__ = [
+    "CURVATURE_COLUMNS",
     "FEATURE_COLUMNS",
     "N_JOINTS",
     "PATH_COLUMNS",
@@ -17,15 +18,24 @@ POSE_SUFFIXES = ("px", "py", "pz", "qw", "qx", "qy", "qz")
 XI_COLUMNS = ("d_x", "d_y", "d_z", "q_x", "q_y", "q_z")
 FEATURE_COLUMNS = ("kappa1", "kappa2", "phi")
 
+CURVATURE_COLUMNS: dict[str, tuple[str, str]] = {
+    "object": ("kappa1", "kappa2"),
+    "tool": ("kappa1_tool", "kappa2_tool"),
+}
+"""The principal curvatures (maximum, minimum) at a contact point, in two scales: ``object``,
+normalised by the object's own minimum and maximum to 0..1 (the paper's), and ``tool``, times
+the sponge's half-width (dimensionless, the same for the same physical edge on any object)."""
+
 
 def pose_columns(prefix: str = "") -> list[str]:
     """The seven columns of a pose: ``<prefix>_px ... <prefix>_qz`` (no prefix: ``px ... qz``)."""
     return [f"{prefix}_{s}" if prefix else s for s in POSE_SUFFIXES]
 
 
-PATH_COLUMNS = [*FEATURE_COLUMNS, *pose_columns("eta")]
-"""What a path table must have for a model to be conditioned on it: the features and the
-contact frame C in the object frame (``eta_*``)."""
+PATH_COLUMNS = ["phi", *pose_columns("eta")]
+"""What every path table has for a model to be conditioned on it: the context angle and the
+contact frame C in the object frame (``eta_*``); the curvature columns a model reads depend on
+its feature map."""
 
 N_JOINTS = 9
 """q_0, q_1: the x and y axes [m]; q_2 .. q_8: the iiwa joints 1..7 [rad]."""

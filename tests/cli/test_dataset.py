@@ -8,6 +8,7 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 import pytest
+import yaml
 
 from prosip.cli import main
 from prosip.io.tables import read_table, write_table
@@ -146,8 +147,18 @@ def test_stages_refuse_a_broken_mesh_naming_it(
         table,
         {"rate_hz": 100.0},
     )
+    (tmp_path / "dataset.yaml").write_text(
+        yaml.safe_dump(
+            {
+                "name": "lab",
+                "tool": {"sponge_size": [0.09, 0.06, 0.03]},
+                "objects": {"broken": "broken.ply"},
+            }
+        )
+    )
     out = tmp_path / "segmented.parquet"
-    code, err = _run(["segment", str(table), "--mesh", str(mesh), "--out", str(out)], capsys)
+    where = ["--dataset", str(tmp_path), "--object", "broken"]
+    code, err = _run(["segment", str(table), *where, "--out", str(out)], capsys)
     assert code == 1 and str(mesh) in err and needle in err
     assert not out.exists()
 

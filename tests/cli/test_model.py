@@ -13,7 +13,7 @@ from prosip.io.tables import read_table, write_table
 from prosip.tables.columns import pose_columns
 from tests.model.synthetic_demos import path_table, synthetic_frame
 
-FAST = '{"model": {"mle_max_iter": 30, "map_max_iter": 5}}'
+FAST = '{"model": {"curvature": "object", "mle_max_iter": 30, "map_max_iter": 5}}'
 
 
 @pytest.fixture(scope="module")
@@ -53,6 +53,7 @@ def _path(folder: Path) -> Path:
     identity = np.tile([0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0], (len(table), 1))
     identity[:, 0] = np.linspace(0.0, 0.3, len(table))
     table[pose_columns("eta")] = identity
+    table["series"] = "S1"
     path = folder / "path.parquet"
     write_table(table, path)
     return path
@@ -98,7 +99,8 @@ def test_train_refuses_a_table_missing_columns_and_writes_no_model(
     table = tmp_path / "bad.parquet"
     write_table(synthetic_frame(seed=1).drop(columns=["kappa2"]), table)
     out = tmp_path / "model.npz"
-    assert main(["train", "--features", str(table), "--series", "all", "--out", str(out)]) == 1
+    train = ["train", "--features", str(table), "--series", "all", "--settings", FAST]
+    assert main([*train, "--out", str(out)]) == 1
     assert "kappa2" in capsys.readouterr().err
     assert not out.exists() and not out.with_suffix(".json").exists()
 
@@ -163,3 +165,67 @@ def test_evaluate_model_writes_a_row_per_method_and_series(tmp_path: Path) -> No
     assert set(scores["method"]) == {"prosip", "promp_time", "kernel_regression"}
     assert set(scores["series"]) == {"S1", "S2"}
     assert scores["rmse_xi"].notna().all()
+
+
+def _condition(models: list[Path], path: Path, out: Path, *extra: str) -> int:
+    return main(
+        ["condition", "--models", *map(str, models), "--path", str(path), "--out", str(out), *extra]
+    )
+
+
+def test_condition_weighs_the_declared_series_against_the_combined_model(
+    models: list[Path], tmp_path: Path
+) -> None:
+    out = tmp_path / "motion.parquet"
+    assert _condition(models, _path(tmp_path), out) == 0  # conditioning.aggregation: intent
+    motion, meta = read_table(out, ["w_0", "w_1", "w_2", "in_range_0", "extrapolated"])
+    assert meta["aggregation"] == "intent" and meta["used"] == ["all", "S1"]
+    assert (motion["w_2"] == 0.0).all()
+    np.testing.assert_allclose(motion["w_0"] + motion["w_1"], 1.0)
+    assert _condition(models, _path(tmp_path), out, "--aggregation", "paper") == 0
+    assert read_table(out)[1]["used"] == ["all", "S1", "S2"]
+
+
+def test_condition_refuses_a_path_meant_for_a_series_the_models_lack(
+    models: list[Path], tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    path = _path(tmp_path)
+    table, _ = read_table(path)
+    write_table(table.assign(series="no_such_style"), path)
+    out = tmp_path / "motion.parquet"
+    assert _condition(models, path, out) == 1
+    err = capsys.readouterr().err
+    assert "'no_such_style', which the models do not have (they have S1, S2)" in err
+    assert str(path) in err and not out.exists()
+
+
+def test_condition_warns_when_most_of_the_path_lies_outside_every_range(
+    models: list[Path], tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    path = _path(tmp_path)
+    table, _ = read_table(path)
+    write_table(table.assign(kappa1=5.0, kappa2=5.0), path)
+    out = tmp_path / "motion.parquet"
+    assert _condition(models, path, out) == 0
+    assert "warning: 100% of the path lies outside the training range" in capsys.readouterr().err
+    motion, meta = read_table(out, ["extrapolated"])
+    assert motion["extrapolated"].all() and meta["extrapolated_fraction"] == 1.0
+
+
+def test_predict_constant_gives_the_series_mean_everywhere(tmp_path: Path, features: Path) -> None:
+    out = tmp_path / "constant.parquet"
+    code = main(
+        [
+            "predict-constant",
+            "--features",
+            str(features),
+            "--path",
+            str(_path(tmp_path)),
+            "--out",
+            str(out),
+        ]
+    )
+    assert code == 0
+    motion, _ = read_table(out, ["d_x", "q_z", "tool_px"])
+    frame, _ = read_table(features)
+    np.testing.assert_allclose(motion["d_z"], frame.loc[frame["series"] == "S1", "d_z"].mean())

@@ -69,7 +69,7 @@ def test_the_sidecar_records_versions_training_data_and_objective(
     model: ProSIPModel, saved: Path
 ) -> None:
     record = json.loads(sidecar_path(saved).read_text())
-    assert (record["format_version"], record["prosip_version"]) == (1, prosip.__version__)
+    assert (record["format_version"], record["prosip_version"]) == (2, prosip.__version__)
     assert record["training"]["series"] == "S1"
     assert (record["training"]["n_trials"], record["training"]["n_points"]) == (3, 360)
     assert record["training"]["feature_names"] == ["mean curvature"]

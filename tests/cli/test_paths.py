@@ -101,9 +101,9 @@ def test_a_configured_tangent_window_reaches_the_path_features(
         assert code == 0, capsys.readouterr().err
         tables[window] = read_table(out)[0]
         # exactly the features that the projection stage's window gives
-        mesh = load_mesh(dataset / "objects/tube.ply")
+        mesh = load_mesh(dataset / "objects/tube.ply").mesh
         points = geodesic_through(mesh, picks)
-        expected = path_table(mesh, principal_curvatures(mesh), points, 0.001, window)
+        expected = path_table(mesh, principal_curvatures(mesh), points, 0.001, window, 0.03)
         np.testing.assert_array_equal(tables[window]["phi"], expected["phi"])
         np.testing.assert_array_equal(tables[window]["eta_qw"], expected["eta_qw"])
     default, wide = tables.values()
@@ -161,3 +161,32 @@ def test_a_path_file_with_a_single_vertex_is_refused(
     file.write_text("series: ltr\nvertices: [5]\n")
     code, err = _annotate(dataset, file, tmp_path / "one.parquet", capsys)
     assert code == 1 and str(file) in err
+
+
+def test_a_path_by_points_is_snapped_to_the_nearest_vertices(
+    dataset: Path, tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    # points a little above the tube's top line (its radius is 0.02 m): snapped onto it
+    points = [[-0.05, 0.0, 0.0205], [0.0, 0.0, 0.0203], [0.05, 0.0, 0.0201]]
+    file = _path_file(dataset, "tube", "top", points=points)
+    out = tmp_path / "top.parquet"
+    code, err = _annotate(dataset, file, out, capsys)
+    assert code == 0, err
+    table, meta = read_table(out, ["eta_px", "eta_pz"])
+    assert "3 picked points snapped to the nearest vertices" in err
+    assert max(meta["snap_distances"]) < 0.003
+    np.testing.assert_allclose(table["eta_pz"], 0.02, atol=2e-4)
+    assert table["eta_px"].iloc[0] < -0.04 and table["eta_px"].iloc[-1] > 0.04
+
+
+def test_a_point_far_from_the_object_is_refused_naming_it(
+    dataset: Path, tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    points = [[-0.05, 0.0, 0.02], [0.0, 0.0, 0.2]]  # the second is 18 cm above the tube
+    file = _path_file(dataset, "tube", "off", points=points)
+    out = tmp_path / "off.parquet"
+    code, err = _annotate(dataset, file, out, capsys)
+    assert code == 1 and not out.exists()
+    assert (
+        str(file) in err and "point 1 [0.0, 0.0, 0.2] is 180.00 mm from the nearest vertex" in err
+    )

@@ -15,6 +15,7 @@ from prosip.cli import main
 from prosip.io.mesh import write_mesh
 from prosip.io.tables import read_table, write_table
 from prosip.project.description import dict_from_pose
+from prosip.project.pathfile import format_path_spec
 from prosip.robot.planning import PATH
 from prosip.tables.columns import TRAJECTORY_COLUMNS
 from prosip.tables.poses import table_from_poses
@@ -62,10 +63,6 @@ def _motion(tmp_path: Path, obj: str = "plate", reach: float = 0.0) -> Path:
 
 
 SPEED = '{"robot": {"tcp_speed": 0.02}}'
-
-
-def _mesh(dataset: Path) -> Path:
-    return dataset / "objects/plate.ply"
 
 
 def _plan(dataset: Path, motion: Path, out: Path, *extra: str) -> int:
@@ -122,14 +119,7 @@ def test_simulate_presses_the_sponge_on_the_plate_and_cleans_the_band(
     trajectory = dataset / "stroke.parquet"
     assert _plan(dataset, _motion(dataset), trajectory, "--settings", SPEED) == 0
     out = dataset / "validation/stroke.json"
-    args = [
-        "--dataset",
-        str(dataset),
-        "--object",
-        "plate",
-        "--mesh",
-        str(dataset / "objects/plate.ply"),
-    ]
+    args = ["--dataset", str(dataset), "--object", "plate"]
     args += ["--trajectory", str(trajectory)]
     assert main(["simulate", *args, "--out", str(out)]) == 0
     metrics = json.loads(out.read_text())
@@ -156,16 +146,31 @@ def test_simulate_of_a_trajectory_without_joint_columns_writes_nothing(
     bad = dataset / "bad.parquet"
     write_table(pd.DataFrame({"t": [0.0, 0.002]}), bad)
     out = dataset / "v.json"
-    args = [
-        "--dataset",
-        str(dataset),
-        "--object",
-        "plate",
-        "--mesh",
-        str(dataset / "objects/plate.ply"),
-    ]
+    args = ["--dataset", str(dataset), "--object", "plate"]
     args += ["--trajectory", str(bad)]
     assert main(["simulate", *args, "--out", str(out)]) == 1
     err = capsys.readouterr().err
     assert "bad.parquet" in err and "segment" in err
     assert not out.exists()
+
+
+def test_place_proposes_a_pose_that_reaches_the_path_and_check_names_misses(
+    dataset: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    path_file = dataset / "paths/plate/stroke.yaml"
+    path_file.parent.mkdir(parents=True, exist_ok=True)
+    path_file.write_text(
+        format_path_spec("front", points=[[-0.03, 0.0, 0.104], [0.03, 0.0, 0.104]])
+    )
+    assert main(["place", "--dataset", str(dataset), "--object", "plate"]) == 0
+    captured = capsys.readouterr()
+    proposed = yaml.safe_load(captured.out)["robot"]["objects"]["plate"]
+    assert "reaches every point of its 1 path(s)" in captured.err
+    np.testing.assert_allclose(np.linalg.norm(proposed["quaternion_wxyz"]), 1.0, rtol=1e-9)
+    description = yaml.safe_load((dataset / "dataset.yaml").read_text())
+    description["robot"]["objects"]["plate"]["position"] = [3.0, 0.0, 0.0]
+    (dataset / "dataset.yaml").write_text(yaml.safe_dump(description))
+    assert main(["place", "--dataset", str(dataset), "--object", "plate", "--check"]) == 1
+    err = capsys.readouterr().err
+    assert "path stroke: out of reach at checked points [0, 1, 2" in err
+    assert "prosip place without --check" in err.replace("`", "")

@@ -15,6 +15,9 @@ from prosip.geometry.mesh import Mesh
 from prosip.synth.world import TRAINING_OBJECT, World
 from tests.dataset.shapes import plane_grid
 
+HALF_WIDTH = 0.03
+"""The sponge's half-width [m] the tool-scaled curvatures are measured with."""
+
 WINDOW = ProjectionConfig().tangent_window
 
 
@@ -25,7 +28,7 @@ def test_features_on_a_path_retracing_a_demonstration_match_the_dataset(
     curvature = principal_curvatures(mesh)
     trial = small_reference[small_reference["series"] == small_reference["series"].iloc[0]]
     contact = trial[["eta_px", "eta_py", "eta_pz"]].to_numpy()
-    table = path_table(mesh, curvature, contact, 0.001, WINDOW)
+    table = path_table(mesh, curvature, contact, 0.001, WINDOW, HALF_WIDTH)
     _, nearest = cKDTree(contact).query(table[["eta_px", "eta_py", "eta_pz"]].to_numpy())
     inner = slice(10, -10)  # the tangent window is clipped at the ends
     for column, tolerance in (("kappa1", 0.01), ("kappa2", 0.01), ("phi", np.deg2rad(3.0))):
@@ -41,7 +44,7 @@ def test_path_table_points_are_evenly_spaced_on_the_surface_with_s_from_0_to_1()
     # A plane has no curvature range to normalise by: give it one, so features are defined.
     ramp = np.linspace(0.0, 1.0, len(curvature.k_max))
     curvature = Curvature(ramp, curvature.k_min, curvature.d_max, curvature.d_min)
-    table = path_table(mesh, curvature, line, 0.002, WINDOW)
+    table = path_table(mesh, curvature, line, 0.002, WINDOW, HALF_WIDTH)
     steps = np.diff(table["eta_px"].to_numpy())
     np.testing.assert_allclose(steps, 0.002, atol=1e-12)
     assert table["s"].iloc[0] == 0.0 and table["s"].iloc[-1] == 1.0
@@ -56,4 +59,4 @@ def test_a_path_shorter_than_the_tangent_window_is_refused() -> None:
     mesh = plane_grid()
     short = np.array([[0.0, 0.0, 0.0], [0.002, 0.0, 0.0]])
     with pytest.raises(ConfigError, match="shorter than the tangent window"):
-        path_table(mesh, principal_curvatures(mesh), short, 0.001, WINDOW)
+        path_table(mesh, principal_curvatures(mesh), short, 0.001, WINDOW, HALF_WIDTH)

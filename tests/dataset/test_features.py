@@ -11,7 +11,7 @@ from prosip.dataset.features import context_angle, trial_features
 from prosip.dataset.projection import ProjectionConfig, project
 from prosip.geometry.curvature import Curvature, normalise_curvature, principal_curvatures
 from prosip.geometry.mesh import Mesh
-from prosip.tables.columns import FEATURE_COLUMNS, XI_COLUMNS, pose_columns
+from prosip.tables.columns import CURVATURE_COLUMNS, FEATURE_COLUMNS, XI_COLUMNS, pose_columns
 from prosip.tables.xi import xi_from_transforms
 from tests.dataset.shapes import (
     HEADING,
@@ -25,6 +25,8 @@ from tests.dataset.shapes import (
 )
 
 FloatArray = NDArray[np.float64]
+HALF_WIDTH = 0.03
+"""The sponge's half-width [m] the tool-scaled curvatures are measured with."""
 RATE = 200.0
 RADIUS = 0.02
 DEPTH, YAW = 0.003, np.deg2rad(20.0)
@@ -44,7 +46,7 @@ def tube() -> tuple[Mesh, Curvature]:
 
 def features(poses: FloatArray, mesh: Mesh, curvature: Curvature) -> pd.DataFrame:
     projected = project(in_contact(poses, RATE), mesh, RATE, ProjectionConfig())
-    return trial_features(projected, mesh, curvature)
+    return trial_features(projected, mesh, curvature, HALF_WIDTH)
 
 
 def xi(table: pd.DataFrame) -> FloatArray:
@@ -129,7 +131,17 @@ def test_trial_features_columns(plane: Mesh) -> None:
         "s",
         *XI_COLUMNS,
         *FEATURE_COLUMNS,
+        *CURVATURE_COLUMNS["tool"],
         *pose_columns("eta"),
     ]
     assert list(out.columns) == expected
     assert len(out) == len(poses)
+
+
+def test_the_tool_scale_is_the_curvature_times_the_sponge_half_width(
+    tube: tuple[Mesh, Curvature],
+) -> None:
+    poses = on_cylinder(RADIUS, np.deg2rad(20.0), np.linspace(-0.05, 0.05, 200), 0.002, 0.0, 0.3)
+    out = features(poses, *tube)
+    np.testing.assert_allclose(out["kappa1_tool"], HALF_WIDTH / RADIUS, rtol=0.02)
+    np.testing.assert_allclose(out["kappa2_tool"], 0.0, atol=0.01)

@@ -37,6 +37,8 @@ from tests.dataset.shapes import (
 )
 
 FloatArray = NDArray[np.float64]
+HALF_WIDTH = 0.03
+"""The sponge's half-width [m] the tool-scaled curvatures are measured with."""
 RATE = 200.0
 RAW_RATE = 400.0
 SPEC = EdgeSpec()
@@ -67,7 +69,7 @@ class Run:
 def run(tool: pd.DataFrame, world: World) -> Run:
     segmented = segment(tool, world.mesh, RATE, SegmentationConfig())
     projected = project(segmented, world.mesh, RATE, ProjectionConfig())
-    return Run(segmented, trial_features(projected, world.mesh, world.curvature))
+    return Run(segmented, trial_features(projected, world.mesh, world.curvature, HALF_WIDTH))
 
 
 def assert_same_features(a: Run, b: Run, M: FloatArray) -> None:

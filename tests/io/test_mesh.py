@@ -118,7 +118,26 @@ def test_face_index_out_of_range_is_named(tmp_path: Path) -> None:
 def test_obj_face_index_out_of_range(tmp_path: Path) -> None:
     path = tmp_path / "bad.obj"
     path.write_text("v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 9\n")
-    with pytest.raises(MeshError, match=r"cannot read as a \.obj mesh"):
+    with pytest.raises(MeshError, match=r"face 0 refers to vertices \[0, 1, 8\], .* 0\.\.2"):
+        read_mesh(path)
+
+
+def test_an_obj_is_read_in_the_order_of_its_lines_with_polygons_fanned(tmp_path: Path) -> None:
+    path = tmp_path / "quad.obj"
+    path.write_text(
+        "# a quad and a triangle, with texture and normal indices\n"
+        "v 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nv 2 0 0\nvt 0 0\nvn 0 0 1\n"
+        "o part\nf 1/1/1 2/1/1 3/1/1 4/1/1\nf -4//1 -1//1 -3//1\n"
+    )
+    vertices, faces = read_mesh(path)
+    np.testing.assert_array_equal(vertices[4], [2.0, 0.0, 0.0])
+    np.testing.assert_array_equal(faces, [[0, 1, 2], [0, 2, 3], [1, 4, 2]])
+
+
+def test_a_malformed_obj_line_is_named(tmp_path: Path) -> None:
+    path = tmp_path / "bad.obj"
+    path.write_text("v 0 0 0\nv 1 zero 0\nv 0 1 0\nf 1 2 3\n")
+    with pytest.raises(MeshError, match=r"bad.obj, row 2: malformed 'v' line"):
         read_mesh(path)
 
 

@@ -17,7 +17,7 @@ from prosip.model.em import Params
 FloatArray = NDArray[np.float64]
 Warp = Callable[[FloatArray], FloatArray]
 
-FAST = ModelConfig(n_basis=5, mle_max_iter=40, map_max_iter=10, tol=1e-5)
+FAST = ModelConfig(curvature="object", n_basis=5, mle_max_iter=40, map_max_iter=10, tol=1e-5)
 """Settings that train the small test tables in a fraction of a second."""
 
 
@@ -77,7 +77,12 @@ def synthetic_frame(
             table.insert(2, "sample", np.arange(n_points))
             table["s"] = s[rows]
             table["t"] = 4.0 * u
+            table["part"], table["phase"] = 0, 0
+            # the contact runs 0.3 m along x in the trial's 4 s
+            table["eta_px"], table["eta_py"], table["eta_pz"] = 0.3 * s[rows], 0.0, 0.0
             table["kappa1"], table["kappa2"] = kappa[rows, 0], kappa[rows, 1]
+            # the same edge in the tool scale: a sponge 3 x the normalisation's unit radius
+            table["kappa1_tool"], table["kappa2_tool"] = 3 * kappa[rows, 0], 3 * kappa[rows, 1]
             tables.append(table)
     return pd.concat(tables, ignore_index=True)
 
@@ -87,7 +92,16 @@ def path_table(n_points: int = 50) -> pd.DataFrame:
     s = np.linspace(0.0, 1.0, n_points)
     kappa = edge_curvatures(s)
     phi = policy(kappa.mean(axis=1), 0)[:, -1]
-    return pd.DataFrame({"kappa1": kappa[:, 0], "kappa2": kappa[:, 1], "phi": phi, "s": s})
+    return pd.DataFrame(
+        {
+            "kappa1": kappa[:, 0],
+            "kappa2": kappa[:, 1],
+            "kappa1_tool": 3 * kappa[:, 0],
+            "kappa2_tool": 3 * kappa[:, 1],
+            "phi": phi,
+            "s": s,
+        }
+    )
 
 
 def random_params(rng: np.random.Generator, basis: RBFBasis, scale: float = 0.01) -> Params:

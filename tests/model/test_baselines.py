@@ -8,12 +8,14 @@ import numpy as np
 import pandas as pd
 import pytest
 
-from prosip.errors import ModelError
+from prosip.errors import ConfigError, ModelError
 from prosip.model.aggregation import generate
 from prosip.model.baselines import (
     KernelConfig,
+    fit_constant,
     fit_kernel_regression,
     fit_promp,
+    predict_constant,
     predict_kernel_regression,
 )
 from prosip.model.config import ModelConfig
@@ -57,7 +59,7 @@ def test_the_promp_uses_the_phase_of_each_demonstration() -> None:
 def test_kernel_regression_follows_the_policy_up_to_the_mean_trial_offset() -> None:
     frame = synthetic_frame(seed=4, trials_per_series=(5,), n_points=200)
     path = path_table(40)
-    prediction = predict_kernel_regression(fit_kernel_regression(frame), path)
+    prediction = predict_kernel_regression(fit_kernel_regression(frame, FAST.feature_map), path)
     xi = frame[list(XI_COLUMNS)].to_numpy()
     offset = np.mean(xi - policy(frame[["kappa1", "kappa2"]].mean(axis=1).to_numpy(), 0)[:, :6], 0)
     truth = policy(edge_curvatures(path["s"].to_numpy()).mean(axis=1), 0)[:, :6] + offset
@@ -70,8 +72,8 @@ def test_kernel_regression_follows_the_policy_up_to_the_mean_trial_offset() -> N
 def test_kernel_regression_in_small_blocks_equals_one_block() -> None:
     frame = synthetic_frame(seed=4, trials_per_series=(3,), n_points=100)
     path = path_table(30)
-    whole = predict_kernel_regression(fit_kernel_regression(frame), path)
-    blocks = fit_kernel_regression(frame, config=KernelConfig(max_kernel_elements=700))
+    whole = predict_kernel_regression(fit_kernel_regression(frame, FAST.feature_map), path)
+    blocks = fit_kernel_regression(frame, FAST.feature_map, KernelConfig(max_kernel_elements=700))
     pieces = predict_kernel_regression(blocks, path)
     np.testing.assert_allclose(pieces.xi, whole.xi, rtol=1e-12)
     np.testing.assert_allclose(pieces.cov, whole.cov, rtol=1e-9, atol=1e-18)
@@ -80,11 +82,23 @@ def test_kernel_regression_in_small_blocks_equals_one_block() -> None:
 def test_kernel_regression_far_from_the_data_takes_the_nearest_points() -> None:
     frame = synthetic_frame(seed=4, trials_per_series=(3,), n_points=100)
     far = pd.DataFrame({"kappa1": [40.0], "kappa2": [40.0], "phi": [0.7]})
-    prediction = predict_kernel_regression(fit_kernel_regression(frame), far)
+    prediction = predict_kernel_regression(fit_kernel_regression(frame, FAST.feature_map), far)
     assert np.all(np.isfinite(prediction.xi)) and np.all(np.isfinite(prediction.cov))
 
 
 def test_kernel_regression_rejects_a_constant_input() -> None:
     frame = synthetic_frame(seed=4, trials_per_series=(3,), n_points=50).assign(phi=0.3)
     with pytest.raises(ModelError, match="input 'phi' is constant"):
-        fit_kernel_regression(frame)
+        fit_kernel_regression(frame, FAST.feature_map)
+
+
+def test_the_constant_baseline_is_its_series_mean_xi_everywhere() -> None:
+    frame = synthetic_frame(seed=4)
+    constant = fit_constant(frame, "S2")
+    rows = frame[frame["series"] == "S2"]
+    np.testing.assert_allclose(constant.xi, rows[list(XI_COLUMNS)].mean(), rtol=1e-12)
+    prediction = predict_constant(constant, 7)
+    np.testing.assert_array_equal(prediction.xi, np.tile(constant.xi, (7, 1)))
+    assert prediction.cov.shape == (7, 6, 6)
+    with pytest.raises(ConfigError, match=r"series 'S9' is not in the table \(has S1, S2\)"):
+        fit_constant(frame, "S9")

@@ -37,3 +37,9 @@ def test_a_malformed_record_is_a_model_error(damage: object, message: str) -> No
     damage(meta, arrays)  # type: ignore[operator]
     with pytest.raises(ModelError, match=message):
         submodel_from_record(meta, arrays)
+
+
+def test_a_version_1_record_read_the_object_normalised_curvatures() -> None:
+    arrays, meta = record_from_submodel(train(synthetic_frame(seed=8), FAST).submodels[0])
+    del meta["config"]["curvature"]
+    assert submodel_from_record({**meta, "format_version": 1}, arrays).config.curvature == "object"

@@ -79,3 +79,35 @@ def test_description_refuses_an_unknown_robot_key(tmp_path: Path) -> None:
     path = _write(tmp_path, _description({"gripper": {}}))
     with pytest.raises(ConfigError, match="gripper"):
         read_description(path)
+
+
+def test_a_dataset_of_objects_and_paths_only_needs_no_demonstration_fields(tmp_path: Path) -> None:
+    raw = {
+        "name": "mylab",
+        "tool": {"sponge_size": [0.09, 0.06, 0.03]},
+        "objects": {"basin": {"file": "objects/basin.obj", "units": "mm"}, "tub": "tub.ply"},
+    }
+    description = read_description(_write(tmp_path, raw))
+    assert description.series == {} and description.T_body_tool is None
+    assert description.object_scales == {"basin": 0.001, "tub": 1.0}
+    assert description.mesh_path("basin") == tmp_path / "objects/basin.obj"
+    with pytest.raises(ConfigError, match=r"series 'ltr' is not in the dataset \(none\)"):
+        description.calibration("ltr")
+
+
+def test_series_need_the_fields_that_describe_demonstrations(tmp_path: Path) -> None:
+    raw = _description()
+    del raw["rigid_body"]
+    with pytest.raises(ConfigError, match="rigid_body"):
+        read_description(_write(tmp_path, raw))
+    raw = _description()
+    del raw["tool"]["T_body_tool"]
+    with pytest.raises(ConfigError, match="T_body_tool"):
+        read_description(_write(tmp_path, raw))
+
+
+def test_an_object_unit_that_is_not_a_length_unit_is_refused(tmp_path: Path) -> None:
+    raw = _description()
+    raw["objects"]["sink"] = {"file": "objects/sink.ply", "units": "inch"}
+    with pytest.raises(ConfigError, match="at objects/sink"):
+        read_description(_write(tmp_path, raw))

@@ -73,8 +73,8 @@ def test_an_export_folder_that_is_not_a_series_is_named(folder: Path) -> None:
         discover_layout(folder)
 
 
-def test_a_folder_without_exports_is_refused(folder: Path) -> None:
+def test_a_folder_without_exports_is_a_dataset_of_objects_and_paths(folder: Path) -> None:
     for export in DataFolder(folder).tracking_exports():
         export.unlink()
-    with pytest.raises(ConfigError, match="no tracking exports found"):
-        discover_layout(folder)
+    layout = discover_layout(folder)
+    assert layout.trials == [] and layout.paths == [("copy", "edge"), ("sink", "edge")]

@@ -37,6 +37,7 @@ def test_a_vertices_file_gives_the_picks_with_object_and_name_from_its_location(
         file=file,
         series="front_edge_ltr",
         description="front edge of sink_a, left to right",
+        points=None,
         vertices=(1203, 5512, 9034),
         transfer=None,
     )

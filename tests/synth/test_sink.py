@@ -59,7 +59,7 @@ def ring_vertices(spec: SinkSpec, part: str, theta: float, half_width: float) ->
 def test_sink_is_closed_outward_genus_zero_and_fine(sink: tuple[SinkSpec, Mesh]) -> None:
     _, (vertices, faces) = sink
     assert vertices.dtype == np.float64 and faces.dtype == np.int64
-    assert 150_000 <= len(faces) <= 250_000
+    assert 150_000 <= len(faces) <= 260_000
     assert_closed_single_outward(vertices, faces)
 
 
@@ -140,8 +140,10 @@ def test_front_edge_curvature_is_one_over_its_radius(
     spec, _ = sink
     pv1, pv2 = curvature
     ids = ring_vertices(spec, "front_edge", theta, 0.2)
-    np.testing.assert_allclose(pv1[ids], 1.0 / spec.R_edge, rtol=0.1)
-    assert np.abs(pv2[ids]).max() < 0.1 / spec.R_edge
+    angles = 2.0 * np.pi * ((ids - 1) % spec.n_theta) / spec.n_theta
+    radius = spec.edge_radius(angles)
+    np.testing.assert_allclose(pv1[ids], 1.0 / radius, rtol=0.1)
+    assert np.abs(pv2[ids] * radius).max() < 0.1
 
 
 def test_inner_rim_is_convex_and_bowl_concave(
@@ -191,3 +193,17 @@ def test_surface_point_refuses_arc_length_off_the_profile() -> None:
 def test_spec_without_a_deck_is_refused() -> None:
     with pytest.raises(ConfigError, match="deck must have a positive width"):
         SinkSpec(a=0.2, b=0.15, B=0.17, D=0.1, z_top=0.15, r_in=0.012, R_edge=0.02)
+
+
+def test_the_training_sinks_front_edge_changes_radius_along_the_front() -> None:
+    start, end = sink_profile(SINK_A).parts["front_edge"]
+    for degrees, radius in ((-40.0, 0.013), (0.0, 0.020), (40.0, 0.027), (90.0, 0.027)):
+        theta = np.deg2rad(270.0 + degrees)
+        assert float(SINK_A.edge_radius(theta)) == pytest.approx(radius, abs=1e-12)
+        deck_side, wall_side = sink_surface_point(SINK_A, theta, [start, end])
+        # the fillet drops by its radius from the deck to the top of the wall
+        assert deck_side[2] - wall_side[2] == pytest.approx(radius, abs=1e-12)
+    back = np.deg2rad([100.0, 80.0])  # mirror images about the x axis of -100 and -80 deg
+    np.testing.assert_allclose(
+        SINK_A.edge_radius(back), SINK_A.edge_radius(np.deg2rad([-100.0, -80.0])), atol=1e-15
+    )

@@ -1,34 +1,66 @@
-# What the workflow runs on (the dataset folder's layout, from prosip.project) and the helpers
-# every rule uses. File names come from prosip.project.folders, as in the CLI.
+# What the workflow runs on and where its models come from (layouts from prosip.project), and
+# the helpers every rule uses. File names come from prosip.project.folders, as in the CLI.
 import json
+import re
+from pathlib import Path
 
 from prosip.io.record import sidecar_path
+from prosip.project.folders import RESULTS_ROOT, DataFolder, ResultsFolder
 from prosip.project.layout import discover_layout
+from prosip.project.sources import model_source
 from prosip.synth.world import demo_layout
 
-DATASET = config["dataset"].rstrip("/")
-# The demo world is generated (rule synth) when it is the dataset the workflow runs on.
-GENERATED = DATASET == config["demo"].rstrip("/")
-LAYOUT = (
-    demo_layout(DATASET, tuple(config["synth"]["trials"]))
-    if GENERATED
-    else discover_layout(DATASET)
-)
+DEMO = config["demo"].rstrip("/")
+
+
+def dataset_layout(folder):
+    """The layout of a dataset folder (the demo world's is known before it is generated), or
+    None for a folder that is no dataset."""
+    folder = folder.rstrip("/")
+    if folder == DEMO:
+        return demo_layout(folder, tuple(config["synth"]["trials"]))
+    return discover_layout(folder) if DataFolder(Path(folder)).description.is_file() else None
+
+
+LAYOUT = dataset_layout(config["dataset"]) or discover_layout(config["dataset"])
+GENERATED = str(LAYOUT.data.root) == DEMO
 DATA = LAYOUT.data
 RESULTS = LAYOUT.results
 OBJECTS = LAYOUT.objects
 TRIALS = LAYOUT.trials
 PATHS = LAYOUT.paths
-MODELS = ["all", *sorted(LAYOUT.series_objects)]
+
+# The models: trained on this dataset's demonstrations (models: null), on another dataset's
+# (models: its folder; its dataset and training rules run first), or read from a folder of
+# sub-model files (models: that folder).
+SOURCE = model_source(config["models"], LAYOUT, dataset_layout)
+LAYOUTS = {layout.data.name: layout for layout in (LAYOUT, SOURCE.layout) if layout is not None}
+ANY = ResultsFolder(RESULTS_ROOT / "{ds}")
+"""The results of either dataset of the run: the rules that build a dataset and its models."""
+MODELS = SOURCE.names
+DEMO_LAYOUT = next((l for l in LAYOUTS.values() if str(l.data.root) == DEMO), None)
+# The generalization table compares ProSIP with both curvature scales and both aggregations;
+# the configured pair is the motion that is planned and simulated.
+CURVATURE = config["model"]["curvature"]
+AGGREGATION = config["conditioning"]["aggregation"]
+VARIANTS = [
+    (c, a)
+    for c in ("object", "tool")
+    for a in ("paper", "intent")
+    if (c, a) != (CURVATURE, AGGREGATION)
+]
 
 
 wildcard_constraints:
+    ds="|".join(re.escape(name) for name in LAYOUTS),
     stream="demos|reference",
     series="[^/]+",
     trial="[^/]+",
     object="[^/]+",
     path="[^/]+",
     model="[^/]+",
+    curvature="object|tool",
+    aggregation="paper|intent",
 
 
 def logfile(rule_name, pattern):
@@ -44,13 +76,33 @@ def settings(*sections):
     return json.dumps({s: config[s] for s in sections}, separators=(",", ":"))
 
 
+def layout(wildcards):
+    """The layout of the dataset of a ``{ds}`` rule's job."""
+    return LAYOUTS[wildcards.ds]
+
+
 def series_object(wildcards):
-    return LAYOUT.series_objects[wildcards.series]
+    return layout(wildcards).series_objects[wildcards.series]
 
 
 def series_mesh(wildcards):
-    return LAYOUT.object_files[series_object(wildcards)]
+    return layout(wildcards).object_files[series_object(wildcards)]
 
 
 def object_mesh(wildcards):
+    return layout(wildcards).object_files[wildcards.object]
+
+
+def target_mesh(wildcards):
+    """The mesh of an object of the run's dataset (the paths, plans and simulations are on it)."""
     return LAYOUT.object_files[wildcards.object]
+
+
+def models_of(curvature):
+    """The folder kind of the sub-models with a curvature scale (the configured one: models)."""
+    return "models" if curvature == CURVATURE else f"models_{curvature}"
+
+
+def variant(curvature, aggregation):
+    """The method name of a ProSIP variant's motion."""
+    return f"prosip-{curvature}-{aggregation}"

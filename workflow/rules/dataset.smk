@@ -3,35 +3,43 @@
 # poses ("reference" stream) to check the dataset against the truth.
 
 
+# These rules build the dataset of either dataset of the run (the one the models come from,
+# too): {ds} is its results folder's name.
+
+
 def trial(stage):
-    return RESULTS.trial("{stream}", "{series}", "{trial}", stage)
+    return ANY.trial("{stream}", "{series}", "{trial}", stage)
 
 
 def trial_log(rule_name):
-    return logfile(rule_name, "{stream}/{series}/{trial}")
+    return ANY.log(rule_name, "{stream}/{series}/{trial}")
 
 
 def trial_benchmark(rule_name):
-    return benchfile(rule_name, "{stream}/{series}/{trial}")
+    return ANY.benchmark(rule_name, "{stream}/{series}/{trial}")
+
+
+def description(wildcards):
+    return layout(wildcards).data.description
 
 
 rule read_tracking:
     input:
-        DATA.tracking_export("{series}", "{trial}"),
+        lambda w: layout(w).data.tracking_export(w.series, w.trial),
     output:
-        RESULTS.trial("demos", "{series}", "{trial}", "raw"),
+        ANY.trial("demos", "{series}", "{trial}", "raw"),
     log:
-        logfile("read_tracking", "{series}/{trial}"),
+        ANY.log("read_tracking", "{series}/{trial}"),
     benchmark:
-        benchfile("read_tracking", "{series}/{trial}")
+        ANY.benchmark("read_tracking", "{series}/{trial}")
     shell:
         "prosip read-tracking {input} --out {output} > {log} 2>&1"
 
 
 def filter_input(wildcards):
     if wildcards.stream == "reference":
-        return DATA.truth(wildcards.series, wildcards.trial)
-    return RESULTS.trial("demos", wildcards.series, wildcards.trial, "raw")
+        return layout(wildcards).data.truth(wildcards.series, wildcards.trial)
+    return layout(wildcards).results.trial("demos", wildcards.series, wildcards.trial, "raw")
 
 
 rule filter:
@@ -52,7 +60,7 @@ rule filter:
 rule transform:
     input:
         table=trial("filtered"),
-        description=DATA.description,
+        description=description,
     output:
         trial("tool"),
     log:
@@ -67,54 +75,60 @@ rule segment:
     input:
         table=trial("tool"),
         mesh=series_mesh,
+        description=description,
     output:
         trial("segmented"),
     params:
         settings=settings("segmentation"),
+        object=series_object,
     log:
         trial_log("segment"),
     benchmark:
         trial_benchmark("segment")
     shell:
-        "prosip segment {input.table} --mesh {input.mesh} --out {output} --settings '{params.settings}' > {log} 2>&1"
+        "prosip segment {input.table} --dataset {input.description} --object {params.object} --out {output} --settings '{params.settings}' > {log} 2>&1"
 
 
 rule project:
     input:
         table=trial("segmented"),
         mesh=series_mesh,
+        description=description,
     output:
         trial("projected"),
     params:
         settings=settings("projection"),
+        object=series_object,
     log:
         trial_log("project"),
     benchmark:
         trial_benchmark("project")
     shell:
-        "prosip project {input.table} --mesh {input.mesh} --out {output} --settings '{params.settings}' > {log} 2>&1"
+        "prosip project {input.table} --dataset {input.description} --object {params.object} --out {output} --settings '{params.settings}' > {log} 2>&1"
 
 
 rule surface:
     input:
-        object_mesh,
+        mesh=object_mesh,
+        description=description,
     output:
-        RESULTS.curvature("{object}"),
+        ANY.curvature("{object}"),
     params:
         settings=settings("surface"),
     log:
-        logfile("surface", "{object}"),
+        ANY.log("surface", "{object}"),
     benchmark:
-        benchfile("surface", "{object}")
+        ANY.benchmark("surface", "{object}")
     shell:
-        "prosip surface {input} --out {output} --settings '{params.settings}' > {log} 2>&1"
+        "prosip surface --dataset {input.description} --object {wildcards.object} --out {output} --settings '{params.settings}' > {log} 2>&1"
 
 
 rule features:
     input:
         table=trial("projected"),
         mesh=series_mesh,
-        surface=lambda wildcards: RESULTS.curvature(series_object(wildcards)),
+        surface=lambda w: layout(w).results.curvature(series_object(w)),
+        description=description,
     output:
         trial("features"),
     params:
@@ -124,31 +138,36 @@ rule features:
     benchmark:
         trial_benchmark("features")
     shell:
-        "prosip features {input.table} --mesh {input.mesh} --surface {input.surface} --series {wildcards.series} --trial {wildcards.trial} --object {params.object} --out {output} > {log} 2>&1"
+        "prosip features {input.table} --dataset {input.description} --object {params.object} --surface {input.surface} --series {wildcards.series} --trial {wildcards.trial} --out {output} > {log} 2>&1"
+
+
+def trial_features(stream):
+    """Every trial's features of a stream, for a {ds} rule."""
+    return lambda w: [layout(w).results.trial(stream, s, t, "features") for s, t in layout(w).trials]
 
 
 rule dataset:
     input:
-        [RESULTS.trial("demos", s, t, "features") for s, t in TRIALS],
+        trial_features("demos"),
     output:
-        RESULTS.features(),
+        ANY.features(),
     log:
-        logfile("dataset", "dataset"),
+        ANY.log("dataset", "dataset"),
     benchmark:
-        benchfile("dataset", "dataset")
+        ANY.benchmark("dataset", "dataset")
     shell:
         "prosip dataset {input} --out {output} > {log} 2>&1"
 
 
 rule reference_dataset:
     input:
-        [RESULTS.trial("reference", s, t, "features") for s, t in TRIALS],
+        trial_features("reference"),
     output:
-        RESULTS.features("reference"),
+        ANY.features("reference"),
     log:
-        logfile("dataset", "reference"),
+        ANY.log("dataset", "reference"),
     benchmark:
-        benchfile("dataset", "reference")
+        ANY.benchmark("dataset", "reference")
     shell:
         "prosip dataset {input} --out {output} > {log} 2>&1"
 

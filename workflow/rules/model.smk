@@ -1,50 +1,67 @@
 # Paper Section V: one sub-model per series and the combined one (k = 0), trained as separate
 # jobs, the time-indexed ProMP baseline trained the same way, and the leave-one-trial-out
-# comparison of ProSIP with both baselines.
+# comparison of ProSIP with both baselines; for either dataset of the run ({ds}).
 
 
 rule train:
     input:
-        RESULTS.features(),
+        ANY.features(),
     output:
-        RESULTS.model("{model}"),
-        sidecar_path(RESULTS.model("{model}")),
+        ANY.model("{model}"),
+        sidecar_path(ANY.model("{model}")),
     params:
         settings=settings("model"),
     log:
-        logfile("train", "{model}"),
+        ANY.log("train", "{model}"),
     benchmark:
-        benchfile("train", "{model}")
+        ANY.benchmark("train", "{model}")
     shell:
         "prosip train --features {input} --series {wildcards.model} --out {output[0]} --settings '{params.settings}' > {log} 2>&1"
 
 
 rule train_promp:
     input:
-        RESULTS.features(),
+        ANY.features(),
     output:
-        RESULTS.model("{model}", "models_promp"),
-        sidecar_path(RESULTS.model("{model}", "models_promp")),
+        ANY.model("{model}", "models_promp"),
+        sidecar_path(ANY.model("{model}", "models_promp")),
     params:
         settings=settings("model"),
     log:
-        logfile("train_promp", "{model}"),
+        ANY.log("train_promp", "{model}"),
     benchmark:
-        benchfile("train_promp", "{model}")
+        ANY.benchmark("train_promp", "{model}")
     shell:
         "prosip train --time-indexed --features {input} --series {wildcards.model} --out {output[0]} --settings '{params.settings}' > {log} 2>&1"
 
 
+rule train_curvature:
+    # the sub-models with the other curvature scale, for the generalization table
+    input:
+        ANY.features(),
+    output:
+        ANY.model("{model}", "models_{curvature}"),
+        sidecar_path(ANY.model("{model}", "models_{curvature}")),
+    params:
+        settings=settings("model"),
+    log:
+        ANY.log("train_curvature", "{curvature}/{model}"),
+    benchmark:
+        ANY.benchmark("train_curvature", "{curvature}/{model}")
+    shell:
+        "prosip train --curvature {wildcards.curvature} --features {input} --series {wildcards.model} --out {output[0]} --settings '{params.settings}' > {log} 2>&1"
+
+
 rule evaluate_model:
     input:
-        RESULTS.features(),
+        ANY.features(),
     output:
-        RESULTS.report("model_evaluation.csv"),
+        ANY.report("model_evaluation.csv"),
     params:
         settings=settings("model", "evaluation"),
     log:
-        logfile("evaluate_model", "evaluate_model"),
+        ANY.log("evaluate_model", "evaluate_model"),
     benchmark:
-        benchfile("evaluate_model", "evaluate_model")
+        ANY.benchmark("evaluate_model", "evaluate_model")
     shell:
         "prosip evaluate-model --features {input} --out {output} --settings '{params.settings}' > {log} 2>&1"

@@ -36,35 +36,53 @@ rule annotate:
 
 rule condition:
     input:
-        models=[RESULTS.model(m) for m in MODELS],
+        models=SOURCE.files(),
         path=RESULTS.path_table("{object}", "{path}"),
     output:
         RESULTS.motion("{object}", "{path}"),
+    params:
+        settings=settings("conditioning"),
     log:
         logfile("condition", "{object}/{path}"),
     benchmark:
         benchfile("condition", "{object}/{path}")
     shell:
-        "prosip condition --models {input.models} --path {input.path} --out {output} > {log} 2>&1"
+        "prosip condition --models {input.models} --path {input.path} --settings '{params.settings}' --out {output} > {log} 2>&1"
+
+
+rule condition_variant:
+    input:
+        models=lambda w: SOURCE.files(models_of(w.curvature)),
+        path=RESULTS.path_table("{object}", "{path}"),
+    output:
+        RESULTS.motion("{object}", "{path}", "prosip-{curvature}-{aggregation}"),
+    log:
+        logfile("condition_variant", "{object}/{path}.{curvature}-{aggregation}"),
+    benchmark:
+        benchfile("condition_variant", "{object}/{path}.{curvature}-{aggregation}")
+    shell:
+        "prosip condition --models {input.models} --path {input.path} --aggregation {wildcards.aggregation} --out {output} > {log} 2>&1"
 
 
 rule condition_promp:
     input:
-        models=[RESULTS.model(m, "models_promp") for m in MODELS],
+        models=SOURCE.files("models_promp"),
         path=RESULTS.path_table("{object}", "{path}"),
     output:
         RESULTS.motion("{object}", "{path}", "promp_time"),
+    params:
+        settings=settings("conditioning"),
     log:
         logfile("condition_promp", "{object}/{path}"),
     benchmark:
         benchfile("condition_promp", "{object}/{path}")
     shell:
-        "prosip condition --models {input.models} --path {input.path} --out {output} > {log} 2>&1"
+        "prosip condition --models {input.models} --path {input.path} --settings '{params.settings}' --out {output} > {log} 2>&1"
 
 
 rule predict_kernel:
     input:
-        features=RESULTS.features(),
+        features=SOURCE.features,
         path=RESULTS.path_table("{object}", "{path}"),
     output:
         RESULTS.motion("{object}", "{path}", "kernel_regression"),
@@ -78,23 +96,46 @@ rule predict_kernel:
         "prosip predict-kernel --features {input.features} --path {input.path} --settings '{params.settings}' --out {output} > {log} 2>&1"
 
 
+rule predict_constant:
+    input:
+        features=SOURCE.features,
+        path=RESULTS.path_table("{object}", "{path}"),
+    output:
+        RESULTS.motion("{object}", "{path}", "constant"),
+    log:
+        logfile("predict_constant", "{object}/{path}"),
+    benchmark:
+        benchfile("predict_constant", "{object}/{path}")
+    shell:
+        "prosip predict-constant --features {input.features} --path {input.path} --out {output} > {log} 2>&1"
+
+
+BASELINES = ["promp_time", "kernel_regression", "constant"]
+
+
+def evaluated_motions(wildcards):
+    """Every method's motion on the path, by method name."""
+    key = (wildcards.object, wildcards.path)
+    methods = ["prosip", *(variant(c, a) for c, a in VARIANTS), *BASELINES]
+    return {m: RESULTS.motion(*key, m) for m in methods}
+
+
 rule evaluate:
     input:
+        unpack(evaluated_motions),
         path_file=DATA.path_file("{object}", "{path}"),
         path=RESULTS.path_table("{object}", "{path}"),
         surface=RESULTS.curvature("{object}"),
-        mesh=object_mesh,
-        prosip=RESULTS.motion("{object}", "{path}"),
-        promp=RESULTS.motion("{object}", "{path}", "promp_time"),
-        kernel=RESULTS.motion("{object}", "{path}", "kernel_regression"),
+        mesh=target_mesh,
         description=DATA.description,
     output:
         RESULTS.evaluation("{object}", "{path}"),
     params:
         settings=settings("projection"),
+        motions=lambda w: " ".join(f"{m}={f}" for m, f in evaluated_motions(w).items()),
     log:
         logfile("evaluate", "{object}/{path}"),
     benchmark:
         benchfile("evaluate", "{object}/{path}")
     shell:
-        "prosip evaluate --dataset {input.description} --path-file {input.path_file} --path {input.path} --surface {input.surface} --motion prosip={input.prosip} promp_time={input.promp} kernel_regression={input.kernel} --settings '{params.settings}' --out {output} > {log} 2>&1"
+        "prosip evaluate --dataset {input.description} --path-file {input.path_file} --path {input.path} --surface {input.surface} --motion {params.motions} --settings '{params.settings}' --out {output} > {log} 2>&1"

@@ -5,7 +5,7 @@
 rule plan:
     input:
         motion=RESULTS.motion("{object}", "{path}"),
-        features=RESULTS.features(),
+        models=SOURCE.files(),
         description=DATA.description,
     output:
         RESULTS.trajectory("{object}", "{path}"),
@@ -16,14 +16,14 @@ rule plan:
     benchmark:
         benchfile("plan", "{object}/{path}")
     shell:
-        "prosip plan --dataset {input.description} --motion {input.motion} --features {input.features} --settings '{params.settings}' --out {output} > {log} 2>&1"
+        "prosip plan --dataset {input.description} --motion {input.motion} --models {input.models} --settings '{params.settings}' --out {output} > {log} 2>&1"
 
 
 rule simulate:
     input:
         trajectory=RESULTS.trajectory("{object}", "{path}"),
         description=DATA.description,
-        mesh=object_mesh,
+        mesh=target_mesh,
     output:
         RESULTS.validation("{object}", "{path}"),
     params:
@@ -33,4 +33,4 @@ rule simulate:
     benchmark:
         benchfile("simulate", "{object}/{path}")
     shell:
-        "prosip simulate --dataset {input.description} --object {wildcards.object} --mesh {input.mesh} --trajectory {input.trajectory} --settings '{params.settings}' --out {output} > {log} 2>&1"
+        "prosip simulate --dataset {input.description} --object {wildcards.object} --trajectory {input.trajectory} --settings '{params.settings}' --out {output} > {log} 2>&1"

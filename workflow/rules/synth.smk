@@ -1,31 +1,32 @@
-# The demo world (README): a simulated lab, generated when it is the dataset of the run.
+# The demo world (README): a simulated lab, generated when the run uses it (as its dataset,
+# or as the dataset its models are trained on).
 
-if GENERATED:
+if DEMO_LAYOUT is not None:
 
     rule synth:
         output:
-            DATA.description,
-            [DATA.mesh(o) for o in OBJECTS],
-            [DATA.tracking_export(s, t) for s, t in TRIALS],
-            [DATA.truth(s, t) for s, t in TRIALS],
+            DEMO_LAYOUT.data.description,
+            [DEMO_LAYOUT.data.mesh(o) for o in DEMO_LAYOUT.objects],
+            [DEMO_LAYOUT.data.tracking_export(s, t) for s, t in DEMO_LAYOUT.trials],
+            [DEMO_LAYOUT.data.truth(s, t) for s, t in DEMO_LAYOUT.trials],
         params:
             settings=settings("synth"),
         log:
-            logfile("synth", "synth"),
+            DEMO_LAYOUT.results.log("synth", "synth"),
         benchmark:
-            benchfile("synth", "synth")
+            DEMO_LAYOUT.results.benchmark("synth", "synth")
         shell:
-            "prosip synth {DATASET} --settings '{params.settings}' > {log} 2>&1"
+            "prosip synth {DEMO} --settings '{params.settings}' > {log} 2>&1"
 
     rule demo_paths:
         input:
-            DATA.description,
-            [DATA.mesh(o) for o in OBJECTS],
+            DEMO_LAYOUT.data.description,
+            [DEMO_LAYOUT.data.mesh(o) for o in DEMO_LAYOUT.objects],
         output:
-            [DATA.path_file(o, p) for o, p in PATHS],
+            [DEMO_LAYOUT.data.path_file(o, p) for o, p in DEMO_LAYOUT.paths],
         log:
-            logfile("demo_paths", "demo_paths"),
+            DEMO_LAYOUT.results.log("demo_paths", "demo_paths"),
         benchmark:
-            benchfile("demo_paths", "demo_paths")
+            DEMO_LAYOUT.results.benchmark("demo_paths", "demo_paths")
         shell:
-            "prosip synth-paths {DATASET} > {log} 2>&1"
+            "prosip synth-paths {DEMO} > {log} 2>&1"

@@ -14,6 +14,10 @@ properties:
     description: the folder of the demo world; when `dataset` is this folder, the first rule generates it with `prosip synth`
     type: string
     default: data/demo
+  models:
+    description: where the models come from; null trains them on the dataset's own demonstrations, a dataset folder trains them on that dataset's, any other folder is read as a folder of sub-model files
+    type: [string, "null"]
+    default: null
   synth:
     description: the demo world (prosip synth)
     type: object
@@ -73,12 +77,14 @@ properties:
     additionalProperties: false
     properties:
       spacing: {type: number, exclusiveMinimum: 0, default: 0.001, description: "point spacing along a new path [m]"}
+      snap_tolerance: {type: number, exclusiveMinimum: 0, default: 0.005, description: "a path file's picked point must lie this close to a vertex of its object, to which it is snapped [m]"}
   model:
     type: object
     default: {}
     additionalProperties: false
     properties:
       features: {enum: [mean, k1k2, phase], default: mean, description: "basis input: mean curvature (paper), [kappa1, kappa2], or normalised time (the ProMP baseline)"}
+      curvature: {enum: [object, tool], default: tool, description: "scale of the curvatures: normalised by each object's min and max (the paper's), or times the sponge's half-width (the same for the same physical edge on any object)"}
       n_basis: {type: integer, minimum: 1, default: 8, description: "RBFs per output dimension"}
       width_scale: {type: number, exclusiveMinimum: 0, default: 0.5, description: "RBF width in standard deviations of the feature"}
       k0: {type: number, exclusiveMinimum: 0, default: 1.0, description: "strength of the normal-inverse-Wishart prior"}
@@ -93,6 +99,13 @@ properties:
         default: [0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0]
         description: "path uncertainty vector of eq. 10 [m, m, m, -, -, -, rad]"
       jitter: {type: number, minimum: 0, default: 1.0e-10}
+  conditioning:
+    description: generating a motion on a path (paper V-C)
+    type: object
+    default: {}
+    additionalProperties: false
+    properties:
+      aggregation: {enum: [paper, intent], default: intent, description: "paper: all N + 1 sub-models weighted by likelihood (eq. 12); intent: the sub-model of the path's declared series against the combined one"}
   evaluation:
     type: object
     default: {}

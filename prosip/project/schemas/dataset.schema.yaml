@@ -1,8 +1,17 @@
 $schema: "https://json-schema.org/draft/2020-12/schema"
 title: prosip dataset description (data/<ds>/dataset.yaml)
 type: object
-required: [name, rigid_body, training_object, tool, sessions, objects, series]
+description: >-
+  The objects and the tool are always described; the fields that only describe demonstrations
+  (rigid_body, training_object, sessions, tool.T_body_tool) are required with `series`.
+required: [name, tool, objects]
 additionalProperties: false
+dependentRequired:
+  series: [rigid_body, training_object, sessions]
+dependentSchemas:
+  series:
+    properties:
+      tool: {required: [T_body_tool]}
 $defs:
   pose:
     type: object
@@ -20,7 +29,7 @@ properties:
   training_object: {type: string}
   tool:
     type: object
-    required: [sponge_size, T_body_tool]
+    required: [sponge_size]
     additionalProperties: false
     properties:
       sponge_size:
@@ -44,10 +53,21 @@ properties:
       properties:
         T_object_tracking: {$ref: "#/$defs/pose"}
   objects:
-    description: mesh file of each object, relative to the dataset folder
+    description: >-
+      mesh file of each object, relative to the dataset folder: its path (metres), or its path
+      with the length unit of the file and, for models exported at an arbitrary scale, a factor
     type: object
     minProperties: 1
-    additionalProperties: {type: string}
+    additionalProperties:
+      oneOf:
+        - {type: string}
+        - type: object
+          required: [file]
+          additionalProperties: false
+          properties:
+            file: {type: string}
+            units: {enum: [m, cm, mm], default: m, description: "the length unit of the file"}
+            scale: {type: number, exclusiveMinimum: 0, default: 1.0, description: "a factor on top of the unit, for models exported at an arbitrary scale"}
   series:
     type: object
     minProperties: 1

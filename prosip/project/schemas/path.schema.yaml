@@ -1,12 +1,14 @@
 $schema: "https://json-schema.org/draft/2020-12/schema"
 title: prosip path file (data/<ds>/paths/<object>/<path>.yaml)
 description: >-
-  A path on one object, given as picked vertex ids the path runs through, or as the path of
-  another object with the same vertex and face ids.
+  A path on one object, given as the points it runs through (object frame, the mesh file's
+  units), as picked vertex ids (the file's own ids), or as the path of another object with the
+  same vertex and face ids.
 type: object
 required: [series]
 additionalProperties: false
 oneOf:
+  - required: [points]
   - required: [vertices]
   - required: [transfer]
 properties:
@@ -15,8 +17,13 @@ properties:
     description: the demonstration style the path is meant to be cleaned in
     type: string
     minLength: 1
+  points:
+    description: points on this object (object frame, the mesh file's units), in the order the path runs through them; each is snapped to the nearest vertex
+    type: array
+    minItems: 2
+    items: {type: array, items: {type: number}, minItems: 3, maxItems: 3}
   vertices:
-    description: picked vertex ids on this object, in the order the path runs through them
+    description: picked vertex ids on this object (the file's own, 0-based), in the order the path runs through them
     type: array
     minItems: 2
     items: {type: integer, minimum: 0}

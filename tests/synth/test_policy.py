@@ -1,0 +1,59 @@
+"""The simulated person reacts to the physical edge under the sponge, and keeps reacting over
+every sharpness the demo objects have: a constant motion cannot match it."""
+
+from __future__ import annotations
+
+import numpy as np
+
+from prosip.geometry.curvature import Curvature, principal_curvatures
+from prosip.synth.demonstrator import sponge_on_path
+from prosip.synth.policy import SERIES, edge_response, edge_sharpness, policy_xi
+from tests.dataset.shapes import cylinder
+
+ALONG = np.array([[0.0, 1.0]])  # the maximum principal direction across the path (phi = 90 deg)
+
+
+def test_the_response_grows_over_every_sharpness_of_the_demo_objects() -> None:
+    c = np.linspace(0.0, 4.0, 401)
+    slope = np.diff(edge_response(c)) / np.diff(c)
+    assert np.all(slope > 0.25) and edge_response(np.zeros(1))[0] == 0.0
+
+
+def test_a_sharper_edge_is_pressed_harder_pushed_further_and_turned_more() -> None:
+    style = SERIES[0]
+    blunt, sharp = (policy_xi(np.array([c]), ALONG, style)[0] for c in (1.1, 2.3))
+    assert sharp[2] > blunt[2] + 0.0005  # deeper [m]
+    assert sharp[1] > blunt[1] + 0.001  # further across the edge [m]
+    assert 2 * np.arcsin(sharp[5]) > 2 * np.arcsin(blunt[5]) + np.deg2rad(2.0)
+
+
+def test_crossing_an_edge_obliquely_turns_the_sponge_further() -> None:
+    oblique = np.array([[np.cos(np.pi / 4), np.sin(np.pi / 4)]])
+    across = policy_xi(np.array([2.0]), ALONG, SERIES[0])[0]
+    slanted = policy_xi(np.array([2.0]), oblique, SERIES[0])[0]
+    assert np.rad2deg(2 * np.arcsin(slanted[5]) - 2 * np.arcsin(across[5])) > 4.0
+
+
+def test_sharpness_is_the_curvature_times_the_sponge_half_width() -> None:
+    np.testing.assert_allclose(edge_sharpness(np.array([50.0, -20.0]), 0.03), [1.5, 0.0])
+
+
+def test_the_person_feels_the_physical_edge_not_the_objects_normalisation() -> None:
+    """The same tube gives the same motion whatever else the object has: a sharp crease
+    elsewhere changes the object's curvature range (the paper's normalisation) but not xi."""
+    tube = cylinder()
+    curvature = principal_curvatures(tube)
+    creased = Curvature(
+        k_max=np.where(np.arange(len(tube.vertices)) == 0, 1e4, curvature.k_max),
+        k_min=curvature.k_min,
+        d_max=curvature.d_max,
+        d_min=curvature.d_min,
+    )
+    assert creased.bounds[1] > 10 * curvature.bounds[1]
+    line = tube.vertices[(np.abs(tube.vertices[:, 1]) < 1e-9) & (tube.vertices[:, 2] > 0.0)]
+    surface = tube.closest_points(line[np.argsort(line[:, 0])][20:80])  # along the axis, on top
+    _, plain = sponge_on_path(tube, curvature, surface, SERIES[0], 0.03)
+    _, with_crease = sponge_on_path(tube, creased, surface, SERIES[0], 0.03)
+    np.testing.assert_array_equal(plain, with_crease)
+    _, narrower = sponge_on_path(tube, curvature, surface, SERIES[0], 0.02)
+    assert np.all(narrower[:, 2] < plain[:, 2])  # a narrower sponge feels a blunter edge
