@@ -1,5 +1,11 @@
 # prosip: the ProSIP chain from raw tracking exports to validated robot trajectories (README).
+import sys
+from pathlib import Path
+
 from snakemake.utils import min_version, validate
+
+from prosip.cli.config import check_workflow_config
+from prosip.errors import ProsipError
 
 min_version("9.0")
 
@@ -7,6 +13,18 @@ min_version("9.0")
 configfile: "config.yaml"
 
 
+# One line naming the file and the key of a bad setting, before Snakemake's own check (which
+# prints the whole schema) and before any rule runs.
+try:
+    check_workflow_config(
+        config,
+        Path(workflow.basedir) / "config.yaml",
+        workflow.overwrite_configfiles,
+        Path(workflow.basedir) / "workflow/schemas/config.schema.yaml",
+        workflow.config_settings.config,
+    )
+except ProsipError as error:
+    sys.exit(f"prosip workflow: error: {error}")
 validate(config, "workflow/schemas/config.schema.yaml")
 
 
@@ -17,6 +35,7 @@ include: "workflow/rules/model.smk"
 include: "workflow/rules/paths.smk"
 include: "workflow/rules/robot.smk"
 include: "workflow/rules/report.smk"
+include: "workflow/rules/record.smk"
 
 
 TRAINED_HERE = SOURCE.layout is LAYOUT
@@ -32,4 +51,7 @@ rule all:
         [RESULTS.report("motion_xi.png")] if GENERATED else [],
         [DATA.mesh(o) for o in OBJECTS] if GENERATED else [],
         [RESULTS.reference_check] if GENERATED else [],
+        [RESULTS.dataset_recording] if RECORDED else [],
+        [RESULTS.recording(o, p) for o, p in PATHS],
+        RESULTS.report("index.html"),
     default_target: True

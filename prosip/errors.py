@@ -13,6 +13,7 @@ __all__ = [
     "InputFormatError",
     "MeshError",
     "ModelError",
+    "OutputError",
     "ProsipError",
     "ReachError",
     "SettingError",
@@ -100,3 +101,7 @@ class TimingError(ProsipError):
 
 class SimulationError(ProsipError):
     """A simulation cannot be run, or its run is not a result (it went unstable)."""
+
+
+class OutputError(ProsipError):
+    """An output cannot be written (a read-only folder, a parent that is a file, a full disk)."""

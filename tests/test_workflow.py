@@ -2,11 +2,15 @@
 
 from __future__ import annotations
 
+import hashlib
 import json
 import os
+import re
 import shutil
+import signal
 import subprocess
 import sys
+import time
 from pathlib import Path
 
 import numpy as np
@@ -232,3 +236,89 @@ def test_the_readmes_own_data_commands_clean_a_users_object_with_the_demo_models
     assert list(validation["path"]) == ["front"]
     assert validation["contact_fraction"].iloc[0] > 0.5
     assert not (demo_run / "results/mylab/dataset").exists()  # nothing was trained on mylab
+
+
+def _project_copy(folder: Path) -> Path:
+    """The workflow's files in ``folder`` and the small demo world's config, as in demo_run."""
+    for name in ("Snakefile", "config.yaml"):
+        shutil.copy(ROOT / name, folder / name)
+    shutil.copytree(ROOT / "workflow", folder / "workflow")
+    (folder / "small.yaml").write_text(yaml.safe_dump({"synth": {"trials": [2, 2, 2, 2]}}))
+    return folder
+
+
+def _run_files(project: Path) -> dict[str, str]:
+    """SHA-256 of every Parquet file, model file and report table of the demo world's results
+    (the hidden temporary files of a killed writer left out)."""
+    results = project / "results/demo"
+    patterns = ("**/*.parquet", "**/*.npz", "models*/*.json", "report/*.csv", "report/*.md")
+    files = {p for pattern in patterns for p in results.glob(pattern) if not p.name.startswith(".")}
+    return {
+        str(p.relative_to(results)): hashlib.sha256(p.read_bytes()).hexdigest()
+        for p in sorted(files)
+    }
+
+
+def _steps_done(log: Path) -> tuple[int, int]:
+    """Snakemake's last ``<done> of <total> steps`` in a log, (0, 1) before the first."""
+    found = re.findall(r"(\d+) of (\d+) steps", log.read_text(errors="replace"))
+    return (int(found[-1][0]), int(found[-1][1])) if found else (0, 1)
+
+
+@pytest.mark.slow
+def test_a_killed_run_on_one_core_resumes_to_the_files_of_an_uninterrupted_run_on_two(
+    demo_run: Path, tmp_path_factory: pytest.TempPathFactory
+) -> None:
+    """Two fresh runs, one on two cores (demo_run), one on one core that is killed (SIGKILL,
+    its jobs with it) a third of the way and resumed with --rerun-incomplete: the same bytes
+    in every table, model file and report table."""
+    project = _project_copy(tmp_path_factory.mktemp("killed"))
+    config = ["--configfile", str(ROOT / "config.yaml"), str(project / "small.yaml")]
+    command = [sys.executable, "-m", "snakemake", *TARGETS, "--snakefile", str(ROOT / "Snakefile"),
+               "--directory", str(project), *config, "--cores", "1"]  # fmt: skip
+    env = {**os.environ, "PATH": f"{Path(sys.executable).parent}{os.pathsep}{os.environ['PATH']}"}
+    log = project / "killed.log"
+    with log.open("w") as stream:
+        process = subprocess.Popen(
+            command, stdout=stream, stderr=subprocess.STDOUT, env=env, start_new_session=True
+        )
+        deadline = time.monotonic() + 1800
+        while _steps_done(log)[0] < _steps_done(log)[1] / 3 and process.poll() is None:
+            assert time.monotonic() < deadline, log.read_text()[-2000:]
+            time.sleep(1.0)
+        os.killpg(process.pid, signal.SIGKILL)
+        process.wait()
+    done, total = _steps_done(log)
+    assert 0 < done < total, log.read_text()[-2000:]
+    resumed = _snakemake(project, str(project / "small.yaml"), "--cores", "1",
+                         "--rerun-incomplete", targets=TARGETS)  # fmt: skip
+    assert resumed.returncode == 0, resumed.stderr[-3000:]
+    files, reference = _run_files(project), _run_files(demo_run)
+    assert len(files) > 100 and files.keys() == reference.keys()
+    differ = [name for name in files if files[name] != reference[name]]
+    assert differ == [], differ
+
+
+@pytest.mark.slow
+def test_another_seed_makes_another_demo_world(
+    demo_run: Path, tmp_path_factory: pytest.TempPathFactory
+) -> None:
+    project = _project_copy(tmp_path_factory.mktemp("seed"))
+    (project / "small.yaml").write_text(
+        yaml.safe_dump({"synth": {"trials": [2, 2, 2, 2], "seed": 8}})
+    )
+    raw = "results/demo/demos/front_edge_ltr/trial_00/raw.parquet"
+    result = _snakemake(project, str(project / "small.yaml"), "--cores", "2", targets=(raw,))
+    assert result.returncode == 0, result.stderr[-3000:]
+    ours = pd.read_parquet(project / raw)
+    seed_7 = pd.read_parquet(demo_run / raw)
+    assert (
+        hashlib.sha256((project / raw).read_bytes()).digest()
+        != hashlib.sha256((demo_run / raw).read_bytes()).digest()
+    )
+    # another demonstration, not another rounding: the trials differ by millimetres
+    n = min(len(ours), len(seed_7))
+    gap = np.abs(
+        ours[["px", "py", "pz"]].to_numpy()[:n] - seed_7[["px", "py", "pz"]].to_numpy()[:n]
+    )
+    assert np.nanmedian(gap) > 1e-3

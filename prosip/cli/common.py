@@ -11,7 +11,7 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import TYPE_CHECKING, Any, TypeVar
 
-from prosip.errors import ConfigError, ProsipError
+from prosip.errors import ConfigError, InputFormatError, ProsipError
 from prosip.settings import Settings, settings_from_dict
 
 if TYPE_CHECKING:
@@ -23,6 +23,7 @@ __all__ = [
     "Verb",
     "add_object",
     "add_settings",
+    "check_same_mesh",
     "log",
     "naming_file",
     "object_mesh_of",
@@ -67,7 +68,12 @@ def settings(args: argparse.Namespace, section: str, cls: type[S]) -> S:
         ConfigError: the JSON is malformed or not an object, or has a section the verb does
             not take; SettingError (a ConfigError) for a bad key or value in the section.
     """
-    return settings_from_dict(cls, _sections(args).get(section, {}), section)
+    with naming_file(_SETTINGS):
+        return settings_from_dict(cls, _sections(args).get(section, {}), section)
+
+
+_SETTINGS = "--settings"
+"""What settings errors name as their file."""
 
 
 def _sections(args: argparse.Namespace) -> dict[str, Any]:
@@ -75,15 +81,16 @@ def _sections(args: argparse.Namespace) -> dict[str, Any]:
     try:
         values = json.loads(text)
     except json.JSONDecodeError as error:
-        raise ConfigError(f"--settings is not valid JSON: {error}") from error
+        raise ConfigError(f"is not valid JSON: {error}", path=_SETTINGS) from error
     if not isinstance(values, dict):
-        raise ConfigError(f"--settings must be a JSON object of sections, got {text!r}")
+        raise ConfigError(f"must be a JSON object of sections, got {text!r}", path=_SETTINGS)
     known = args.settings_sections
     unknown = [key for key in values if key not in known]
     if unknown:
         raise ConfigError(
-            f"--settings has section {unknown[0]!r}, which this verb does not take "
-            f"(it takes {', '.join(known)})"
+            f"has section {unknown[0]!r}, which this verb does not take "
+            f"(it takes {', '.join(known)})",
+            path=_SETTINGS,
         )
     return values
 
@@ -100,6 +107,22 @@ def object_mesh_of(args: argparse.Namespace) -> Mesh:
     from prosip.project.objects import object_mesh
 
     return object_mesh(read_description(args.dataset), args.object).mesh
+
+
+def check_same_mesh(meta: dict[str, Any], fingerprint: str, path: str | Path, obj: str) -> None:
+    """Refuse a table computed on another mesh than the one of ``--object``.
+
+    Raises:
+        InputFormatError: naming the table, both objects and both fingerprints.
+    """
+    made_on = meta.get("mesh")
+    if made_on is not None and made_on != fingerprint:
+        raise InputFormatError(
+            f"was computed on the mesh of object {meta.get('object', '?')!r} (fingerprint "
+            f"{made_on}), not on that of {obj!r} (fingerprint {fingerprint}): give the object "
+            "it was made with, or run the stages again for this one",
+            path=path,
+        )
 
 
 @contextmanager

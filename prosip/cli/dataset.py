@@ -11,12 +11,13 @@ from prosip.cli.common import (
     Verb,
     add_object,
     add_settings,
+    check_same_mesh,
     log,
     naming_file,
     object_mesh_of,
     settings,
 )
-from prosip.errors import ConfigError, MeshError
+from prosip.errors import ConfigError, InputFormatError, MeshError
 
 __all__ = ["VERBS"]
 
@@ -57,7 +58,7 @@ def cmd_filter(args: argparse.Namespace) -> None:
     from prosip.io.tables import read_table, write_table
 
     config = settings(args, "filter", FilterConfig)
-    raw, meta = read_table(args.input, ["t", "px", "py", "pz", "qw", "qx", "qy", "qz", "valid"])
+    raw, meta = read_table(args.input, "raw")
     if "rate_hz" not in meta:
         raise ConfigError("the table does not record its sampling rate (rate_hz)", path=args.input)
     filtered = filter_trajectory(raw, float(meta["rate_hz"]), config)
@@ -81,7 +82,7 @@ def cmd_transform(args: argparse.Namespace) -> None:
     from prosip.project.description import read_description
 
     T_object_tracking, T_body_tool = read_description(args.dataset).calibration(args.series)
-    filtered, meta = read_table(args.input, ["part", "t", "px", "py", "pz", "qw", "qx", "qy", "qz"])
+    filtered, meta = read_table(args.input, "filtered")
     tool = tool_in_object(filtered, T_object_tracking, T_body_tool)
     write_table(tool, args.out, meta)
 
@@ -89,12 +90,12 @@ def cmd_transform(args: argparse.Namespace) -> None:
 def cmd_segment(args: argparse.Namespace) -> None:
     from prosip.dataset.segmentation import SegmentationConfig, segment
     from prosip.io.tables import read_table, write_table
-    from prosip.tables.columns import pose_columns
 
     config = settings(args, "segmentation", SegmentationConfig)
-    tool, meta = read_table(args.input, ["part", "t", *pose_columns("tool")])
-    segmented = segment(tool, object_mesh_of(args), float(meta["rate_hz"]), config)
-    write_table(segmented, args.out, meta)
+    tool, meta = read_table(args.input, "tool")
+    mesh = object_mesh_of(args)
+    segmented = segment(tool, mesh, float(meta["rate_hz"]), config)
+    write_table(segmented, args.out, {**meta, "object": args.object, "mesh": mesh.fingerprint})
     log(
         f"{args.input}: {int(segmented['contact'].sum())} of {len(segmented)} samples in "
         f"contact, {segmented['phase'].max() + 1} phase(s)"
@@ -104,11 +105,11 @@ def cmd_segment(args: argparse.Namespace) -> None:
 def cmd_project(args: argparse.Namespace) -> None:
     from prosip.dataset.projection import ProjectionConfig, project
     from prosip.io.tables import read_table, write_table
-    from prosip.tables.columns import pose_columns
 
     config = settings(args, "projection", ProjectionConfig)
-    segmented, meta = read_table(args.input, ["part", "t", "phase", *pose_columns("tool")])
+    segmented, meta = read_table(args.input, "segmented")
     mesh = object_mesh_of(args)
+    check_same_mesh(meta, mesh.fingerprint, args.input, args.object)
     with naming_file(args.input):
         projected = project(segmented, mesh, float(meta["rate_hz"]), config)
     write_table(projected, args.out, meta)
@@ -136,7 +137,7 @@ def cmd_surface(args: argparse.Namespace) -> None:
     lo, hi = curvature.bounds
     if not hi > lo:
         raise MeshError(f"no curvature to normalise by: range [{lo}, {hi}] 1/m", path=loaded.path)
-    write_curvature(args.out, curvature)
+    write_curvature(args.out, curvature, mesh.fingerprint)
     log(
         f"{loaded.path}: {len(mesh.vertices)} vertices and {len(mesh.faces)} faces used, "
         f"curvature in [{lo:.2f}, {hi:.2f}] 1/m ({time.perf_counter() - start:.1f} s)"
@@ -159,11 +160,10 @@ def cmd_features(args: argparse.Namespace) -> None:
     from prosip.project.description import read_description
 
     half_width = read_description(args.dataset).sponge_half_width
-    projected, meta = read_table(
-        args.input, ["sample", "part", "phase", "t", "s", "face", "bary_0", "bary_1", "bary_2"]
-    )
+    projected, meta = read_table(args.input, "projected")
     mesh = object_mesh_of(args)
-    curvature = read_curvature(args.surface, len(mesh.vertices))
+    check_same_mesh(meta, mesh.fingerprint, args.input, args.object)
+    curvature = read_curvature(args.surface, len(mesh.vertices), mesh.fingerprint)
     features = trial_features(projected, mesh, curvature, half_width)
     write_table(dataset_rows(features, args.series, args.trial, args.object), args.out, meta)
 
@@ -178,7 +178,18 @@ def cmd_dataset(args: argparse.Namespace) -> None:
 
     from prosip.io.tables import read_table, write_table
 
-    tables = [read_table(path, ["series", "trial", "sample", "s"])[0] for path in args.inputs]
+    tables, seen = [], dict[tuple[str, str], str]()
+    for path in args.inputs:
+        table, _ = read_table(path, "features")
+        for series, trial in table[["series", "trial"]].drop_duplicates().itertuples(index=False):
+            if (series, trial) in seen:
+                raise InputFormatError(
+                    f"holds trial {trial!r} of series {series!r}, which "
+                    f"{seen[series, trial]} holds too: each trial goes in once",
+                    path=path,
+                )
+            seen[series, trial] = path
+        tables.append(table)
     dataset = pd.concat(tables, ignore_index=True)
     trials = int(dataset.groupby(["series", "trial"]).ngroups)
     write_table(dataset, args.out, {"trials": trials})
@@ -205,8 +216,8 @@ def cmd_check_reference(args: argparse.Namespace) -> None:
     description = read_description(args.dataset)
     if description.truth is None:
         raise ConfigError("names no truth folder: only the demo world has one", path=args.dataset)
-    dataset, _ = read_table(args.features, ["series", "trial", "t"])
-    reference, _ = read_table(args.reference, ["series", "trial", "t"])
+    dataset, _ = read_table(args.features, "features")
+    reference, _ = read_table(args.reference, "features")
     truth = {}
     for path in sorted(description.truth.glob("*/*.parquet")):
         _, meta = read_table(path)

@@ -43,7 +43,7 @@ def cmd_train(args: argparse.Namespace) -> None:
         config = dataclasses.replace(config, curvature=args.curvature)
     if args.time_indexed:
         config = promp_config(config)
-    frame, _ = read_table(args.features)
+    frame, _ = read_table(args.features, "features")
     with naming_file(args.features):
         index, subset = submodel_data(training_data(frame, config.feature_map), args.series)
         trials = frame if index == 0 else frame[frame["series"].astype(str) == args.series]
@@ -76,12 +76,12 @@ def cmd_condition(args: argparse.Namespace) -> None:
     from prosip.cli.modelfiles import load_model
     from prosip.io.tables import read_table, write_table
     from prosip.model.aggregation import ConditioningConfig, generate
-    from prosip.tables.columns import PATH_COLUMNS, XI_COLUMNS
+    from prosip.tables.columns import XI_COLUMNS
     from prosip.tables.xi import motion_table
 
     aggregation = args.aggregation or settings(args, "conditioning", ConditioningConfig).aggregation
     model = load_model(args.models)
-    path, meta = read_table(args.path, PATH_COLUMNS)
+    path, meta = read_table(args.path, "path")
     series = str(path["series"].iloc[0]) if "series" in path.columns and len(path) else None
     with naming_file(args.path):
         motion = generate(model, path, aggregation=aggregation, series=series)
@@ -131,13 +131,12 @@ def cmd_predict_kernel(args: argparse.Namespace) -> None:
     from prosip.model.baselines import fit_kernel_regression, predict_kernel_regression
     from prosip.model.config import ModelConfig
     from prosip.model.evaluation import EvaluationConfig
-    from prosip.tables.columns import PATH_COLUMNS
     from prosip.tables.xi import motion_table
 
     config = settings(args, "model", ModelConfig)
     kernel = settings(args, "evaluation", EvaluationConfig).kernel
-    features, _ = read_table(args.features)
-    path, meta = read_table(args.path, PATH_COLUMNS)
+    features, _ = read_table(args.features, "features")
+    path, meta = read_table(args.path, "path")
     model = fit_kernel_regression(features, config.feature_map, kernel)
     prediction = predict_kernel_regression(model, path)
     write_table(motion_table(path, prediction.xi, prediction.cov), args.out, meta)
@@ -152,11 +151,10 @@ def _predict_constant_arguments(p: argparse.ArgumentParser) -> None:
 def cmd_predict_constant(args: argparse.Namespace) -> None:
     from prosip.io.tables import read_table, write_table
     from prosip.model.baselines import fit_constant, predict_constant
-    from prosip.tables.columns import PATH_COLUMNS
     from prosip.tables.xi import motion_table
 
-    path, meta = read_table(args.path, [*PATH_COLUMNS, "series"])
-    features, _ = read_table(args.features)
+    path, meta = read_table(args.path, "path")
+    features, _ = read_table(args.features, "features")
     with naming_file(args.features):
         model = fit_constant(features, str(path["series"].iloc[0]))
     prediction = predict_constant(model, len(path))
@@ -177,7 +175,7 @@ def cmd_evaluate_model(args: argparse.Namespace) -> None:
 
     config = settings(args, "model", ModelConfig)
     evaluation = settings(args, "evaluation", EvaluationConfig)
-    frame, _ = read_table(args.features)
+    frame, _ = read_table(args.features, "features")
     table = leave_one_trial_out(frame, config, evaluation, progress=True)
     summary = per_series(table)
     write_atomic(args.out, lambda tmp: summary.to_csv(tmp, index=False, float_format="%.6g"))

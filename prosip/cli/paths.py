@@ -91,7 +91,7 @@ def cmd_evaluate(args: argparse.Namespace) -> None:
     from prosip.project.pathfile import read_path_spec
     from prosip.synth.policy import SERIES
     from prosip.synth.truth import extrapolation_flags, motion_errors, true_xi
-    from prosip.tables.columns import PATH_COLUMNS, XI_COLUMNS
+    from prosip.tables.columns import XI_COLUMNS
 
     projection = settings(args, "projection", ProjectionConfig)
     description = read_description(args.dataset)
@@ -104,7 +104,7 @@ def cmd_evaluate(args: argparse.Namespace) -> None:
             path=spec.file,
         )
     methods = [item.partition("=") for item in args.motion]
-    path, _ = read_table(args.path, PATH_COLUMNS)
+    path, _ = read_table(args.path, "path")
     mesh = object_mesh(description, spec.object).mesh
     curvature = read_curvature(args.surface, len(mesh.vertices))
     points = path[["eta_px", "eta_py", "eta_pz"]].to_numpy()
@@ -112,7 +112,7 @@ def cmd_evaluate(args: argparse.Namespace) -> None:
     truth = true_xi(mesh, curvature, points, style, description.sponge_half_width, projection)
     rows = []
     for method, _, file in methods:
-        motion, meta = read_table(file, list(XI_COLUMNS))
+        motion, meta = read_table(file, "motion")
         errors = motion_errors(motion[list(XI_COLUMNS)].to_numpy(), truth, points)
         rows.append(
             {

@@ -44,7 +44,10 @@ def _markdown(table: pd.DataFrame) -> str:
 def cmd_report_generalization(args: argparse.Namespace) -> None:
     import pandas as pd
 
-    table = pd.concat([pd.read_csv(f) for f in args.inputs], ignore_index=True)
+    from prosip.io.tables import read_csv_table
+
+    columns = ["object", "path", "method", "extrapolated"]
+    table = pd.concat([read_csv_table(f, columns) for f in args.inputs], ignore_index=True)
     inside, outside = table[~table["extrapolated"]], table[table["extrapolated"]]
     markdown = (
         "Paths within the training range of the default ProSIP motion's sub-models:\n\n"
@@ -85,7 +88,7 @@ def cmd_figure_dataset(args: argparse.Namespace) -> None:
     from prosip.viz.dataset_figure import dataset_figure
 
     columns = ["series", "trial", "s", "d_z", "q_z", "kappa1", "kappa2", "eta_px", "eta_py"]
-    dataset, _ = read_table(args.features, [*columns, "eta_pz"])
+    dataset, _ = read_table(args.features, "features", [*columns, "eta_pz"])
     figure = dataset_figure(dataset)
     write_atomic(args.out, lambda tmp: figure.savefig(tmp, dpi=110))
 
@@ -105,7 +108,7 @@ def cmd_figure_motions(args: argparse.Namespace) -> None:
     if len(args.labels) != len(args.motions):
         raise ConfigError(f"{len(args.motions)} motions but {len(args.labels)} labels")
     motions = {
-        label: read_table(f, ["s", "w_0"])[0]
+        label: read_table(f, "motion", ["w_0"])[0]
         for label, f in zip(args.labels, args.motions, strict=True)
     }
     xi, weights = xi_figure(motions), weights_figure(motions)

@@ -16,7 +16,7 @@ from prosip.cli.common import (
     progress_bar,
     settings,
 )
-from prosip.errors import ConfigError, ReachError
+from prosip.errors import ConfigError, InputFormatError, ReachError
 
 if TYPE_CHECKING:
     from prosip.project.description import DatasetDescription
@@ -56,11 +56,14 @@ def cmd_plan(args: argparse.Namespace) -> None:
     from prosip.project.description import read_description
     from prosip.robot.planning import PlanConfig, plan_limit_ratios, plan_motion
     from prosip.robot.table import table_from_plan
+    from prosip.tables.columns import pose_columns
     from prosip.tables.poses import poses_from_table
 
     description = read_description(args.dataset)
     config = settings(args, "robot", PlanConfig)
-    motion, meta = read_table(args.motion, ["object", "eta_px", "eta_py", "eta_pz"])
+    motion, meta = read_table(
+        args.motion, "motion", ["object", "eta_px", "eta_py", "eta_pz", *pose_columns("tool")]
+    )
     obj = str(motion["object"].iloc[0])
     combined = load_model(args.models).submodels[0].summary if args.models else None
     speed = tcp_speed_limit(config.tcp_speed, combined.process_speed if combined else None)
@@ -97,6 +100,11 @@ def _simulate_arguments(p: argparse.ArgumentParser) -> None:
     p.add_argument("--object", required=True, help="the object (its mesh, its pose in R)")
     p.add_argument("--trajectory", required=True, help="trajectory table (prosip plan)")
     p.add_argument("--out", required=True, help="validation metrics (.json)")
+    p.add_argument(
+        "--run-out",
+        help="what happened at every simulation step (.parquet): joints, pad, contact, force, "
+        "the cleaned faces and when each was first cleaned (the recordings play it back)",
+    )
     add_settings(p, "simulation")
 
 
@@ -104,18 +112,23 @@ def cmd_simulate(args: argparse.Namespace) -> None:
     from pathlib import Path
 
     from prosip.io.jsonfile import write_json
-    from prosip.io.tables import read_table
+    from prosip.io.tables import read_table, write_table
     from prosip.project.description import read_description
     from prosip.robot.planning import PATH
     from prosip.robot.table import trajectory_from_table
     from prosip.sim.metrics import record_from_metrics
-    from prosip.sim.validation import ValidationConfig, validate_trajectory
-    from prosip.tables.columns import TRAJECTORY_COLUMNS
+    from prosip.sim.validation import ValidationConfig, run_table, validate_trajectory
 
     description = read_description(args.dataset)
     config = settings(args, "simulation", ValidationConfig)
-    table, meta = read_table(args.trajectory, [*TRAJECTORY_COLUMNS, "eta_px"])
+    table, meta = read_table(args.trajectory, "trajectory")
     on_path = table["segment"] == PATH
+    if not on_path.any():
+        raise InputFormatError(
+            f"none of its {len(table)} samples is on the path (segment {PATH}): it is cut short "
+            "or not a trajectory of prosip plan",
+            path=args.trajectory,
+        )
     path_points = table.loc[on_path, ["eta_px", "eta_py", "eta_pz"]].to_numpy()
     trajectory = trajectory_from_table(table)
     T_robot_object = description.T_robot_object(args.object)
@@ -128,9 +141,10 @@ def cmd_simulate(args: argparse.Namespace) -> None:
         def progress(steps: int) -> None:
             bar.update(steps * scale)
 
-        validation = validate_trajectory(
-            platform, mesh, T_robot_object, trajectory, path_points, config, progress
-        )
+        with naming_file(args.trajectory):
+            validation = validate_trajectory(
+                platform, mesh, T_robot_object, trajectory, path_points, config, progress
+            )
     metrics = validation.metrics
     record = {
         "object": args.object,
@@ -139,6 +153,11 @@ def cmd_simulate(args: argparse.Namespace) -> None:
         "limit_ratios": meta.get("limit_ratios"),
         **record_from_metrics(metrics),
     }
+    # Both outputs are made before either is written: a fault leaves neither behind.
+    steps, cleaned = run_table(validation.run, validation.cleaning)
+    if args.run_out:
+        run_of = {key: record[key] for key in ("object", "path", "trajectory")}
+        write_table(steps, args.run_out, {**run_of, **cleaned})
     write_json(args.out, record)
     log(
         f"{args.trajectory}: {metrics.duration_s:.1f} s simulated at "

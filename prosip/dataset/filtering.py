@@ -57,10 +57,14 @@ class FilterConfig(Settings):
             )
 
 
-def split_at_gaps(valid: NDArray[np.bool_], rate_hz: float, max_gap_s: float) -> list[slice]:
-    """Index ranges of the parts between gaps longer than ``max_gap_s``.
+def split_at_gaps(
+    t: NDArray[np.float64], valid: NDArray[np.bool_], rate_hz: float, max_gap_s: float
+) -> list[slice]:
+    """Index ranges of the parts between gaps longer than ``max_gap_s``: occluded frames, or a
+    jump in the time column (a paused recording).
 
     Args:
+        t: (n,) frame times [s].
         valid: (n,) True where the frame holds a pose.
         rate_hz: sampling rate [Hz].
 
@@ -71,7 +75,7 @@ def split_at_gaps(valid: NDArray[np.bool_], rate_hz: float, max_gap_s: float) ->
     if len(idx) == 0:
         return []
     # A gap of k missing frames spans k + 1 sampling periods between valid neighbours.
-    breaks = np.flatnonzero(np.diff(idx) / rate_hz > max_gap_s + 0.5 / rate_hz)
+    breaks = np.flatnonzero(np.diff(t[idx]) > max_gap_s + 0.5 / rate_hz)
     starts = np.concatenate([[idx[0]], idx[breaks + 1]])
     ends = np.concatenate([idx[breaks], [idx[-1]]])
     return [slice(int(a), int(b) + 1) for a, b in zip(starts, ends, strict=True)]
@@ -148,7 +152,8 @@ def filter_trajectory(raw: pd.DataFrame, rate_hz: float, config: FilterConfig) -
             f"target rate {config.target_rate_hz} Hz exceeds the recording's {rate_hz} Hz"
         )
     parts = []
-    for k, sl in enumerate(split_at_gaps(raw["valid"].to_numpy(bool), rate_hz, config.max_gap_s)):
+    t, valid = raw["t"].to_numpy(float), raw["valid"].to_numpy(bool)
+    for k, sl in enumerate(split_at_gaps(t, valid, rate_hz, config.max_gap_s)):
         part = raw.iloc[sl]
         if part["t"].iloc[-1] - part["t"].iloc[0] < config.min_part_s:
             continue

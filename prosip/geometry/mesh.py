@@ -9,6 +9,7 @@ float64 so that projected paths lie on the surface to far better than 1e-6 m.
 
 from __future__ import annotations
 
+import hashlib
 from dataclasses import dataclass
 from functools import cached_property
 from typing import Any
@@ -30,6 +31,25 @@ def _open3d() -> Any:
     from prosip.geometry._open3d import o3d
 
     return o3d
+
+
+# Open3D queries in float32, and its BVH traversal does not return on NaN or on coordinates
+# beyond float32's range: such queries are refused before the call.
+_QUERY_REACH = 1e6
+
+
+def _checked_queries(values: ArrayLike, what: str) -> FloatArray:
+    """(n, 3) query coordinates [m], refusing any that is not finite or beyond 1e6 m.
+
+    Raises:
+        MeshError: naming the first bad query's index.
+    """
+    q = np.asarray(values, dtype=np.float64).reshape(-1, 3)
+    bad = ~(np.abs(q) <= _QUERY_REACH).all(axis=1)
+    if bad.any():
+        i = int(np.argmax(bad))
+        raise MeshError(f"{what} {i} is {q[i].tolist()}: not a finite position near the mesh")
+    return q
 
 
 @dataclass(frozen=True)
@@ -77,6 +97,14 @@ class Mesh:
             )
         object.__setattr__(self, "vertices", v)
         object.__setattr__(self, "faces", f)
+
+    @cached_property
+    def fingerprint(self) -> str:
+        """A short hash of the vertices and faces: the tables and files computed on this mesh
+        record it, so that a stage refuses them with another mesh."""
+        digest = hashlib.sha256(self.vertices.tobytes())
+        digest.update(self.faces.tobytes())
+        return digest.hexdigest()[:16]
 
     @cached_property
     def corners(self) -> FloatArray:
@@ -154,7 +182,7 @@ class Mesh:
         Args:
             points: (n, 3) query positions [m].
         """
-        q = np.asarray(points, dtype=np.float64).reshape(-1, 3)
+        q = _checked_queries(points, "query point")
         result = self.scene.compute_closest_points(_open3d().core.Tensor(q.astype(np.float32)))
         face_ids = result["primitive_ids"].numpy().astype(np.int64)
         c = self.corners[face_ids]
@@ -197,8 +225,8 @@ class Mesh:
             ``t`` (n,) distance to the hit along the ray [m] (``inf`` for a miss) and the hit
             triangle (n,) (-1 for a miss); the hit point is ``origins + t * directions``.
         """
-        o = np.asarray(origins, dtype=np.float64).reshape(-1, 3)
-        d = np.asarray(directions, dtype=np.float64).reshape(-1, 3)
+        o = _checked_queries(origins, "ray origin")
+        d = _checked_queries(directions, "ray direction")
         rays = _open3d().core.Tensor(np.hstack([o, d]).astype(np.float32))
         face_ids = self.scene.cast_rays(rays)["primitive_ids"].numpy().astype(np.int64)
         hit = face_ids != _open3d().t.geometry.RaycastingScene.INVALID_ID

@@ -15,33 +15,51 @@ __all__ = ["read_curvature", "write_curvature"]
 _FIELDS = ("k_max", "k_min", "d_max", "d_min")
 
 
-def write_curvature(path: str | Path, curvature: Curvature) -> None:
-    """Write the four per-vertex arrays of ``curvature`` atomically."""
+def write_curvature(path: str | Path, curvature: Curvature, mesh: str = "") -> None:
+    """Write the four per-vertex arrays of ``curvature`` atomically, with the fingerprint of
+    the mesh they belong to (:attr:`prosip.geometry.mesh.Mesh.fingerprint`)."""
     with atomic_path(path) as tmp, tmp.open("wb") as fh:
         np.savez(
             fh,
             quantile=curvature.quantile,
+            mesh=np.array(mesh),
             **{name: getattr(curvature, name) for name in _FIELDS},
         )
 
 
-def read_curvature(path: str | Path, n_vertices: int) -> Curvature:
-    """Read a curvature file and check it belongs to a mesh of ``n_vertices`` vertices.
+def read_curvature(path: str | Path, n_vertices: int, mesh: str = "") -> Curvature:
+    """Read a curvature file and check it belongs to a mesh of ``n_vertices`` vertices (and,
+    given, of fingerprint ``mesh``) and holds finite values.
 
     Raises:
-        MeshError: the file is missing, malformed, or made for another mesh.
+        MeshError: the file is missing, malformed, holds a non-finite value, or was made for
+            another mesh.
     """
     path = Path(path)
+    if not path.is_file():
+        raise MeshError(
+            "is a folder, not a curvature file" if path.is_dir() else "curvature file not found",
+            path=path,
+        )
     try:
         with np.load(path) as data:
             arrays = {name: np.asarray(data[name], dtype=np.float64) for name in _FIELDS}
             quantile = float(data["quantile"])
-    except (OSError, KeyError, ValueError) as err:
-        raise MeshError(f"not a curvature file ({err})", path=path) from err
-    if any(len(a) != n_vertices for a in arrays.values()):
+            made_for = str(data["mesh"]) if "mesh" in data else ""
+    except (OSError, KeyError, ValueError, EOFError) as err:
+        reason = "not a NumPy .npz archive" if "pickle" in str(err) else str(err)
+        raise MeshError(f"not a curvature file ({reason})", path=path) from err
+    if any(len(a) != n_vertices for a in arrays.values()) or (
+        mesh and made_for and made_for != mesh
+    ):
         raise MeshError(
-            f"curvature for {len(arrays['k_max'])} vertices, but the mesh has {n_vertices}: "
-            "recompute it for this mesh",
+            f"made for another mesh ({len(arrays['k_max'])} vertices, fingerprint "
+            f"{made_for or 'unknown'}; this one has {n_vertices}, fingerprint {mesh or 'unknown'}):"
+            " recompute it with prosip surface for this mesh",
             path=path,
         )
+    for name, values in arrays.items():
+        if not np.isfinite(values).all():
+            row = int(np.argmax(~np.isfinite(values).reshape(len(values), -1).all(axis=1)))
+            raise MeshError(f"{name} of vertex {row} is not finite", path=path)
     return Curvature(**arrays, quantile=quantile)

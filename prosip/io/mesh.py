@@ -45,14 +45,72 @@ def read_mesh(path: str | Path) -> tuple[FloatArray, IntArray]:
     """
     path = Path(path)
     suffix = _checked_suffix(path)
+    if path.is_dir():
+        raise MeshError("is a folder, not a mesh file", path=path)
     if not path.is_file():
         raise MeshError("mesh file not found", path=path)
     if suffix == ".obj":
         vertices, faces = _read_obj(path)
     else:
+        if suffix == ".ply":
+            _check_ply_size(path)
         vertices, faces = _read_with_trimesh(path, suffix)
     _check_mesh(vertices, faces, path)
     return vertices, faces
+
+
+_PLY_SIZES = {
+    "char": 1, "uchar": 1, "int8": 1, "uint8": 1, "short": 2, "ushort": 2, "int16": 2,
+    "uint16": 2, "int": 4, "uint": 4, "int32": 4, "uint32": 4, "float": 4, "float32": 4,
+    "double": 8, "float64": 8,
+}  # fmt: skip
+"""Bytes of each PLY scalar type."""
+
+
+def _check_ply_size(path: Path) -> None:
+    """Refuse a PLY file that holds less data than its header declares (a truncated file, or a
+    header whose counts are wrong), before trimesh reads face lines as vertices."""
+    data = path.read_bytes()
+    end = data.find(b"end_header")
+    if end < 0:
+        raise MeshError("not a PLY file: no end_header line", path=path)
+    header = data[:end].decode("ascii", errors="replace").splitlines()
+    body = data[data.index(b"\n", end) + 1 :]
+    elements: list[tuple[str, int, list[list[str]]]] = []
+    for line in header:
+        words = line.split()
+        if words[:1] == ["element"] and len(words) == 3 and words[2].isdigit():
+            elements.append((words[1], int(words[2]), []))
+        elif words[:1] == ["property"] and elements:
+            elements[-1][2].append(words[1:])
+    binary = any(line.startswith("format binary") for line in header)
+    declared = {name: count for name, count, _ in elements}
+    if binary:
+        needed = sum(count * _min_record(props) for _, count, props in elements)
+        held = len(body)
+        unit = "bytes"
+    else:
+        needed = sum(declared.values())
+        held = sum(1 for line in body.splitlines() if line.strip())
+        unit = "lines"
+    if held < needed:
+        counts = ", ".join(f"{count} {name}" for name, count in declared.items())
+        raise MeshError(
+            f"the header declares {counts}, which need {needed} {unit} of data, but the file "
+            f"holds {held}: it is truncated or its header is wrong",
+            path=path,
+        )
+
+
+def _min_record(props: list[list[str]]) -> int:
+    """The fewest bytes a binary PLY record of these properties takes (a list of three)."""
+    size = 0
+    for prop in props:
+        if prop[0] == "list":
+            size += _PLY_SIZES.get(prop[1], 1) + 3 * _PLY_SIZES.get(prop[2], 4)
+        else:
+            size += _PLY_SIZES.get(prop[0], 4)
+    return size
 
 
 def _read_with_trimesh(path: Path, suffix: str) -> tuple[FloatArray, IntArray]:

@@ -111,7 +111,9 @@ def generate(
     y = path_observation(path)
     parts = [_conditioned_xi(sub, x, y, observation_noise) for sub in model.submodels]
     means, covs, log_lik = (np.stack(column) for column in zip(*parts, strict=True))
-    in_range = np.stack([_in_range(sub, x) for sub in model.submodels], axis=1)
+    in_range = np.stack(
+        [_in_range(sub, x) & _context_in_range(sub, y) for sub in model.submodels], axis=1
+    )
     return aggregate(means, covs, np.where(used[:, None], log_lik, -np.inf), in_range)
 
 
@@ -184,16 +186,28 @@ def _conditioned_xi(
     sub: SubModel, x: FloatArray, y: FloatArray, observation_noise: bool
 ) -> tuple[FloatArray, FloatArray, FloatArray]:
     """Sub-model's xi mean (N_p, 6), covariance (N_p, 6, 6) and eq.-12 log-likelihood (N_p,)."""
+    # Only a context the sub-model was trained on is conditioned on: one far outside it (a path
+    # across an edge, where every demonstration ran along it) pulls the latent weights to
+    # values that move the tool by decimetres; there the prediction rests on the features.
+    observed = context_mask()[None, :] & _context_in_range(sub, y)[:, None]
     try:
-        conditioned = condition(
-            sub.basis, sub.params, x, y, context_mask(), np.asarray(sub.config.eps_p)
-        )
+        conditioned = condition(sub.basis, sub.params, x, y, observed, np.asarray(sub.config.eps_p))
         mean, cov = marginal(sub.basis, sub.params, x)
         log_lik = gaussian_logpdf(conditioned.mean, mean, cov, "the marginal covariance")
     except ModelError as error:
         raise ModelError(f"sub-model {sub.index} ('{sub.name}'): {error.message}") from error
     cov_y = conditioned.cov + np.diag(sub.params.sigma_y) * observation_noise
     return conditioned.mean[:, :N_XI], cov_y[:, :N_XI, :N_XI], log_lik
+
+
+def _context_in_range(sub: SubModel, y: FloatArray) -> BoolArray:
+    """(N_p,) whether the path's context entries of y (N_p, 7) lie within the range the
+    sub-model was trained on (every point, for a record that predates the range)."""
+    if not sub.summary.context_min:
+        return np.ones(len(y), dtype=bool)
+    context = y[:, N_XI:]
+    low, high = np.asarray(sub.summary.context_min), np.asarray(sub.summary.context_max)
+    return np.asarray(((context >= low) & (context <= high)).all(axis=1))
 
 
 def _in_range(sub: SubModel, x: FloatArray) -> BoolArray:

@@ -10,7 +10,7 @@ import pandas as pd
 from prosip.errors import ConfigError, ModelError
 from prosip.model.basis import RBFBasis, fit_basis
 from prosip.model.config import N_Y, ModelConfig
-from prosip.model.data import TrainingData, training_data
+from prosip.model.data import N_XI, TrainingData, training_data
 from prosip.model.em import FitHistory, Params, fit, trial_stats
 
 __all__ = [
@@ -38,6 +38,9 @@ class TrainingSummary:
         feature_names: (H,) names of the features.
         feature_min: (H,) smallest value of each feature in the data.
         feature_max: (H,) largest value of each feature in the data.
+        context_min: (C,) smallest value of each context entry of y (phi) in the data; empty
+            for a record that predates it.
+        context_max: (C,) largest value of each context entry.
         process_speed: the demonstrations' median speed along the surface [m/s], the robot's
             default speed limit (None if it was not recorded).
     """
@@ -49,6 +52,8 @@ class TrainingSummary:
     feature_min: tuple[float, ...]
     feature_max: tuple[float, ...]
     process_speed: float | None = None
+    context_min: tuple[float, ...] = ()
+    context_max: tuple[float, ...] = ()
 
 
 @dataclass(frozen=True)
@@ -167,5 +172,7 @@ def train_submodel(
         feature_min=tuple(float(v) for v in np.min(data.x, axis=0)),
         feature_max=tuple(float(v) for v in np.max(data.x, axis=0)),
         process_speed=process_speed,
+        context_min=tuple(float(v) for v in np.min(data.y[:, N_XI:], axis=0)),
+        context_max=tuple(float(v) for v in np.max(data.y[:, N_XI:], axis=0)),
     )
     return SubModel(index, config, basis, params, history, summary)

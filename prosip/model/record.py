@@ -44,6 +44,8 @@ def record_from_submodel(sub: SubModel) -> tuple[dict[str, FloatArray], dict[str
             "feature_names": list(summary.feature_names),
             "feature_min": list(summary.feature_min),
             "feature_max": list(summary.feature_max),
+            "context_min": list(summary.context_min),
+            "context_max": list(summary.context_max),
             "process_speed": summary.process_speed,
         },
         "objective": {"mle": sub.history.mle.tolist(), "map": sub.history.map.tolist()},
@@ -74,6 +76,7 @@ def _submodel(meta: Mapping[str, Any], arrays: Mapping[str, FloatArray]) -> SubM
     shapes = {name: arrays[name].shape for name in ARRAY_NAMES}
     if basis.centres.ndim != 3 or basis.widths.shape != basis.centres.shape or shapes != expected:
         raise ValueError(f"array shapes {shapes} do not fit the basis {basis.centres.shape}")
+    _check_values(basis, arrays)
     training = meta["training"]
     summary = TrainingSummary(
         series=str(training["series"]),
@@ -83,6 +86,8 @@ def _submodel(meta: Mapping[str, Any], arrays: Mapping[str, FloatArray]) -> SubM
         feature_min=tuple(float(v) for v in training["feature_min"]),
         feature_max=tuple(float(v) for v in training["feature_max"]),
         process_speed=_optional_float(training.get("process_speed")),
+        context_min=tuple(float(v) for v in training.get("context_min", ())),
+        context_max=tuple(float(v) for v in training.get("context_max", ())),
     )
     return SubModel(
         index=int(meta["index"]),
@@ -95,6 +100,53 @@ def _submodel(meta: Mapping[str, Any], arrays: Mapping[str, FloatArray]) -> SubM
         ),
         summary=summary,
     )
+
+
+# Plausible magnitudes of a trained sub-model: xi is millimetres to centimetres and quaternion
+# components, so its RBF weights stay far below 1e3 and its variances below 1 (m^2 or 1).
+_MAX_WEIGHT = 1e3
+_MAX_VARIANCE = 1.0
+
+
+def _check_values(basis: RBFBasis, arrays: Mapping[str, FloatArray]) -> None:
+    """Refuse values no training gives: non-finite numbers, widths or variances that are not
+    positive, a latent covariance that is not positive definite, implausible magnitudes.
+
+    Raises:
+        ValueError: naming the array and the first bad entry.
+    """
+    checks = (
+        ("basis centres", basis.centres, np.isfinite(basis.centres), "finite"),
+        ("basis widths", basis.widths, np.isfinite(basis.widths) & (basis.widths > 0), "> 0"),
+        (
+            "mu_z",
+            arrays["mu_z"],
+            np.abs(arrays["mu_z"]) <= _MAX_WEIGHT,
+            f"finite and at most {_MAX_WEIGHT:g} in magnitude",
+        ),
+        (
+            "sigma_y",
+            arrays["sigma_y"],
+            (arrays["sigma_y"] > 0) & (arrays["sigma_y"] <= _MAX_VARIANCE),
+            f"in (0, {_MAX_VARIANCE:g}]",
+        ),
+        ("sigma_z", arrays["sigma_z"], np.isfinite(arrays["sigma_z"]), "finite"),
+    )
+    for name, values, ok, valid in checks:
+        if not ok.all():
+            at = np.unravel_index(int(np.argmax(~ok)), ok.shape)
+            raise ValueError(
+                f"{name}{list(map(int, at))} is {float(values[at])}; it must be {valid}"
+            )
+    sigma_z = arrays["sigma_z"]
+    if not np.allclose(sigma_z, sigma_z.T, rtol=1e-8, atol=0.0):
+        raise ValueError("sigma_z is not symmetric")
+    try:
+        np.linalg.cholesky(sigma_z)
+    except np.linalg.LinAlgError as error:
+        raise ValueError("sigma_z is not positive definite") from error
+    if np.diag(sigma_z).max() > _MAX_WEIGHT**2:
+        raise ValueError(f"sigma_z's variances exceed {_MAX_WEIGHT**2:g}: not a trained model")
 
 
 def _config(meta: Mapping[str, Any]) -> dict[str, Any]:

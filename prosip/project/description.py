@@ -158,6 +158,16 @@ def _check_references(raw: dict[str, Any], path: Path) -> None:
 
 _SCHEMA = package_schema("prosip.project", "dataset")
 
+_LENGTHS = {
+    "tool/sponge_size": 0.5,
+    "tool/T_body_tool/position": 0.5,
+    "sessions/*/T_object_tracking/position": 50.0,
+    "robot/objects/*/position": 5.0,
+}
+"""The largest plausible length [m] at each place of dataset.yaml: a sponge and its offset from
+the tracked body are centimetres, a tracking frame lies within its volume, an object within the
+robot's reach; more is a length in millimetres."""
+
 UNITS = {"m": 1.0, "cm": 0.01, "mm": 0.001}
 """Metres per unit of a mesh file's declared ``units``."""
 
@@ -168,6 +178,54 @@ _GANTRY = {
     "carriage_mass": "carriage_mass",
     "force": "gantry_force",
 }
+
+
+def _check_lengths(raw: dict[str, Any], path: Path) -> None:
+    """Refuse lengths far beyond :data:`_LENGTHS` (a value in mm where metres are meant)."""
+    for place, limit in _LENGTHS.items():
+        for where, values in _at(raw, place.split("/")):
+            big = [v for v in values if abs(v) > limit]
+            if big:
+                raise ConfigError(
+                    f"at {where}: {big[0]:g} m is beyond the {limit:g} m a value here can be: "
+                    "dataset.yaml's lengths are in metres (is this millimetres?)",
+                    path=path,
+                )
+
+
+_POSES = ("tool/T_body_tool", "sessions/*/T_object_tracking", "robot/objects/*")
+"""The places of dataset.yaml that hold a pose."""
+
+# A quaternion written with rounded digits is normalised; one this far from unit is no rotation.
+_QUATERNION_TOLERANCE = 1e-2
+
+
+def _check_quaternions(raw: dict[str, Any], path: Path) -> None:
+    """Refuse a pose whose ``quaternion_wxyz`` is far from unit (a zero quaternion)."""
+    for place in _POSES:
+        for where, q in _at(raw, [*place.split("/"), "quaternion_wxyz"]):
+            norm = float(np.linalg.norm(q))
+            if abs(norm - 1.0) > _QUATERNION_TOLERANCE:
+                raise ConfigError(
+                    f"at {where}: the quaternion {q} has norm {norm:.6g}; a rotation's is 1 "
+                    "(w, x, y, z)",
+                    path=path,
+                )
+
+
+def _at(raw: Any, keys: list[str], where: str = "") -> list[tuple[str, list[float]]]:
+    """The lists of numbers at a key path of parsed YAML, ``*`` matching every key."""
+    if not keys:
+        return [(where, [float(v) for v in raw])] if isinstance(raw, list) else []
+    if not isinstance(raw, dict):
+        return []
+    head, rest = keys[0], keys[1:]
+    names = list(raw) if head == "*" else [head] if head in raw else []
+    return [
+        found
+        for name in names
+        for found in _at(raw[name], rest, f"{where}/{name}" if where else name)
+    ]
 
 
 def _platform_settings(raw: dict[str, Any]) -> dict[str, Any]:
@@ -193,6 +251,8 @@ def read_description(path: str | Path) -> DatasetDescription:
         path = path / "dataset.yaml"
     raw = read_yaml(path, "dataset description", _SCHEMA)
     _check_references(raw, path)
+    _check_lengths(raw, path)
+    _check_quaternions(raw, path)
     root = path.parent
     files = {k: v if isinstance(v, dict) else {"file": v} for k, v in raw["objects"].items()}
     tool = raw["tool"]

@@ -109,6 +109,19 @@ class ResultsFolder:
     def validation(self, obj: str, path: str) -> Path:
         return self.root / "validation" / obj / f"{path}.json"
 
+    def simulation_run(self, obj: str, path: str) -> Path:
+        """What the validation's simulation did at every step (``prosip simulate --run-out``)."""
+        return self.root / "validation" / obj / f"{path}.run.parquet"
+
+    @property
+    def dataset_recording(self) -> Path:
+        """The Rerun recording of the demonstrations (``prosip record-dataset``)."""
+        return self.root / "recordings" / "dataset.rrd"
+
+    def recording(self, obj: str, path: str) -> Path:
+        """The Rerun recording of a path's motion, plan and simulation (``prosip record-path``)."""
+        return self.root / "recordings" / obj / f"{path}.rrd"
+
     def report(self, name: str) -> Path:
         return self.root / "report" / name
 

@@ -3,7 +3,9 @@
 A face counts as cleaned when, at some time step with the sponge in contact, all three of its
 vertices lie inside the rectangle of the sponge's cleaning face (in the face's x-y) and within a
 small tolerance of that face's plane. Both tests run on arrays: a k-d tree on the face centroids
-keeps only the faces near the sponge at each step.
+keeps only the faces near the sponge at each step. :func:`cleaning_steps` says at which step
+each face was first cleaned (the recordings show the cleaned surface growing);
+:func:`cleaned_faces` is the set of faces it ever cleaned.
 """
 
 from __future__ import annotations
@@ -15,7 +17,7 @@ from scipy.spatial import cKDTree
 from prosip.errors import ConfigError, InputFormatError
 from prosip.geometry.mesh import closest_points_on_triangles
 
-__all__ = ["cleaned_faces", "faces_near_path"]
+__all__ = ["NEVER_CLEANED", "cleaned_faces", "cleaning_steps", "faces_near_path"]
 
 FloatArray = NDArray[np.float64]
 IntArray = NDArray[np.int64]
@@ -23,6 +25,9 @@ BoolArray = NDArray[np.bool_]
 
 # (step, face) pairs tested at once: bounds the (pairs, 3, 3) work arrays to a few MB
 _CHUNK = 65536
+
+NEVER_CLEANED = -1
+"""The step :func:`cleaning_steps` gives a face the sponge never cleaned."""
 
 
 def cleaned_faces(
@@ -47,22 +52,43 @@ def cleaned_faces(
     Returns:
         (c,) sorted ids of the cleaned faces.
     """
+    steps = cleaning_steps(vertices, faces, T_robot_face, in_contact, sponge_size, tolerance)
+    return np.flatnonzero(steps != NEVER_CLEANED).astype(np.int64)
+
+
+def cleaning_steps(
+    vertices: ArrayLike,
+    faces: ArrayLike,
+    T_robot_face: ArrayLike,
+    in_contact: ArrayLike,
+    sponge_size: tuple[float, float],
+    tolerance: float = 0.002,
+) -> IntArray:
+    """The step at which the sponge first cleaned each face.
+
+    Args: as :func:`cleaned_faces`.
+
+    Returns:
+        (F,) per face the index into the k steps of the first step at which it counts as
+        cleaned, :data:`NEVER_CLEANED` for a face the sponge never cleaned.
+    """
     v = np.asarray(vertices, dtype=np.float64)
     f = np.asarray(faces, dtype=np.int64)
     T = np.asarray(T_robot_face, dtype=np.float64)
     contact = np.asarray(in_contact, dtype=bool)
     _check_cleaning_input(v, f, T, contact, sponge_size, tolerance)
+    touching = np.flatnonzero(contact)  # the steps of the poses kept
     T = T[contact]
     half = 0.5 * np.asarray(sponge_size, dtype=np.float64)
     if len(T) == 0:
-        return np.zeros(0, dtype=np.int64)
+        return np.full(len(f), NEVER_CLEANED, dtype=np.int64)
+    first = np.full(len(f), len(contact), dtype=np.int64)  # later than every step
     # A face inside the rectangle and the tolerance slab has its centroid within this distance
     # of the face centre.
     reach = float(np.hypot(np.linalg.norm(half), tolerance))
     corners = v[f]
     centroids = corners.mean(axis=1)
     step, face = _pairs(cKDTree(centroids).query_ball_point(T[:, :3, 3], reach))
-    cleaned = np.zeros(len(f), dtype=bool)
     for start in range(0, len(step), _CHUNK):
         s, c = step[start : start + _CHUNK], face[start : start + _CHUNK]
         # a face in the slab has its centroid in it: on a curved surface most of the ball is
@@ -73,8 +99,10 @@ def cleaned_faces(
         # corner positions in the sponge face frame: (p - origin) R
         local = (corners[c] - T[s, None, :3, 3]) @ T[s, :3, :3]
         inside = (np.abs(local[..., :2]) <= half).all(axis=2) & (np.abs(local[..., 2]) <= tolerance)
-        cleaned[c[inside.all(axis=1)]] = True
-    return np.flatnonzero(cleaned).astype(np.int64)
+        done = inside.all(axis=1)
+        np.minimum.at(first, c[done], touching[s[done]])
+    first[first == len(contact)] = NEVER_CLEANED
+    return first
 
 
 def faces_near_path(

@@ -34,7 +34,8 @@ def validation_row(
         link_object_hits (checked instants with a link inside the object anywhere),
         tracking_err_mm (mean TCP error in the tool's x-y plane; along z the compliance lets
         the pad stop at the surface), tracking_err_max_mm, cleaned_area_m2,
-        band_cleaned_fraction, realtime_factor (the fields of ``metrics`` of these names), the
+        band_cleaned_fraction (the fields of ``metrics`` of these names; the real-time factor,
+        a measure of this machine rather than of the result, stays in the metrics file), the
         trajectory's peak / limit of each limit (``<limit>_ratio``, <= 1 within the limits),
         and ``shortfall``: every target missed, with the value, the target and the difference
         (empty when all are met).
@@ -54,7 +55,6 @@ def validation_row(
         "tracking_err_max_mm": metrics.tracking_err_max_mm,
         "cleaned_area_m2": metrics.cleaned_area_m2,
         "band_cleaned_fraction": metrics.band_cleaned_fraction,
-        "realtime_factor": metrics.realtime_factor,
         **{f"{name}_ratio": value for name, value in ratios.items()},
     }
     return {**row, "shortfall": "; ".join(_shortfalls(metrics, row, ratios))}

@@ -38,7 +38,7 @@ import mujoco
 import numpy as np
 from numpy.typing import NDArray
 
-from prosip.errors import ConfigError
+from prosip.errors import ConfigError, SettingError
 from prosip.geometry.mesh import Mesh
 from prosip.geometry.rotations import transform_points
 from prosip.robot.mjcf import SPONGE_SLIDE, mjcf_from_platform
@@ -84,7 +84,8 @@ class SceneConfig(Settings):
     """Settings of the simulated scene.
 
     Attributes:
-        timestep: simulation step [s].
+        timestep: simulation step [s]; at most half the contacts' time constant
+            (``contact_solref[0]``), below which MuJoCo's soft contacts are stable.
         sponge_stiffness: spring of the sponge's slide [N/m].
         sponge_damping: damping of the sponge's slide [N s/m].
         friction: Coulomb friction coefficient of the sponge on the object (applied by
@@ -113,6 +114,15 @@ class SceneConfig(Settings):
     contact_solref: tuple[float, float] = setting((0.01, 2.0), low=0, low_open=True)
     axis_stiffness: float = setting(1.0e5, low=0, low_open=True)
     axis_damping: float = setting(5.0e3, low=0, low_open=True)
+
+    def check(self) -> None:
+        if self.timestep > self.contact_solref[0] / 2:
+            raise SettingError(
+                "timestep",
+                f"is {self.timestep} s; it must be at most half the contacts' time constant "
+                f"contact_solref[0] = {self.contact_solref[0]} s, or MuJoCo's contacts go "
+                "unstable",
+            )
 
 
 @dataclass(frozen=True)

@@ -5,6 +5,7 @@ the path as prisms), runs the compliant controller along the trajectory
 (:func:`simulate`) and reduces the run to :class:`~prosip.sim.metrics.ValidationMetrics`
 (:func:`validation_metrics`): contact, normal force, collisions of the mounting plate and of
 the robot's links with the object, TCP tracking, the cleaned surface and the real-time factor.
+:func:`run_table` is what happened at every step, as a table (the recordings play it back).
 
 Each step is ``mj_step1`` (kinematics, collisions, bias forces of the current state), the
 controller, ``mj_step2`` (constraint forces and integration): everything recorded for a step
@@ -23,15 +24,17 @@ from dataclasses import dataclass
 
 import mujoco
 import numpy as np
+import pandas as pd
 from numpy.typing import ArrayLike, NDArray
 from scipy.spatial import cKDTree
 
+from prosip.errors import SimulationError
 from prosip.geometry.mesh import Mesh
 from prosip.geometry.rotations import transform_points
 from prosip.robot.platform import SPONGE_LINK, Platform
 from prosip.robot.timing import Trajectory
 from prosip.settings import Settings, setting
-from prosip.sim.cleaning import cleaned_faces, faces_near_path
+from prosip.sim.cleaning import NEVER_CLEANED, cleaning_steps, faces_near_path
 from prosip.sim.clearance import LinkHits, link_hits
 from prosip.sim.controller import (
     ControllerGains,
@@ -41,17 +44,22 @@ from prosip.sim.controller import (
 )
 from prosip.sim.metrics import ValidationMetrics
 from prosip.sim.scene import GeomRole, Scene, SceneConfig, SpongeFriction, build_scene
+from prosip.tables.columns import joint_columns
+from prosip.tables.poses import table_from_poses
 
 __all__ = [
     "SimulationRun",
     "Validation",
     "ValidationConfig",
+    "run_cleaning",
+    "run_table",
     "simulate",
     "validate_trajectory",
     "validation_metrics",
 ]
 
 FloatArray = NDArray[np.float64]
+IntArray = NDArray[np.int64]
 BoolArray = NDArray[np.bool_]
 Progress = Callable[[int], None]
 
@@ -117,11 +125,13 @@ class SimulationRun:
 
 @dataclass(frozen=True)
 class Validation:
-    """A validation run: its metrics, the run itself and the scene it ran in."""
+    """A validation run: its metrics, the run itself, the scene it ran in, and (F,) the step of
+    the run at which each face of the object was first cleaned (:func:`run_cleaning`)."""
 
     metrics: ValidationMetrics
     run: SimulationRun
     scene: Scene
+    cleaning: IntArray
 
 
 def validate_trajectory(
@@ -156,8 +166,9 @@ def validate_trajectory(
     )
     run = simulate(scene, reference, config.gains, progress, config.progress_every)
     hits = link_hits(platform, run.q, transform_points(T_ro, mesh.vertices))
-    metrics = validation_metrics(scene, reference, run, hits, mesh, T_ro, path, config)
-    return Validation(metrics, run, scene)
+    cleaning = run_cleaning(scene, run, mesh, T_ro, config)
+    metrics = validation_metrics(scene, reference, run, hits, mesh, T_ro, path, config, cleaning)
+    return Validation(metrics, run, scene, cleaning)
 
 
 def simulate(
@@ -172,6 +183,10 @@ def simulate(
     The robot starts at q[0], qd[0]. If the pad starts inside the object, it is pushed back
     along its slide until it is outside (or the slide's travel is used up), as if the sponge
     had been pressed there.
+
+    Raises:
+        SimulationError: MuJoCo found the state diverging (it resets it: what follows is no
+            result) or ran out of room for the contacts, naming the time.
     """
     model = scene.model
     data = mujoco.MjData(model)
@@ -191,6 +206,7 @@ def simulate(
         controller.apply(data, reference, k)
         record.state(data, k, np.abs(data.ctrl[scene.actuator_arm]) > limit)
         mujoco.mj_step2(model, data)
+        _check_stable(data, float(reference.t[k]))
         record.force[k] = friction.measure(data, record.sponge_contacts)
         if progress is not None and ((k + 1) % progress_every == 0 or k + 1 == n):
             progress(k + 1 - reported)
@@ -208,6 +224,7 @@ def validation_metrics(
     T_robot_object: FloatArray,
     path_points: FloatArray,
     config: ValidationConfig = ValidationConfig(),
+    cleaning: IntArray | None = None,
 ) -> ValidationMetrics:
     """The metrics of a run along ``reference`` in ``scene``.
 
@@ -218,16 +235,12 @@ def validation_metrics(
         T_robot_object: (4, 4) pose of O in R.
         path_points: (n, 3) the surface path in O [m].
         config: the contact radius, band distance and cleaning tolerance.
+        cleaning: (F,) :func:`run_cleaning` of the run, if already known.
     """
     contact = run.sponge_contact
-    cleaned = cleaned_faces(
-        transform_points(T_robot_object, mesh.vertices),
-        mesh.faces,
-        run.T_robot_pad,
-        contact,
-        (float(scene.sponge_size[0]), float(scene.sponge_size[1])),
-        config.clean_tolerance,
-    )
+    if cleaning is None:
+        cleaning = run_cleaning(scene, run, mesh, T_robot_object, config)
+    cleaned = np.flatnonzero(cleaning != NEVER_CLEANED)
     band = faces_near_path(mesh.vertices, mesh.faces, path_points, config.band_distance)
     band_area = float(mesh.face_areas[band].sum())
     band_cleaned = float(mesh.face_areas[np.intersect1d(band, cleaned)].sum())
@@ -275,6 +288,66 @@ def validation_metrics(
         step_us=1e6 * run.wall_seconds / len(run.t),
         realtime_factor=duration / run.wall_seconds if run.wall_seconds > 0 else None,
     )
+
+
+def run_cleaning(
+    scene: Scene,
+    run: SimulationRun,
+    mesh: Mesh,
+    T_robot_object: FloatArray,
+    config: ValidationConfig = ValidationConfig(),
+) -> IntArray:
+    """(F,) the step of ``run`` at which each face of ``mesh`` (the object in O, placed at
+    T_robot_object (4, 4) in R) was first cleaned; NEVER_CLEANED for a face never cleaned."""
+    return cleaning_steps(
+        transform_points(T_robot_object, mesh.vertices),
+        mesh.faces,
+        run.T_robot_pad,
+        run.sponge_contact,
+        (float(scene.sponge_size[0]), float(scene.sponge_size[1])),
+        config.clean_tolerance,
+    )
+
+
+def run_table(run: SimulationRun, cleaning: IntArray) -> tuple[pd.DataFrame, dict[str, list[int]]]:
+    """The run as a table of one row per step, and the faces it cleaned.
+
+    Args:
+        run: the simulation run (n steps).
+        cleaning: (F,) the step at which each face was first cleaned (:func:`run_cleaning`).
+
+    Returns:
+        The table: ``t`` [s], the simulated joints ``q_0 .. q_8`` [m, rad], the simulated
+        rigid TCP ``tcp_px .. tcp_qz`` and the pad's face ``pad_px .. pad_qz`` in R,
+        ``sponge_contact, mount_contact, link_contact, torque_saturated`` (bool),
+        ``normal_force`` [N] and ``cleaned_faces`` (faces cleaned up to and including the
+        step); and ``cleaned_face_ids``, ``cleaned_steps``: every cleaned face and the step at
+        which it was first cleaned, in the order of the steps.
+    """
+    face = np.flatnonzero(cleaning != NEVER_CLEANED)
+    order = np.lexsort((face, cleaning[face]))
+    face, step = face[order], cleaning[face[order]]
+    new = np.bincount(step, minlength=len(run.t))
+    table = pd.concat(
+        [
+            pd.DataFrame({"t": run.t}),
+            pd.DataFrame(run.q, columns=joint_columns("q")),
+            table_from_poses(run.T_robot_tcp, "tcp"),
+            table_from_poses(run.T_robot_pad, "pad"),
+            pd.DataFrame(
+                {
+                    "sponge_contact": run.sponge_contact,
+                    "mount_contact": run.mount_contact,
+                    "link_contact": run.link_contact,
+                    "torque_saturated": run.torque_saturated,
+                    "normal_force": run.normal_force,
+                    "cleaned_faces": np.cumsum(new),
+                }
+            ),
+        ],
+        axis=1,
+    )
+    return table, {"cleaned_face_ids": face.tolist(), "cleaned_steps": step.tolist()}
 
 
 class _Recorder:
@@ -325,6 +398,27 @@ class _Recorder:
             warnings=warnings,
             wall_seconds=wall,
         )
+
+
+_FAILURES = {
+    mujoco.mjtWarning.mjWARN_BADQACC: "the accelerations diverged",
+    mujoco.mjtWarning.mjWARN_BADQPOS: "the positions diverged",
+    mujoco.mjtWarning.mjWARN_BADQVEL: "the velocities diverged",
+    mujoco.mjtWarning.mjWARN_CONTACTFULL: "the contact buffer overflowed",
+    mujoco.mjtWarning.mjWARN_CNSTRFULL: "the constraint buffer overflowed",
+}
+"""MuJoCo's warnings after which a run is no result."""
+
+
+def _check_stable(data: mujoco.MjData, t: float) -> None:
+    """Refuse a run once MuJoCo raised one of :data:`_FAILURES`."""
+    for kind, what in _FAILURES.items():
+        if data.warning[kind].number:
+            raise SimulationError(
+                f"MuJoCo stopped trusting the simulation at t = {t:.3f} s: {what} "
+                f"({kind.name}); the run is no result: check the trajectory, or lower "
+                "simulation.scene.timestep"
+            )
 
 
 def _warnings(data: mujoco.MjData) -> dict[str, int]:

@@ -1,1 +1,2 @@
-"""Visualisation layer: report figures (matplotlib) and, later, Rerun recordings."""
+"""Visualisation layer: the report's figures (matplotlib), the Rerun recordings of the dataset
+and of every path (``recording_*``, with their blueprints), and the report page."""

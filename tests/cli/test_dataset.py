@@ -177,8 +177,8 @@ def test_stages_refuse_a_broken_mesh_naming_it(
             '{"projection": {}}',
             "section 'projection', which this verb does not take (it takes filter)",
         ),
-        ('{"filter": {', "--settings is not valid JSON"),
-        ("[1, 2]", "--settings must be a JSON object of sections"),
+        ('{"filter": {', "--settings: is not valid JSON"),
+        ("[1, 2]", "--settings: must be a JSON object of sections"),
     ],
 )
 def test_bad_settings_are_refused_in_one_line_naming_the_key(

@@ -83,7 +83,7 @@ def test_condition_writes_the_aggregated_motion_with_weights_and_tool_poses(
         == 0
     )
     motion, _ = read_table(
-        out, ["d_x", "q_z", "var_d_z", "w_0", "w_2", "mean_1_d_z", *pose_columns("tool")]
+        out, "motion", ["d_x", "q_z", "var_d_z", "w_0", "w_2", "mean_1_d_z", *pose_columns("tool")]
     )
     weights = motion[["w_0", "w_1", "w_2"]].to_numpy()
     np.testing.assert_allclose(weights.sum(axis=1), 1.0)
@@ -178,7 +178,7 @@ def test_condition_weighs_the_declared_series_against_the_combined_model(
 ) -> None:
     out = tmp_path / "motion.parquet"
     assert _condition(models, _path(tmp_path), out) == 0  # conditioning.aggregation: intent
-    motion, meta = read_table(out, ["w_0", "w_1", "w_2", "in_range_0", "extrapolated"])
+    motion, meta = read_table(out, "motion", ["w_0", "w_1", "w_2", "in_range_0", "extrapolated"])
     assert meta["aggregation"] == "intent" and meta["used"] == ["all", "S1"]
     assert (motion["w_2"] == 0.0).all()
     np.testing.assert_allclose(motion["w_0"] + motion["w_1"], 1.0)
@@ -208,7 +208,7 @@ def test_condition_warns_when_most_of_the_path_lies_outside_every_range(
     out = tmp_path / "motion.parquet"
     assert _condition(models, path, out) == 0
     assert "warning: 100% of the path lies outside the training range" in capsys.readouterr().err
-    motion, meta = read_table(out, ["extrapolated"])
+    motion, meta = read_table(out, "motion", ["extrapolated"])
     assert motion["extrapolated"].all() and meta["extrapolated_fraction"] == 1.0
 
 
@@ -226,6 +226,6 @@ def test_predict_constant_gives_the_series_mean_everywhere(tmp_path: Path, featu
         ]
     )
     assert code == 0
-    motion, _ = read_table(out, ["d_x", "q_z", "tool_px"])
+    motion, _ = read_table(out, "motion", ["d_x", "q_z", "tool_px"])
     frame, _ = read_table(features)
     np.testing.assert_allclose(motion["d_z"], frame.loc[frame["series"] == "S1", "d_z"].mean())

@@ -81,7 +81,7 @@ def test_annotate_writes_a_path_through_the_picked_vertices(
     out = tmp_path / "along.parquet"
     code, err = _annotate(dataset, file, out, capsys)
     assert code == 0, err
-    table, meta = read_table(out, ["s", "kappa1", "eta_px", "face"])
+    table, meta = read_table(out, "path", ["s", "kappa1", "eta_px", "face"])
     assert meta["series"] == "ltr" and set(table["object"]) == {"tube"}
     assert np.all(np.diff(table["s"]) > 0)
 
@@ -172,7 +172,7 @@ def test_a_path_by_points_is_snapped_to_the_nearest_vertices(
     out = tmp_path / "top.parquet"
     code, err = _annotate(dataset, file, out, capsys)
     assert code == 0, err
-    table, meta = read_table(out, ["eta_px", "eta_pz"])
+    table, meta = read_table(out, "path", ["eta_px", "eta_pz"])
     assert "3 picked points snapped to the nearest vertices" in err
     assert max(meta["snap_distances"]) < 0.003
     np.testing.assert_allclose(table["eta_pz"], 0.02, atol=2e-4)

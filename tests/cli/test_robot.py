@@ -17,7 +17,6 @@ from prosip.io.tables import read_table, write_table
 from prosip.project.description import dict_from_pose
 from prosip.project.pathfile import format_path_spec
 from prosip.robot.planning import PATH
-from prosip.tables.columns import TRAJECTORY_COLUMNS
 from prosip.tables.poses import table_from_poses
 from tests.dataset.shapes import plane_grid
 
@@ -73,7 +72,7 @@ def _plan(dataset: Path, motion: Path, out: Path, *extra: str) -> int:
 def test_plan_writes_a_trajectory_at_the_configured_speed(dataset: Path) -> None:
     out = dataset / "trajectory.parquet"
     assert _plan(dataset, _motion(dataset), out, "--settings", SPEED) == 0
-    table, meta = read_table(out, TRAJECTORY_COLUMNS)
+    table, meta = read_table(out, "trajectory")
     on_path = table["segment"] == PATH
     # 40 mm at 20 mm/s: 2 s, a little more to speed up and slow down
     assert 2.0 < np.ptp(table.loc[on_path, "t"]) < 2.4

@@ -82,8 +82,15 @@ def test_parts_too_short_are_dropped_and_the_rest_numbered_densely() -> None:
 
 def test_split_at_gaps_returns_slices_from_valid_frame_to_valid_frame() -> None:
     valid = np.array([0, 1, 1, 0, 1, 1, 0, 0, 0, 1, 0], dtype=bool)
-    assert split_at_gaps(valid, rate_hz=10.0, max_gap_s=0.2) == [slice(1, 6), slice(9, 10)]
-    assert split_at_gaps(np.zeros(5, dtype=bool), 10.0, 0.2) == []
+    t = np.arange(len(valid)) / 10.0
+    assert split_at_gaps(t, valid, rate_hz=10.0, max_gap_s=0.2) == [slice(1, 6), slice(9, 10)]
+    assert split_at_gaps(t[:5], np.zeros(5, dtype=bool), 10.0, 0.2) == []
+
+
+def test_a_jump_in_time_splits_the_recording_like_a_long_gap() -> None:
+    t = np.arange(20) / 10.0
+    t[10:] += 1000.0  # the recording paused for 1000 s between frames 9 and 10
+    assert split_at_gaps(t, np.ones(20, dtype=bool), 10.0, 0.2) == [slice(0, 10), slice(10, 20)]
 
 
 def fit_amplitude(t: FloatArray, x: FloatArray, hz: float) -> tuple[float, float]:

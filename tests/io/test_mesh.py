@@ -9,7 +9,7 @@ import pytest
 import trimesh
 from numpy.typing import NDArray
 
-from prosip.errors import MeshError
+from prosip.errors import MeshError, OutputError
 from prosip.io.mesh import read_mesh, write_mesh
 
 PLY_HEADER = (
@@ -93,7 +93,7 @@ def test_unsupported_format(tmp_path: Path) -> None:
 def test_garbage_file(tmp_path: Path, suffix: str) -> None:
     path = tmp_path / f"garbage{suffix}"
     path.write_bytes(np.random.default_rng(0).bytes(600))
-    with pytest.raises(MeshError, match=r"cannot read|no faces") as error:
+    with pytest.raises(MeshError, match=r"cannot read|no faces|not a PLY") as error:
         read_mesh(path)
     assert error.value.path == path
 
@@ -164,7 +164,7 @@ def test_interrupted_write_leaves_the_old_file(
         raise OSError("disk full")
 
     monkeypatch.setattr(trimesh.Trimesh, "export", partial_export)
-    with pytest.raises(OSError, match="disk full"):
+    with pytest.raises(OutputError, match=r"sphere\.stl: cannot be written: disk full"):
         write_mesh(path, *shuffled_sphere())
     assert path.read_bytes() == b"old"
     assert list(tmp_path.iterdir()) == [path]

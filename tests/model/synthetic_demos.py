@@ -80,20 +80,38 @@ def synthetic_frame(
             table["part"], table["phase"] = 0, 0
             # the contact runs 0.3 m along x in the trial's 4 s
             table["eta_px"], table["eta_py"], table["eta_pz"] = 0.3 * s[rows], 0.0, 0.0
+            table["eta_qw"], table["eta_qx"], table["eta_qy"], table["eta_qz"] = 1.0, 0.0, 0.0, 0.0
             table["kappa1"], table["kappa2"] = kappa[rows, 0], kappa[rows, 1]
             # the same edge in the tool scale: a sponge 3 x the normalisation's unit radius
             table["kappa1_tool"], table["kappa2_tool"] = 3 * kappa[rows, 0], 3 * kappa[rows, 1]
+            table["object"] = "edge"
             tables.append(table)
     return pd.concat(tables, ignore_index=True)
 
 
 def path_table(n_points: int = 50) -> pd.DataFrame:
-    """A path along the training edge: kappa1, kappa2, phi (noise-free policy) and s."""
+    """A path table along the training edge (0.3 m along x): kappa1, kappa2, phi (noise-free
+    policy), s, and the columns of a path table (identity contact frames, face 0, series S1)."""
     s = np.linspace(0.0, 1.0, n_points)
     kappa = edge_curvatures(s)
     phi = policy(kappa.mean(axis=1), 0)[:, -1]
     return pd.DataFrame(
         {
+            "object": "edge",
+            "path": "edge",
+            "point": np.arange(n_points),
+            "eta_px": 0.3 * s,
+            "eta_py": 0.0,
+            "eta_pz": 0.0,
+            "eta_qw": 1.0,
+            "eta_qx": 0.0,
+            "eta_qy": 0.0,
+            "eta_qz": 0.0,
+            "face": 0,
+            "bary_0": 1.0,
+            "bary_1": 0.0,
+            "bary_2": 0.0,
+            "series": "S1",
             "kappa1": kappa[:, 0],
             "kappa2": kappa[:, 1],
             "kappa1_tool": 3 * kappa[:, 0],

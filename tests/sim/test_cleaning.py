@@ -8,7 +8,7 @@ import pytest
 from numpy.typing import NDArray
 
 from prosip.errors import ConfigError, InputFormatError
-from prosip.sim.cleaning import cleaned_faces, faces_near_path
+from prosip.sim.cleaning import NEVER_CLEANED, cleaned_faces, cleaning_steps, faces_near_path
 
 SPONGE = (0.09, 0.06)
 H = 0.005  # grid spacing [m]
@@ -106,6 +106,28 @@ def test_a_stroke_cleans_the_union_of_what_each_step_cleans() -> None:
         one_by_one |= set(cleaned_faces(vertices, faces, T[None], [touching], SPONGE).tolist())
     assert len(together) > 1000
     assert set(together.tolist()) == one_by_one
+
+
+def test_each_face_is_first_cleaned_at_the_first_step_that_alone_cleans_it() -> None:
+    vertices, faces = _grid()
+    # a stroke along x, lifted off at steps 0 and 5 (the steps count them all the same)
+    poses = np.stack([_pose(0.06 + 0.01 * k, 0.1437, 0.0) for k in range(12)])
+    contact = np.ones(12, dtype=bool)
+    contact[[0, 5]] = False
+    steps = cleaning_steps(vertices, faces, poses, contact, SPONGE)
+    expected = np.full(len(faces), NEVER_CLEANED)
+    for k in range(11, -1, -1):  # backwards: the earliest step wins
+        expected[cleaned_faces(vertices, faces, poses[k][None], [contact[k]], SPONGE)] = k
+    assert steps.tolist() == expected.tolist()
+    assert set(np.unique(steps)) - {NEVER_CLEANED} <= set(np.flatnonzero(contact))
+    cleaned = cleaned_faces(vertices, faces, poses, contact, SPONGE)
+    assert cleaned.tolist() == np.flatnonzero(steps != NEVER_CLEANED).tolist()
+
+
+def test_without_contact_no_face_is_ever_cleaned() -> None:
+    vertices, faces = _grid()
+    steps = cleaning_steps(vertices, faces, _pose(0.15, 0.15, 0.0)[None], [False], SPONGE)
+    assert steps.shape == (len(faces),) and np.all(steps == NEVER_CLEANED)
 
 
 def test_faces_near_a_straight_path_are_those_within_the_distance_of_its_line() -> None:

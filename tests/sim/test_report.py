@@ -14,11 +14,11 @@ def test_the_row_has_the_table_columns_and_the_metrics_values() -> None:
     assert list(row) == [
         "object", "path", "duration_s", "contact_fraction", "mean_force_n", "max_force_n",
         "mount_collisions", "link_collisions", "link_object_hits", "tracking_err_mm",
-        "tracking_err_max_mm", "cleaned_area_m2", "band_cleaned_fraction", "realtime_factor",
+        "tracking_err_max_mm", "cleaned_area_m2", "band_cleaned_fraction",
         "velocity_ratio", "acceleration_ratio", "torque_ratio", "tcp_speed_ratio", "shortfall",
     ]  # fmt: skip
     assert (row["object"], row["path"]) == ("sink", "edge")
-    for column in list(row)[2:14]:
+    for column in list(row)[2:13]:
         assert row[column] == getattr(metrics, column)
     assert row["acceleration_ratio"] == 1.2
 

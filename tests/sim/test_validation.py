@@ -18,7 +18,7 @@ from prosip.robot.kinematics import frame_pose
 from prosip.robot.timing import Trajectory
 from prosip.sim.metrics import record_from_metrics
 from prosip.sim.scene import SceneConfig, build_scene
-from prosip.sim.validation import Validation, ValidationConfig, validate_trajectory
+from prosip.sim.validation import Validation, ValidationConfig, run_table, validate_trajectory
 
 FloatArray = NDArray[np.float64]
 PLATFORM = build_platform()
@@ -187,6 +187,23 @@ def test_the_sponge_drags_the_tcp_back_by_friction_over_the_lateral_stiffness(
     drag = config.scene.friction * run.normal_force[stroke]
     expected = drag / config.gains.translation_stiffness[0]  # about 0.3 mm
     np.testing.assert_allclose(lag[stroke], expected, rtol=0.2)
+
+
+def test_the_run_table_has_every_step_and_the_cleaned_faces_of_the_metrics(
+    pressed_stroke: _PressedStroke,
+) -> None:
+    validation = pressed_stroke.validation
+    table, cleaned = run_table(validation.run, validation.cleaning)
+    assert len(table) == validation.metrics.steps
+    np.testing.assert_array_equal(table["t"], validation.run.t)
+    np.testing.assert_allclose(
+        table[["pad_px", "pad_py", "pad_pz"]], validation.run.T_robot_pad[:, :3, 3]
+    )
+    faces, steps = cleaned["cleaned_face_ids"], cleaned["cleaned_steps"]
+    assert sorted(faces) == validation.metrics.cleaned_face_ids
+    assert steps == sorted(steps) and table["sponge_contact"].to_numpy()[steps].all()
+    assert table["cleaned_faces"].iloc[-1] == len(faces)
+    assert np.all(np.diff(table["cleaned_faces"].to_numpy()) >= 0)
 
 
 def test_the_progress_hook_counts_every_step(pressed_stroke: _PressedStroke) -> None:

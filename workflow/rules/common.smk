@@ -2,7 +2,10 @@
 # the helpers every rule uses. File names come from prosip.project.folders, as in the CLI.
 import json
 import re
+import sys
 from pathlib import Path
+
+from prosip.errors import ProsipError
 
 from prosip.io.record import sidecar_path
 from prosip.project.folders import RESULTS_ROOT, DataFolder, ResultsFolder
@@ -22,7 +25,14 @@ def dataset_layout(folder):
     return discover_layout(folder) if DataFolder(Path(folder)).description.is_file() else None
 
 
-LAYOUT = dataset_layout(config["dataset"]) or discover_layout(config["dataset"])
+try:
+    LAYOUT = dataset_layout(config["dataset"]) or discover_layout(config["dataset"])
+    # The models: trained on this dataset's demonstrations (models: null), on another
+    # dataset's (models: its folder; its dataset and training rules run first), or read from
+    # a folder of sub-model files (models: that folder).
+    SOURCE = model_source(config["models"], LAYOUT, dataset_layout)
+except ProsipError as error:
+    sys.exit(f"prosip workflow: error: {error}")
 GENERATED = str(LAYOUT.data.root) == DEMO
 DATA = LAYOUT.data
 RESULTS = LAYOUT.results
@@ -30,10 +40,6 @@ OBJECTS = LAYOUT.objects
 TRIALS = LAYOUT.trials
 PATHS = LAYOUT.paths
 
-# The models: trained on this dataset's demonstrations (models: null), on another dataset's
-# (models: its folder; its dataset and training rules run first), or read from a folder of
-# sub-model files (models: that folder).
-SOURCE = model_source(config["models"], LAYOUT, dataset_layout)
 LAYOUTS = {layout.data.name: layout for layout in (LAYOUT, SOURCE.layout) if layout is not None}
 ANY = ResultsFolder(RESULTS_ROOT / "{ds}")
 """The results of either dataset of the run: the rules that build a dataset and its models."""

@@ -5,7 +5,7 @@ rule figure_dataset:
     input:
         RESULTS.features(),
     output:
-        RESULTS.report("dataset.png"),
+        report(RESULTS.report("dataset.png"), caption="../report/dataset.rst", category="Dataset"),
     log:
         logfile("figure_dataset", "figure_dataset"),
     benchmark:
@@ -18,7 +18,11 @@ rule generalization:
     input:
         [RESULTS.evaluation(o, p) for o, p in PATHS],
     output:
-        table=RESULTS.report("generalization.csv"),
+        table=report(
+            RESULTS.report("generalization.csv"),
+            caption="../report/generalization.rst",
+            category="Generalization",
+        ),
         markdown=RESULTS.report("generalization.md"),
     log:
         logfile("generalization", "generalization"),
@@ -32,7 +36,11 @@ rule validation:
     input:
         [RESULTS.validation(o, p) for o, p in PATHS],
     output:
-        table=RESULTS.report("validation.csv"),
+        table=report(
+            RESULTS.report("validation.csv"),
+            caption="../report/validation.rst",
+            category="Validation",
+        ),
         markdown=RESULTS.report("validation.md"),
     log:
         logfile("validation", "validation"),
@@ -50,8 +58,16 @@ if GENERATED:
             RESULTS.motion("sink_a", "front_edge_ltr"),
             RESULTS.motion("sink_a_twisted", "front_edge_ltr"),
         output:
-            xi=RESULTS.report("motion_xi.png"),
-            weights=RESULTS.report("motion_weights.png"),
+            xi=report(
+                RESULTS.report("motion_xi.png"),
+                caption="../report/motion_xi.rst",
+                category="Generalization",
+            ),
+            weights=report(
+                RESULTS.report("motion_weights.png"),
+                caption="../report/motion_weights.rst",
+                category="Generalization",
+            ),
         log:
             logfile("figure_motions", "figure_motions"),
         benchmark:

@@ -25,7 +25,8 @@ rule simulate:
         description=DATA.description,
         mesh=target_mesh,
     output:
-        RESULTS.validation("{object}", "{path}"),
+        metrics=RESULTS.validation("{object}", "{path}"),
+        run=RESULTS.simulation_run("{object}", "{path}"),
     params:
         settings=settings("simulation"),
     log:
@@ -33,4 +34,4 @@ rule simulate:
     benchmark:
         benchfile("simulate", "{object}/{path}")
     shell:
-        "prosip simulate --dataset {input.description} --object {wildcards.object} --trajectory {input.trajectory} --settings '{params.settings}' --out {output} > {log} 2>&1"
+        "prosip simulate --dataset {input.description} --object {wildcards.object} --trajectory {input.trajectory} --settings '{params.settings}' --out {output.metrics} --run-out {output.run} > {log} 2>&1"

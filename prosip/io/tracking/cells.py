@@ -64,6 +64,7 @@ def read_cells(
     data = data.rstrip("\r\n")
     if not data:
         raise InputFormatError("no frames after the header", path=path, row=first_line)
+    _check_widths(path, data, sep, width, first_line)
     try:
         cells = pd.read_csv(
             io.StringIO(data),
@@ -81,15 +82,32 @@ def read_cells(
     values = np.column_stack(
         [pd.to_numeric(cells[c], errors="coerce").to_numpy(dtype=float) for c in columns]
     )
-    bad = np.isnan(values) & cells.notna().to_numpy()
+    # An empty cell is an occluded value; any other cell must be a finite number.
+    bad = ~np.isfinite(values) & cells.notna().to_numpy()
     if bad.any():
         i, j = (int(k) for k in np.argwhere(bad)[0])
         raise InputFormatError(
-            f"cell {cells.iat[i, j]!r} in column {columns[j] + 1} ({labels[j]}) is not a number",
+            f"cell {cells.iat[i, j]!r} in column {columns[j] + 1} ({labels[j]}) is not a "
+            "finite number",
             path=path,
             row=first_line + i,
         )
     return values
+
+
+def _check_widths(path: Path, data: str, sep: str, width: int, first_line: int) -> None:
+    """Refuse a data row with another number of fields than the header (a row cut short:
+    exports write every field, empty where a marker or body is occluded)."""
+    fields = np.array([line.count(sep) + 1 for line in data.split("\n")])
+    wrong = np.flatnonzero(fields != width)
+    if len(wrong):
+        i = int(wrong[0])
+        raise InputFormatError(
+            f"the row has {fields[i]} fields where the header has {width}: the file is cut "
+            "short or damaged",
+            path=path,
+            row=first_line + i,
+        )
 
 
 def finite_rows(values: FloatArray) -> BoolArray:

@@ -39,6 +39,15 @@ LENGTH_UNITS = {"Meters": 1.0, "Centimeters": 0.01, "Millimeters": 0.001}
 # precision of real exports keeps them within 1e-4.
 _UNIT_TOLERANCE = 1e-2
 
+REACH = 50.0
+"""No tracked position lies farther than this from the tracking system's origin [m]: optical
+tracking volumes are a few metres to tens of metres across. Beyond it the length units are
+wrong (millimetres read as metres)."""
+
+# The time column's step may differ from the export's frame period this much (Motive rounds its
+# times to milliseconds: a 360 Hz export steps 2.8 or 2.7 ms); more means another time unit.
+_PERIOD_TOLERANCE = 0.25
+
 
 @dataclass(frozen=True)
 class Poses:
@@ -62,8 +71,15 @@ class Poses:
 
 
 def frame_table(path: Path, poses: Poses) -> pd.DataFrame:
-    """The checked output table of raw poses: unit, sign-continuous quaternions, NaN if occluded."""
+    """The checked output table of raw poses: unit, sign-continuous quaternions, NaN if occluded.
+
+    Raises:
+        InputFormatError: naming the row: missing or non-increasing times, a time step that is
+            not the frame period, a quaternion that is not unit, a position beyond
+            :data:`REACH`; or every frame occluded.
+    """
     _check_time(path, poses.t, poses.first_line)
+    _check_period(path, poses.t, float(str(poses.attrs["rate_hz"])))
     if not poses.valid.any():
         raise InputFormatError(
             f"all {len(poses.t)} frames of rigid body {poses.attrs['rigid_body']!r} are occluded",
@@ -71,6 +87,7 @@ def frame_table(path: Path, poses: Poses) -> pd.DataFrame:
         )
     norms = np.linalg.norm(poses.q, axis=1)
     check_near_one(path, norms, poses.valid, poses.first_line, "quaternion norm")
+    _check_reach(path, poses)
     q = np.full_like(poses.q, np.nan)
     q[poses.valid] = continuous_quats(poses.q[poses.valid] / norms[poses.valid, None])
     p = np.where(poses.valid[:, None], poses.p, np.nan)
@@ -130,6 +147,38 @@ def _check_time(path: Path, t: FloatArray, first_line: int) -> None:
             "time must be strictly increasing",
             path=path,
             row=first_line + i,
+        )
+
+
+def _check_period(path: Path, t: FloatArray, rate_hz: float) -> None:
+    """Refuse a time column whose median step is not the frame period 1 / rate_hz."""
+    if len(t) < 2:
+        return
+    step = float(np.median(np.diff(t)))
+    if abs(step * rate_hz - 1.0) > _PERIOD_TOLERANCE:
+        raise InputFormatError(
+            f"the time column advances {step:.6g} per frame, but the frame rate is "
+            f"{rate_hz:g} Hz ({1.0 / rate_hz:.6g} s a frame): is the time in another unit "
+            "(ms), or the rate wrong?",
+            path=path,
+        )
+
+
+def _check_reach(path: Path, poses: Poses) -> None:
+    """Refuse a valid frame farther than REACH from the origin, naming its row."""
+    p = np.where(poses.valid[:, None], poses.p, 0.0)
+    # scaled so that a coordinate of 1e300 does not overflow the norm to inf
+    scale = np.maximum(np.abs(p).max(axis=1), 1e-300)
+    distance = scale * np.linalg.norm(p / scale[:, None], axis=1)
+    far = ~(distance <= REACH)
+    if far.any():
+        i = _first(far)
+        units = poses.attrs.get("length_units", "metres")
+        raise InputFormatError(
+            f"a position {distance[i]:.6g} m from the tracking origin, beyond {REACH:g} m: the "
+            f"file's length units are {units}; are the positions in another unit?",
+            path=path,
+            row=poses.first_line + i,
         )
 
 

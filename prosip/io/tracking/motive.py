@@ -112,6 +112,7 @@ def read_motive(path: Path, text: str, rigid_body: str | None) -> Poses:
     labels = [header.axes[columns[0]], *(f"{body} {prop} {axis}" for prop, axis in _MOTIVE_POSE)]
     first_line = header.frame_line + 1
     values = read_cells(path, header.data, ",", len(header.axes), columns, labels, first_line)
+    _check_frame_count(path, header.info, len(values))
     pose = values[:, 1:]
     return Poses(
         t=values[:, 0],
@@ -126,6 +127,17 @@ def read_motive(path: Path, text: str, rigid_body: str | None) -> Poses:
             "length_units": units,
         },
     )
+
+
+def _check_frame_count(path: Path, info: dict[str, str], rows: int) -> None:
+    """Refuse an export with fewer frame rows than line 1 declares (a file cut short)."""
+    declared = info.get("Total Exported Frames")
+    if declared is not None and declared.strip().isdigit() and rows < int(declared):
+        raise InputFormatError(
+            f"line 1 declares {int(declared)} exported frames, but the file holds {rows}: "
+            "it is truncated; export it again",
+            path=path,
+        )
 
 
 def format_motive_csv(

@@ -18,5 +18,5 @@ def test_non_numeric_cell_is_refused_naming_row_and_column(tmp_path: Path) -> No
     with pytest.raises(InputFormatError) as caught:
         read_tracking(path)
     assert caught.value.row == HEADER_LINES + 3
-    assert "'abc' in column 7 (sponge Position X) is not a number" in str(caught.value)
+    assert "'abc' in column 7 (sponge Position X) is not a finite number" in str(caught.value)
     assert f"row {HEADER_LINES + 3}" in str(caught.value)

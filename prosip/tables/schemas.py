@@ -1,0 +1,393 @@
+"""The declared schema of every table kind between the stages: columns, types, units, what each
+means, and the range a plausible value lies in.
+
+A table read at a stage's input is checked against its kind's schema (:meth:`TableSchema.check`):
+a missing column, a wrong type, a non-finite value where none may be, or a value outside the
+plausible range (a position in millimetres where metres are meant, an angle in degrees where
+radians are) is a one-line error naming the file, the column and the first row. The ranges are
+wide: they catch a wrong unit, not an unusual motion.
+"""
+
+from __future__ import annotations
+
+import math
+import re
+from collections.abc import Iterable, Iterator
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Literal
+
+import numpy as np
+import pandas as pd
+
+from prosip.errors import InputFormatError
+from prosip.tables.columns import POSE_SUFFIXES, XI_COLUMNS, joint_columns
+
+__all__ = ["SCHEMAS", "Column", "TableSchema", "schema_of"]
+
+Kind = Literal["float", "int", "bool", "str"]
+
+# Plausible magnitudes [m]: a tracking volume, an object frame, the robot's workspace.
+_TRACKING = 50.0
+_OBJECT = 5.0
+_XI = 0.1
+
+
+@dataclass(frozen=True)
+class Column:
+    """One column of a table kind.
+
+    Attributes:
+        name: its name; ``{k}`` stands for a sub-model index (``w_{k}`` is ``w_0``, ``w_1``...).
+        kind: the values' type.
+        unit: the SI unit (``m``, ``rad``, ``s``, ``1`` for a number without unit; empty for
+            names and flags).
+        description: one line.
+        low, high: the plausible range (None: open).
+        nan: whether a missing value (NaN) is allowed (an occluded frame's pose).
+        infinite: whether +-inf is allowed (a distance to a surface out of sight).
+        increasing: whether the values must rise strictly from row to row (time).
+    """
+
+    name: str
+    kind: Kind
+    unit: str
+    description: str
+    low: float | None = None
+    high: float | None = None
+    nan: bool = False
+    infinite: bool = False
+    increasing: bool = False
+
+    def matches(self, name: str) -> bool:
+        if "{k}" not in self.name:
+            return name == self.name
+        return re.fullmatch(re.escape(self.name).replace(r"\{k\}", r"\d+"), name) is not None
+
+
+@dataclass(frozen=True)
+class TableSchema:
+    """The declared columns of one table kind.
+
+    Attributes:
+        kind: the table kind (``raw``, ``features``, ``motion``, ...).
+        version: the schema's version; it rises when a column changes.
+        description: what a table of this kind is.
+        columns: its columns; those with ``{k}`` may repeat, one per sub-model.
+        optional: names of columns a table of this kind may lack.
+    """
+
+    kind: str
+    version: int
+    description: str
+    columns: tuple[Column, ...]
+    optional: frozenset[str] = field(default_factory=frozenset)
+
+    def column(self, name: str) -> Column | None:
+        """The declared column of a table column, if any."""
+        return next((c for c in self.columns if c.matches(name)), None)
+
+    def check(
+        self,
+        table: pd.DataFrame,
+        path: str | Path | None = None,
+        required: Iterable[str] | None = None,
+    ) -> None:
+        """Refuse a table that does not fit the schema.
+
+        Args:
+            required: the columns the table must have (default: every declared column but the
+                optional and the per-sub-model ones); the others are checked where present.
+
+        Raises:
+            InputFormatError: naming the file and the column (and the first row) of a missing
+                column, a wrong type, a missing or non-finite value, or one outside the
+                plausible range.
+        """
+        if required is None:
+            required = [
+                c.name for c in self.columns if "{k}" not in c.name and c.name not in self.optional
+            ]
+        missing = [name for name in required if name not in table.columns]
+        if missing:
+            raise InputFormatError(
+                f"is not a {self.kind} table: missing column(s) {', '.join(missing)}; it has "
+                f"{', '.join(map(str, table.columns))}",
+                path=path,
+            )
+        for name in table.columns:
+            declared = self.column(str(name))
+            if declared is not None:
+                _check_column(table[name], declared, self.kind, path)
+        _check_quaternions(table, self.kind, path)
+
+
+# Stored quaternions are normalised; a norm this far from 1 is not a rotation (a zero row).
+_NORM_TOLERANCE = 1e-3
+
+
+def _check_quaternions(table: pd.DataFrame, kind: str, path: str | Path | None) -> None:
+    """Refuse a pose whose quaternion (``<prefix>qw..qz``) is not unit, naming the row."""
+    for name in table.columns:
+        if not str(name).endswith("qw"):
+            continue
+        columns = [f"{str(name)[:-2]}q{axis}" for axis in "wxyz"]
+        if not set(columns) <= set(table.columns):
+            continue
+        norm = np.linalg.norm(table[columns].to_numpy(dtype=float), axis=1)
+        bad = np.abs(norm - 1.0) > _NORM_TOLERANCE  # NaN rows (occluded frames) pass
+        if bad.any():
+            row = int(np.argmax(bad))
+            raise InputFormatError(
+                f"the quaternion {', '.join(columns)} of the {kind} table, row {row}, has norm "
+                f"{norm[row]:.6g}; a rotation's is 1",
+                path=path,
+            )
+
+
+def _check_column(values: pd.Series, column: Column, kind: str, path: str | Path | None) -> None:
+    """Type, missing values, finiteness and range of one column."""
+    if not _of_kind(values, column.kind):
+        raise InputFormatError(
+            f"column {column.name!r} of the {kind} table holds {values.dtype} values; it must "
+            f"hold {column.kind} values ({column.description})",
+            path=path,
+        )
+    if column.kind not in ("float", "int"):
+        return
+    array = values.to_numpy(dtype=float)
+    bad = (np.isnan(array) & (not column.nan)) | (np.isinf(array) & (not column.infinite))
+    if bad.any():
+        row = int(np.argmax(bad))
+        raise InputFormatError(
+            f"column {values.name!r} of the {kind} table, row {row}: {array[row]} is not a "
+            f"finite number ({column.description})",
+            path=path,
+        )
+    low = -math.inf if column.low is None else column.low
+    high = math.inf if column.high is None else column.high
+    outside = np.isfinite(array) & ((array < low) | (array > high))
+    if outside.any():
+        row = int(np.argmax(outside))
+        raise InputFormatError(
+            f"column {values.name!r} of the {kind} table, row {row}: {array[row]:.6g} is outside "
+            f"[{low:g}, {high:g}] {column.unit} ({column.description}): is it in another unit?",
+            path=path,
+        )
+    if column.increasing and len(array) > 1 and not (np.diff(array) > 0).all():
+        row = int(np.argmax(~(np.diff(array) > 0))) + 1
+        raise InputFormatError(
+            f"column {values.name!r} of the {kind} table, row {row}: {array[row]:.6g} does not "
+            f"come after {array[row - 1]:.6g} of the row before: it must rise strictly "
+            f"({column.description})",
+            path=path,
+        )
+
+
+def _of_kind(values: pd.Series, kind: Kind) -> bool:
+    """Whether a column's values are of the declared type (integers pass as floats)."""
+    types = pd.api.types
+    if kind == "float":
+        return bool(types.is_float_dtype(values) or types.is_integer_dtype(values))
+    if kind == "int":
+        return bool(types.is_integer_dtype(values))
+    if kind == "bool":
+        return bool(types.is_bool_dtype(values))
+    return bool(types.is_string_dtype(values) or types.is_object_dtype(values))
+
+
+def _pose(prefix: str, frame: str, reach: float, nan: bool = False) -> Iterator[Column]:
+    """The seven columns of a pose: position [m] within ``reach``, unit quaternion."""
+    label = f"{prefix}_" if prefix else ""
+    for suffix in POSE_SUFFIXES:
+        position = suffix.startswith("p")
+        yield Column(
+            f"{label}{suffix}",
+            "float",
+            "m" if position else "1",
+            f"{frame}, {'position' if position else 'quaternion, scalar first'}",
+            -reach if position else -1.0 - 1e-6,
+            reach if position else 1.0 + 1e-6,
+            nan=nan,
+        )
+
+
+_TIME = Column("t", "float", "s", "time since the recording started", 0.0, 1e6, increasing=True)
+_TRIAL_TIME = Column("t", "float", "s", "time since the trial's recording started", 0.0, 1e6)
+_PART = Column("part", "int", "", "stretch of the recording between long gaps", 0)
+_PHASE = Column("phase", "int", "", "interaction phase (-1: free motion)", -1)
+_SAMPLE = Column("sample", "int", "", "row of the filtered trial", 0)
+_S = Column("s", "float", "1", "arc length along the contact path, 0..1", -1e-9, 1.0 + 1e-9)
+_SERIES = Column("series", "str", "", "the series (demonstration style)")
+_TRIAL = Column("trial", "str", "", "the trial")
+_OBJECT_NAME = Column("object", "str", "", "the object")
+_FACE = (
+    Column("face", "int", "", "the mesh face the contact point is on", 0),
+    *(Column(f"bary_{k}", "float", "1", "barycentric coordinate", -1e-6, 1 + 1e-6) for k in "012"),
+)
+_XI_COLUMNS = tuple(
+    Column(
+        name,
+        "float",
+        "m" if name.startswith("d") else "1",
+        "xi, the TCP in the contact frame C: "
+        + ("position" if name.startswith("d") else "quaternion vector part (w >= 0)"),
+        -_XI if name.startswith("d") else -1.0 - 1e-6,
+        _XI if name.startswith("d") else 1.0 + 1e-6,
+    )
+    for name in XI_COLUMNS
+)
+_FEATURES = (
+    # The object-normalised curvatures leave [0, 1] where the object's bounds are quantiles.
+    Column("kappa1", "float", "1", "maximum principal curvature, normalised by the object"),
+    Column("kappa2", "float", "1", "minimum principal curvature, normalised by the object"),
+    Column(
+        "phi",
+        "float",
+        "rad",
+        "angle between path tangent and maximum direction",
+        0,
+        math.pi / 2 + 1e-6,
+    ),
+    *(
+        Column(
+            f"kappa{k}_tool",
+            "float",
+            "1",
+            f"{m} principal curvature x sponge half-width",
+            -1e3,
+            1e3,
+        )
+        for k, m in (("1", "maximum"), ("2", "minimum"))
+    ),
+)
+_PATH = (
+    _OBJECT_NAME,
+    Column("path", "str", "", "the path"),
+    Column("point", "int", "", "index along the path", 0),
+    _S,
+    *_FEATURES,
+    *_pose("eta", "contact frame C in O", _OBJECT),
+    *_FACE,
+    Column("series", "str", "", "the style the path is meant to be cleaned in"),
+)
+_JOINTS = tuple(
+    Column(name, "float", unit, description, -bound, bound)
+    for prefix, unit, description, bound in (
+        ("q", "m, rad", "joint position (axes [m], iiwa [rad])", 2 * math.pi),
+        ("qd", "m/s, rad/s", "joint velocity", 10.0),
+        ("qdd", "m/s^2, rad/s^2", "joint acceleration", 100.0),
+        ("tau", "N, N m", "joint force or torque", 1e4),
+    )
+    for name in joint_columns(prefix)
+)
+
+
+def _schemas(schemas: Iterable[TableSchema]) -> dict[str, TableSchema]:
+    return {schema.kind: schema for schema in schemas}
+
+
+SCHEMAS = _schemas(
+    (
+        TableSchema(
+            "raw",
+            1,
+            "a tracked rigid body's poses as exported, one row per frame",
+            (_TIME, *_pose("", "rigid body in the tracking frame", _TRACKING, nan=True),
+             Column("valid", "bool", "", "False for an occluded frame")),
+        ),
+        TableSchema(
+            "filtered",
+            1,
+            "the rigid body filtered and resampled",
+            (_PART, _TIME, *_pose("", "rigid body in the tracking frame", _TRACKING)),
+        ),
+        TableSchema(
+            "tool",
+            1,
+            "the TCP in the object frame",
+            (_PART, _TIME, *_pose("tool", "TCP in the object frame O", _TRACKING)),
+        ),
+        TableSchema(
+            "segmented",
+            1,
+            "the TCP with the interaction phases",
+            (
+                _PART,
+                _TIME,
+                *_pose("tool", "TCP in the object frame O", _TRACKING),
+                Column("distance", "float", "m", "sponge face to surface", infinite=True),
+                Column("contact", "bool", "", "in contact"),
+                _PHASE,
+            ),
+        ),
+        TableSchema(
+            "projected",
+            1,
+            "the interaction phases projected onto the surface",
+            (
+                _SAMPLE, _PART, _PHASE, _TIME,
+                *_pose("tool", "TCP in the object frame O", _OBJECT),
+                *_pose("eta", "contact frame C in O", _OBJECT),
+                _S, *_FACE,
+            ),
+        ),
+        TableSchema(
+            "features",
+            1,
+            "one row per interaction sample: xi, the features, the contact frame",
+            (
+                _SERIES, _TRIAL, _SAMPLE, _PART, _PHASE, _TRIAL_TIME, _S,
+                *_XI_COLUMNS, *_FEATURES,
+                *_pose("eta", "contact frame C in O", _OBJECT),
+                _OBJECT_NAME,
+            ),
+        ),
+        TableSchema(
+            "path",
+            1,
+            "a new surface path: points every spacing, contact frames, features",
+            _PATH,
+        ),
+        TableSchema(
+            "motion",
+            1,
+            "a generated motion on a path: the path, xi, its variances, the sub-models, the tool",
+            (
+                *_PATH,
+
+                *_XI_COLUMNS,
+                *(Column(f"var_{c}", "float", "m^2" if c.startswith("d") else "1",
+                         "variance of xi", 0.0) for c in XI_COLUMNS),
+                Column("w_{k}", "float", "1", "weight of sub-model k", 0.0, 1.0 + 1e-9),
+                *(Column(f"mean_{{k}}_{c}", "float", "m" if c.startswith("d") else "1",
+                         "sub-model k's conditioned mean of xi") for c in XI_COLUMNS),
+                Column("in_range_{k}", "bool", "", "within sub-model k's training range"),
+                Column("extrapolated", "bool", "", "outside every used sub-model's range"),
+                *_pose("tool", "TCP in the object frame O", _OBJECT),
+            ),
+            optional=frozenset({"extrapolated"}),
+        ),
+        TableSchema(
+            "trajectory",
+            1,
+            "a robot trajectory at the control rate",
+            (
+                Column("t", "float", "s", "time", 0.0, 1e5, increasing=True),
+                Column("s", "float", "m", "the timing's path parameter", 0.0, 1e3),
+                Column("segment", "int", "", "0 approach, 1 path, 2 retreat", 0, 2),
+                Column("path_point", "float", "1", "fractional index along the path", 0.0),
+                *_JOINTS,
+                *_pose("tcp", "commanded TCP in the robot base R", _OBJECT),
+                *(Column(f"eta_p{a}", "float", "m", "the surface point cleaned, in O",
+                         -_OBJECT, _OBJECT) for a in "xyz"),
+            ),
+        ),
+    )
+)  # fmt: skip
+"""Every table kind between the stages."""
+
+
+def schema_of(kind: str) -> TableSchema:
+    """The schema of a table kind."""
+    return SCHEMAS[kind]

@@ -1,0 +1,188 @@
+"""The generated motion in a path recording (paper Fig. 6, 7, 8): the object, the annotated
+path and its contact frames, the generated tool frames with their uncertainty, the sponge
+along the motion, xi and the sub-model weights along the path, and the out-of-range flags.
+
+Entities (``/world/object`` is the object frame O, placed in the robot base frame R):
+
+- ``/world/object/mesh`` (static); ``path`` (white) and ``path_frames`` (contact frames C,
+  x red, y green, z blue, every few millimetres), static; ``tool_path`` (yellow),
+  ``tool_frames`` and ``uncertainty`` (the ellipsoids of two standard deviations of the TCP
+  position, in C's axes, at the same points), static;
+- ``/world/object/tool``: the generated TCP on ``s`` and ``t`` (``t``: when the planned
+  trajectory passes that path point), with ``tool/sponge`` (green) and ``contact_point``;
+- ``/motion/position`` (d_x, d_y, d_z [mm]) and ``/motion/rotation`` (q_x, q_y, q_z [-]), with
+  ``.../upper`` and ``.../lower`` at plus and minus one standard deviation; ``/motion/weights``
+  (w_k); ``/motion/in_range`` (1 where the path's features lie in sub-model k's training range)
+  and ``/motion/extrapolated``, where the motion table has them.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+
+import numpy as np
+import pandas as pd
+import rerun as rr
+from numpy.typing import NDArray
+
+from prosip.geometry.mesh import Mesh
+from prosip.tables.columns import XI_COLUMNS
+from prosip.viz.archetypes import (
+    frame_arrows,
+    mesh_archetype,
+    positions,
+    quaternions_xyzw,
+    spaced,
+    sponge_box,
+    transform_columns,
+)
+from prosip.viz.colours import CONTACT_PATH, SPONGE, TOOL_PATH, indexed_colours
+from prosip.viz.signals import send_series
+from prosip.viz.timelines import time_columns
+
+__all__ = [
+    "MOTION",
+    "OBJECT",
+    "TOOL",
+    "path_times",
+    "record_motion",
+    "submodel_labels",
+]
+
+OBJECT = "/world/object"
+TOOL = "/world/object/tool"
+MOTION = "/motion"
+
+_FRAME_SPACING = 0.01  # static frames every this along the path [m]
+_AXES = 0.015  # their axis length [m]
+_SIGMAS = 2.0  # the uncertainty ellipsoids' half-axes in standard deviations
+_BAND = 120  # alpha of the plus / minus one standard deviation lines
+
+
+def record_motion(
+    stream: rr.RecordingStream,
+    mesh: Mesh,
+    T_robot_object: NDArray[np.float64],
+    motion: pd.DataFrame,
+    t: NDArray[np.float64],
+    labels: Sequence[str],
+    sponge_size: tuple[float, float, float],
+) -> None:
+    """Log the generated motion into ``stream``.
+
+    Args:
+        stream: the recording.
+        mesh: the object in O.
+        T_robot_object: (4, 4) the pose of O in R.
+        motion: the motion table (n points): ``s``, ``eta_*``, xi and ``var_*``, ``tool_*``,
+            ``w_k`` and, if it has them, ``in_range_k`` and ``extrapolated``.
+        t: (n,) the planned trajectory's time at each path point [s] (:func:`path_times`).
+        labels: the name of each sub-model k, in order.
+        sponge_size: (3,) the sponge box [m].
+    """
+    stream.log(
+        OBJECT,
+        rr.Transform3D(translation=T_robot_object[:3, 3], mat3x3=T_robot_object[:3, :3]),
+        static=True,
+    )
+    stream.log(f"{OBJECT}/mesh", mesh_archetype(mesh), static=True)
+    _record_paths(stream, motion)
+    indexes = time_columns(t=t, s=motion["s"])
+    stream.log(TOOL, rr.TransformAxes3D(2 * _AXES), static=True)
+    stream.log(f"{TOOL}/sponge", sponge_box(sponge_size, SPONGE), static=True)
+    stream.send_columns(TOOL, indexes=indexes, columns=transform_columns(motion, "tool"))
+    point = f"{OBJECT}/contact_point"
+    stream.log(point, rr.Points3D.from_fields(colors=[CONTACT_PATH], radii=[0.002]), static=True)
+    columns = rr.Points3D.columns(positions=positions(motion, "eta"))
+    stream.send_columns(point, indexes=indexes, columns=columns)
+    _record_xi(stream, motion, indexes)
+    _record_weights(stream, motion, indexes, labels)
+
+
+def path_times(trajectory: pd.DataFrame, n_points: int) -> NDArray[np.float64]:
+    """(n_points,) the time [s] at which a trajectory (``t``, ``segment``, ``path_point``)
+    passes each path point: interpolated along its path segment (segment 1)."""
+    on_path = trajectory["segment"].to_numpy() == 1
+    point = trajectory["path_point"].to_numpy(dtype=np.float64)[on_path]
+    t = trajectory["t"].to_numpy(dtype=np.float64)[on_path]
+    return np.interp(np.arange(n_points, dtype=np.float64), point, t)
+
+
+def submodel_labels(motion: pd.DataFrame, series: Sequence[str]) -> list[str]:
+    """The label of each sub-model k of a motion's ``w_k`` columns: k = 0 is the combined
+    model, k >= 1 the series in the order the motion's metadata lists them."""
+    count = sum(1 for c in motion.columns if c.startswith("w_") and c[2:].isdigit())
+    names = ["all", *series]
+    return [f"k = {k} ({names[k]})" if k < len(names) else f"k = {k}" for k in range(count)]
+
+
+def _record_paths(stream: rr.RecordingStream, motion: pd.DataFrame) -> None:
+    """The annotated path and the tool path, with frames and uncertainty every few mm."""
+    eta, tool = positions(motion, "eta"), positions(motion, "tool")
+    stream.log(
+        f"{OBJECT}/path", rr.LineStrips3D([eta], colors=[CONTACT_PATH], radii=0.0005), static=True
+    )
+    stream.log(
+        f"{OBJECT}/tool_path",
+        rr.LineStrips3D([tool], colors=[TOOL_PATH], radii=0.0005),
+        static=True,
+    )
+    every = spaced(eta, _FRAME_SPACING)
+    stream.log(f"{OBJECT}/path_frames", frame_arrows(motion.iloc[every], "eta", _AXES), static=True)
+    stream.log(
+        f"{OBJECT}/tool_frames", frame_arrows(motion.iloc[every], "tool", _AXES), static=True
+    )
+    sd = np.sqrt(motion[[f"var_{c}" for c in XI_COLUMNS[:3]]].to_numpy(dtype=np.float64))
+    ellipsoids = rr.Ellipsoids3D(
+        centers=tool[every],
+        half_sizes=_SIGMAS * sd[every],
+        quaternions=quaternions_xyzw(motion.iloc[every], "eta"),
+        colors=[(*TOOL_PATH[:3], 90)],
+        fill_mode="solid",
+    )
+    stream.log(f"{OBJECT}/uncertainty", ellipsoids, static=True)
+
+
+def _record_xi(
+    stream: rr.RecordingStream, motion: pd.DataFrame, indexes: list[rr.TimeColumn]
+) -> None:
+    """xi along the path, its position in mm, with plus / minus one standard deviation."""
+    colours = [(230, 60, 60, 255), (60, 200, 60, 255), (70, 110, 255, 255)]
+    for name, columns, scale in (
+        ("position", XI_COLUMNS[:3], 1e3),
+        ("rotation", XI_COLUMNS[3:], 1.0),
+    ):
+        mean = scale * motion[list(columns)].to_numpy(dtype=np.float64)
+        sd = scale * np.sqrt(motion[[f"var_{c}" for c in columns]].to_numpy(dtype=np.float64))
+        entity = f"{MOTION}/{name}"
+        for path, values, alpha, suffix in (
+            (entity, mean, 255, ""),
+            (f"{entity}/upper", mean + sd, _BAND, " + sd"),
+            (f"{entity}/lower", mean - sd, _BAND, " - sd"),
+        ):
+            lines = rr.SeriesLines(
+                colors=[(*c[:3], alpha) for c in colours],
+                names=[f"{c}{suffix}" for c in columns],
+                widths=2.0 if not suffix else 1.0,
+            )
+            send_series(stream, path, values, indexes, lines)
+
+
+def _record_weights(
+    stream: rr.RecordingStream,
+    motion: pd.DataFrame,
+    indexes: list[rr.TimeColumn],
+    labels: Sequence[str],
+) -> None:
+    """The sub-model weights, and the training-range flags where the motion has them."""
+    palette = indexed_colours(len(labels))
+    weights = [f"w_{k}" for k in range(len(labels))]
+    flags = [f"in_range_{k}" for k in range(len(labels))]
+    for entity, columns in ((f"{MOTION}/weights", weights), (f"{MOTION}/in_range", flags)):
+        if all(c in motion for c in columns):
+            lines = rr.SeriesLines(colors=palette, names=list(labels))
+            send_series(stream, entity, motion[columns].to_numpy(dtype=np.float64), indexes, lines)
+    if "extrapolated" in motion:
+        values = motion["extrapolated"].to_numpy(dtype=np.float64)
+        lines = rr.SeriesLines(names=["extrapolated"])
+        send_series(stream, f"{MOTION}/extrapolated", values, indexes, lines)

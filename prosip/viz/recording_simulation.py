@@ -1,0 +1,97 @@
+"""The simulated execution in a path recording (paper VI-B.3): where the physics put the sponge,
+the contact force, the contacts, and the cleaned faces growing over time.
+
+Entities, on ``t`` and ``s``:
+
+- ``/world/simulation/pad``: the simulated pad's face in R, with ``pad/sponge`` (orange);
+- ``/world/object/cleaned``: the centres of the cleaned faces (cyan dots, paper Fig. 6), each
+  logged once, at the step at which it was first cleaned: a view whose visible time range runs
+  from the start to the cursor shows the cleaned surface grow;
+- ``/simulation/force``: the sponge's normal force [N]; ``/simulation/contact/<part>``: 1 while
+  the sponge, the mounting plate or another link touches the object; ``/simulation/cleaned_area``
+  the area cleaned so far [cm^2] (both logged where they change, drawn as steps).
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+
+import numpy as np
+import pandas as pd
+import rerun as rr
+from numpy.typing import NDArray
+
+from prosip.geometry.mesh import Mesh
+from prosip.viz.archetypes import sponge_box, transform_columns
+from prosip.viz.colours import CLEANED, SIMULATED_PAD
+from prosip.viz.recording_motion import OBJECT
+from prosip.viz.signals import send_series, send_steps
+from prosip.viz.timelines import time_columns
+
+__all__ = ["CLEANED_FACES", "PAD", "SIMULATION", "record_simulation"]
+
+PAD = "/world/simulation/pad"
+CLEANED_FACES = f"{OBJECT}/cleaned"
+SIMULATION = "/simulation"
+_CONTACTS = (("sponge", "sponge_contact"), ("mount", "mount_contact"), ("link", "link_contact"))
+
+
+def record_simulation(
+    stream: rr.RecordingStream,
+    run: pd.DataFrame,
+    s: NDArray[np.float64],
+    mesh: Mesh,
+    cleaned: tuple[Sequence[int], Sequence[int]],
+    sponge_size: tuple[float, float, float],
+) -> None:
+    """Log the simulation run into ``stream``.
+
+    Args:
+        stream: the recording.
+        run: the run table (n steps, ``prosip simulate --run-out``): ``t``, ``pad_*``,
+            ``normal_force`` and the contact flags.
+        s: (n,) the path position at each step.
+        mesh: the object in O (the run's face ids index its faces).
+        cleaned: the cleaned faces' ids and the step at which each was first cleaned.
+        sponge_size: (3,) the sponge box [m].
+    """
+    t = run["t"].to_numpy(dtype=np.float64)
+    indexes = time_columns(t=t, s=s)
+    stream.log(f"{PAD}/sponge", sponge_box(sponge_size, SIMULATED_PAD), static=True)
+    stream.send_columns(PAD, indexes=indexes, columns=transform_columns(run, "pad"))
+    force = run["normal_force"].to_numpy(dtype=np.float64)
+    lines = rr.SeriesLines(names=["normal force [N]"])
+    send_series(stream, f"{SIMULATION}/force", force, indexes, lines)
+    for part, column in _CONTACTS:
+        if column in run:
+            flags = run[column].to_numpy(dtype=np.float64)
+            send_steps(stream, f"{SIMULATION}/contact/{part}", flags, part, t, s)
+    face, step = (np.asarray(a, dtype=np.int64) for a in cleaned)
+    order = np.argsort(step, kind="stable")
+    face, step = face[order], step[order]
+    area = np.zeros(len(t))
+    np.add.at(area, step, mesh.face_areas[face])
+    total = 1e4 * np.cumsum(area)
+    send_steps(stream, f"{SIMULATION}/cleaned_area", total, "cleaned [cm^2]", t, s, CLEANED)
+    _record_cleaned(stream, mesh, face, step, t, s)
+
+
+def _record_cleaned(
+    stream: rr.RecordingStream,
+    mesh: Mesh,
+    face: NDArray[np.int64],
+    step: NDArray[np.int64],
+    t: NDArray[np.float64],
+    s: NDArray[np.float64],
+) -> None:
+    """Each cleaned face's centre, once, at the step (sorted) at which it was first cleaned."""
+    dots = rr.Points3D.from_fields(colors=[CLEANED], radii=[0.0008])
+    stream.log(CLEANED_FACES, dots, static=True)
+    if len(face) == 0:
+        return
+    steps, counts = np.unique(step, return_counts=True)
+    centres = mesh.corners[face].mean(axis=1)
+    columns = rr.Points3D.columns(positions=centres).partition(counts)
+    stream.send_columns(
+        CLEANED_FACES, indexes=time_columns(t=t[steps], s=s[steps]), columns=columns
+    )

@@ -1,0 +1,117 @@
+"""Broken workflow configurations: ``snakemake -n`` refuses them in one line naming the file
+and the key, before any rule runs."""
+
+from __future__ import annotations
+
+import os
+import shutil
+import subprocess
+import sys
+from collections.abc import Callable
+from pathlib import Path
+
+import pytest
+import yaml
+
+from prosip.cli.config import check_workflow_config
+from prosip.errors import ConfigError
+
+ROOT = Path(__file__).resolve().parents[2]
+CONFIG = ROOT / "config.yaml"
+SCHEMA = ROOT / "workflow" / "schemas" / "config.schema.yaml"
+
+Edit = Callable[[str], str]
+
+
+def _replace(old: str, new: str) -> Edit:
+    def edit(text: str) -> str:
+        assert old in text, old
+        return text.replace(old, new, 1)
+
+    return edit
+
+
+VARIANTS: list[tuple[str, Edit, str]] = [
+    ("nan_cutoff", _replace("cutoff_hz: 12.0", "cutoff_hz: .nan"),
+     r"at filter/cutoff_hz: nan is not a finite number"),
+    ("cut_in_half", lambda text: text[: len(text) // 2], r"lacks .* of config\.yaml"),
+    ("unknown_key", _replace("  order: 3\n", "  order: 3\n  colour: red\n"),
+     r"filter\.colour: is not a setting; valid: max_gap_s"),
+    ("unknown_section", lambda text: text + "\nmopping: {speed: 1}\n",
+     r"mopping: is not a setting; valid: dataset"),
+    ("text_for_a_number", _replace("cutoff_hz: 12.0", "cutoff_hz: fast"),
+     r"filter\.cutoff_hz: 'fast' is not of type 'number'"),
+    ("negative_rate", _replace("target_rate_hz: 200.0", "target_rate_hz: -200.0"),
+     r"filter\.target_rate_hz: -200\.0 is less than or equal to the minimum of 0"),
+    ("cutoff_above_nyquist", _replace("cutoff_hz: 12.0", "cutoff_hz: 150.0"),
+     r"filter\.cutoff_hz: is 150\.0 Hz; it must lie below half the target rate"),
+    ("timestep_mujoco_cannot_hold", _replace("timestep: 0.002", "timestep: 0.5"),
+     r"simulation\.scene\.timestep: is 0\.5 s; it must be at most half"),
+    ("binary_garbage", lambda text: "\x00\x01\x02 not yaml: [", r"invalid YAML|not a text file"),
+]  # fmt: skip
+
+
+@pytest.mark.parametrize(("edit", "fault"), [v[1:] for v in VARIANTS], ids=[v[0] for v in VARIANTS])
+def test_a_broken_configuration_file_is_refused_naming_it_and_the_key(
+    tmp_path: Path, edit: Edit, fault: str
+) -> None:
+    broken = tmp_path / "mine.yaml"
+    broken.write_text(edit(CONFIG.read_text(encoding="utf-8")), encoding="utf-8")
+    import yaml
+
+    try:
+        merged = {
+            **yaml.safe_load(CONFIG.read_text()),
+            **(yaml.safe_load(broken.read_text()) or {}),
+        }
+    except yaml.YAMLError:
+        merged = {}
+    with pytest.raises(ConfigError, match=fault) as caught:
+        check_workflow_config(merged, CONFIG, [broken], SCHEMA)
+    assert str(caught.value).startswith(f"{broken}: ")
+
+
+def test_an_override_file_after_a_whole_one_may_be_partial(tmp_path: Path) -> None:
+    override = tmp_path / "small.yaml"
+    override.write_text("synth: {trials: [2, 2, 2, 2]}\n", encoding="utf-8")
+    merged = yaml.safe_load(CONFIG.read_text())
+    merged["synth"]["trials"] = [2, 2, 2, 2]
+    check_workflow_config(merged, CONFIG, [CONFIG, override], SCHEMA)
+    with pytest.raises(ConfigError, match=r"small\.yaml: lacks dataset, demo, models"):
+        check_workflow_config(merged, CONFIG, [override], SCHEMA)
+
+
+def test_a_bad_command_line_setting_is_named_as_from_the_command_line() -> None:
+    merged = yaml.safe_load(CONFIG.read_text())
+    merged["filter"]["order"] = 0
+    with pytest.raises(ConfigError, match=r"^--config: filter\.order: 0 is less than the minimum"):
+        check_workflow_config(merged, CONFIG, [], SCHEMA, {"filter": {"order": 0}})
+
+
+def _dry_run(workdir: Path, *args: str) -> subprocess.CompletedProcess[str]:
+    env = {**os.environ, "PATH": f"{Path(sys.executable).parent}{os.pathsep}{os.environ['PATH']}"}
+    command = [sys.executable, "-m", "snakemake", "-n", "--cores", "1", "--snakefile",
+               str(workdir / "Snakefile"), "--directory", str(workdir), *args]  # fmt: skip
+    return subprocess.run(command, capture_output=True, text=True, env=env, check=False)
+
+
+@pytest.mark.parametrize(("name", "fault"), [("nan_cutoff", "nan is not a finite number"),
+                                              ("cut_in_half", "lacks")])  # fmt: skip
+def test_snakemake_refuses_a_broken_configfile_in_one_line_before_any_rule(
+    tmp_path: Path, name: str, fault: str
+) -> None:
+    for file in ("Snakefile", "config.yaml"):
+        shutil.copy(ROOT / file, tmp_path / file)
+    shutil.copytree(ROOT / "workflow", tmp_path / "workflow")
+    edit = next(v[1] for v in VARIANTS if v[0] == name)
+    broken = tmp_path / "mine.yaml"
+    broken.write_text(edit(CONFIG.read_text(encoding="utf-8")), encoding="utf-8")
+    result = _dry_run(tmp_path, "--configfile", str(broken))
+    assert result.returncode == 1
+    lines = [line for line in result.stderr.splitlines() if line.startswith("prosip workflow")]
+    assert lines == [lines[0]] and lines[0].startswith(f"prosip workflow: error: {broken}: ")
+    assert fault in lines[0] and "Traceback" not in result.stderr
+    assert len(result.stderr.splitlines()) < 5, result.stderr
+    # Fixed, the same dry run plans the workflow.
+    shutil.copy(CONFIG, broken)
+    assert _dry_run(tmp_path, "--configfile", str(broken)).returncode == 0
