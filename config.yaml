@@ -36,7 +36,7 @@ projection:
   radius: 0.02
   spacing: 0.0015
   band: 0.001
-  smoothing_hz: 4.0
+  smoothing_length: 0.005
   tangent_window: 0.006
 
 surface:

@@ -19,10 +19,9 @@ Nothing is asserted: the script only prints. Run from the workflow's folder afte
 from __future__ import annotations
 
 import argparse
-import re
 from pathlib import Path
 
-import pandas as pd
+from runs import elapsed_seconds, job_seconds, newest_log
 from table import print_table
 
 RECORDING_RULES = ("record_dataset", "record_path", "report_page")
@@ -30,32 +29,6 @@ OVERHEAD_TARGET = 0.20
 """Largest job time of the recording rules, as a fraction of the other rules'."""
 SIZE_TARGET = 300e6
 """Largest size of all recordings of the demo world [bytes]."""
-
-_ELAPSED = re.compile(r"Elapsed time: (?:(\d+) days?, )?(\d+):(\d+):(\d+(?:\.\d+)?)")
-
-
-def job_seconds(results: Path) -> pd.DataFrame:
-    """One row per job with a benchmark file: its rule, wall seconds ``s`` and ``cpu_time``."""
-    rows = []
-    for file in sorted((results / "benchmarks").glob("*/**/*.tsv")):
-        rule = file.relative_to(results / "benchmarks").parts[0]
-        table = pd.read_csv(file, sep="\t").rename(columns={"cpu_time": "cpu"})
-        rows += table[["s", "cpu"]].assign(rule=rule).to_dict("records")
-    return pd.DataFrame(rows, columns=["rule", "s", "cpu"])
-
-
-def elapsed_seconds(log: Path) -> float | None:
-    """The elapsed wall time a Snakemake log reports at its end, if it does."""
-    matches = _ELAPSED.findall(log.read_text(errors="replace"))
-    if not matches:
-        return None
-    days, hours, minutes, seconds = matches[-1]
-    return ((int(days or 0) * 24 + int(hours)) * 60 + int(minutes)) * 60 + float(seconds)
-
-
-def _newest_log() -> Path | None:
-    logs = sorted(Path(".snakemake/log").glob("*.snakemake.log"))
-    return logs[-1] if logs else None
 
 
 def main() -> None:
@@ -84,7 +57,7 @@ def main() -> None:
         f"\nrecording job time: {100 * spent / rest:.1f} % of the other rules' wall seconds, "
         f"{100 * cpu:.1f} % of their CPU seconds (target <= {100 * OVERHEAD_TARGET:.0f} %)"
     )
-    log = Path(args.log) if args.log else _newest_log()
+    log = Path(args.log) if args.log else newest_log()
     wall = elapsed_seconds(log) if log is not None and log.is_file() else None
     if wall:
         print(

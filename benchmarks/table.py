@@ -7,9 +7,11 @@ from collections.abc import Sequence
 __all__ = ["print_table"]
 
 
-def print_table(header: Sequence[str], cells: Sequence[Sequence[str]], right: set[int]) -> None:
-    """Print rows of cells under a header, columns in ``right`` right-aligned, and a blank line
-    whenever the first column changes (one block per task)."""
+def print_table(
+    header: Sequence[str], cells: Sequence[Sequence[str]], right: set[int], blocks: bool = True
+) -> None:
+    """Print rows of cells under a header, columns in ``right`` right-aligned, and (``blocks``)
+    a blank line whenever the first column changes (one block per task)."""
     widths = [max(len(c[i]) for c in [header, *cells]) for i in range(len(header))]
 
     def line(values: Sequence[str]) -> str:
@@ -21,6 +23,6 @@ def print_table(header: Sequence[str], cells: Sequence[Sequence[str]], right: se
     print(line(header))
     print("  ".join("-" * w for w in widths))
     for k, row in enumerate(cells):
-        if k and row[0] != cells[k - 1][0]:
+        if blocks and k and row[0] != cells[k - 1][0]:
             print()
         print(line(row))

@@ -16,6 +16,7 @@ from prosip.geometry.curvature import principal_curvatures
 from prosip.geometry.mesh import Mesh
 from prosip.synth.demonstrator import DemoConfig
 from prosip.synth.world import TRAINING_OBJECT, World, build_world
+from tests.chain import Chain, build_chain
 
 PROJECT_ROOT = Path(__file__).resolve().parents[1]
 
@@ -49,7 +50,7 @@ def dataset_of(world: World, raw: dict[tuple[str, str], pd.DataFrame]) -> pd.Dat
         filtered = filter_trajectory(table, world.rate_hz, config)
         tool = tool_in_object(filtered, world.lab.T_object_tracking, world.lab.T_body_tool)
         segmented = segment(tool, mesh, config.target_rate_hz, SegmentationConfig())
-        projected = project(segmented, mesh, config.target_rate_hz, ProjectionConfig())
+        projected = project(segmented, mesh, ProjectionConfig())
         tables.append(
             trial_features(projected, mesh, curvature, world.lab.half_width).assign(
                 series=series, trial=trial
@@ -62,3 +63,9 @@ def dataset_of(world: World, raw: dict[tuple[str, str], pd.DataFrame]) -> pd.Dat
 def small_reference(small_world: World) -> pd.DataFrame:
     """The features table of the small world's noise-free recordings."""
     return dataset_of(small_world, {(d.series, d.trial): d.truth for d in small_world.demos})
+
+
+@pytest.fixture(scope="session")
+def chain(tmp_path_factory: pytest.TempPathFactory) -> Chain:
+    """A small valid chain of every verb's inputs and outputs (tests/chain.py)."""
+    return build_chain(tmp_path_factory.mktemp("chain"))

@@ -68,9 +68,9 @@ def test_dry_run_of_the_default_config_plans_every_stage_for_45_trials(tmp_path:
         if len(parts) == 2 and parts[1].isdigit():
             counts[parts[0]] = int(parts[1])
     assert counts["synth"] == 1
-    assert counts["read_tracking"] == 45
-    for stage in ("filter", "transform", "segment", "project", "features"):
-        assert counts[stage] == 90  # the tracking exports and the noise-free reference
+    # every stage of a trial in one job, for the tracking exports and the noise-free reference
+    assert counts["demonstration"] == counts["reference_demonstration"] == 45
+    assert counts["evaluate_model"] == 4  # one per held-out series
     assert counts["surface"] == 5
     assert counts["train"] == counts["train_promp"] == counts["train_curvature"] == 5
     for stage in (
@@ -266,11 +266,12 @@ def _steps_done(log: Path) -> tuple[int, int]:
 
 
 @pytest.mark.slow
-def test_a_killed_run_on_one_core_resumes_to_the_files_of_an_uninterrupted_run_on_two(
+def test_a_killed_run_on_one_core_resumes_to_the_files_of_an_uninterrupted_run(
     demo_run: Path, tmp_path_factory: pytest.TempPathFactory
 ) -> None:
     """Two fresh runs, one on two cores (demo_run), one on one core that is killed (SIGKILL,
-    its jobs with it) a third of the way and resumed with --rerun-incomplete: the same bytes
+    its jobs with it) a third of the way, unlocked and resumed on two cores with
+    --rerun-incomplete: the same bytes
     in every table, model file and report table."""
     project = _project_copy(tmp_path_factory.mktemp("killed"))
     config = ["--configfile", str(ROOT / "config.yaml"), str(project / "small.yaml")]
@@ -290,7 +291,10 @@ def test_a_killed_run_on_one_core_resumes_to_the_files_of_an_uninterrupted_run_o
         process.wait()
     done, total = _steps_done(log)
     assert 0 < done < total, log.read_text()[-2000:]
-    resumed = _snakemake(project, str(project / "small.yaml"), "--cores", "1",
+    # SIGKILL leaves Snakemake's lock behind; the user unlocks as its message says
+    unlocked = _snakemake(project, str(project / "small.yaml"), "--unlock", targets=TARGETS)
+    assert unlocked.returncode == 0, unlocked.stderr[-3000:]
+    resumed = _snakemake(project, str(project / "small.yaml"), "--cores", "2",
                          "--rerun-incomplete", targets=TARGETS)  # fmt: skip
     assert resumed.returncode == 0, resumed.stderr[-3000:]
     files, reference = _run_files(project), _run_files(demo_run)

@@ -6,6 +6,8 @@ from __future__ import annotations
 import argparse
 import json
 import time
+from pathlib import Path
+from typing import TYPE_CHECKING, Any
 
 from prosip.cli.common import (
     Verb,
@@ -19,6 +21,16 @@ from prosip.cli.common import (
 )
 from prosip.errors import ConfigError, InputFormatError, MeshError
 
+if TYPE_CHECKING:
+    import pandas as pd
+
+    from prosip.dataset.filtering import FilterConfig
+    from prosip.dataset.projection import ProjectionConfig
+    from prosip.dataset.segmentation import SegmentationConfig
+    from prosip.geometry.curvature import Curvature
+    from prosip.geometry.mesh import Mesh
+    from prosip.project.description import DatasetDescription
+
 __all__ = ["VERBS"]
 
 
@@ -28,21 +40,83 @@ def _read_tracking_arguments(p: argparse.ArgumentParser) -> None:
     p.add_argument("--rigid-body", help="the body to read (needed when the file has several)")
 
 
-def cmd_read_tracking(args: argparse.Namespace) -> None:
-    from prosip.io.tables import write_table
+Meta = dict[str, Any]
+
+
+def _raw(path: str | Path, rigid_body: str | None) -> tuple[pd.DataFrame, Meta]:
+    """The raw pose table of a tracking export and its metadata."""
     from prosip.io.tracking import read_tracking
 
-    raw = read_tracking(args.file, args.rigid_body)
-    meta = {
-        "rate_hz": raw.attrs["rate_hz"],
-        "rigid_body": raw.attrs["rigid_body"],
-        "source": str(args.file),
-    }
-    write_table(raw, args.out, meta)
+    raw = read_tracking(path, rigid_body)
+    meta = {"rate_hz": raw.attrs["rate_hz"], "rigid_body": raw.attrs["rigid_body"]}
     log(
-        f"{args.file}: {len(raw)} frames of {raw.attrs['rigid_body']!r} at "
+        f"{path}: {len(raw)} frames of {raw.attrs['rigid_body']!r} at "
         f"{raw.attrs['rate_hz']} Hz, {int((~raw['valid']).sum())} occluded"
     )
+    return raw, {**meta, "source": str(path)}
+
+
+def _filtered(
+    raw: pd.DataFrame, meta: Meta, config: FilterConfig, path: str
+) -> tuple[pd.DataFrame, Meta]:
+    from prosip.dataset.filtering import filter_trajectory
+
+    if "rate_hz" not in meta:
+        raise ConfigError("the table does not record its sampling rate (rate_hz)", path=path)
+    filtered = filter_trajectory(raw, float(meta["rate_hz"]), config)
+    parts = filtered["part"].nunique()
+    log(f"{path}: {len(raw)} frames -> {len(filtered)} samples in {parts} part(s)")
+    return filtered, {**meta, "rate_hz": config.target_rate_hz}
+
+
+def _segmented(
+    tool: pd.DataFrame, meta: Meta, mesh: Mesh, obj: str, config: SegmentationConfig, path: str
+) -> tuple[pd.DataFrame, Meta]:
+    from prosip.dataset.segmentation import segment
+
+    segmented = segment(tool, mesh, float(meta["rate_hz"]), config)
+    log(
+        f"{path}: {int(segmented['contact'].sum())} of {len(segmented)} samples in "
+        f"contact, {segmented['phase'].max() + 1} phase(s)"
+    )
+    return segmented, {**meta, "object": obj, "mesh": mesh.fingerprint}
+
+
+def _projected(
+    segmented: pd.DataFrame, meta: Meta, mesh: Mesh, obj: str, config: ProjectionConfig, path: str
+) -> tuple[pd.DataFrame, Meta]:
+    from prosip.dataset.projection import project
+
+    check_same_mesh(meta, mesh.fingerprint, path, obj)
+    with naming_file(path):
+        return project(segmented, mesh, config), meta
+
+
+def _features(
+    projected: pd.DataFrame,
+    meta: Meta,
+    mesh: Mesh,
+    curvature: Curvature,
+    description: DatasetDescription,
+    names: tuple[str, str, str],
+) -> tuple[pd.DataFrame, Meta]:
+    """The trial's dataset rows; ``names`` are its series, trial and object."""
+    from prosip.dataset.features import dataset_rows, trial_features
+
+    series, trial, obj = names
+    features = trial_features(projected, mesh, curvature, description.sponge_half_width)
+    return dataset_rows(features, series, trial, obj), meta
+
+
+def _write(made: tuple[pd.DataFrame, Meta], path: str) -> None:
+    """Write a stage's table with its metadata."""
+    from prosip.io.tables import write_table
+
+    write_table(made[0], path, made[1])
+
+
+def cmd_read_tracking(args: argparse.Namespace) -> None:
+    _write(_raw(args.file, args.rigid_body), args.out)
 
 
 def _stage_arguments(p: argparse.ArgumentParser, section: str, mesh: bool) -> None:
@@ -54,19 +128,12 @@ def _stage_arguments(p: argparse.ArgumentParser, section: str, mesh: bool) -> No
 
 
 def cmd_filter(args: argparse.Namespace) -> None:
-    from prosip.dataset.filtering import FilterConfig, filter_trajectory
-    from prosip.io.tables import read_table, write_table
+    from prosip.dataset.filtering import FilterConfig
+    from prosip.io.tables import read_table
 
     config = settings(args, "filter", FilterConfig)
     raw, meta = read_table(args.input, "raw")
-    if "rate_hz" not in meta:
-        raise ConfigError("the table does not record its sampling rate (rate_hz)", path=args.input)
-    filtered = filter_trajectory(raw, float(meta["rate_hz"]), config)
-    write_table(filtered, args.out, {**meta, "rate_hz": config.target_rate_hz})
-    log(
-        f"{args.input}: {len(raw)} frames -> {len(filtered)} samples "
-        f"in {filtered['part'].nunique()} part(s)"
-    )
+    _write(_filtered(raw, meta, config, args.input), args.out)
 
 
 def _transform_arguments(p: argparse.ArgumentParser) -> None:
@@ -83,36 +150,27 @@ def cmd_transform(args: argparse.Namespace) -> None:
 
     T_object_tracking, T_body_tool = read_description(args.dataset).calibration(args.series)
     filtered, meta = read_table(args.input, "filtered")
-    tool = tool_in_object(filtered, T_object_tracking, T_body_tool)
-    write_table(tool, args.out, meta)
+    write_table(tool_in_object(filtered, T_object_tracking, T_body_tool), args.out, meta)
 
 
 def cmd_segment(args: argparse.Namespace) -> None:
-    from prosip.dataset.segmentation import SegmentationConfig, segment
-    from prosip.io.tables import read_table, write_table
+    from prosip.dataset.segmentation import SegmentationConfig
+    from prosip.io.tables import read_table
 
     config = settings(args, "segmentation", SegmentationConfig)
     tool, meta = read_table(args.input, "tool")
     mesh = object_mesh_of(args)
-    segmented = segment(tool, mesh, float(meta["rate_hz"]), config)
-    write_table(segmented, args.out, {**meta, "object": args.object, "mesh": mesh.fingerprint})
-    log(
-        f"{args.input}: {int(segmented['contact'].sum())} of {len(segmented)} samples in "
-        f"contact, {segmented['phase'].max() + 1} phase(s)"
-    )
+    _write(_segmented(tool, meta, mesh, args.object, config, args.input), args.out)
 
 
 def cmd_project(args: argparse.Namespace) -> None:
-    from prosip.dataset.projection import ProjectionConfig, project
-    from prosip.io.tables import read_table, write_table
+    from prosip.dataset.projection import ProjectionConfig
+    from prosip.io.tables import read_table
 
     config = settings(args, "projection", ProjectionConfig)
     segmented, meta = read_table(args.input, "segmented")
     mesh = object_mesh_of(args)
-    check_same_mesh(meta, mesh.fingerprint, args.input, args.object)
-    with naming_file(args.input):
-        projected = project(segmented, mesh, float(meta["rate_hz"]), config)
-    write_table(projected, args.out, meta)
+    _write(_projected(segmented, meta, mesh, args.object, config, args.input), args.out)
 
 
 def _surface_arguments(p: argparse.ArgumentParser) -> None:
@@ -154,18 +212,76 @@ def _features_arguments(p: argparse.ArgumentParser) -> None:
 
 
 def cmd_features(args: argparse.Namespace) -> None:
-    from prosip.dataset.features import dataset_rows, trial_features
     from prosip.io.curvature import read_curvature
-    from prosip.io.tables import read_table, write_table
+    from prosip.io.tables import read_table
     from prosip.project.description import read_description
 
-    half_width = read_description(args.dataset).sponge_half_width
+    description = read_description(args.dataset)
     projected, meta = read_table(args.input, "projected")
     mesh = object_mesh_of(args)
     check_same_mesh(meta, mesh.fingerprint, args.input, args.object)
     curvature = read_curvature(args.surface, len(mesh.vertices), mesh.fingerprint)
-    features = trial_features(projected, mesh, curvature, half_width)
-    write_table(dataset_rows(features, args.series, args.trial, args.object), args.out, meta)
+    names = (args.series, args.trial, args.object)
+    _write(_features(projected, meta, mesh, curvature, description, names), args.out)
+
+
+def _demonstration_arguments(p: argparse.ArgumentParser) -> None:
+    p.add_argument(
+        "input", help="a tracking export, or a raw pose table (.parquet: the demo's truth)"
+    )
+    p.add_argument("--dataset", required=True, help="dataset.yaml or its folder")
+    p.add_argument("--series", required=True)
+    p.add_argument("--trial", required=True)
+    p.add_argument("--surface", required=True, help="the series object's curvature file")
+    p.add_argument("--out-dir", required=True, help="the trial's folder of stage tables")
+    p.add_argument("--rigid-body", help="the body to read (needed when the export has several)")
+    add_settings(p, "filter", "segmentation", "projection")
+
+
+def cmd_demonstration(args: argparse.Namespace) -> None:
+    """Every dataset stage of one trial in one process: the same tables as the stage verbs
+    one after the other (raw for an export, filtered, tool, segmented, projected, features),
+    each table written as soon as it is made."""
+    from prosip.dataset.filtering import FilterConfig
+    from prosip.dataset.projection import ProjectionConfig
+    from prosip.dataset.segmentation import SegmentationConfig
+    from prosip.dataset.transform import tool_in_object
+    from prosip.io.curvature import read_curvature
+    from prosip.io.tables import read_table, write_table
+    from prosip.project.description import read_description
+    from prosip.project.objects import object_mesh
+
+    configs = (
+        settings(args, "filter", FilterConfig),
+        settings(args, "segmentation", SegmentationConfig),
+        settings(args, "projection", ProjectionConfig),
+    )
+    description = read_description(args.dataset)
+    T_object_tracking, T_body_tool = description.calibration(args.series)
+    obj = description.series[args.series].object
+    mesh = object_mesh(description, obj).mesh
+    curvature = read_curvature(args.surface, len(mesh.vertices), mesh.fingerprint)
+    out = Path(args.out_dir)
+
+    def table(stage: str) -> str:
+        return str(out / f"{stage}.parquet")
+
+    if Path(args.input).suffix == ".parquet":
+        raw, meta = read_table(args.input, "raw")
+    else:
+        raw, meta = _raw(args.input, args.rigid_body)
+        write_table(raw, table("raw"), meta)
+    filtered, meta = _filtered(raw, meta, configs[0], args.input)
+    write_table(filtered, table("filtered"), meta)
+    tool = tool_in_object(filtered, T_object_tracking, T_body_tool)
+    write_table(tool, table("tool"), meta)
+    segmented, meta = _segmented(tool, meta, mesh, obj, configs[1], table("tool"))
+    write_table(segmented, table("segmented"), meta)
+    projected, meta = _projected(segmented, meta, mesh, obj, configs[2], table("segmented"))
+    write_table(projected, table("projected"), meta)
+    names = (args.series, args.trial, obj)
+    rows, meta = _features(projected, meta, mesh, curvature, description, names)
+    write_table(rows, table("features"), meta)
 
 
 def _dataset_arguments(p: argparse.ArgumentParser) -> None:
@@ -268,6 +384,12 @@ VERBS = (
         "xi, normalised curvatures and context of a projected trial",
         _features_arguments,
         cmd_features,
+    ),
+    Verb(
+        "demonstration",
+        "every dataset stage of one trial in one process (read-tracking to features)",
+        _demonstration_arguments,
+        cmd_demonstration,
     ),
     Verb("dataset", "collect the trials' features into one table", _dataset_arguments, cmd_dataset),
     Verb(

@@ -6,8 +6,12 @@ from __future__ import annotations
 import argparse
 import dataclasses
 import time
+from typing import TYPE_CHECKING
 
 from prosip.cli.common import Verb, add_settings, log, naming_file, settings
+
+if TYPE_CHECKING:
+    import pandas as pd
 
 __all__ = ["VERBS"]
 
@@ -163,23 +167,60 @@ def cmd_predict_constant(args: argparse.Namespace) -> None:
 
 def _evaluate_model_arguments(p: argparse.ArgumentParser) -> None:
     p.add_argument("--features", required=True, help="the dataset (.parquet)")
-    p.add_argument("--out", required=True, help="CSV table, a row per method and series")
+    p.add_argument(
+        "--series",
+        help="hold out the trials of this series only and write their rows (one per method and "
+        "trial, for report-model-evaluation); without it, every series and the summary",
+    )
+    p.add_argument("--out", required=True, help="CSV table: per method and series, or per trial")
     add_settings(p, "model", "evaluation")
 
 
 def cmd_evaluate_model(args: argparse.Namespace) -> None:
-    from prosip.io.atomic import write_atomic
     from prosip.io.tables import read_table
     from prosip.model.config import ModelConfig
-    from prosip.model.evaluation import EvaluationConfig, leave_one_trial_out, per_series
+    from prosip.model.evaluation import EvaluationConfig, leave_one_trial_out
 
     config = settings(args, "model", ModelConfig)
     evaluation = settings(args, "evaluation", EvaluationConfig)
     frame, _ = read_table(args.features, "features")
-    table = leave_one_trial_out(frame, config, evaluation, progress=True)
+    table = leave_one_trial_out(frame, config, evaluation, series=args.series, progress=True)
+    if args.series is None:
+        _write_summary(table, args.out)
+    else:
+        _write_csv(table, args.out, "%.17g")
+
+
+def _report_model_evaluation_arguments(p: argparse.ArgumentParser) -> None:
+    p.add_argument("inputs", nargs="+", help="the per-trial rows of evaluate-model --series")
+    p.add_argument("--out", required=True, help="CSV table, a row per method and series")
+
+
+def cmd_report_model_evaluation(args: argparse.Namespace) -> None:
+    import pandas as pd
+
+    from prosip.io.tables import read_csv_table
+
+    columns = ["method", "series", "trial", "n_points", "log_lik", "rmse_xi", "rmse_d", "rmse_q"]
+    tables = [
+        read_csv_table(path, columns, dtype={"series": str, "trial": str}) for path in args.inputs
+    ]
+    _write_summary(pd.concat(tables, ignore_index=True), args.out)
+
+
+def _write_summary(table: pd.DataFrame, path: str) -> None:
+    """The per-series summary of leave-one-trial-out rows, to the log and to ``path``."""
+    from prosip.model.evaluation import per_series
+
     summary = per_series(table)
-    write_atomic(args.out, lambda tmp: summary.to_csv(tmp, index=False, float_format="%.6g"))
+    _write_csv(summary, path, "%.6g")
     log(summary.to_string(index=False))
+
+
+def _write_csv(table: pd.DataFrame, path: str, float_format: str) -> None:
+    from prosip.io.atomic import write_atomic
+
+    write_atomic(path, lambda tmp: table.to_csv(tmp, index=False, float_format=float_format))
 
 
 VERBS = (
@@ -203,6 +244,12 @@ VERBS = (
         "the constant baseline's motion on a path: its series' mean xi",
         _predict_constant_arguments,
         cmd_predict_constant,
+    ),
+    Verb(
+        "report-model-evaluation",
+        "pool the per-series rows of evaluate-model --series into the summary",
+        _report_model_evaluation_arguments,
+        cmd_report_model_evaluation,
     ),
     Verb(
         "evaluate-model",

@@ -5,7 +5,9 @@ centroid of the face-neighbourhood hits whose gap lies within a thin band of the
 weighted smoothly by how deep in the band they are. On a flat patch that is the TCP's foot point;
 over a rounded edge it is the line where the face is tangent to the edge, so how far the sponge
 is tilted over the edge shows up as where on the edge the contact path runs. The contact path is
-then smoothed in time and reprojected onto the mesh, and the contact frame C is built at every
+then smoothed along its arc length (not in time: a demonstration twice as fast would be smoothed
+over twice the distance and turn its contact frames by degrees) and reprojected onto the mesh,
+and the contact frame C is built at every
 point: z along the surface normal pointing into the object (the direction the sponge presses, so
 that a sponge lying flat on the surface has the identity pose in C), x along the path tangent.
 """
@@ -45,14 +47,16 @@ class ProjectionConfig(Settings):
     Attributes:
         radius, spacing: the face neighbourhood [m].
         band: gap band above the smallest gap whose hits make up the contact point [m].
-        smoothing_hz: cut-off of the zero-phase smoothing of the contact path [Hz].
+        smoothing_length: cut-off wavelength of the zero-phase smoothing of the contact path
+            along its arc length [m]: wiggles shorter than this are removed (5 mm: what a 4 Hz
+            cut-off in time removes at the demonstrations' 20 mm/s).
         tangent_window: arc length over which the path tangent is taken [m].
     """
 
     radius: float = setting(0.02, low=0, low_open=True)
     spacing: float = setting(0.0015, low=0, low_open=True)
     band: float = setting(0.001, low=0, low_open=True)
-    smoothing_hz: float = setting(4.0, low=0, low_open=True)
+    smoothing_length: float = setting(0.005, low=0, low_open=True)
     tangent_window: float = setting(0.006, low=0, low_open=True)
 
 
@@ -132,7 +136,7 @@ def contact_frames(normals: FloatArray, tangents: FloatArray) -> FloatArray:
 
 
 def _project_phase(
-    mesh: Mesh, T_object_tool: FloatArray, rate_hz: float, config: ProjectionConfig
+    mesh: Mesh, T_object_tool: FloatArray, config: ProjectionConfig
 ) -> tuple[SurfacePoints, FloatArray]:
     pattern = face_pattern(config.radius, config.spacing)
     gaps = face_gaps(mesh, T_object_tool, pattern)
@@ -142,20 +146,47 @@ def _project_phase(
     local = np.column_stack([xy, gaps.distance])
     raw = np.einsum("nij,nj->ni", T_object_tool[:, :3, :3], local) + T_object_tool[:, :3, 3]
     raw = mesh.closest_points(raw).points
-    surface = mesh.closest_points(lowpass(raw, rate_hz, config.smoothing_hz, order=2))
+    surface = mesh.closest_points(smooth_along_path(raw, config.smoothing_length))
     tangents = path_tangents(surface.points, config.tangent_window)
     return surface, contact_frames(mesh.normals_at(surface), tangents)
 
 
-def project(
-    segmented: pd.DataFrame, mesh: Mesh, rate_hz: float, config: ProjectionConfig
-) -> pd.DataFrame:
+# Samples per cut-off wavelength of the arc-length grid the path is smoothed on.
+_GRID_PER_WAVELENGTH = 20
+
+
+def smooth_along_path(points: FloatArray, wavelength: float) -> FloatArray:
+    """A zero-phase low-pass of a path over its arc length, at the points' own arc lengths.
+
+    The path is interpolated on an even arc-length grid, filtered there (second-order
+    Butterworth, cut-off 1 / ``wavelength``) and read back where each point was: how fast the
+    path was followed, or where it paused, does not change the result.
+
+    Args:
+        points: (n, 3) the path [m], in order.
+        wavelength: the cut-off wavelength [m].
+
+    Returns:
+        (n, 3) the smoothed points [m].
+    """
+    s = arc_length(points)
+    if s[-1] <= 0.0:
+        return points.copy()
+    step = wavelength / _GRID_PER_WAVELENGTH
+    grid = np.linspace(0.0, s[-1], max(2, int(np.ceil(s[-1] / step)) + 1))
+    # Points that did not move (a pause) share an arc length; np.interp takes the last.
+    even = np.column_stack([np.interp(grid, s, points[:, k]) for k in range(3)])
+    rate = (len(grid) - 1) / s[-1]
+    smooth = lowpass(even, rate, 1.0 / wavelength, order=2)
+    return np.column_stack([np.interp(s, grid, smooth[:, k]) for k in range(3)])
+
+
+def project(segmented: pd.DataFrame, mesh: Mesh, config: ProjectionConfig) -> pd.DataFrame:
     """Contact path and frames of every interaction sample.
 
     Args:
         segmented: table with ``part, t, tool_*, phase`` (phase -1 = free motion).
         mesh: the object.
-        rate_hz: sampling rate [Hz].
         config: the stage settings.
 
     Returns:
@@ -169,7 +200,7 @@ def project(
         raise InputFormatError("no interaction phase: the sponge never touches the object")
     tables = []
     for _, phase in segmented.loc[rows].groupby("phase", sort=True):
-        surface, R = _project_phase(mesh, poses_from_table(phase, "tool"), rate_hz, config)
+        surface, R = _project_phase(mesh, poses_from_table(phase, "tool"), config)
         T = np.zeros((len(phase), 4, 4))
         T[:, :3, :3], T[:, :3, 3], T[:, 3, 3] = R, surface.points, 1.0
         s = arc_length(surface.points)

@@ -123,7 +123,7 @@ def inspect_mesh(vertices: FloatArray, faces: IntArray) -> MeshReport:
     faces that are neither duplicate nor degenerate."""
     duplicate = _duplicate_faces(faces)
     degenerate = _degenerate_faces(vertices, faces)
-    sound = np.setdiff1d(np.arange(len(faces)), np.union1d(duplicate, degenerate))
+    sound = _others(len(faces), duplicate, degenerate)
     edges, edge_of_face = _edges(faces[sound])
     counts = np.bincount(edge_of_face.ravel(), minlength=len(edges))
     labels = _components(edge_of_face, counts == 2, len(sound))
@@ -132,7 +132,7 @@ def inspect_mesh(vertices: FloatArray, faces: IntArray) -> MeshReport:
         n_faces=len(faces),
         duplicate_faces=duplicate,
         degenerate_faces=degenerate,
-        unreferenced_vertices=np.setdiff1d(np.arange(len(vertices)), faces.ravel()),
+        unreferenced_vertices=_others(len(vertices), faces.ravel()),
         non_manifold_edges=edges[counts > 2],
         stray_faces=sound[_stray_faces(labels, edge_of_face, counts > 2)],
         boundary_edges=int(np.sum(counts == 1)),
@@ -155,25 +155,41 @@ def repair_mesh(vertices: FloatArray, faces: IntArray) -> Repaired:
     kept = faces[~drop]
     if len(kept) == 0:
         raise MeshError("no face is left once the degenerate and duplicate faces are dropped")
-    edges, edge_of_face = _edges(kept)
-    counts = np.bincount(edge_of_face.ravel(), minlength=len(edges))
-    if (counts > 2).any():
-        pairs = [f"({a}, {b})" for a, b in edges[counts > 2][:_LISTED]]
+    remaining = report.non_manifold_edges
+    if len(report.stray_faces):  # else the kept faces are those the report's edges are of
+        edges, edge_of_face = _edges(kept)
+        remaining = edges[np.bincount(edge_of_face.ravel(), minlength=len(edges)) > 2]
+    if len(remaining):
+        pairs = [f"({a}, {b})" for a, b in remaining[:_LISTED]]
         raise MeshError(
-            f"{int((counts > 2).sum())} non-manifold edges (shared by 3 or more faces) are part "
+            f"{len(remaining)} non-manifold edges (shared by 3 or more faces) are part "
             f"of the surface and cannot be repaired, at vertices {', '.join(pairs)}: split or "
             "remove the faces on them in a mesh editor"
         )
-    used = np.unique(kept.ravel())
+    used = np.flatnonzero(np.bincount(kept.ravel(), minlength=len(vertices)))
     vertex_of = np.full(len(vertices), -1, dtype=np.int64)
     vertex_of[used] = np.arange(len(used))
     return Repaired(vertices[used], vertex_of[kept], vertex_of, report)
 
 
+def _others(n: int, *taken: IntArray) -> IntArray:
+    """The sorted ids of 0..n-1 that none of ``taken`` holds."""
+    free = np.ones(n, dtype=bool)
+    for ids in taken:
+        free[ids] = False
+    return np.flatnonzero(free).astype(np.int64)
+
+
 def _edges(faces: IntArray) -> tuple[IntArray, IntArray]:
-    """The distinct undirected edges (E, 2) and each face's three edge ids (F, 3)."""
+    """The distinct undirected edges (E, 2), in lexicographic order, and each face's three
+    edge ids (F, 3)."""
     directed = np.stack([faces, np.roll(faces, -1, axis=1)], axis=2).reshape(-1, 2)
-    edges, inverse = np.unique(np.sort(directed, axis=1), axis=0, return_inverse=True)
+    n = int(faces.max()) + 1 if len(faces) else 1
+    # one integer per edge, ordered as its (low, high) pair: a 1-D unique is far faster
+    low = np.minimum(directed[:, 0], directed[:, 1]).astype(np.int64)
+    keys = low * n + np.maximum(directed[:, 0], directed[:, 1])
+    unique, inverse = np.unique(keys, return_inverse=True)
+    edges = np.column_stack([unique // n, unique % n])
     return edges.astype(np.int64), inverse.reshape(-1, 3).astype(np.int64)
 
 
@@ -202,9 +218,14 @@ def _stray_faces(
 
 
 def _duplicate_faces(faces: IntArray) -> IntArray:
-    """Faces with the vertex set of an earlier face."""
-    _, first = np.unique(np.sort(faces, axis=1), axis=0, return_index=True)
-    return np.setdiff1d(np.arange(len(faces)), first).astype(np.int64)
+    """Faces with the vertex set of an earlier face (sorted ids)."""
+    corners = np.sort(faces, axis=1)
+    # stable: within a run of equal vertex sets the earliest face comes first
+    order = np.lexsort((corners[:, 2], corners[:, 1], corners[:, 0]))
+    ordered = corners[order]
+    repeats = np.zeros(len(faces), dtype=bool)
+    repeats[1:] = (ordered[1:] == ordered[:-1]).all(axis=1)
+    return np.sort(order[repeats]).astype(np.int64)
 
 
 def _degenerate_faces(vertices: FloatArray, faces: IntArray) -> IntArray:

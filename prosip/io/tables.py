@@ -16,9 +16,9 @@ import pyarrow.parquet as pq
 
 from prosip.errors import InputFormatError
 from prosip.io.atomic import atomic_path
-from prosip.tables.schemas import SCHEMAS
+from prosip.tables.schemas import SCHEMAS, require_columns
 
-__all__ = ["read_csv_table", "read_table", "require_columns", "write_table"]
+__all__ = ["read_csv_table", "read_table", "write_table"]
 
 _META_KEY = b"prosip"
 
@@ -112,16 +112,3 @@ def read_csv_table(path: str | Path, columns: Iterable[str] = (), **options: Any
         raise InputFormatError("the CSV table has no rows", path=path)
     require_columns(table, columns, path)
     return table
-
-
-def require_columns(
-    table: pd.DataFrame, columns: Iterable[str], path: str | Path | None = None
-) -> None:
-    """Raise :class:`InputFormatError` naming the columns of ``columns`` missing from ``table``."""
-    missing = [c for c in columns if c not in table.columns]
-    if missing:
-        raise InputFormatError(
-            f"missing column(s) {', '.join(missing)}; "
-            f"the table has {', '.join(map(str, table.columns))}",
-            path=path,
-        )

@@ -58,14 +58,17 @@ def leave_one_trial_out(
     config: ModelConfig | None = None,
     evaluation: EvaluationConfig | None = None,
     *,
+    series: str | None = None,
     progress: bool = False,
 ) -> pd.DataFrame:
-    """Hold out every trial in turn and score the three methods on it.
+    """Hold out every trial in turn (of ``series`` only, if given: the series' parts run in
+    parallel and give the rows of the whole) and score the three methods on it.
 
     Args:
         frame: the feature table (see :mod:`prosip.model.data`).
         config: ProSIP settings (the ProMP uses them with the phase feature).
         evaluation: the point stride and the kernel-regression settings.
+        series: hold out the trials of this series only (the others still train).
         progress: show a progress bar over the held-out trials (on stderr).
 
     Returns:
@@ -80,6 +83,11 @@ def leave_one_trial_out(
     evaluation = evaluation or EvaluationConfig()
     trials = frame[["series", "trial"]].astype(str).drop_duplicates()
     _require_three_trials(trials)
+    if series is not None:
+        if series not in set(trials["series"]):
+            known = ", ".join(dict.fromkeys(trials["series"]))
+            raise ModelError(f"no series {series!r} in the feature table (it has {known})")
+        trials = trials[trials["series"] == series]
     rows = []
     held_out = tqdm(trials.itertuples(index=False), total=len(trials), disable=not progress)
     for series, trial in held_out:

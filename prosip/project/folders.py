@@ -100,6 +100,10 @@ class ResultsFolder:
         suffix = "" if method == "prosip" else f".{method}"
         return self.root / "motions" / obj / f"{path}{suffix}.parquet"
 
+    def model_evaluation(self, series: str) -> Path:
+        """The leave-one-trial-out rows of a series' held-out trials (``evaluate-model``)."""
+        return self.root / "model_evaluation" / f"{series}.csv"
+
     def evaluation(self, obj: str, path: str) -> Path:
         return self.root / "evaluation" / obj / f"{path}.csv"
 

@@ -55,7 +55,7 @@ def true_xi(
     tool.insert(0, "t", np.arange(len(tool)) / rate_hz)
     tool.insert(0, "part", 0)
     tool["phase"] = 0
-    projected = project(tool, mesh, rate_hz, projection or ProjectionConfig())
+    projected = project(tool, mesh, projection or ProjectionConfig())
     features = trial_features(projected, mesh, curvature, half_width)
     found_s = dense_s[features["sample"].to_numpy()]
     return np.column_stack([np.interp(s, found_s, features[c]) for c in XI_COLUMNS])

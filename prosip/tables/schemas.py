@@ -23,7 +23,7 @@ import pandas as pd
 from prosip.errors import InputFormatError
 from prosip.tables.columns import POSE_SUFFIXES, XI_COLUMNS, joint_columns
 
-__all__ = ["SCHEMAS", "Column", "TableSchema", "schema_of"]
+__all__ = ["SCHEMAS", "Column", "TableSchema", "require_columns", "schema_of"]
 
 Kind = Literal["float", "int", "bool", "str"]
 
@@ -108,13 +108,7 @@ class TableSchema:
             required = [
                 c.name for c in self.columns if "{k}" not in c.name and c.name not in self.optional
             ]
-        missing = [name for name in required if name not in table.columns]
-        if missing:
-            raise InputFormatError(
-                f"is not a {self.kind} table: missing column(s) {', '.join(missing)}; it has "
-                f"{', '.join(map(str, table.columns))}",
-                path=path,
-            )
+        require_columns(table, required, path, f"is not a {self.kind} table: ")
         for name in table.columns:
             declared = self.column(str(name))
             if declared is not None:
@@ -143,6 +137,20 @@ def _check_quaternions(table: pd.DataFrame, kind: str, path: str | Path | None) 
                 f"{norm[row]:.6g}; a rotation's is 1",
                 path=path,
             )
+
+
+def require_columns(
+    table: pd.DataFrame, columns: Iterable[str], path: str | Path | None = None, what: str = ""
+) -> None:
+    """Raise :class:`InputFormatError` naming the columns of ``columns`` missing from ``table``
+    (after ``what``, e.g. ``is not a path table: ``) and the columns it has."""
+    missing = [c for c in columns if c not in table.columns]
+    if missing:
+        raise InputFormatError(
+            f"{what}missing column(s) {', '.join(missing)}; it has "
+            f"{', '.join(map(str, table.columns))}",
+            path=path,
+        )
 
 
 def _check_column(values: pd.Series, column: Column, kind: str, path: str | Path | None) -> None:

@@ -9,7 +9,8 @@ from typing import Any
 import pytest
 import yaml
 
-from tests.bad_inputs.conftest import SERIES, Chain, assert_refused, ok, run
+from tests.bad_inputs.conftest import assert_refused, run
+from tests.chain import SERIES, Chain, ok
 
 Description = dict[str, Any]
 

@@ -1,6 +1,6 @@
-"""Every verb, given a missing, an empty or a garbage file for each of its inputs, or an output
-it cannot write (its folder is a file, or read-only): one line naming the file, exit status 1,
-no traceback, nothing written."""
+"""Every verb, given a missing, an empty or a garbage file or a folder for each of its inputs,
+or an output it cannot write (its folder is a file, or read-only): one line naming the file,
+exit status 1, no traceback, nothing written."""
 
 from __future__ import annotations
 
@@ -12,7 +12,8 @@ from pathlib import Path
 import pytest
 
 from prosip.io.record import sidecar_path
-from tests.bad_inputs.conftest import SERIES, TRIALS, Chain, assert_refused, run
+from tests.bad_inputs.conftest import assert_refused, run
+from tests.chain import SERIES, TRIALS, Chain
 
 
 @dataclass(frozen=True)
@@ -92,7 +93,7 @@ VERBS: dict[str, list[Token]] = {
 }  # fmt: skip
 """Each verb's arguments on the chain's valid files."""
 
-FAULTS = ("missing", "empty", "garbage")
+FAULTS = ("missing", "empty", "garbage", "folder")
 GARBAGE = b"\x00\x9c\xff garbage \x89PNG\r\n\x1a\n" * 40
 
 
@@ -104,15 +105,17 @@ def _input_cases() -> Iterator[tuple[str, int, str]]:
 
 
 def _broken(source: Path, fault: str, folder: Path, model: bool) -> Path:
-    """A broken stand-in for ``source``: missing, empty or garbage, under the same name (a
-    model keeps a copy of its sidecar; dataset.yaml is alone in its folder)."""
+    """A broken stand-in for ``source``: missing, empty, garbage or a folder, under the same
+    name (a model keeps a copy of its sidecar; dataset.yaml is alone in its folder)."""
     broken = folder / fault / source.name
     broken.parent.mkdir(parents=True)
-    if fault == "empty":
+    if fault == "folder":
+        broken.mkdir()
+    elif fault == "empty":
         broken.write_bytes(b"")
     elif fault == "garbage":
         broken.write_bytes(GARBAGE)
-    if fault != "missing" and model:
+    if fault in ("empty", "garbage") and model:
         sidecar_path(broken).write_bytes(sidecar_path(source).read_bytes())
     return broken
 
@@ -151,7 +154,7 @@ def test_a_verb_given_a_broken_input_names_it_in_one_line(
     broken = _broken(token.path(chain), fault, tmp_path, model)
     out = tmp_path / "out"
     result = run(_argv(chain, verb, out, {slot: f"{token.prefix}{broken}"}), capsys)
-    named = sidecar_path(broken) if model and fault == "missing" else broken
+    named = sidecar_path(broken) if model and fault in ("missing", "folder") else broken
     assert_refused(result, verb, named, r".", _outputs(verb, out))
 
 

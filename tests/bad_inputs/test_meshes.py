@@ -18,7 +18,8 @@ import yaml
 from prosip.io.mesh import write_mesh
 from prosip.synth.sink import make_sink
 from prosip.synth.world import SINKS
-from tests.bad_inputs.conftest import COARSE, assert_refused, ok, run, run_apart
+from tests.bad_inputs.conftest import assert_refused, run, run_apart
+from tests.chain import COARSE, ok
 
 Mesh = tuple[np.ndarray, np.ndarray]
 

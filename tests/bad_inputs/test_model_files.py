@@ -18,7 +18,8 @@ import pytest
 
 from prosip.cli.modelfiles import SUBMODEL_FORMAT
 from prosip.io.record import read_record, sidecar_path, write_record
-from tests.bad_inputs.conftest import Chain, assert_refused, ok, run
+from tests.bad_inputs.conftest import assert_refused, run
+from tests.chain import Chain, ok
 
 Arrays = dict[str, np.ndarray]
 Meta = dict[str, Any]

@@ -6,7 +6,8 @@ from pathlib import Path
 
 import pytest
 
-from tests.bad_inputs.conftest import Chain, assert_refused, run
+from tests.bad_inputs.conftest import assert_refused, run
+from tests.chain import Chain
 
 FILTER = [
     ('{"filter": {"cutoff_hz": NaN}}', r"filter\.cutoff_hz is nan; it must be finite"),

@@ -9,7 +9,8 @@ import pytest
 
 from prosip.io.tables import read_table, write_table
 from prosip.robot.planning import PATH
-from tests.bad_inputs.conftest import Chain, assert_refused, run
+from tests.bad_inputs.conftest import assert_refused, run
+from tests.chain import Chain
 
 
 def _simulate(chain: Chain, trajectory: Path, out: Path, *settings: str) -> list[str]:

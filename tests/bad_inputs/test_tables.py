@@ -12,7 +12,8 @@ import pandas as pd
 import pytest
 
 from prosip.io.tables import read_table, write_table
-from tests.bad_inputs.conftest import FAST_TRAINING, SERIES, TRIALS, Chain, assert_refused, run
+from tests.bad_inputs.conftest import assert_refused, run
+from tests.chain import FAST_TRAINING, SERIES, TRIALS, Chain
 
 Mutation = Callable[[pd.DataFrame], pd.DataFrame]
 
@@ -198,3 +199,14 @@ def test_a_file_that_is_no_parquet_table_is_refused(
     assert_refused(
         run(["filter", str(table), "--out", str(out)], capsys), "filter", table, fault, [out]
     )
+
+
+def test_a_trial_without_curvatures_is_refused_by_dataset(
+    chain: Chain, tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    broken = _broken(
+        chain.stage("features"), "features", tmp_path, lambda t: t.drop(columns="kappa1")
+    )
+    out = tmp_path / "dataset.parquet"
+    argv = ["dataset", str(broken), str(chain.stage("features", TRIALS[1])), "--out", str(out)]
+    assert_refused(run(argv, capsys), "dataset", broken, r"missing column\(s\) kappa1", [out])

@@ -9,7 +9,8 @@ import numpy as np
 import pytest
 
 from prosip.io.tables import read_table
-from tests.bad_inputs.conftest import Chain, assert_refused, ok, run
+from tests.bad_inputs.conftest import assert_refused, run
+from tests.chain import Chain, ok
 
 Lines = list[str]
 FIRST = 7

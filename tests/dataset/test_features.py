@@ -45,7 +45,7 @@ def tube() -> tuple[Mesh, Curvature]:
 
 
 def features(poses: FloatArray, mesh: Mesh, curvature: Curvature) -> pd.DataFrame:
-    projected = project(in_contact(poses, RATE), mesh, RATE, ProjectionConfig())
+    projected = project(in_contact(poses, RATE), mesh, ProjectionConfig())
     return trial_features(projected, mesh, curvature, HALF_WIDTH)
 
 

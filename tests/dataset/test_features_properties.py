@@ -100,7 +100,7 @@ def features(
     filtered = filter_trajectory(raw, DEMO.rate_hz, filtering)
     tool = tool_in_object(filtered, T_object_tracking, LAB.T_body_tool)
     segmented = segment(tool, scene.mesh, RATE, SegmentationConfig())
-    projected = project(segmented, scene.mesh, RATE, projection or ProjectionConfig())
+    projected = project(segmented, scene.mesh, projection or ProjectionConfig())
     return trial_features(projected, scene.mesh, scene.curvature, LAB.half_width)
 
 
@@ -238,9 +238,10 @@ S_RANGE = (0.02, 0.98)
 
 Configs = tuple[ProjectionConfig, FilterConfig]
 DEFAULTS: Configs = (ProjectionConfig(), FILTER)
-WIDE_BAND: Configs = (ProjectionConfig(smoothing_hz=30.0), FilterConfig(cutoff_hz=40.0))
-"""The stages with both low-pass filters well above the motion's content at any tested speed
-(the defaults: 4 Hz on the contact path, 12 Hz on the tracked poses)."""
+WIDE_BAND: Configs = (ProjectionConfig(), FilterConfig(cutoff_hz=40.0))
+"""The stages with the tracking filter well above the motion's content at any tested speed
+(the default: 12 Hz on the tracked poses; the contact path is smoothed along its arc length,
+which no speed changes)."""
 
 
 def beyond_one_step(a: pd.DataFrame, b: pd.DataFrame, column: str, delta: float) -> float:
@@ -280,9 +281,11 @@ def truth_features(
     return features(take, LAB.T_object_tracking, home, *configs)
 
 
-def assert_speed_invariant(discrepancy: dict[str, float]) -> None:
-    """Every feature within its :data:`SPEED_ATOL`."""
-    beyond = {c: v for c, v in discrepancy.items() if not v <= SPEED_ATOL[c]}
+def assert_speed_invariant(
+    discrepancy: dict[str, float], atol: dict[str, float] = SPEED_ATOL
+) -> None:
+    """Every feature within its tolerance (default :data:`SPEED_ATOL`)."""
+    beyond = {c: v for c, v in discrepancy.items() if not v <= atol[c]}
     assert not beyond, f"beyond tolerance: {beyond}"
 
 
@@ -308,17 +311,18 @@ def test_features_are_invariant_to_speed_when_the_filters_pass_the_whole_motion(
     assert_speed_invariant(speed_discrepancy(as_demonstrated[WIDE_BAND], replay))
 
 
-@pytest.mark.xfail(
-    raises=AssertionError,
-    strict=True,
-    reason=(
-        "project() smooths the contact path in time (ProjectionConfig.smoothing_hz = 4 Hz), "
-        "so a faster replay of the same geometry is smoothed over a longer arc; measured beyond "
-        "one sample step in s: at 2x speed q_z 0.074 (8.5 deg of yaw), d_y 4.3e-4 m, kappa1 "
-        "9.7e-3, phi 0.038 rad; at 0.5x q_z 0.028, d_y 1.6e-4 m, kappa1 1.4e-3 (and at 0.8x "
-        "and 1.25x q_z 0.014 and 0.019); with WIDE_BAND at most q_z 1.2e-3"
-    ),
-)
+# With the default 12 Hz tracking filter, a take played twice as fast loses a little more of
+# its motion to the filter: measured beyond one sample step in s at 2x, q_z 6.8e-3 (0.8 deg of
+# yaw), phi 1.7e-2 rad, d 2e-5 m, kappa1_tool 1.1e-3 (at 0.5x q_z 1.4e-3); with the filter wide
+# open, q_z 8e-4. (Smoothed in time rather than along the arc, the contact path made it 7.4e-2,
+# 8.5 deg.)
+DEFAULT_SPEED_ATOL = {
+    **SPEED_ATOL,
+    **dict.fromkeys(["d_x", "d_y", "d_z"], 5e-5),
+    **dict.fromkeys(["q_x", "q_y", "q_z"], 1e-2),
+}
+
+
 @pytest.mark.parametrize("factor", [0.5, 2.0])
 def test_features_are_invariant_to_the_demonstrations_speed(
     demo: Demonstration,
@@ -327,7 +331,7 @@ def test_features_are_invariant_to_the_demonstrations_speed(
     factor: float,
 ) -> None:
     replay = truth_features(demo, home, DEFAULTS, factor)
-    assert_speed_invariant(speed_discrepancy(as_demonstrated[DEFAULTS], replay))
+    assert_speed_invariant(speed_discrepancy(as_demonstrated[DEFAULTS], replay), DEFAULT_SPEED_ATOL)
 
 
 # (c) The length units of the export.

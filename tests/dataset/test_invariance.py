@@ -68,7 +68,7 @@ class Run:
 
 def run(tool: pd.DataFrame, world: World) -> Run:
     segmented = segment(tool, world.mesh, RATE, SegmentationConfig())
-    projected = project(segmented, world.mesh, RATE, ProjectionConfig())
+    projected = project(segmented, world.mesh, ProjectionConfig())
     return Run(segmented, trial_features(projected, world.mesh, world.curvature, HALF_WIDTH))
 
 

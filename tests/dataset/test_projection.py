@@ -54,7 +54,7 @@ def columns(table: pd.DataFrame, prefix: str) -> FloatArray:
 
 def test_over_a_plane_the_frame_points_into_the_surface_along_the_motion(plane: Mesh) -> None:
     feet, poses = plane_stroke()
-    out = project(in_contact(poses, RATE), plane, RATE, CONFIG)
+    out = project(in_contact(poses, RATE), plane, CONFIG)
     R = poses_from_table(out, "eta")[:, :3, :3]
     np.testing.assert_allclose(R[:, :, 2] - [0.0, 0.0, -1.0], 0.0, atol=1e-12)
     np.testing.assert_allclose(R[:, :, 0] - HEADING, 0.0, atol=1e-9)
@@ -67,7 +67,7 @@ def test_over_a_plane_the_frame_points_into_the_surface_along_the_motion(plane: 
 
 def test_over_a_plane_the_contact_point_is_the_tcp_foot_point(plane: Mesh) -> None:
     feet, poses = plane_stroke()
-    out = project(in_contact(poses, RATE), plane, RATE, CONFIG)
+    out = project(in_contact(poses, RATE), plane, CONFIG)
     np.testing.assert_allclose(columns(out, "eta"), feet, rtol=0, atol=1e-6)
 
 
@@ -85,7 +85,7 @@ def test_over_a_cylinder_the_contact_is_where_the_face_is_tangent(
     tube: Mesh, polar_deg: float, across: float, yaw: float
 ) -> None:
     _, poses = stroke_along_cylinder(np.deg2rad(polar_deg), across, yaw)
-    out = project(in_contact(poses, RATE), tube, RATE, CONFIG)
+    out = project(in_contact(poses, RATE), tube, CONFIG)
     eta = columns(out, "eta")
     polar = np.arctan2(eta[:, 1], eta[:, 2])
     arc_error = RADIUS * np.abs(np.angle(np.exp(1j * (polar - np.deg2rad(polar_deg)))))
@@ -98,13 +98,13 @@ def test_over_a_cylinder_the_contact_is_where_the_face_is_tangent(
 
 def test_over_a_cylinder_the_contact_is_at_the_tcp_axial_position(tube: Mesh) -> None:
     axial, poses = stroke_along_cylinder(np.deg2rad(30.0), 0.003, 0.0)
-    out = project(in_contact(poses, RATE), tube, RATE, CONFIG)
+    out = project(in_contact(poses, RATE), tube, CONFIG)
     np.testing.assert_allclose(columns(out, "eta")[:, 0], axial, rtol=0, atol=1e-6)
 
 
 def test_the_reprojected_path_lies_on_the_mesh(tube: Mesh) -> None:
     _, poses = stroke_along_cylinder(np.deg2rad(-70.0), -0.004, 0.5)
-    out = project(in_contact(poses, RATE), tube, RATE, CONFIG)
+    out = project(in_contact(poses, RATE), tube, CONFIG)
     _, distance, _ = trimesh.proximity.closest_point(  # type: ignore[no-untyped-call]
         trimesh.Trimesh(tube.vertices, tube.faces, process=False), columns(out, "eta")
     )
@@ -214,7 +214,7 @@ def test_project_returns_the_contact_rows_with_their_frames_and_path_parameter(p
     table.loc[:49, "phase"] = -1
     table.loc[150:169, "phase"] = -1
     table.loc[170:, "phase"] = 1
-    out = project(table, plane, RATE, CONFIG)
+    out = project(table, plane, CONFIG)
     assert list(out.columns) == [
         "sample",
         "part",
@@ -241,10 +241,10 @@ def test_project_returns_the_contact_rows_with_their_frames_and_path_parameter(p
 def test_project_needs_an_interaction_phase(plane: Mesh) -> None:
     _, poses = plane_stroke()
     with pytest.raises(InputFormatError, match="no interaction phase"):
-        project(in_contact(poses, RATE, phase=-1), plane, RATE, CONFIG)
+        project(in_contact(poses, RATE, phase=-1), plane, CONFIG)
 
 
 def test_project_rejects_a_press_without_sliding(plane: Mesh) -> None:
     poses = face_pose(np.zeros((100, 3)), UP, HEADING, np.linspace(0.0, 0.003, 100))
     with pytest.raises(InputFormatError, match="shorter than the tangent window"):
-        project(in_contact(poses, RATE), plane, RATE, CONFIG)
+        project(in_contact(poses, RATE), plane, CONFIG)

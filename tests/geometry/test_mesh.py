@@ -171,3 +171,14 @@ def test_face_indices_out_of_range_are_rejected(bad: int) -> None:
 def test_wrongly_shaped_arrays_are_rejected() -> None:
     with pytest.raises(MeshError, match="expected vertices"):
         Mesh(np.zeros((4, 2)), np.array([[0, 1, 2]]))
+
+
+@pytest.mark.parametrize("bad", [np.nan, np.inf, 1e300])
+def test_queries_open3d_cannot_answer_are_refused_before_the_call(bad: float) -> None:
+    mesh = plane_grid()
+    points = np.zeros((5, 3))
+    points[3, 1] = bad
+    with pytest.raises(MeshError, match=r"query point 3 is .* not a finite position"):
+        mesh.closest_points(points)
+    with pytest.raises(MeshError, match=r"ray origin 3 is"):
+        mesh.cast_rays(points, np.tile([0.0, 0.0, -1.0], (5, 1)))

@@ -79,9 +79,7 @@ def test_projecting_the_noise_free_motion_gives_back_the_followed_path(
     mesh = Mesh(*small_world.objects[TRAINING_OBJECT])
     truth = small_world.demos[index].truth
     tool = truth[["t"] + [c for c in truth.columns if c.startswith("tool_")]].assign(part=0)
-    projected = project(
-        segment(tool, mesh, RATE, SegmentationConfig()), mesh, RATE, ProjectionConfig()
-    )
+    projected = project(segment(tool, mesh, RATE, SegmentationConfig()), mesh, ProjectionConfig())
     aimed = truth.loc[projected["sample"], ["path_px", "path_py", "path_pz"]].to_numpy()
     on_path = np.isfinite(aimed).all(axis=1)
     found = projected[["eta_px", "eta_py", "eta_pz"]].to_numpy()

@@ -7,104 +7,62 @@
 # too): {ds} is its results folder's name.
 
 
-def trial(stage):
-    return ANY.trial("{stream}", "{series}", "{trial}", stage)
+STAGES = ("filtered", "tool", "segmented", "projected", "features")
+"""The tables of a trial after each stage, made by one `prosip demonstration` job (the tracking
+export's trials start with its raw table, `raw`)."""
 
 
-def trial_log(rule_name):
-    return ANY.log(rule_name, "{stream}/{series}/{trial}")
-
-
-def trial_benchmark(rule_name):
-    return ANY.benchmark(rule_name, "{stream}/{series}/{trial}")
+def trial_tables(stream, stages):
+    return [ANY.trial(stream, "{series}", "{trial}", stage) for stage in stages]
 
 
 def description(wildcards):
     return layout(wildcards).data.description
 
 
-rule read_tracking:
+def series_curvature(wildcards):
+    return layout(wildcards).results.curvature(series_object(wildcards))
+
+
+# Every stage of a trial in one job: starting Python, loading the object's mesh and reading the
+# tables between the stages once instead of five times. The stages' verbs (`prosip filter`,
+# `prosip segment`, ...) make the same tables one at a time.
+rule demonstration:
     input:
-        lambda w: layout(w).data.tracking_export(w.series, w.trial),
-    output:
-        ANY.trial("demos", "{series}", "{trial}", "raw"),
-    log:
-        ANY.log("read_tracking", "{series}/{trial}"),
-    benchmark:
-        ANY.benchmark("read_tracking", "{series}/{trial}")
-    shell:
-        "prosip read-tracking {input} --out {output} > {log} 2>&1"
-
-
-def filter_input(wildcards):
-    if wildcards.stream == "reference":
-        return layout(wildcards).data.truth(wildcards.series, wildcards.trial)
-    return layout(wildcards).results.trial("demos", wildcards.series, wildcards.trial, "raw")
-
-
-rule filter:
-    input:
-        filter_input,
-    output:
-        trial("filtered"),
-    params:
-        settings=settings("filter"),
-    log:
-        trial_log("filter"),
-    benchmark:
-        trial_benchmark("filter")
-    shell:
-        "prosip filter {input} --out {output} --settings '{params.settings}' > {log} 2>&1"
-
-
-rule transform:
-    input:
-        table=trial("filtered"),
-        description=description,
-    output:
-        trial("tool"),
-    log:
-        trial_log("transform"),
-    benchmark:
-        trial_benchmark("transform")
-    shell:
-        "prosip transform {input.table} --dataset {input.description} --series {wildcards.series} --out {output} > {log} 2>&1"
-
-
-rule segment:
-    input:
-        table=trial("tool"),
+        export=lambda w: layout(w).data.tracking_export(w.series, w.trial),
         mesh=series_mesh,
+        surface=series_curvature,
         description=description,
     output:
-        trial("segmented"),
+        trial_tables("demos", ("raw", *STAGES)),
     params:
-        settings=settings("segmentation"),
-        object=series_object,
+        folder=lambda w: layout(w).results.trial("demos", w.series, w.trial, "raw").parent,
+        settings=settings("filter", "segmentation", "projection"),
     log:
-        trial_log("segment"),
+        ANY.log("demonstration", "demos/{series}/{trial}"),
     benchmark:
-        trial_benchmark("segment")
+        ANY.benchmark("demonstration", "demos/{series}/{trial}")
     shell:
-        "prosip segment {input.table} --dataset {input.description} --object {params.object} --out {output} --settings '{params.settings}' > {log} 2>&1"
+        "prosip demonstration {input.export} --dataset {input.description} --series {wildcards.series} --trial {wildcards.trial} --surface {input.surface} --out-dir {params.folder} --settings '{params.settings}' > {log} 2>&1"
 
 
-rule project:
+rule reference_demonstration:
     input:
-        table=trial("segmented"),
+        truth=lambda w: layout(w).data.truth(w.series, w.trial),
         mesh=series_mesh,
+        surface=series_curvature,
         description=description,
     output:
-        trial("projected"),
+        trial_tables("reference", STAGES),
     params:
-        settings=settings("projection"),
-        object=series_object,
+        folder=lambda w: layout(w).results.trial("reference", w.series, w.trial, "features").parent,
+        settings=settings("filter", "segmentation", "projection"),
     log:
-        trial_log("project"),
+        ANY.log("demonstration", "reference/{series}/{trial}"),
     benchmark:
-        trial_benchmark("project")
+        ANY.benchmark("demonstration", "reference/{series}/{trial}")
     shell:
-        "prosip project {input.table} --dataset {input.description} --object {params.object} --out {output} --settings '{params.settings}' > {log} 2>&1"
+        "prosip demonstration {input.truth} --dataset {input.description} --series {wildcards.series} --trial {wildcards.trial} --surface {input.surface} --out-dir {params.folder} --settings '{params.settings}' > {log} 2>&1"
 
 
 rule surface:
@@ -121,24 +79,6 @@ rule surface:
         ANY.benchmark("surface", "{object}")
     shell:
         "prosip surface --dataset {input.description} --object {wildcards.object} --out {output} --settings '{params.settings}' > {log} 2>&1"
-
-
-rule features:
-    input:
-        table=trial("projected"),
-        mesh=series_mesh,
-        surface=lambda w: layout(w).results.curvature(series_object(w)),
-        description=description,
-    output:
-        trial("features"),
-    params:
-        object=series_object,
-    log:
-        trial_log("features"),
-    benchmark:
-        trial_benchmark("features")
-    shell:
-        "prosip features {input.table} --dataset {input.description} --object {params.object} --surface {input.surface} --series {wildcards.series} --trial {wildcards.trial} --out {output} > {log} 2>&1"
 
 
 def trial_features(stream):

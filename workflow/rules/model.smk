@@ -52,16 +52,34 @@ rule train_curvature:
         "prosip train --curvature {wildcards.curvature} --features {input} --series {wildcards.model} --out {output[0]} --settings '{params.settings}' > {log} 2>&1"
 
 
+# The leave-one-trial-out comparison, one job per held-out series (they run in parallel), then
+# pooled per method and series.
 rule evaluate_model:
     input:
         ANY.features(),
     output:
-        ANY.report("model_evaluation.csv"),
+        ANY.model_evaluation("{series}"),
     params:
         settings=settings("model", "evaluation"),
     log:
-        ANY.log("evaluate_model", "evaluate_model"),
+        ANY.log("evaluate_model", "{series}"),
     benchmark:
-        ANY.benchmark("evaluate_model", "evaluate_model")
+        ANY.benchmark("evaluate_model", "{series}")
     shell:
-        "prosip evaluate-model --features {input} --out {output} --settings '{params.settings}' > {log} 2>&1"
+        "prosip evaluate-model --features {input} --series {wildcards.series} --out {output} --settings '{params.settings}' > {log} 2>&1"
+
+
+rule model_evaluation:
+    input:
+        lambda w: [
+            layout(w).results.model_evaluation(series)
+            for series in dict.fromkeys(s for s, _ in layout(w).trials)
+        ],
+    output:
+        ANY.report("model_evaluation.csv"),
+    log:
+        ANY.log("model_evaluation", "model_evaluation"),
+    benchmark:
+        ANY.benchmark("model_evaluation", "model_evaluation")
+    shell:
+        "prosip report-model-evaluation {input} --out {output} > {log} 2>&1"

@@ -62,7 +62,7 @@ properties:
       radius: {type: number, exclusiveMinimum: 0, default: 0.02}
       spacing: {type: number, exclusiveMinimum: 0, default: 0.0015}
       band: {type: number, exclusiveMinimum: 0, default: 0.001, description: "gap band forming the contact point [m]"}
-      smoothing_hz: {type: number, exclusiveMinimum: 0, default: 4.0, description: "contact path smoothing cut-off [Hz]"}
+      smoothing_length: {type: number, exclusiveMinimum: 0, default: 0.005, description: "cut-off wavelength of the contact path smoothing along its arc length [m]"}
       tangent_window: {type: number, exclusiveMinimum: 0, default: 0.006, description: "arc length of the tangent chord [m]"}
   surface:
     type: object

@@ -1,0 +1,395 @@
+"""The Slurm profile (``workflow/profiles/slurm``, README "On a Slurm cluster"): a dry run of a
+dataset of 100 paths through it, its resources held against what every rule was measured to
+need, and a small slice of the workflow through a real one-node Slurm cluster
+(``tests/slurm_cluster.py``) to the same bytes as a local run.
+
+``python -m tests.test_slurm RUN [RUN ...]`` (in the project folder) prints ``measured.tsv``
+(beside the profile) from the ``benchmark:`` files of finished demo-world runs (their folders).
+"""
+
+from __future__ import annotations
+
+import hashlib
+import json
+import math
+import os
+import re
+import shutil
+import subprocess
+import sys
+import tempfile
+from collections import Counter
+from collections.abc import Iterator
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+import pytest
+import yaml
+
+from prosip.io.mesh import write_mesh
+from prosip.project.pathfile import format_path_spec
+from prosip.synth.sink import SinkSpec, make_sink, sink_profile, sink_surface_point
+from tests.slurm_cluster import Cluster, one_node_cluster
+
+ROOT = Path(__file__).resolve().parents[1]
+PROFILE = Path("workflow/profiles/slurm")
+"""The profile, relative to a project folder (as the README's command line gives it)."""
+MEASURED = ROOT / PROFILE / "measured.tsv"
+MEMORY_MARGIN = 1.5
+"""A job's mem_mb must be at least this many times its rule's largest measured max_rss."""
+TIME_MARGIN = 3.0
+"""A job's runtime must be at least this many times its rule's longest measured wall time."""
+LOCAL_RULES = {"all"}
+"""Rules without a command: Snakemake finishes their jobs itself, nothing is submitted."""
+SLURM_KEYS = ("slurm_partition", "mem_mb", "runtime", "cpus_per_task")
+
+
+@dataclass(frozen=True)
+class PlannedJob:
+    """A job as a dry run prints it."""
+
+    rule: str
+    wildcards: dict[str, str]
+    resources: dict[str, str]
+    inputs: tuple[str, ...]
+    benchmark: str | None
+
+
+def planned_jobs(printed: str) -> list[PlannedJob]:
+    """The jobs of a dry run's output (``rule <name>:`` blocks and their indented fields)."""
+    jobs: list[PlannedJob] = []
+    block: dict[str, str] | None = None
+    name = ""
+
+    def close() -> None:
+        if block is None:
+            return
+        pairs = (item.split("=", 1) for item in block.get("wildcards", "").split(", ") if item)
+        items = (item.split("=", 1) for item in block.get("resources", "").split(", ") if item)
+        jobs.append(
+            PlannedJob(
+                rule=name,
+                wildcards=dict(pairs),
+                resources=dict(items),
+                inputs=tuple(block.get("input", "").split(", ")),
+                benchmark=block.get("benchmark"),
+            )
+        )
+
+    for line in printed.splitlines():
+        start = re.fullmatch(r"(?:local)?rule (\w+):", line)
+        field = re.fullmatch(r"    (\w+): (.*)", line)
+        if start:
+            close()
+            block, name = {}, start.group(1)
+        elif field and block is not None:
+            block[field.group(1)] = field.group(2)
+        elif block is not None and not line.startswith("    "):
+            close()
+            block = None
+    close()
+    return jobs
+
+
+def profile_resources(rule: str) -> dict[str, Any]:
+    """What the profile gives a rule's jobs: its default-resources, then its set-resources."""
+    profile = yaml.safe_load((ROOT / PROFILE / "config.yaml").read_text())
+    return {**profile["default-resources"], **profile.get("set-resources", {}).get(rule, {})}
+
+
+def _env(extra: dict[str, str] | None = None) -> dict[str, str]:
+    """The environment of a workflow run: the venv's ``prosip`` first on PATH."""
+    path = f"{Path(sys.executable).parent}{os.pathsep}{os.environ['PATH']}"
+    return {**os.environ, **(extra or {}), "PATH": path}
+
+
+def _snakemake(
+    project: Path, *args: str, env: dict[str, str] | None = None
+) -> subprocess.CompletedProcess[str]:
+    """Snakemake in a project folder, as the README runs it there."""
+    command = [sys.executable, "-m", "snakemake", *args]
+    return subprocess.run(
+        command, cwd=project, env=env or _env(), capture_output=True, text=True, timeout=3600
+    )
+
+
+def _project_copy(folder: Path, trials: list[int] | None = None) -> Path:
+    """The workflow's files (the profile with them) in ``folder``; ``trials`` a series: a
+    small demo world's ``small.yaml``."""
+    folder.mkdir(parents=True, exist_ok=True)
+    for name in ("Snakefile", "config.yaml"):
+        shutil.copy(ROOT / name, folder / name)
+    shutil.copytree(ROOT / "workflow", folder / "workflow")
+    if trials is not None:
+        (folder / "small.yaml").write_text(yaml.safe_dump({"synth": {"trials": trials}}))
+    return folder
+
+
+SPEC = SinkSpec(
+    a=0.2, b=0.15, B=0.225, D=0.13, z_top=0.18, r_in=0.012, R_edge=0.018,
+    n_theta=96, fine_spacing=0.004, coarse_spacing=0.015,
+)  # fmt: skip
+"""A coarse sink: the dry run never reads the mesh, it only has to be there."""
+SERIES = ("front_edge_ltr", "front_edge_rtl")
+IDENTITY = {"position": [0.0, 0.0, 0.0], "quaternion_wxyz": [1.0, 0.0, 0.0, 0.0]}
+
+
+def lab_dataset(root: Path, n_trials: int, n_paths: int) -> tuple[list[Any], list[Any]]:
+    """A dataset folder of one sink (an OBJ in millimetres), ``n_trials`` plain-CSV tracking
+    exports per series of :data:`SERIES` and ``n_paths`` path files along its front edge, each
+    at another plan angle. Returns its (series, trial) and (object, path) pairs."""
+    vertices, faces = make_sink(SPEC)
+    write_mesh(root / "objects/basin.obj", vertices * 1000.0, faces)
+    trials = []
+    for series in SERIES:
+        for k in range(n_trials):
+            export = root / "demos" / series / f"trial_{k:02d}.csv"
+            export.parent.mkdir(parents=True, exist_ok=True)
+            rows = [f"{i / 100:.2f},0.0,-0.2,{0.2 - i / 1000:.3f},0,0,0,1" for i in range(20)]
+            export.write_text("\n".join(["t,x,y,z,qx,qy,qz,qw", *rows, ""]))
+            trials.append([series, export.stem])
+    start, end = sink_profile(SPEC).parts["front_edge"]
+    paths = []
+    for k, theta in enumerate(np.linspace(220.0, 320.0, n_paths)):
+        plan = np.deg2rad(theta + np.array([0.0, 4.0, 8.0]))
+        points = sink_surface_point(SPEC, plan, np.full(3, start + 0.4 * (end - start)))
+        path = root / "paths/basin" / f"plan_{k:03d}.yaml"
+        path.parent.mkdir(parents=True, exist_ok=True)
+        series = SERIES[k % len(SERIES)]
+        path.write_text(format_path_spec(series, points=(points * 1000.0).round(3)))
+        paths.append(["basin", path.stem])
+    description = {
+        "name": root.name,
+        "rigid_body": "sponge",
+        "training_object": "basin",
+        "tool": {"sponge_size": [0.09, 0.06, 0.03], "T_body_tool": IDENTITY},
+        "sessions": {"session_1": {"T_object_tracking": IDENTITY}},
+        "objects": {"basin": {"file": "objects/basin.obj", "units": "mm"}},
+        "series": {s: {"object": "basin", "session": "session_1"} for s in SERIES},
+        "robot": {"objects": {"basin": IDENTITY}},
+    }
+    (root / "dataset.yaml").write_text(yaml.safe_dump(description, sort_keys=False))
+    return trials, paths
+
+
+def _fanned_out(jobs: list[PlannedJob], keys: tuple[str, ...]) -> dict[str, list[list[str]]]:
+    """Per rule whose jobs carry the wildcards ``keys``: their values, sorted."""
+    fanned: dict[str, list[list[str]]] = {}
+    for job in jobs:
+        if set(keys) <= job.wildcards.keys():
+            fanned.setdefault(job.rule, []).append([job.wildcards[k] for k in keys])
+    return {rule: sorted(values) for rule, values in fanned.items()}
+
+
+def test_a_dry_run_through_the_profile_fans_out_per_trial_and_path_with_its_resources(
+    tmp_path: Path,
+) -> None:
+    project = _project_copy(tmp_path / "project")
+    trials, paths = lab_dataset(project / "data/lab", n_trials=3, n_paths=100)
+    config = ["--configfile", "config.yaml", "--config", "dataset=data/lab"]
+    result = _snakemake(project, "-n", "--profile", str(PROFILE), *config)
+    assert result.returncode == 0, result.stderr[-3000:]
+    jobs = planned_jobs(result.stdout)
+    assert not any(job.rule == "synth" for job in jobs)  # a dataset folder, not the demo world
+
+    # per trial: one job of every per-trial stage for each export, the first reading it
+    per_trial = _fanned_out(jobs, ("series", "trial"))
+    assert len(per_trial) >= 2, per_trial.keys()
+    for rule, values in per_trial.items():
+        assert values == sorted(trials), rule
+    readers = {job.rule for job in jobs if any(i.startswith("data/lab/demos/") for i in job.inputs)}
+    assert readers and readers <= per_trial.keys()
+    # per path: the path table, the motion, the robot plan and the simulation of each of 100
+    per_path = _fanned_out(jobs, ("object", "path"))
+    assert {"annotate", "condition", "plan", "simulate"} <= per_path.keys()
+    for rule, values in per_path.items():
+        assert values == sorted(paths), rule
+    # one sub-model per series and the combined one, trained as separate jobs
+    trained = sorted(job.wildcards["model"] for job in jobs if job.rule == "train")
+    assert trained == sorted(["all", *SERIES])
+
+    # every job that is submitted carries the profile's resources for its rule
+    submitted = [job for job in jobs if job.rule not in LOCAL_RULES]
+    assert len(submitted) > 5 * 100
+    for job in submitted:
+        expected = {k: str(v) for k, v in profile_resources(job.rule).items()}
+        carried = {k: job.resources.get(k) for k in expected}
+        assert carried == expected, job.rule
+    simulate = next(job for job in jobs if job.rule == "simulate")
+    assert int(simulate.resources["mem_mb"]) > int(profile_resources("")["mem_mb"])
+
+
+@dataclass(frozen=True)
+class Measured:
+    """A rule's largest needs over the benchmark files of finished runs."""
+
+    jobs: int
+    max_s: float
+    max_rss_mb: float
+
+
+def read_measured(path: Path = MEASURED) -> dict[str, Measured]:
+    """``measured.tsv``: a header ``rule jobs max_s max_rss_mb`` and one row per rule."""
+    lines = [line.split("\t") for line in path.read_text().splitlines() if line[:1] != "#"]
+    assert lines[0] == ["rule", "jobs", "max_s", "max_rss_mb"], lines[0]
+    return {r: Measured(int(n), float(s), float(m)) for r, n, s, m in lines[1:]}
+
+
+def _default_dry_run(folder: Path) -> tuple[list[PlannedJob], list[str]]:
+    """The jobs of the default config's dry run through the profile (the whole demo world,
+    every rule) and the workflow's rules."""
+    project = _project_copy(folder)
+    planned = _snakemake(project, "-n", "--profile", str(PROFILE))
+    assert planned.returncode == 0, planned.stderr[-3000:]
+    listed = _snakemake(project, "--list-rules")
+    assert listed.returncode == 0, listed.stderr[-3000:]
+    rules = [line.strip() for line in listed.stdout.splitlines() if line.strip()]
+    return planned_jobs(planned.stdout), rules
+
+
+def test_every_rule_asks_for_more_than_its_benchmarks_measured(tmp_path: Path) -> None:
+    """A rule added without a row in measured.tsv, or whose measured needs the profile (its
+    set-resources, else its default-resources) does not cover with the margins, fails here."""
+    jobs, rules = _default_dry_run(tmp_path / "project")
+    measured = read_measured()
+    submitted = [rule for rule in rules if rule not in LOCAL_RULES]
+    unmeasured = sorted(set(submitted) - measured.keys())
+    assert not unmeasured, (
+        f"rules {unmeasured} have no row in {MEASURED.relative_to(ROOT)}: run the workflow, then "
+        f"`python -m tests.test_slurm <project>` prints their rows"
+    )
+    assert sorted(measured.keys() - set(submitted)) == [], "rows for rules the workflow lacks"
+    profile = yaml.safe_load((ROOT / PROFILE / "config.yaml").read_text())
+    unknown = sorted(profile.get("set-resources", {}).keys() - set(rules))
+    assert not unknown, f"set-resources for rules the workflow does not have: {unknown}"
+
+    short = []
+    for job in jobs:
+        if job.rule in LOCAL_RULES:
+            continue
+        need = measured[job.rule]
+        memory, minutes = float(job.resources["mem_mb"]), float(job.resources["runtime"])
+        if memory < MEMORY_MARGIN * need.max_rss_mb or 60 * minutes < TIME_MARGIN * need.max_s:
+            short.append(
+                f"{job.rule}: mem_mb={memory:g}, runtime={minutes:g} min for a measured "
+                f"{need.max_rss_mb:g} MB, {need.max_s:g} s (needs mem_mb >= "
+                f"{MEMORY_MARGIN * need.max_rss_mb:.0f}, runtime >= "
+                f"{math.ceil(TIME_MARGIN * need.max_s / 60)}): add it to set-resources"
+            )
+    assert not short, "\n".join(sorted(set(short)))
+    assert {job.rule for job in jobs} >= set(submitted)  # the dry run checked every rule
+    assert all(job.resources.get("cpus_per_task") == "1" for job in jobs)
+
+
+def measure(runs: list[Path]) -> dict[str, Measured]:
+    """Every rule's largest wall time and max_rss over the benchmark files of finished runs
+    (project folders of the demo world), found through the default config's dry run."""
+    with tempfile.TemporaryDirectory() as folder:
+        jobs, _ = _default_dry_run(Path(folder) / "project")
+    found: dict[str, list[tuple[Path, float, float]]] = {}
+    for run in runs:
+        for job in jobs:
+            file = run / job.benchmark if job.benchmark else None
+            if file is not None and file.is_file():
+                header, values = (line.split("\t") for line in file.read_text().splitlines()[:2])
+                row = dict(zip(header, values, strict=True))
+                rss = float(row["max_rss"]) if row["max_rss"] != "NA" else 0.0
+                found.setdefault(job.rule, []).append((run, float(row["s"]), rss))
+    return {
+        rule: Measured(
+            jobs=max(Counter(run for run, _, _ in rows).values()),
+            max_s=max(s for _, s, _ in rows),
+            max_rss_mb=max(rss for _, _, rss in rows),
+        )
+        for rule, rows in sorted(found.items())
+    }
+
+
+# ---- a slice of the workflow through a real one-node Slurm cluster
+
+
+SLICE = "results/demo/validation/rabbit/back.json"
+"""One path through the whole chain: the small demo world (two trials a series) to its
+dataset, the sub-models, and the rabbit's path annotated, conditioned, planned, simulated."""
+TIMING_KEYS = ("compile_s", "step_us", "realtime_factor")
+"""A validation file's measurements of the machine, not of the motion."""
+
+
+@pytest.fixture(scope="module")
+def slurm_cluster() -> Iterator[Cluster]:
+    with one_node_cluster() as cluster:
+        yield cluster
+
+
+def _job_stats(output: str) -> Counter[str]:
+    """The counts of Snakemake's first ``Job stats`` table."""
+    table = output.split("Job stats:", 1)[1].split("\n\n", 1)[0]
+    rows = (line.split() for line in table.splitlines()[3:])
+    return Counter({r[0]: int(r[1]) for r in rows if len(r) == 2 and r[0] != "total"})
+
+
+def _result_files(project: Path) -> dict[str, str]:
+    """SHA-256 of every file of the demo world and its results but the logs and benchmarks;
+    a validation file without its timings."""
+    digests = {}
+    for folder in ("data/demo", "results/demo"):
+        for path in sorted((project / folder).rglob("*")):
+            name = str(path.relative_to(project))
+            if not path.is_file() or re.search(r"/(logs|benchmarks)/", name):
+                continue
+            content = path.read_bytes()
+            if re.search(r"/validation/.*\.json$", name):
+                metrics = {k: v for k, v in json.loads(content).items() if k not in TIMING_KEYS}
+                content = json.dumps(metrics, sort_keys=True).encode()
+            digests[name] = hashlib.sha256(content).hexdigest()
+    return digests
+
+
+@pytest.mark.slow
+def test_a_slice_of_the_workflow_runs_through_slurm_to_the_bytes_of_a_local_run(
+    slurm_cluster: Cluster, tmp_path: Path
+) -> None:
+    cluster = slurm_cluster
+    config = ["--configfile", "config.yaml", "small.yaml"]
+    local = _project_copy(tmp_path / "local", trials=[2, 2, 2, 2])
+    ran = _snakemake(local, SLICE, "--cores", "2", *config)
+    assert ran.returncode == 0, ran.stderr[-3000:]
+    expected = _job_stats(ran.stdout + ran.stderr)
+    largest = max(int(profile_resources(rule)["mem_mb"]) for rule in expected)
+    if largest > cluster.memory_mb:
+        pytest.skip(f"the node has {cluster.memory_mb} MB, a job of the slice asks {largest}")
+
+    project = _project_copy(tmp_path / "slurm", trials=[2, 2, 2, 2])
+    env = _env(cluster.env)
+    quick = ["--slurm-init-seconds-before-status-checks", "1"]  # SLURM.md: a quick small test
+    done = _snakemake(project, SLICE, "--profile", str(PROFILE), *config, *quick, env=env)
+    assert done.returncode == 0, f"{done.stderr[-4000:]}\n{cluster.logs()}"
+
+    # every job of the slice went through Slurm, with its rule's resources from the profile
+    jobs = [job for job in cluster.jobs() if job.rule is not None]
+    submitted = re.findall(r"submitted with SLURM jobid (\d+)", done.stdout + done.stderr)
+    assert sorted(int(i) for i in submitted) == sorted(job.job_id for job in jobs)
+    assert Counter(job.rule for job in jobs) == expected, done.stderr[-3000:]
+    for job in jobs:
+        assert job.rule is not None
+        assert (job.state, job.nodes) == ("COMPLETED", cluster.node), job
+        wanted = profile_resources(job.rule)
+        assert job.memory_mb == wanted["mem_mb"], job
+        assert job.time_limit_min == wanted["runtime"], job
+        assert job.cpus == wanted["cpus_per_task"], job
+
+    # and wrote the bytes the local run wrote
+    files, reference = _result_files(project), _result_files(local)
+    assert SLICE in files and len(files) > 50 and files.keys() == reference.keys()
+    differ = [name for name in files if files[name] != reference[name]]
+    assert differ == [], differ
+
+
+if __name__ == "__main__":
+    print("# The largest wall time [s] and max_rss [MB] of each rule's jobs in the benchmark files")
+    print(f"# of finished demo-world runs: {' '.join(sys.argv[1:])}.")
+    print("rule\tjobs\tmax_s\tmax_rss_mb")
+    for rule, need in measure([Path(arg) for arg in sys.argv[1:]]).items():
+        print(f"{rule}\t{need.jobs}\t{need.max_s:g}\t{need.max_rss_mb:g}")
