@@ -12,9 +12,14 @@ their peak memory and their share of the critical path; then the run's totals.
 With ``--compare OTHER`` (another run's workflow folder), the same per rule for both runs and
 their ratio: the spread between two runs of the same workflow, or before and after a change.
 
+With ``--needs RUN [RUN ...]`` (finished runs' workflow folders), instead, the Slurm profile's
+``measured.tsv``: per rule the most jobs of one run, the longest wall time and the largest
+max_rss of any job (tests/test_slurm.py holds the profile's resources to it).
+
 Nothing is asserted: the script only prints. Run from the workflow's folder after a run::
 
     .venv/bin/python benchmarks/workflow.py [--results results/demo] [--compare ../other]
+    .venv/bin/python benchmarks/workflow.py --needs . ../other > measured.tsv
 """
 
 from __future__ import annotations
@@ -109,12 +114,41 @@ def per_rule(workdir: Path, results: str) -> tuple[pd.DataFrame, dict[str, float
     return table.sort_values("cpu", ascending=False), totals
 
 
+def needs(runs: list[Path], results: str) -> pd.DataFrame:
+    """Per rule over finished runs: ``jobs`` (the most in one run), ``max_s``, ``max_rss_mb``."""
+    jobs = pd.concat([job_seconds(run / results).assign(run=k) for k, run in enumerate(runs)])
+    if jobs.empty:
+        raise SystemExit(f"no benchmark file under {results}/benchmarks of {runs}: run first")
+    grouped = jobs.groupby("rule")
+    return pd.DataFrame(
+        {
+            "jobs": jobs.groupby(["rule", "run"]).size().groupby(level=0).max(),
+            "max_s": grouped["s"].max(),
+            "max_rss_mb": grouped["max_rss"].max(),
+        }
+    )
+
+
+def print_needs(runs: list[Path], results: str) -> None:
+    """:func:`needs` as ``measured.tsv``: two comment lines, a header and a row per rule."""
+    table = needs(runs, results)
+    print("# The largest wall time [s] and max_rss [MB] of each rule's jobs in the benchmark files")
+    print(f"# of {len(runs)} finished demo-world run(s): benchmarks/workflow.py --needs RUN ...")
+    print("rule\tjobs\tmax_s\tmax_rss_mb")
+    for rule, row in table.iterrows():
+        print(f"{rule}\t{int(row.jobs)}\t{row.max_s:g}\t{row.max_rss_mb:g}")
+
+
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--workdir", default=".", help="the workflow's folder of a finished run")
     parser.add_argument("--results", default="results/demo", help="its results, relative to it")
     parser.add_argument("--compare", help="another run's workflow folder (same --results)")
+    parser.add_argument("--needs", nargs="+", type=Path, help="print measured.tsv of these runs")
     args = parser.parse_args()
+    if args.needs:
+        print_needs(args.needs, args.results)
+        return
     table, totals = per_rule(Path(args.workdir), args.results)
     if args.compare is None:
         header = ["rule", "jobs", "wall s", "cpu s", "peak MB", "critical s"]

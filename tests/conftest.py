@@ -17,6 +17,7 @@ from prosip.geometry.mesh import Mesh
 from prosip.synth.demonstrator import DemoConfig
 from prosip.synth.world import TRAINING_OBJECT, World, build_world
 from tests.chain import Chain, build_chain
+from tests.workflow_runs import small_demo_run
 
 PROJECT_ROOT = Path(__file__).resolve().parents[1]
 
@@ -31,6 +32,13 @@ def realdata() -> Path:
     if not folder.is_dir():
         pytest.skip(f"real data folder {folder} (../shared/realdata beside the project) is absent")
     return folder
+
+
+@pytest.fixture(scope="session")
+def demo_run(tmp_path_factory: pytest.TempPathFactory) -> Path:
+    """A project copy in which the small demo world went through the workflow on two cores,
+    once per session (the slow tests: end to end, resumed, through Slurm)."""
+    return small_demo_run(tmp_path_factory.mktemp("project"))
 
 
 @pytest.fixture(scope="session")

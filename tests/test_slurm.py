@@ -3,8 +3,8 @@ dataset of 100 paths through it, its resources held against what every rule was 
 need, and a small slice of the workflow through a real one-node Slurm cluster
 (``tests/slurm_cluster.py``) to the same bytes as a local run.
 
-``python -m tests.test_slurm RUN [RUN ...]`` (in the project folder) prints ``measured.tsv``
-(beside the profile) from the ``benchmark:`` files of finished demo-world runs (their folders).
+``measured.tsv`` beside the profile holds what every rule was measured to need; after a change,
+``benchmarks/workflow.py --needs RUN [RUN ...]`` prints it anew from finished demo-world runs.
 """
 
 from __future__ import annotations
@@ -12,12 +12,7 @@ from __future__ import annotations
 import hashlib
 import json
 import math
-import os
 import re
-import shutil
-import subprocess
-import sys
-import tempfile
 from collections import Counter
 from collections.abc import Iterator
 from dataclasses import dataclass
@@ -32,8 +27,8 @@ from prosip.io.mesh import write_mesh
 from prosip.project.pathfile import format_path_spec
 from prosip.synth.sink import SinkSpec, make_sink, sink_profile, sink_surface_point
 from tests.slurm_cluster import Cluster, one_node_cluster
+from tests.workflow_runs import ROOT, SMALL, project_copy, run_env, snakemake
 
-ROOT = Path(__file__).resolve().parents[1]
 PROFILE = Path("workflow/profiles/slurm")
 """The profile, relative to a project folder (as the README's command line gives it)."""
 MEASURED = ROOT / PROFILE / "measured.tsv"
@@ -99,34 +94,6 @@ def profile_resources(rule: str) -> dict[str, Any]:
     return {**profile["default-resources"], **profile.get("set-resources", {}).get(rule, {})}
 
 
-def _env(extra: dict[str, str] | None = None) -> dict[str, str]:
-    """The environment of a workflow run: the venv's ``prosip`` first on PATH."""
-    path = f"{Path(sys.executable).parent}{os.pathsep}{os.environ['PATH']}"
-    return {**os.environ, **(extra or {}), "PATH": path}
-
-
-def _snakemake(
-    project: Path, *args: str, env: dict[str, str] | None = None
-) -> subprocess.CompletedProcess[str]:
-    """Snakemake in a project folder, as the README runs it there."""
-    command = [sys.executable, "-m", "snakemake", *args]
-    return subprocess.run(
-        command, cwd=project, env=env or _env(), capture_output=True, text=True, timeout=3600
-    )
-
-
-def _project_copy(folder: Path, trials: list[int] | None = None) -> Path:
-    """The workflow's files (the profile with them) in ``folder``; ``trials`` a series: a
-    small demo world's ``small.yaml``."""
-    folder.mkdir(parents=True, exist_ok=True)
-    for name in ("Snakefile", "config.yaml"):
-        shutil.copy(ROOT / name, folder / name)
-    shutil.copytree(ROOT / "workflow", folder / "workflow")
-    if trials is not None:
-        (folder / "small.yaml").write_text(yaml.safe_dump({"synth": {"trials": trials}}))
-    return folder
-
-
 SPEC = SinkSpec(
     a=0.2, b=0.15, B=0.225, D=0.13, z_top=0.18, r_in=0.012, R_edge=0.018,
     n_theta=96, fine_spacing=0.004, coarse_spacing=0.015,
@@ -186,17 +153,16 @@ def _fanned_out(jobs: list[PlannedJob], keys: tuple[str, ...]) -> dict[str, list
 def test_a_dry_run_through_the_profile_fans_out_per_trial_and_path_with_its_resources(
     tmp_path: Path,
 ) -> None:
-    project = _project_copy(tmp_path / "project")
+    project = project_copy(tmp_path / "project")
     trials, paths = lab_dataset(project / "data/lab", n_trials=3, n_paths=100)
-    config = ["--configfile", "config.yaml", "--config", "dataset=data/lab"]
-    result = _snakemake(project, "-n", "--profile", str(PROFILE), *config)
+    result = snakemake(project, "-n", "--profile", str(PROFILE), "--config", "dataset=data/lab")
     assert result.returncode == 0, result.stderr[-3000:]
     jobs = planned_jobs(result.stdout)
     assert not any(job.rule == "synth" for job in jobs)  # a dataset folder, not the demo world
 
     # per trial: one job of every per-trial stage for each export, the first reading it
     per_trial = _fanned_out(jobs, ("series", "trial"))
-    assert len(per_trial) >= 2, per_trial.keys()
+    assert per_trial.keys() == {"demonstration"}  # every stage of a trial in one job
     for rule, values in per_trial.items():
         assert values == sorted(trials), rule
     readers = {job.rule for job in jobs if any(i.startswith("data/lab/demos/") for i in job.inputs)}
@@ -240,10 +206,10 @@ def read_measured(path: Path = MEASURED) -> dict[str, Measured]:
 def _default_dry_run(folder: Path) -> tuple[list[PlannedJob], list[str]]:
     """The jobs of the default config's dry run through the profile (the whole demo world,
     every rule) and the workflow's rules."""
-    project = _project_copy(folder)
-    planned = _snakemake(project, "-n", "--profile", str(PROFILE))
+    project = project_copy(folder)
+    planned = snakemake(project, "-n", "--profile", str(PROFILE))
     assert planned.returncode == 0, planned.stderr[-3000:]
-    listed = _snakemake(project, "--list-rules")
+    listed = snakemake(project, "--list-rules")
     assert listed.returncode == 0, listed.stderr[-3000:]
     rules = [line.strip() for line in listed.stdout.splitlines() if line.strip()]
     return planned_jobs(planned.stdout), rules
@@ -258,7 +224,7 @@ def test_every_rule_asks_for_more_than_its_benchmarks_measured(tmp_path: Path) -
     unmeasured = sorted(set(submitted) - measured.keys())
     assert not unmeasured, (
         f"rules {unmeasured} have no row in {MEASURED.relative_to(ROOT)}: run the workflow, then "
-        f"`python -m tests.test_slurm <project>` prints their rows"
+        f"`benchmarks/workflow.py --needs <project>` prints their rows"
     )
     assert sorted(measured.keys() - set(submitted)) == [], "rows for rules the workflow lacks"
     profile = yaml.safe_load((ROOT / PROFILE / "config.yaml").read_text())
@@ -280,31 +246,12 @@ def test_every_rule_asks_for_more_than_its_benchmarks_measured(tmp_path: Path) -
             )
     assert not short, "\n".join(sorted(set(short)))
     assert {job.rule for job in jobs} >= set(submitted)  # the dry run checked every rule
-    assert all(job.resources.get("cpus_per_task") == "1" for job in jobs)
-
-
-def measure(runs: list[Path]) -> dict[str, Measured]:
-    """Every rule's largest wall time and max_rss over the benchmark files of finished runs
-    (project folders of the demo world), found through the default config's dry run."""
-    with tempfile.TemporaryDirectory() as folder:
-        jobs, _ = _default_dry_run(Path(folder) / "project")
-    found: dict[str, list[tuple[Path, float, float]]] = {}
-    for run in runs:
-        for job in jobs:
-            file = run / job.benchmark if job.benchmark else None
-            if file is not None and file.is_file():
-                header, values = (line.split("\t") for line in file.read_text().splitlines()[:2])
-                row = dict(zip(header, values, strict=True))
-                rss = float(row["max_rss"]) if row["max_rss"] != "NA" else 0.0
-                found.setdefault(job.rule, []).append((run, float(row["s"]), rss))
-    return {
-        rule: Measured(
-            jobs=max(Counter(run for run, _, _ in rows).values()),
-            max_s=max(s for _, s, _ in rows),
-            max_rss_mb=max(rss for _, _, rss in rows),
-        )
-        for rule, rows in sorted(found.items())
+    # benchmarks/workflow.py (and so measured.tsv) knows a job's rule by its benchmark folder
+    misfiled = {
+        j.rule: j.benchmark for j in jobs if j.benchmark and j.benchmark.split("/")[3] != j.rule
     }
+    assert not misfiled, misfiled
+    assert all(job.resources.get("cpus_per_task") == "1" for job in jobs)
 
 
 # ---- a slice of the workflow through a real one-node Slurm cluster
@@ -349,22 +296,22 @@ def _result_files(project: Path) -> dict[str, str]:
 
 @pytest.mark.slow
 def test_a_slice_of_the_workflow_runs_through_slurm_to_the_bytes_of_a_local_run(
-    slurm_cluster: Cluster, tmp_path: Path
+    slurm_cluster: Cluster, demo_run: Path, tmp_path: Path
 ) -> None:
     cluster = slurm_cluster
-    config = ["--configfile", "config.yaml", "small.yaml"]
-    local = _project_copy(tmp_path / "local", trials=[2, 2, 2, 2])
-    ran = _snakemake(local, SLICE, "--cores", "2", *config)
-    assert ran.returncode == 0, ran.stderr[-3000:]
-    expected = _job_stats(ran.stdout + ran.stderr)
+    project = project_copy(tmp_path / "slurm")
+    planned = snakemake(project, str(project / SMALL), "-n", targets=(SLICE,))
+    assert planned.returncode == 0, planned.stderr[-3000:]
+    expected = _job_stats(planned.stdout + planned.stderr)
     largest = max(int(profile_resources(rule)["mem_mb"]) for rule in expected)
     if largest > cluster.memory_mb:
         pytest.skip(f"the node has {cluster.memory_mb} MB, a job of the slice asks {largest}")
 
-    project = _project_copy(tmp_path / "slurm", trials=[2, 2, 2, 2])
-    env = _env(cluster.env)
     quick = ["--slurm-init-seconds-before-status-checks", "1"]  # SLURM.md: a quick small test
-    done = _snakemake(project, SLICE, "--profile", str(PROFILE), *config, *quick, env=env)
+    profile = ["--profile", str(PROFILE), *quick]
+    done = snakemake(
+        project, str(project / SMALL), *profile, targets=(SLICE,), env=run_env(cluster.env)
+    )
     assert done.returncode == 0, f"{done.stderr[-4000:]}\n{cluster.logs()}"
 
     # every job of the slice went through Slurm, with its rule's resources from the profile
@@ -380,16 +327,8 @@ def test_a_slice_of_the_workflow_runs_through_slurm_to_the_bytes_of_a_local_run(
         assert job.time_limit_min == wanted["runtime"], job
         assert job.cpus == wanted["cpus_per_task"], job
 
-    # and wrote the bytes the local run wrote
-    files, reference = _result_files(project), _result_files(local)
-    assert SLICE in files and len(files) > 50 and files.keys() == reference.keys()
+    # and wrote the bytes the local run on two cores wrote (which went further: to every path)
+    files, reference = _result_files(project), _result_files(demo_run)
+    assert SLICE in files and len(files) > 50 and files.keys() <= reference.keys()
     differ = [name for name in files if files[name] != reference[name]]
     assert differ == [], differ
-
-
-if __name__ == "__main__":
-    print("# The largest wall time [s] and max_rss [MB] of each rule's jobs in the benchmark files")
-    print(f"# of finished demo-world runs: {' '.join(sys.argv[1:])}.")
-    print("rule\tjobs\tmax_s\tmax_rss_mb")
-    for rule, need in measure([Path(arg) for arg in sys.argv[1:]]).items():
-        print(f"{rule}\t{need.jobs}\t{need.max_s:g}\t{need.max_rss_mb:g}")

@@ -6,10 +6,8 @@ import hashlib
 import json
 import os
 import re
-import shutil
 import signal
 import subprocess
-import sys
 import time
 from pathlib import Path
 
@@ -22,8 +20,16 @@ from prosip.io.mesh import write_mesh
 from prosip.project.pathfile import format_path_spec
 from prosip.synth.sink import SinkSpec, make_sink, sink_profile, sink_surface_point
 from prosip.tables.columns import XI_COLUMNS, pose_columns
+from tests.workflow_runs import (
+    ROOT,
+    SMALL,
+    TARGETS,
+    project_copy,
+    run_env,
+    snakemake,
+    snakemake_command,
+)
 
-ROOT = Path(__file__).resolve().parents[1]
 REQUIRED = [
     "series",
     "trial",
@@ -38,29 +44,8 @@ REQUIRED = [
 ]
 
 
-def _snakemake(
-    workdir: Path, *args: str, targets: tuple[str, ...] = ()
-) -> subprocess.CompletedProcess[str]:
-    """Run the workflow in ``workdir``; ``args`` may end with more ``--configfile`` files."""
-    env = {**os.environ, "PATH": f"{Path(sys.executable).parent}{os.pathsep}{os.environ['PATH']}"}
-    command = [
-        sys.executable,
-        "-m",
-        "snakemake",
-        *targets,
-        "--snakefile",
-        str(ROOT / "Snakefile"),
-        "--directory",
-        str(workdir),
-        "--configfile",
-        str(ROOT / "config.yaml"),
-        *args,
-    ]
-    return subprocess.run(command, capture_output=True, text=True, env=env, check=False)
-
-
 def test_dry_run_of_the_default_config_plans_every_stage_for_45_trials(tmp_path: Path) -> None:
-    result = _snakemake(tmp_path, "-n", "--cores", "1")
+    result = snakemake(tmp_path, "-n", "--cores", "1")
     assert result.returncode == 0, result.stderr
     counts = {}
     for line in result.stdout.splitlines():
@@ -89,34 +74,10 @@ def test_dry_run_of_the_default_config_plans_every_stage_for_45_trials(tmp_path:
     assert not (tmp_path / "data").exists()
 
 
-TARGETS = (
-    "results/demo/dataset/reference_check.json",
-    "results/demo/report/dataset.png",
-    "results/demo/report/generalization.csv",
-    "results/demo/report/validation.csv",
-)
-
-
-@pytest.fixture(scope="module")
-def demo_run(tmp_path_factory: pytest.TempPathFactory) -> Path:
-    """A copy of the project in which the small demo world went through the workflow."""
-    project = tmp_path_factory.mktemp("project")
-    for name in ("Snakefile", "config.yaml"):
-        shutil.copy(ROOT / name, project / name)
-    shutil.copytree(ROOT / "workflow", project / "workflow")
-    # Two trials a series: enough to train; the leave-one-out report needs three (not run here).
-    small = project / "small.yaml"
-    small.write_text(yaml.safe_dump({"synth": {"trials": [2, 2, 2, 2]}}))
-    config = [str(small)]  # a second config file, after the default one
-    result = _snakemake(project, *config, "--cores", "2", targets=TARGETS)
-    assert result.returncode == 0, result.stderr[-3000:]
-    return project
-
-
 @pytest.mark.slow
 def test_workflow_turns_the_demo_world_into_a_dataset_models_and_motions(demo_run: Path) -> None:
     tmp_path = demo_run
-    config = [str(demo_run / "small.yaml")]
+    config = [str(demo_run / SMALL)]
 
     features = pd.read_parquet(tmp_path / "results/demo/dataset/features.parquet")
     assert set(REQUIRED) <= set(features.columns)
@@ -163,7 +124,7 @@ def test_workflow_turns_the_demo_world_into_a_dataset_models_and_motions(demo_ru
     assert edge["band_cleaned_fraction"].iloc[0] >= 0.9
     assert edge["mount_collisions"].iloc[0] == 0
 
-    rerun = _snakemake(demo_run, *config, "-n", "--cores", "1", targets=TARGETS)
+    rerun = snakemake(demo_run, *config, "-n", "--cores", "1", targets=TARGETS)
     assert "Nothing to be done" in rerun.stdout + rerun.stderr
 
 
@@ -176,9 +137,8 @@ def _readme_command(start: str) -> str:
 
 
 def _shell(command: str, cwd: Path) -> subprocess.CompletedProcess[str]:
-    env = {**os.environ, "PATH": f"{Path(sys.executable).parent}{os.pathsep}{os.environ['PATH']}"}
     return subprocess.run(
-        command, shell=True, cwd=cwd, env=env, capture_output=True, text=True, check=False
+        command, shell=True, cwd=cwd, env=run_env(), capture_output=True, text=True, check=False
     )
 
 
@@ -238,15 +198,6 @@ def test_the_readmes_own_data_commands_clean_a_users_object_with_the_demo_models
     assert not (demo_run / "results/mylab/dataset").exists()  # nothing was trained on mylab
 
 
-def _project_copy(folder: Path) -> Path:
-    """The workflow's files in ``folder`` and the small demo world's config, as in demo_run."""
-    for name in ("Snakefile", "config.yaml"):
-        shutil.copy(ROOT / name, folder / name)
-    shutil.copytree(ROOT / "workflow", folder / "workflow")
-    (folder / "small.yaml").write_text(yaml.safe_dump({"synth": {"trials": [2, 2, 2, 2]}}))
-    return folder
-
-
 def _run_files(project: Path) -> dict[str, str]:
     """SHA-256 of every Parquet file, model file and report table of the demo world's results
     (the hidden temporary files of a killed writer left out)."""
@@ -271,17 +222,13 @@ def test_a_killed_run_on_one_core_resumes_to_the_files_of_an_uninterrupted_run(
 ) -> None:
     """Two fresh runs, one on two cores (demo_run), one on one core that is killed (SIGKILL,
     its jobs with it) a third of the way, unlocked and resumed on two cores with
-    --rerun-incomplete: the same bytes
-    in every table, model file and report table."""
-    project = _project_copy(tmp_path_factory.mktemp("killed"))
-    config = ["--configfile", str(ROOT / "config.yaml"), str(project / "small.yaml")]
-    command = [sys.executable, "-m", "snakemake", *TARGETS, "--snakefile", str(ROOT / "Snakefile"),
-               "--directory", str(project), *config, "--cores", "1"]  # fmt: skip
-    env = {**os.environ, "PATH": f"{Path(sys.executable).parent}{os.pathsep}{os.environ['PATH']}"}
+    --rerun-incomplete: the same bytes in every table, model file and report table."""
+    project = project_copy(tmp_path_factory.mktemp("killed"))
+    command = snakemake_command(project, str(project / SMALL), "--cores", "1", targets=TARGETS)
     log = project / "killed.log"
     with log.open("w") as stream:
         process = subprocess.Popen(
-            command, stdout=stream, stderr=subprocess.STDOUT, env=env, start_new_session=True
+            command, stdout=stream, stderr=subprocess.STDOUT, env=run_env(), start_new_session=True
         )
         deadline = time.monotonic() + 1800
         while _steps_done(log)[0] < _steps_done(log)[1] / 3 and process.poll() is None:
@@ -292,9 +239,9 @@ def test_a_killed_run_on_one_core_resumes_to_the_files_of_an_uninterrupted_run(
     done, total = _steps_done(log)
     assert 0 < done < total, log.read_text()[-2000:]
     # SIGKILL leaves Snakemake's lock behind; the user unlocks as its message says
-    unlocked = _snakemake(project, str(project / "small.yaml"), "--unlock", targets=TARGETS)
+    unlocked = snakemake(project, str(project / SMALL), "--unlock", targets=TARGETS)
     assert unlocked.returncode == 0, unlocked.stderr[-3000:]
-    resumed = _snakemake(project, str(project / "small.yaml"), "--cores", "2",
+    resumed = snakemake(project, str(project / SMALL), "--cores", "2",
                          "--rerun-incomplete", targets=TARGETS)  # fmt: skip
     assert resumed.returncode == 0, resumed.stderr[-3000:]
     files, reference = _run_files(project), _run_files(demo_run)
@@ -307,12 +254,9 @@ def test_a_killed_run_on_one_core_resumes_to_the_files_of_an_uninterrupted_run(
 def test_another_seed_makes_another_demo_world(
     demo_run: Path, tmp_path_factory: pytest.TempPathFactory
 ) -> None:
-    project = _project_copy(tmp_path_factory.mktemp("seed"))
-    (project / "small.yaml").write_text(
-        yaml.safe_dump({"synth": {"trials": [2, 2, 2, 2], "seed": 8}})
-    )
+    project = project_copy(tmp_path_factory.mktemp("seed"), {"trials": [2, 2, 2, 2], "seed": 8})
     raw = "results/demo/demos/front_edge_ltr/trial_00/raw.parquet"
-    result = _snakemake(project, str(project / "small.yaml"), "--cores", "2", targets=(raw,))
+    result = snakemake(project, str(project / SMALL), "--cores", "2", targets=(raw,))
     assert result.returncode == 0, result.stderr[-3000:]
     ours = pd.read_parquet(project / raw)
     seed_7 = pd.read_parquet(demo_run / raw)

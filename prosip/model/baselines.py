@@ -23,7 +23,6 @@ from dataclasses import dataclass
 import numpy as np
 import pandas as pd
 from numpy.typing import NDArray
-from scipy.special import softmax
 
 from prosip.errors import ConfigError, ModelError
 from prosip.model.config import FeatureMap, ModelConfig
@@ -205,8 +204,15 @@ def predict_kernel_regression(model: KernelRegression, path: pd.DataFrame) -> Pr
 def _kernel_weights(model: KernelRegression, norms: FloatArray, queries: FloatArray) -> FloatArray:
     """(m, n) normalised Gaussian kernel weights of the n training points for queries (m, H + 1);
     norms: (n,) squared norms of the training inputs."""
-    squared = np.sum(queries**2, axis=1)[:, None] + norms[None, :] - 2.0 * queries @ model.inputs.T
-    weights: FloatArray = softmax(
-        -0.5 * np.maximum(squared, 0.0) / model.config.bandwidth**2, axis=1
-    )
+    # in place on one (m, n) array: the kernel of a block is the largest array of the
+    # evaluation, and temporaries of its size doubled the time
+    weights: FloatArray = queries @ model.inputs.T
+    weights *= -2.0
+    weights += norms[None, :]
+    weights += np.sum(queries**2, axis=1)[:, None]
+    np.maximum(weights, 0.0, out=weights)
+    weights *= -0.5 / model.config.bandwidth**2
+    weights -= weights.max(axis=1, keepdims=True)
+    np.exp(weights, out=weights)
+    weights /= weights.sum(axis=1, keepdims=True)
     return weights

@@ -16,6 +16,7 @@ from scipy.spatial import cKDTree
 
 from prosip.errors import ConfigError, InputFormatError
 from prosip.geometry.mesh import closest_points_on_triangles
+from prosip.geometry.polyline import arc_length, resample
 
 __all__ = ["NEVER_CLEANED", "cleaned_faces", "cleaning_steps", "faces_near_path"]
 
@@ -25,6 +26,8 @@ BoolArray = NDArray[np.bool_]
 
 # (step, face) pairs tested at once: bounds the (pairs, 3, 3) work arrays to a few MB
 _CHUNK = 65536
+# consecutive time steps that share one ball query (the sponge moves about 1 mm in them)
+_STEPS = 16
 
 NEVER_CLEANED = -1
 """The step :func:`cleaning_steps` gives a face the sponge never cleaned."""
@@ -88,21 +91,42 @@ def cleaning_steps(
     reach = float(np.hypot(np.linalg.norm(half), tolerance))
     corners = v[f]
     centroids = corners.mean(axis=1)
-    step, face = _pairs(cKDTree(centroids).query_ball_point(T[:, :3, 3], reach))
-    for start in range(0, len(step), _CHUNK):
-        s, c = step[start : start + _CHUNK], face[start : start + _CHUNK]
-        # a face in the slab has its centroid in it: on a curved surface most of the ball is
-        # not, and goes here, cheaply
-        height = np.einsum("pj,pj->p", centroids[c] - T[s, :3, 3], T[s, :3, 2])
-        near = np.abs(height) <= tolerance
-        s, c = s[near], c[near]
-        # corner positions in the sponge face frame: (p - origin) R
-        local = (corners[c] - T[s, None, :3, 3]) @ T[s, :3, :3]
-        inside = (np.abs(local[..., :2]) <= half).all(axis=2) & (np.abs(local[..., 2]) <= tolerance)
-        done = inside.all(axis=1)
-        np.minimum.at(first, c[done], touching[s[done]])
+    tree = cKDTree(centroids)
+    # A block of consecutive steps at a time, in order: one ball query for the block (around
+    # its mean centre, widened by its spread) lists the faces any of its steps may clean, those
+    # cleaned in an earlier block are dropped (their first step is known, and the sponge stays
+    # over a face for hundreds of steps), and every step of the block tests the rest.
+    for block in range(0, len(T), _STEPS):
+        centres = T[block : block + _STEPS, :3, 3]
+        middle = centres.mean(axis=0)
+        spread = float(np.linalg.norm(centres - middle, axis=1).max())
+        near = np.asarray(tree.query_ball_point(middle, reach + spread), dtype=np.int64)
+        near = near[first[near] == len(contact)]
+        step = np.repeat(np.arange(block, block + len(centres)), len(near))
+        face = np.tile(near, len(centres))
+        for start in range(0, len(step), _CHUNK):
+            s, c = step[start : start + _CHUNK], face[start : start + _CHUNK]
+            done = _inside(corners[c], centroids[c], T[s], half, tolerance)
+            np.minimum.at(first, c[done], touching[s[done]])
     first[first == len(contact)] = NEVER_CLEANED
     return first
+
+
+def _inside(
+    corners: FloatArray, centroids: FloatArray, T: FloatArray, half: FloatArray, tolerance: float
+) -> BoolArray:
+    """(p,) whether each face (corners (p, 3, 3), centroids (p, 3)) lies inside the rectangle
+    and slab of the sponge face at T (p, 4, 4)."""
+    # a face in the slab has its centroid in it: on a curved surface most of the ball is not,
+    # and is dropped here, cheaply
+    near = np.abs(np.einsum("pj,pj->p", centroids - T[:, :3, 3], T[:, :3, 2])) <= tolerance
+    done = np.zeros(len(T), dtype=bool)
+    corners, T = corners[near], T[near]
+    # corner positions in the sponge face frame: (p - origin) R
+    local = (corners - T[:, None, :3, 3]) @ T[:, :3, :3]
+    inside = (np.abs(local[..., :2]) <= half).all(axis=2) & (np.abs(local[..., 2]) <= tolerance)
+    done[near] = inside.all(axis=1)
+    return done
 
 
 def faces_near_path(
@@ -166,17 +190,12 @@ def _pairs(neighbours: NDArray[np.object_]) -> tuple[IntArray, IntArray]:
 
 
 def _densified(path: FloatArray, spacing: float) -> FloatArray:
-    """(m, 3) points along the polyline ``path`` no further than ``spacing`` apart."""
-    if len(path) == 1:
-        return path
-    segments = np.diff(path, axis=0)
-    counts = np.maximum(1, np.ceil(np.linalg.norm(segments, axis=1) / spacing).astype(np.int64))
-    owner = np.repeat(np.arange(len(segments)), counts)
-    fraction = (np.arange(counts.sum()) - np.repeat(np.cumsum(counts) - counts, counts)) / counts[
-        owner
-    ]
-    points = path[owner] + fraction[:, None] * segments[owner]
-    return np.vstack([points, path[-1:]])
+    """(m, 3) points along the polyline ``path``, consecutive ones no further than ``spacing``
+    apart along it, at equal steps: a path of many short steps (a trajectory's samples) gives
+    no more points than its length needs."""
+    if arc_length(path)[-1] == 0:
+        return path[:1]
+    return resample(path, spacing)
 
 
 def _check_cleaning_input(

@@ -39,9 +39,9 @@ rule demonstration:
         folder=lambda w: layout(w).results.trial("demos", w.series, w.trial, "raw").parent,
         settings=settings("filter", "segmentation", "projection"),
     log:
-        ANY.log("demonstration", "demos/{series}/{trial}"),
+        ANY.log("demonstration", "{series}/{trial}"),
     benchmark:
-        ANY.benchmark("demonstration", "demos/{series}/{trial}")
+        ANY.benchmark("demonstration", "{series}/{trial}")
     shell:
         "prosip demonstration {input.export} --dataset {input.description} --series {wildcards.series} --trial {wildcards.trial} --surface {input.surface} --out-dir {params.folder} --settings '{params.settings}' > {log} 2>&1"
 
@@ -58,9 +58,9 @@ rule reference_demonstration:
         folder=lambda w: layout(w).results.trial("reference", w.series, w.trial, "features").parent,
         settings=settings("filter", "segmentation", "projection"),
     log:
-        ANY.log("demonstration", "reference/{series}/{trial}"),
+        ANY.log("reference_demonstration", "{series}/{trial}"),
     benchmark:
-        ANY.benchmark("demonstration", "reference/{series}/{trial}")
+        ANY.benchmark("reference_demonstration", "{series}/{trial}")
     shell:
         "prosip demonstration {input.truth} --dataset {input.description} --series {wildcards.series} --trial {wildcards.trial} --surface {input.surface} --out-dir {params.folder} --settings '{params.settings}' > {log} 2>&1"
 
@@ -105,9 +105,9 @@ rule reference_dataset:
     output:
         ANY.features("reference"),
     log:
-        ANY.log("dataset", "reference"),
+        ANY.log("reference_dataset", "reference_dataset"),
     benchmark:
-        ANY.benchmark("dataset", "reference")
+        ANY.benchmark("reference_dataset", "reference_dataset")
     shell:
         "prosip dataset {input} --out {output} > {log} 2>&1"
 

@@ -27,32 +27,33 @@ default-resources:
 
 # Per rule, from the `benchmark:` files of finished demo-world runs on a 2-core machine (45
 # trials, 10 paths; measured.tsv beside this file has the maxima and tests/test_slurm.py holds
-# every rule to them): mem_mb at least twice the largest max_rss, rounded up to 500 MB, runtime
-# at least three times the longest wall time, in minutes. Every rule is single-threaded
-# (cpu_time <= s in every benchmark), so cpus_per_task stays 1. Longer trials or paths need more:
-# edit the numbers here (`--set-resources` on the command line replaces this whole map).
+# every rule to them): mem_mb at least 1.5 times the largest max_rss, rounded up to 500 MB, and
+# more where a short peak escapes Snakemake's sampling (the simulation's), runtime at least
+# three times the longest wall time, in minutes. Every rule is single-threaded, so
+# cpus_per_task stays 1. Longer trials or paths need more: edit the numbers here
+# (`--set-resources` on the command line replaces this whole map).
 set-resources:
-  synth: # 594 MB, 23 s: the demo world
+  synth: # 521 MB, 15 s: the demo world
     mem_mb: 1500
-  segment: # 610 MB, 31 s per trial
-    mem_mb: 1500
-  project: # 817 MB, 34 s per trial
+  demonstration: # 838 MB, 7 s per trial: every stage of a trial's tracking export
     mem_mb: 2000
-  annotate: # 875 MB, 47 s per path
+  reference_demonstration: # the same for the demo world's noise-free poses
     mem_mb: 2000
-  predict_kernel: # 679 MB, 12 s per path
-    mem_mb: 1500
-  evaluate: # 739 MB, 30 s per path
-    mem_mb: 1500
-  evaluate_model: # 748 MB, 695 s: leave-one-trial-out, grows with the square of the trials
+  annotate: # 909 MB, 5 s per path
     mem_mb: 2000
-    runtime: 60
-  simulate: # 3679 MB, 202 s per path; grows with the path's length
-    mem_mb: 8000
+  predict_kernel: # 666 MB, 3 s per path
+    mem_mb: 1500
+  evaluate: # 620 MB, 6 s per path
+    mem_mb: 1500
+  evaluate_model: # 729 MB, 64 s per series: leave-one-trial-out, grows with the square of its trials
+    mem_mb: 2000
     runtime: 30
-  record_dataset: # 537 MB, 21 s
+  simulate: # 1.2 GB at its peak (measured outside Snakemake), 20-60 s per path
+    mem_mb: 4000
+    runtime: 30
+  record_dataset: # 586 MB, 4 s
     mem_mb: 1500
-  record_path: # 516 MB, 23 s per path
+  record_path: # 574 MB, 4 s per path
     mem_mb: 1500
 
 # A cluster without job accounting (no slurmdbd; the one-node cluster of the tests): job states
