@@ -16,6 +16,7 @@ __all__ = [
     "OutputError",
     "ProsipError",
     "ReachError",
+    "SchemaError",
     "SettingError",
     "SimulationError",
     "TimingError",
@@ -60,6 +61,11 @@ class ProsipError(Exception):
 
 class InputFormatError(ProsipError):
     """A tracking export or table does not have the expected layout or content."""
+
+
+class SchemaError(InputFormatError):
+    """A table's stored schema is not the one its reader expects: another table kind, another
+    schema version, or a column of another type or unit."""
 
 
 class MeshError(ProsipError):

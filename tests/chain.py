@@ -2,11 +2,14 @@
 fixture of tests/conftest.py builds it once a session).
 
 The demo world is generated with one or two trials per series; its training sink is replaced
-by a coarse mesh of the same shape, so that every stage on it takes a second or two.
+by a coarse mesh of the same shape, so that every stage on it takes a second or two. The verbs
+run in the chain's folder, so that the tables' provenance names their inputs relative to it
+(``demo/demos/<series>/<trial>.csv``), as a workflow run's names them relative to its folder.
 """
 
 from __future__ import annotations
 
+import contextlib
 import dataclasses
 from dataclasses import dataclass
 from pathlib import Path
@@ -32,8 +35,8 @@ class Chain:
     Attributes:
         data: the dataset folder (dataset.yaml, objects/, demos/, paths/).
         results: the results of the chain: ``<series>/<trial>/<stage>.parquet``, ``sink_a.npz``,
-            ``features.parquet``, ``models/``, ``path.parquet``, ``motion.parquet``,
-            ``trajectory.parquet``.
+            ``features.parquet`` (and ``by_trial/``, partitioned), ``models/``,
+            ``path.parquet``, ``motion.parquet``, ``trajectory.parquet``.
     """
 
     data: Path
@@ -60,6 +63,10 @@ class Chain:
     @property
     def features(self) -> Path:
         return self.results / "features.parquet"
+
+    @property
+    def by_trial(self) -> Path:
+        return self.results / "by_trial"
 
     @property
     def models(self) -> list[Path]:
@@ -114,6 +121,11 @@ def _coarse_training_sink(data: Path) -> None:
 
 def build_chain(root: Path) -> Chain:
     """The small valid chain in ``root`` (about a minute to build)."""
+    with contextlib.chdir(root):
+        return _build_chain(root)
+
+
+def _build_chain(root: Path) -> Chain:
     data, results = root / "demo", root / "results"
     ok("synth", str(data), "--settings", '{"synth": {"trials": [2, 1, 1, 1]}}')
     ok("synth-paths", str(data))
@@ -134,7 +146,8 @@ def build_chain(root: Path) -> Chain:
         ok("project", segmented, *on_sink, "--out", projected)
         ok("features", projected, *on_sink, "--surface", str(made.surface), "--series", SERIES,
            "--trial", trial, "--out", features)  # fmt: skip
-    ok("dataset", *(str(made.stage("features", t)) for t in TRIALS), "--out", str(made.features))
+    ok("dataset", *(str(made.stage("features", t)) for t in TRIALS), "--out", str(made.features),
+       "--by-trial", str(made.by_trial))  # fmt: skip
     for model, series in zip(made.models, ("all", SERIES), strict=True):
         ok("train", "--features", str(made.features), "--series", series, "--out", str(model),
            "--settings", FAST_TRAINING)  # fmt: skip

@@ -14,7 +14,7 @@ import os
 import sys
 from collections.abc import Sequence
 
-from prosip.cli import dataset, model, paths, record, report, robot, synth
+from prosip.cli import dataset, info, model, paths, record, report, robot, synth
 from prosip.cli.common import Verb
 from prosip.errors import ProsipError
 
@@ -28,6 +28,7 @@ VERBS: tuple[Verb, ...] = (
     *robot.VERBS,
     *report.VERBS,
     *record.VERBS,
+    *info.VERBS,
 )
 
 
@@ -69,18 +70,19 @@ def main(argv: Sequence[str] | None = None) -> int:
 
 
 _OUTPUTS = ("out", "run_out", "xi_out", "weights_out", "markdown")
-"""The arguments that name a verb's output files (``out_dir`` names a folder)."""
+"""The arguments that name a verb's output files."""
+
+_FOLDERS = ("out_dir", "by_trial")
+"""The arguments that name a verb's output folders."""
 
 
 def _check_outputs(args: argparse.Namespace) -> None:
     """Refuse unwritable outputs before the verb does any work."""
     from prosip.io.atomic import check_writable
 
-    for name in _OUTPUTS:
+    for name in (*_OUTPUTS, *_FOLDERS):
         if getattr(args, name, None):
-            check_writable(getattr(args, name))
-    if getattr(args, "out_dir", None):
-        check_writable(args.out_dir, folder=True)
+            check_writable(getattr(args, name), folder=name in _FOLDERS)
 
 
 def _fail(verb: str, message: str, status: int = 1) -> int:

@@ -5,7 +5,7 @@ from __future__ import annotations
 import argparse
 import json
 import sys
-from collections.abc import Callable, Iterator
+from collections.abc import Callable, Iterable, Iterator, Mapping
 from contextlib import contextmanager
 from dataclasses import dataclass
 from pathlib import Path
@@ -18,13 +18,16 @@ if TYPE_CHECKING:
     from tqdm import tqdm
 
     from prosip.geometry.mesh import Mesh
+    from prosip.io.provenance import Provenance
 
 __all__ = [
     "Verb",
     "add_object",
     "add_settings",
     "check_same_mesh",
+    "description_file",
     "log",
+    "made_by",
     "naming_file",
     "object_mesh_of",
     "progress_bar",
@@ -99,6 +102,26 @@ def add_object(parser: argparse.ArgumentParser) -> None:
     """The ``--dataset`` and ``--object`` options of a verb that works on an object's mesh."""
     parser.add_argument("--dataset", required=True, help="dataset.yaml or its folder")
     parser.add_argument("--object", required=True, help="the object (its mesh and units)")
+
+
+def description_file(dataset: str | Path) -> Path:
+    """The dataset.yaml a verb's ``--dataset`` (the file or its folder) names, as given."""
+    path = Path(dataset)
+    return path / "dataset.yaml" if path.is_dir() else path
+
+
+def made_by(
+    stage: str,
+    inputs: Iterable[str | Path],
+    settings: Mapping[str, Settings] | None = None,
+    **arguments: Any,
+) -> Provenance:
+    """The provenance of what ``stage`` wrote from ``inputs`` (paths as given on the command
+    line) with ``settings`` (by config.yaml section) and the verb's other ``arguments``; call
+    it once the inputs are read."""
+    from prosip.io.provenance import make_provenance
+
+    return make_provenance(stage, settings, inputs, arguments)
 
 
 def object_mesh_of(args: argparse.Namespace) -> Mesh:

@@ -6,6 +6,7 @@ from __future__ import annotations
 import argparse
 import json
 import time
+from dataclasses import dataclass
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
@@ -14,9 +15,10 @@ from prosip.cli.common import (
     add_object,
     add_settings,
     check_same_mesh,
+    description_file,
     log,
+    made_by,
     naming_file,
-    object_mesh_of,
     settings,
 )
 from prosip.errors import ConfigError, InputFormatError, MeshError
@@ -29,6 +31,7 @@ if TYPE_CHECKING:
     from prosip.dataset.segmentation import SegmentationConfig
     from prosip.geometry.curvature import Curvature
     from prosip.geometry.mesh import Mesh
+    from prosip.io.provenance import Provenance
     from prosip.project.description import DatasetDescription
 
 __all__ = ["VERBS"]
@@ -43,8 +46,39 @@ def _read_tracking_arguments(p: argparse.ArgumentParser) -> None:
 Meta = dict[str, Any]
 
 
-def _raw(path: str | Path, rigid_body: str | None) -> tuple[pd.DataFrame, Meta]:
-    """The raw pose table of a tracking export and its metadata."""
+@dataclass(frozen=True)
+class _Made:
+    """A stage's table, the metadata it passes on, and its provenance."""
+
+    table: pd.DataFrame
+    meta: Meta
+    provenance: Provenance
+
+    def write(self, path: str | Path, kind: str) -> None:
+        from prosip.io.tables import write_table
+
+        write_table(self.table, path, self.meta, kind=kind, provenance=self.provenance)
+
+
+@dataclass(frozen=True)
+class _OnObject:
+    """The object a stage works on: its name, its mesh, and the two files it comes from
+    (dataset.yaml and the mesh file, inputs of the stage's provenance)."""
+
+    name: str
+    mesh: Mesh
+    files: tuple[Path, Path]
+
+
+def _on_object(dataset: str, description: DatasetDescription, obj: str) -> _OnObject:
+    from prosip.project.objects import object_mesh
+
+    loaded = object_mesh(description, obj)
+    return _OnObject(obj, loaded.mesh, (description_file(dataset), loaded.path))
+
+
+def _raw(path: str | Path, rigid_body: str | None) -> _Made:
+    """The raw pose table of a tracking export, its metadata and provenance."""
     from prosip.io.tracking import read_tracking
 
     raw = read_tracking(path, rigid_body)
@@ -53,12 +87,12 @@ def _raw(path: str | Path, rigid_body: str | None) -> tuple[pd.DataFrame, Meta]:
         f"{path}: {len(raw)} frames of {raw.attrs['rigid_body']!r} at "
         f"{raw.attrs['rate_hz']} Hz, {int((~raw['valid']).sum())} occluded"
     )
-    return raw, {**meta, "source": str(path)}
+    made = made_by("read-tracking", [path], rigid_body=rigid_body)
+    return _Made(raw, {**meta, "source": str(path)}, made)
 
 
-def _filtered(
-    raw: pd.DataFrame, meta: Meta, config: FilterConfig, path: str
-) -> tuple[pd.DataFrame, Meta]:
+def _filtered(raw: pd.DataFrame, meta: Meta, config: FilterConfig, path: str | Path) -> _Made:
+    """The filtered table of the raw table read from ``path``."""
     from prosip.dataset.filtering import filter_trajectory
 
     if "rate_hz" not in meta:
@@ -66,57 +100,76 @@ def _filtered(
     filtered = filter_trajectory(raw, float(meta["rate_hz"]), config)
     parts = filtered["part"].nunique()
     log(f"{path}: {len(raw)} frames -> {len(filtered)} samples in {parts} part(s)")
-    return filtered, {**meta, "rate_hz": config.target_rate_hz}
+    made = made_by("filter", [path], {"filter": config})
+    return _Made(filtered, {**meta, "rate_hz": config.target_rate_hz}, made)
+
+
+def _tool(
+    filtered: pd.DataFrame,
+    meta: Meta,
+    description: DatasetDescription,
+    dataset: str,
+    series: str,
+    path: str | Path,
+) -> _Made:
+    """The TCP in the object frame of the filtered table read from ``path``; ``dataset`` is
+    the ``--dataset`` argument ``description`` was read from."""
+    from prosip.dataset.transform import tool_in_object
+
+    T_object_tracking, T_body_tool = description.calibration(series)
+    tool = tool_in_object(filtered, T_object_tracking, T_body_tool)
+    made = made_by("transform", [path, description_file(dataset)], series=series)
+    return _Made(tool, meta, made)
 
 
 def _segmented(
-    tool: pd.DataFrame, meta: Meta, mesh: Mesh, obj: str, config: SegmentationConfig, path: str
-) -> tuple[pd.DataFrame, Meta]:
+    tool: pd.DataFrame, meta: Meta, on: _OnObject, config: SegmentationConfig, path: str | Path
+) -> _Made:
     from prosip.dataset.segmentation import segment
 
-    segmented = segment(tool, mesh, float(meta["rate_hz"]), config)
+    segmented = segment(tool, on.mesh, float(meta["rate_hz"]), config)
     log(
         f"{path}: {int(segmented['contact'].sum())} of {len(segmented)} samples in "
         f"contact, {segmented['phase'].max() + 1} phase(s)"
     )
-    return segmented, {**meta, "object": obj, "mesh": mesh.fingerprint}
+    made = made_by("segment", [path, *on.files], {"segmentation": config}, object=on.name)
+    return _Made(segmented, {**meta, "object": on.name, "mesh": on.mesh.fingerprint}, made)
 
 
 def _projected(
-    segmented: pd.DataFrame, meta: Meta, mesh: Mesh, obj: str, config: ProjectionConfig, path: str
-) -> tuple[pd.DataFrame, Meta]:
+    segmented: pd.DataFrame, meta: Meta, on: _OnObject, config: ProjectionConfig, path: str | Path
+) -> _Made:
     from prosip.dataset.projection import project
 
-    check_same_mesh(meta, mesh.fingerprint, path, obj)
+    check_same_mesh(meta, on.mesh.fingerprint, path, on.name)
     with naming_file(path):
-        return project(segmented, mesh, config), meta
+        projected = project(segmented, on.mesh, config)
+    made = made_by("project", [path, *on.files], {"projection": config}, object=on.name)
+    return _Made(projected, meta, made)
 
 
 def _features(
     projected: pd.DataFrame,
     meta: Meta,
-    mesh: Mesh,
-    curvature: Curvature,
+    on: _OnObject,
+    surface: tuple[str | Path, Curvature],
     description: DatasetDescription,
-    names: tuple[str, str, str],
-) -> tuple[pd.DataFrame, Meta]:
-    """The trial's dataset rows; ``names`` are its series, trial and object."""
+    names: tuple[str, str, str | Path],
+) -> _Made:
+    """The trial's dataset rows; ``names`` are its series, its trial and the projected table's
+    path; ``surface`` the curvature file and its curvature."""
     from prosip.dataset.features import dataset_rows, trial_features
 
-    series, trial, obj = names
-    features = trial_features(projected, mesh, curvature, description.sponge_half_width)
-    return dataset_rows(features, series, trial, obj), meta
-
-
-def _write(made: tuple[pd.DataFrame, Meta], path: str) -> None:
-    """Write a stage's table with its metadata."""
-    from prosip.io.tables import write_table
-
-    write_table(made[0], path, made[1])
+    series, trial, path = names
+    features = trial_features(projected, on.mesh, surface[1], description.sponge_half_width)
+    rows = dataset_rows(features, series, trial, on.name)
+    inputs = [path, *on.files, surface[0]]
+    made = made_by("features", inputs, series=series, trial=trial, object=on.name)
+    return _Made(rows, meta, made)
 
 
 def cmd_read_tracking(args: argparse.Namespace) -> None:
-    _write(_raw(args.file, args.rigid_body), args.out)
+    _raw(args.file, args.rigid_body).write(args.out, "raw")
 
 
 def _stage_arguments(p: argparse.ArgumentParser, section: str, mesh: bool) -> None:
@@ -133,7 +186,7 @@ def cmd_filter(args: argparse.Namespace) -> None:
 
     config = settings(args, "filter", FilterConfig)
     raw, meta = read_table(args.input, "raw")
-    _write(_filtered(raw, meta, config, args.input), args.out)
+    _filtered(raw, meta, config, args.input).write(args.out, "filtered")
 
 
 def _transform_arguments(p: argparse.ArgumentParser) -> None:
@@ -144,13 +197,20 @@ def _transform_arguments(p: argparse.ArgumentParser) -> None:
 
 
 def cmd_transform(args: argparse.Namespace) -> None:
-    from prosip.dataset.transform import tool_in_object
-    from prosip.io.tables import read_table, write_table
+    from prosip.io.tables import read_table
     from prosip.project.description import read_description
 
-    T_object_tracking, T_body_tool = read_description(args.dataset).calibration(args.series)
+    description = read_description(args.dataset)
+    description.calibration(args.series)  # a bad series before the table is read
     filtered, meta = read_table(args.input, "filtered")
-    write_table(tool_in_object(filtered, T_object_tracking, T_body_tool), args.out, meta)
+    made = _tool(filtered, meta, description, args.dataset, args.series, args.input)
+    made.write(args.out, "tool")
+
+
+def _object_of(args: argparse.Namespace) -> _OnObject:
+    from prosip.project.description import read_description
+
+    return _on_object(args.dataset, read_description(args.dataset), args.object)
 
 
 def cmd_segment(args: argparse.Namespace) -> None:
@@ -159,8 +219,8 @@ def cmd_segment(args: argparse.Namespace) -> None:
 
     config = settings(args, "segmentation", SegmentationConfig)
     tool, meta = read_table(args.input, "tool")
-    mesh = object_mesh_of(args)
-    _write(_segmented(tool, meta, mesh, args.object, config, args.input), args.out)
+    on = _object_of(args)
+    _segmented(tool, meta, on, config, args.input).write(args.out, "segmented")
 
 
 def cmd_project(args: argparse.Namespace) -> None:
@@ -169,8 +229,8 @@ def cmd_project(args: argparse.Namespace) -> None:
 
     config = settings(args, "projection", ProjectionConfig)
     segmented, meta = read_table(args.input, "segmented")
-    mesh = object_mesh_of(args)
-    _write(_projected(segmented, meta, mesh, args.object, config, args.input), args.out)
+    on = _object_of(args)
+    _projected(segmented, meta, on, config, args.input).write(args.out, "projected")
 
 
 def _surface_arguments(p: argparse.ArgumentParser) -> None:
@@ -218,11 +278,12 @@ def cmd_features(args: argparse.Namespace) -> None:
 
     description = read_description(args.dataset)
     projected, meta = read_table(args.input, "projected")
-    mesh = object_mesh_of(args)
-    check_same_mesh(meta, mesh.fingerprint, args.input, args.object)
-    curvature = read_curvature(args.surface, len(mesh.vertices), mesh.fingerprint)
-    names = (args.series, args.trial, args.object)
-    _write(_features(projected, meta, mesh, curvature, description, names), args.out)
+    on = _on_object(args.dataset, description, args.object)
+    check_same_mesh(meta, on.mesh.fingerprint, args.input, args.object)
+    curvature = read_curvature(args.surface, len(on.mesh.vertices), on.mesh.fingerprint)
+    names = (args.series, args.trial, args.input)
+    made = _features(projected, meta, on, (args.surface, curvature), description, names)
+    made.write(args.out, "features")
 
 
 def _demonstration_arguments(p: argparse.ArgumentParser) -> None:
@@ -241,15 +302,14 @@ def _demonstration_arguments(p: argparse.ArgumentParser) -> None:
 def cmd_demonstration(args: argparse.Namespace) -> None:
     """Every dataset stage of one trial in one process: the same tables as the stage verbs
     one after the other (raw for an export, filtered, tool, segmented, projected, features),
-    each table written as soon as it is made."""
+    each table written as soon as it is made, with the provenance the stage verb would give
+    it (each stage's input is the table before it, by its path in ``--out-dir``)."""
     from prosip.dataset.filtering import FilterConfig
     from prosip.dataset.projection import ProjectionConfig
     from prosip.dataset.segmentation import SegmentationConfig
-    from prosip.dataset.transform import tool_in_object
     from prosip.io.curvature import read_curvature
-    from prosip.io.tables import read_table, write_table
+    from prosip.io.tables import read_table
     from prosip.project.description import read_description
-    from prosip.project.objects import object_mesh
 
     configs = (
         settings(args, "filter", FilterConfig),
@@ -257,41 +317,49 @@ def cmd_demonstration(args: argparse.Namespace) -> None:
         settings(args, "projection", ProjectionConfig),
     )
     description = read_description(args.dataset)
-    T_object_tracking, T_body_tool = description.calibration(args.series)
-    obj = description.series[args.series].object
-    mesh = object_mesh(description, obj).mesh
-    curvature = read_curvature(args.surface, len(mesh.vertices), mesh.fingerprint)
+    description.calibration(args.series)  # a bad series before anything is written
+    on = _on_object(args.dataset, description, description.series[args.series].object)
+    curvature = read_curvature(args.surface, len(on.mesh.vertices), on.mesh.fingerprint)
     out = Path(args.out_dir)
 
-    def table(stage: str) -> str:
-        return str(out / f"{stage}.parquet")
+    def table(stage: str) -> Path:
+        return out / f"{stage}.parquet"
 
+    raw_path: str | Path = args.input
     if Path(args.input).suffix == ".parquet":
         raw, meta = read_table(args.input, "raw")
     else:
-        raw, meta = _raw(args.input, args.rigid_body)
-        write_table(raw, table("raw"), meta)
-    filtered, meta = _filtered(raw, meta, configs[0], args.input)
-    write_table(filtered, table("filtered"), meta)
-    tool = tool_in_object(filtered, T_object_tracking, T_body_tool)
-    write_table(tool, table("tool"), meta)
-    segmented, meta = _segmented(tool, meta, mesh, obj, configs[1], table("tool"))
-    write_table(segmented, table("segmented"), meta)
-    projected, meta = _projected(segmented, meta, mesh, obj, configs[2], table("segmented"))
-    write_table(projected, table("projected"), meta)
-    names = (args.series, args.trial, obj)
-    rows, meta = _features(projected, meta, mesh, curvature, description, names)
-    write_table(rows, table("features"), meta)
+        made = _raw(args.input, args.rigid_body)
+        made.write(raw_path := table("raw"), "raw")
+        raw, meta = made.table, made.meta
+    made = _filtered(raw, meta, configs[0], raw_path)
+    made.write(table("filtered"), "filtered")
+    made = _tool(made.table, made.meta, description, args.dataset, args.series, table("filtered"))
+    made.write(table("tool"), "tool")
+    made = _segmented(made.table, made.meta, on, configs[1], table("tool"))
+    made.write(table("segmented"), "segmented")
+    made = _projected(made.table, made.meta, on, configs[2], table("segmented"))
+    made.write(table("projected"), "projected")
+    names = (args.series, args.trial, table("projected"))
+    made = _features(made.table, made.meta, on, (args.surface, curvature), description, names)
+    made.write(table("features"), "features")
 
 
 def _dataset_arguments(p: argparse.ArgumentParser) -> None:
     p.add_argument("inputs", nargs="+", help="every trial's dataset rows (.parquet)")
     p.add_argument("--out", required=True, help="the dataset (.parquet)")
+    p.add_argument(
+        "--by-trial",
+        metavar="FOLDER",
+        help="the dataset as well as a hive-partitioned Parquet dataset, "
+        "FOLDER/series=<series>/trial=<trial>/part-0.parquet (replaced whole)",
+    )
 
 
 def cmd_dataset(args: argparse.Namespace) -> None:
     import pandas as pd
 
+    from prosip.io.partitions import write_partitioned
     from prosip.io.tables import read_table, write_table
 
     tables, seen = [], dict[tuple[str, str], str]()
@@ -308,7 +376,14 @@ def cmd_dataset(args: argparse.Namespace) -> None:
         tables.append(table)
     dataset = pd.concat(tables, ignore_index=True)
     trials = int(dataset.groupby(["series", "trial"]).ngroups)
-    write_table(dataset, args.out, {"trials": trials})
+    meta = {"trials": trials}
+    write_table(dataset, args.out, meta, kind="dataset", provenance=made_by("dataset", args.inputs))
+    if args.by_trial:
+        files = write_partitioned(
+            dataset, args.by_trial, ("series", "trial"), "dataset", {"trials": 1},
+            lambda key: made_by("dataset", [seen[(key[0], key[1])]]),
+        )  # fmt: skip
+        log(f"{args.by_trial}: {len(files)} partitions (series=.../trial=...)")
     series = dataset["series"].nunique()
     log(f"{args.out}: {len(dataset)} samples, {series} series, {trials} trials")
 
@@ -332,8 +407,8 @@ def cmd_check_reference(args: argparse.Namespace) -> None:
     description = read_description(args.dataset)
     if description.truth is None:
         raise ConfigError("names no truth folder: only the demo world has one", path=args.dataset)
-    dataset, _ = read_table(args.features, "features")
-    reference, _ = read_table(args.reference, "features")
+    dataset, _ = read_table(args.features, "dataset")
+    reference, _ = read_table(args.reference, "dataset")
     truth = {}
     for path in sorted(description.truth.glob("*/*.parquet")):
         _, meta = read_table(path)

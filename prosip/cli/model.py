@@ -8,7 +8,7 @@ import dataclasses
 import time
 from typing import TYPE_CHECKING
 
-from prosip.cli.common import Verb, add_settings, log, naming_file, settings
+from prosip.cli.common import Verb, add_settings, log, made_by, naming_file, settings
 
 if TYPE_CHECKING:
     import pandas as pd
@@ -47,14 +47,18 @@ def cmd_train(args: argparse.Namespace) -> None:
         config = dataclasses.replace(config, curvature=args.curvature)
     if args.time_indexed:
         config = promp_config(config)
-    frame, _ = read_table(args.features, "features")
+    frame, _ = read_table(args.features, "dataset")
     with naming_file(args.features):
         index, subset = submodel_data(training_data(frame, config.feature_map), args.series)
         trials = frame if index == 0 else frame[frame["series"].astype(str) == args.series]
         speed = process_speed(trials)
     start = time.perf_counter()
     sub = train_submodel(subset, index, args.series, config, speed)
-    save_submodel(sub, args.out)
+    made = made_by(
+        "train", [args.features], {"model": config}, series=args.series,
+        time_indexed=args.time_indexed,
+    )  # fmt: skip
+    save_submodel(sub, args.out, made)
     log(
         f"sub-model {index} ({args.series}): {subset.n_trials} trials, {subset.n_points} points, "
         f"{len(sub.history.mle) - 1} MLE + {len(sub.history.map) - 1} MAP iterations, "
@@ -83,7 +87,8 @@ def cmd_condition(args: argparse.Namespace) -> None:
     from prosip.tables.columns import XI_COLUMNS
     from prosip.tables.xi import motion_table
 
-    aggregation = args.aggregation or settings(args, "conditioning", ConditioningConfig).aggregation
+    conditioning = settings(args, "conditioning", ConditioningConfig)
+    aggregation = args.aggregation or conditioning.aggregation
     model = load_model(args.models)
     path, meta = read_table(args.path, "path")
     series = str(path["series"].iloc[0]) if "series" in path.columns and len(path) else None
@@ -110,7 +115,11 @@ def cmd_condition(args: argparse.Namespace) -> None:
         "in_range_fraction": [float(f) for f in motion.in_range.mean(axis=0)],
         "extrapolated_fraction": outside,
     }
-    write_table(out, args.out, info)
+    made = made_by(
+        "condition", [*args.models, args.path], {"conditioning": conditioning},
+        aggregation=aggregation,
+    )  # fmt: skip
+    write_table(out, args.out, info, kind="motion", provenance=made)
     log(
         f"{args.path}: motion on {len(path)} points from sub-models {', '.join(used)} "
         f"({aggregation} aggregation)"
@@ -138,12 +147,17 @@ def cmd_predict_kernel(args: argparse.Namespace) -> None:
     from prosip.tables.xi import motion_table
 
     config = settings(args, "model", ModelConfig)
-    kernel = settings(args, "evaluation", EvaluationConfig).kernel
-    features, _ = read_table(args.features, "features")
+    evaluation = settings(args, "evaluation", EvaluationConfig)
+    kernel = evaluation.kernel
+    features, _ = read_table(args.features, "dataset")
     path, meta = read_table(args.path, "path")
     model = fit_kernel_regression(features, config.feature_map, kernel)
     prediction = predict_kernel_regression(model, path)
-    write_table(motion_table(path, prediction.xi, prediction.cov), args.out, meta)
+    made = made_by(
+        "predict-kernel", [args.features, args.path], {"model": config, "evaluation": evaluation}
+    )
+    table = motion_table(path, prediction.xi, prediction.cov)
+    write_table(table, args.out, meta, kind="motion", provenance=made)
 
 
 def _predict_constant_arguments(p: argparse.ArgumentParser) -> None:
@@ -158,11 +172,13 @@ def cmd_predict_constant(args: argparse.Namespace) -> None:
     from prosip.tables.xi import motion_table
 
     path, meta = read_table(args.path, "path")
-    features, _ = read_table(args.features, "features")
+    features, _ = read_table(args.features, "dataset")
     with naming_file(args.features):
         model = fit_constant(features, str(path["series"].iloc[0]))
     prediction = predict_constant(model, len(path))
-    write_table(motion_table(path, prediction.xi, prediction.cov), args.out, meta)
+    made = made_by("predict-constant", [args.path, args.features])
+    table = motion_table(path, prediction.xi, prediction.cov)
+    write_table(table, args.out, meta, kind="motion", provenance=made)
 
 
 def _evaluate_model_arguments(p: argparse.ArgumentParser) -> None:
@@ -183,7 +199,7 @@ def cmd_evaluate_model(args: argparse.Namespace) -> None:
 
     config = settings(args, "model", ModelConfig)
     evaluation = settings(args, "evaluation", EvaluationConfig)
-    frame, _ = read_table(args.features, "features")
+    frame, _ = read_table(args.features, "dataset")
     table = leave_one_trial_out(frame, config, evaluation, series=args.series, progress=True)
     if args.series is None:
         _write_summary(table, args.out)

@@ -7,6 +7,7 @@ from collections.abc import Iterable
 from pathlib import Path
 
 from prosip.errors import ModelError
+from prosip.io.provenance import SIDECAR_KEY, Provenance
 from prosip.io.record import RecordFormat, read_record, sidecar_path, write_record
 from prosip.model.prosip import ProSIPModel, SubModel
 from prosip.model.record import ARRAY_NAMES, record_from_submodel, submodel_from_record
@@ -18,13 +19,16 @@ SUBMODEL_FORMAT = RecordFormat("prosip-submodel", 2, "prosip sub-model", ARRAY_N
 (2: the settings name the curvature scale)."""
 
 
-def save_submodel(sub: SubModel, path: str | Path) -> Path:
-    """Write ``sub`` to ``path`` (``.npz``) and its sidecar; return ``path``.
+def save_submodel(sub: SubModel, path: str | Path, provenance: Provenance | None = None) -> Path:
+    """Write ``sub`` to ``path`` (``.npz``) and its sidecar, with ``provenance`` in the
+    sidecar; return ``path``.
 
     Raises:
         InputFormatError: ``path`` does not end in ``.npz`` or a value cannot be stored.
     """
     arrays, meta = record_from_submodel(sub)
+    if provenance is not None:
+        meta = {**meta, SIDECAR_KEY: provenance.to_json()}
     return write_record(path, SUBMODEL_FORMAT, arrays, meta)
 
 

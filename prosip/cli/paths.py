@@ -7,7 +7,15 @@ import argparse
 
 import numpy as np
 
-from prosip.cli.common import Verb, add_settings, log, naming_file, settings
+from prosip.cli.common import (
+    Verb,
+    add_settings,
+    description_file,
+    log,
+    made_by,
+    naming_file,
+    settings,
+)
 from prosip.errors import ConfigError
 
 __all__ = ["VERBS"]
@@ -33,7 +41,8 @@ def cmd_annotate(args: argparse.Namespace) -> None:
     from prosip.project.polylines import path_points
 
     paths = settings(args, "paths", PathsConfig)
-    window = settings(args, "projection", ProjectionConfig).tangent_window
+    projection = settings(args, "projection", ProjectionConfig)
+    window = projection.tangent_window
     surface = settings(args, "surface", SurfaceConfig)
     description = read_description(args.dataset)
     spec = read_path_spec(args.path_file)
@@ -46,7 +55,8 @@ def cmd_annotate(args: argparse.Namespace) -> None:
     polyline = path_points(spec, description, paths.snap_tolerance)
     points = polyline.points
     with naming_file(spec.file):
-        mesh = object_mesh(description, spec.object).mesh
+        loaded = object_mesh(description, spec.object)
+        mesh = loaded.mesh
         curvature = (
             read_curvature(args.surface, len(mesh.vertices))
             if args.surface
@@ -59,7 +69,14 @@ def cmd_annotate(args: argparse.Namespace) -> None:
     table["series"] = spec.series
     snaps = [float(d) for d in polyline.snaps]
     meta = {"path_file": str(spec.file), "series": spec.series, "snap_distances": snaps}
-    write_table(table, args.out, meta)
+    sections = {"paths": paths, "projection": projection}
+    inputs = [description_file(args.dataset), args.path_file, loaded.path]
+    made = made_by(
+        "annotate",
+        [*inputs, args.surface] if args.surface else inputs,
+        sections if args.surface else {**sections, "surface": surface},
+    )
+    write_table(table, args.out, meta, kind="path", provenance=made)
     length = float(np.sum(np.linalg.norm(np.diff(points, axis=0), axis=1)))
     log(f"{spec.file}: {len(table)} points along {length * 1000:.1f} mm")
     if snaps:

@@ -61,7 +61,7 @@ def cmd_record_dataset(args: argparse.Namespace) -> None:
     description = read_description(args.dataset)
     mesh = object_mesh_of(args)
     curvature = read_curvature(args.curvature, len(mesh.vertices))
-    features, _ = read_table(args.features, "features", _FEATURES)
+    features, _ = read_table(args.features, "dataset", _FEATURES)
     trials = [_trial(Path(folder), features, description) for folder in args.trials]
     dataset = DatasetRecording(description.name, mesh, curvature, trials, description.sponge_size)
     write_recording(
@@ -117,7 +117,7 @@ def cmd_record_path(args: argparse.Namespace) -> None:
     description = read_description(args.dataset)
     motion, meta = read_table(args.motion, "motion", _MOTION)
     trajectory, _ = read_table(args.trajectory, "trajectory")
-    run, run_meta = read_table(args.simulation, None, _RUN)
+    run, run_meta = read_table(args.simulation, "run", _RUN)
     path = str(motion["path"].iloc[0]) if "path" in motion else Path(args.motion).stem
     recording = PathRecording(
         dataset=description.name,
@@ -180,7 +180,7 @@ def cmd_report_page(args: argparse.Namespace) -> None:
     if len(args.features) > 1:
         raise ConfigError(f"--features takes one dataset, got {len(args.features)}")
     if args.features:
-        features, _ = read_table(args.features[0], "features", ["series", "trial", "object"])
+        features, _ = read_table(args.features[0], "dataset", ["series", "trial", "object"])
         summary = dataset_summary(features)
     tables = [
         ReportTable(

@@ -88,7 +88,7 @@ def cmd_figure_dataset(args: argparse.Namespace) -> None:
     from prosip.viz.dataset_figure import dataset_figure
 
     columns = ["series", "trial", "s", "d_z", "q_z", "kappa1", "kappa2", "eta_px", "eta_py"]
-    dataset, _ = read_table(args.features, "features", [*columns, "eta_pz"])
+    dataset, _ = read_table(args.features, "dataset", [*columns, "eta_pz"])
     figure = dataset_figure(dataset)
     write_atomic(args.out, lambda tmp: figure.savefig(tmp, dpi=110))
 

@@ -10,7 +10,9 @@ from prosip.cli.common import (
     Verb,
     add_object,
     add_settings,
+    description_file,
     log,
+    made_by,
     naming_file,
     object_mesh_of,
     progress_bar,
@@ -87,7 +89,9 @@ def cmd_plan(args: argparse.Namespace) -> None:
         "rate_hz": config.rate_hz,
         "limit_ratios": ratios,
     }
-    write_table(table, args.out, info)
+    inputs = [description_file(args.dataset), args.motion, *(args.models or ())]
+    made = made_by("plan", inputs, {"robot": config})
+    write_table(table, args.out, info, kind="trajectory", provenance=made)
     log(
         f"{args.motion}: {len(plan.waypoints)} poses, {plan.trajectory.duration:.2f} s at "
         f"<= {speed * 1e3:.1f} mm/s; peak / limit: "
@@ -134,6 +138,7 @@ def cmd_simulate(args: argparse.Namespace) -> None:
     T_robot_object = description.T_robot_object(args.object)
     platform = _platform(description)
     mesh = object_mesh_of(args)
+    mesh_file = description.objects[args.object]
     with progress_bar("simulation", "sample", len(table)) as bar:
         # the simulation steps at its own rate: show its progress in trajectory samples
         scale = float(config.scene.timestep * meta.get("rate_hz", 500.0))
@@ -157,7 +162,9 @@ def cmd_simulate(args: argparse.Namespace) -> None:
     steps, cleaned = run_table(validation.run, validation.cleaning)
     if args.run_out:
         run_of = {key: record[key] for key in ("object", "path", "trajectory")}
-        write_table(steps, args.run_out, {**run_of, **cleaned})
+        inputs = [description_file(args.dataset), args.trajectory, mesh_file]
+        made = made_by("simulate", inputs, {"simulation": config}, object=args.object)
+        write_table(steps, args.run_out, {**run_of, **cleaned}, kind="run", provenance=made)
     write_json(args.out, record)
     log(
         f"{args.trajectory}: {metrics.duration_s:.1f} s simulated at "

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import os
+import shutil
 import tempfile
 from collections.abc import Callable, Iterator
 from contextlib import contextmanager
@@ -10,7 +11,7 @@ from pathlib import Path
 
 from prosip.errors import OutputError
 
-__all__ = ["atomic_path", "check_writable", "write_atomic"]
+__all__ = ["atomic_folder", "atomic_path", "check_writable", "write_atomic"]
 
 
 def check_writable(path: str | Path, folder: bool = False) -> None:
@@ -66,10 +67,8 @@ def atomic_path(path: str | Path) -> Iterator[Path]:
     os.close(fd)
     tmp = Path(name)
     # mkstemp makes the file private (0600); outputs get the usual permissions under the umask.
-    umask = os.umask(0)
-    os.umask(umask)
     try:
-        tmp.chmod(0o666 & ~umask)
+        tmp.chmod(0o666 & ~_umask())
         yield tmp
         os.replace(tmp, path)
     except OSError as err:
@@ -84,3 +83,42 @@ def write_atomic(path: str | Path, write: Callable[[Path], object]) -> Path:
     with atomic_path(path) as tmp:
         write(tmp)
     return Path(path)
+
+
+@contextmanager
+def atomic_folder(path: str | Path) -> Iterator[Path]:
+    """Yield a temporary folder beside ``path``; it replaces ``path`` whole only if the block
+    succeeds (a reader sees the old folder or the new one, never a mix).
+
+    Raises:
+        OutputError: naming ``path``: its parent cannot be made or written to, it is a file, or
+            writing failed.
+    """
+    path = Path(path)
+    try:
+        if path.is_file():
+            raise NotADirectoryError(20, "it is a file")
+        path.parent.mkdir(parents=True, exist_ok=True)
+        for stale in path.parent.glob(f".{path.name}.*"):  # what a killed writer left
+            if stale.is_dir():
+                shutil.rmtree(stale, ignore_errors=True)
+        tmp = Path(tempfile.mkdtemp(prefix=f".{path.name}.", dir=path.parent))
+    except OSError as err:
+        raise OutputError(f"cannot be written: {err.strerror or err}", path=path) from err
+    try:
+        tmp.chmod(0o777 & ~_umask())
+        yield tmp
+        if path.exists():
+            shutil.rmtree(path)
+        os.replace(tmp, path)
+    except OSError as err:
+        raise OutputError(f"cannot be written: {err.strerror or err}", path=path) from err
+    finally:
+        if tmp.exists():
+            shutil.rmtree(tmp, ignore_errors=True)
+
+
+def _umask() -> int:
+    umask = os.umask(0)
+    os.umask(umask)
+    return umask

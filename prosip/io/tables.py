@@ -1,12 +1,17 @@
-"""Parquet tables with a small JSON metadata record (sampling rate, provenance).
+"""Parquet tables with their schema, their provenance and a small JSON metadata record.
 
-Written atomically: a failed write leaves no file behind.
+A table written with its kind carries that kind's declared schema (:mod:`prosip.io.arrow_schema`:
+Arrow types, units, descriptions, kind and version) and, given one, its provenance
+(:mod:`prosip.io.provenance`); the schema metadata key ``prosip`` holds what the stage records
+for the next (sampling rate, object, ...). Written atomically: a failed write leaves no file
+behind. Row groups hold at most :data:`ROW_GROUP_ROWS` rows, with min/max statistics, so a
+reader of one series skips the others'.
 """
 
 from __future__ import annotations
 
 import json
-from collections.abc import Iterable, Mapping
+from collections.abc import Iterable, Mapping, Sequence
 from pathlib import Path
 from typing import Any
 
@@ -15,38 +20,64 @@ import pyarrow as pa
 import pyarrow.parquet as pq
 
 from prosip.errors import InputFormatError
+from prosip.io.arrow_schema import check_arrow_schema, with_schema
 from prosip.io.atomic import atomic_path
+from prosip.io.provenance import PROVENANCE_KEY, Provenance, canonical_json
 from prosip.tables.schemas import SCHEMAS, require_columns
 
-__all__ = ["read_csv_table", "read_table", "write_table"]
+__all__ = ["META_KEY", "ROW_GROUP_ROWS", "read_csv_table", "read_table", "write_table"]
 
-_META_KEY = b"prosip"
+META_KEY = b"prosip"
+"""The key of a Parquet file's schema metadata that holds the stage's metadata record."""
+
+ROW_GROUP_ROWS = 1 << 16
+"""Rows per row group: a few MB of a features table, many trials' worth."""
 
 
 def write_table(
-    table: pd.DataFrame, path: str | Path, meta: Mapping[str, Any] | None = None
+    table: pd.DataFrame,
+    path: str | Path,
+    meta: Mapping[str, Any] | None = None,
+    *,
+    kind: str | None = None,
+    provenance: Provenance | None = None,
+    partitioning: Sequence[str] = (),
 ) -> None:
-    """Write a table to Parquet with ``meta`` (JSON-serialisable) in its schema metadata."""
+    """Write a table to Parquet with ``meta`` (JSON-serialisable) in its schema metadata.
+
+    Args:
+        kind: the table kind: its schema goes into the file (None: a table without one).
+        provenance: what made it, stored with it.
+        partitioning: the columns a partitioned dataset's folders name, which this file of it
+            lacks (see :mod:`prosip.io.partitions`).
+    """
     arrow = pa.Table.from_pandas(table, preserve_index=False)
-    merged = {**(arrow.schema.metadata or {}), _META_KEY: json.dumps(dict(meta or {})).encode()}
+    if kind is not None:
+        arrow = with_schema(arrow, kind, partitioning)
+    merged = {**(arrow.schema.metadata or {}), META_KEY: json.dumps(dict(meta or {})).encode()}
+    if provenance is not None:
+        merged[PROVENANCE_KEY] = canonical_json(provenance.to_json()).encode()
     with atomic_path(path) as tmp:
-        pq.write_table(arrow.replace_schema_metadata(merged), tmp)
+        pq.write_table(arrow.replace_schema_metadata(merged), tmp, row_group_size=ROW_GROUP_ROWS)
 
 
 def read_table(
     path: str | Path, kind: str | None = None, columns: Iterable[str] | None = None
 ) -> tuple[pd.DataFrame, dict[str, Any]]:
     """Read a table and its metadata, checking it against the schema of its ``kind`` (see
-    :data:`prosip.tables.schemas.SCHEMAS`).
+    :data:`prosip.tables.schemas.SCHEMAS`): the schema stored in the file, if it has one (its
+    kind, version, Arrow types and units), and the values.
 
     Args:
-        kind: the table kind; None for a table without a schema (no value checks).
+        kind: the table kind; None for a table without a schema (no checks).
         columns: the columns the reader needs (default: every column of the kind's schema).
 
     Raises:
         InputFormatError: the file is missing or a folder, not Parquet, has no rows, does not
             fit the kind's schema (a missing column, a wrong type, a non-finite or implausible
-            value), or lacks a required column.
+            value), or lacks a required column; SchemaError (an InputFormatError): its stored
+            schema is another kind's or version's, or a column's type or unit is not the
+            declared one.
     """
     path = Path(path)
     if not path.exists():
@@ -57,11 +88,12 @@ def read_table(
     try:
         arrow = pq.read_table(path)
         table = arrow.to_pandas()
-        meta = json.loads((arrow.schema.metadata or {}).get(_META_KEY, b"{}"))
+        meta = json.loads((arrow.schema.metadata or {}).get(META_KEY, b"{}"))
     except (pa.ArrowException, OSError, ValueError) as err:
         reason = " ".join(str(err).replace(str(path), "the file").split())
         raise InputFormatError(f"not a readable Parquet table ({reason})", path=path) from err
     if kind is not None:
+        check_arrow_schema(arrow.schema, kind, path)
         if table.empty:
             raise InputFormatError(f"the {kind} table has no rows", path=path)
         SCHEMAS[kind].check(table, path, columns)

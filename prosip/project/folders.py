@@ -83,6 +83,11 @@ class ResultsFolder:
         folder = "dataset" if stream == "demos" else stream
         return self.root / folder / "features.parquet"
 
+    def by_trial(self, stream: str = "demos") -> Path:
+        """The dataset (or the reference stream's) as a hive-partitioned Parquet dataset:
+        ``by_trial/series=<series>/trial=<trial>/part-0.parquet`` beside the single file."""
+        return self.features(stream).parent / "by_trial"
+
     @property
     def reference_check(self) -> Path:
         return self.root / "dataset" / "reference_check.json"

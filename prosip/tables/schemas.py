@@ -6,6 +6,11 @@ a missing column, a wrong type, a non-finite value where none may be, or a value
 plausible range (a position in millimetres where metres are meant, an angle in degrees where
 radians are) is a one-line error naming the file, the column and the first row. The ranges are
 wide: they catch a wrong unit, not an unusual motion.
+
+The same schema goes into every Parquet file prosip writes (:mod:`prosip.io.tables`): each
+field's Arrow type, unit and description, and the file's table kind and schema version, so a
+table read by pandas, polars or DuckDB says what its columns are. ``docs/data_dictionary.md``
+is generated from here (:mod:`prosip.tables.dictionary`).
 """
 
 from __future__ import annotations
@@ -23,9 +28,12 @@ import pandas as pd
 from prosip.errors import InputFormatError
 from prosip.tables.columns import POSE_SUFFIXES, XI_COLUMNS, joint_columns
 
-__all__ = ["SCHEMAS", "Column", "TableSchema", "require_columns", "schema_of"]
+__all__ = ["ARROW_TYPES", "SCHEMAS", "Column", "TableSchema", "require_columns", "schema_of"]
 
 Kind = Literal["float", "int", "bool", "str"]
+
+ARROW_TYPES: dict[str, str] = {"float": "double", "int": "int64", "bool": "bool", "str": "string"}
+"""The Arrow type (by its pyarrow alias) a column of each kind is stored as."""
 
 # Plausible magnitudes [m]: a tracking volume, an object frame, the robot's workspace.
 _TRACKING = 50.0
@@ -59,7 +67,13 @@ class Column:
     infinite: bool = False
     increasing: bool = False
 
+    @property
+    def arrow_type(self) -> str:
+        """The Arrow type it is stored as (``double``, ``int64``, ``bool``, ``string``)."""
+        return ARROW_TYPES[self.kind]
+
     def matches(self, name: str) -> bool:
+        """Whether a table column of this name is this column (``w_3`` is ``w_{k}``)."""
         if "{k}" not in self.name:
             return name == self.name
         return re.fullmatch(re.escape(self.name).replace(r"\{k\}", r"\d+"), name) is not None
@@ -71,10 +85,14 @@ class TableSchema:
 
     Attributes:
         kind: the table kind (``raw``, ``features``, ``motion``, ...).
-        version: the schema's version; it rises when a column changes.
+        version: the schema's version; it rises when a column changes. Every kind is at 2:
+            version 1 stored no schema in its files (types, units and descriptions are stored
+            and checked from 2 on).
         description: what a table of this kind is.
         columns: its columns; those with ``{k}`` may repeat, one per sub-model.
         optional: names of columns a table of this kind may lack.
+        extends: the kind a table of this kind is also (the dataset is a features table of
+            many trials: it may be read where one is asked for).
     """
 
     kind: str
@@ -82,6 +100,11 @@ class TableSchema:
     description: str
     columns: tuple[Column, ...]
     optional: frozenset[str] = field(default_factory=frozenset)
+    extends: str | None = None
+
+    def serves_as(self, kind: str) -> bool:
+        """Whether a table of this kind may be read where a ``kind`` table is asked for."""
+        return kind in (self.kind, self.extends)
 
     def column(self, name: str) -> Column | None:
         """The declared column of a table column, if any."""
@@ -279,16 +302,33 @@ _PATH = (
     *_FACE,
     Column("series", "str", "", "the style the path is meant to be cleaned in"),
 )
-_JOINTS = tuple(
-    Column(name, "float", unit, description, -bound, bound)
-    for prefix, unit, description, bound in (
-        ("q", "m, rad", "joint position (axes [m], iiwa [rad])", 2 * math.pi),
-        ("qd", "m/s, rad/s", "joint velocity", 10.0),
-        ("qdd", "m/s^2, rad/s^2", "joint acceleration", 100.0),
-        ("tau", "N, N m", "joint force or torque", 1e4),
-    )
-    for name in joint_columns(prefix)
-)
+_JOINT_UNITS = {
+    # prefix: (what, unit of the two linear axes, unit of the iiwa's revolute joints, bound)
+    "q": ("joint position", "m", "rad", 2 * math.pi),
+    "qd": ("joint velocity", "m/s", "rad/s", 10.0),
+    "qdd": ("joint acceleration", "m/s^2", "rad/s^2", 100.0),
+    "tau": ("joint force or torque", "N", "N m", 1e4),
+}
+
+
+def _joints(*prefixes: str) -> Iterator[Column]:
+    """The platform's joint columns ``<prefix>_0 .. <prefix>_8``: the x and y axes, then the
+    iiwa's joints 1..7."""
+    for prefix in prefixes:
+        what, linear, angular, bound = _JOINT_UNITS[prefix]
+        for j, name in enumerate(joint_columns(prefix)):
+            axis = f"{'xy'[j]} axis" if j < 2 else f"iiwa joint {j - 1}"
+            yield Column(name, "float", linear if j < 2 else angular, f"{what}, {axis}",
+                         -bound, bound)  # fmt: skip
+
+
+_FEATURES_TABLE = (
+    _SERIES, _TRIAL, _SAMPLE, _PART, _PHASE, _TRIAL_TIME, _S,
+    *_XI_COLUMNS, *_FEATURES,
+    *_pose("eta", "contact frame C in O", _OBJECT),
+    _OBJECT_NAME,
+)  # fmt: skip
+_CONTACT = ("sponge", "the sponge"), ("mount", "the sponge's mount"), ("link", "a robot link")
 
 
 def _schemas(schemas: Iterable[TableSchema]) -> dict[str, TableSchema]:
@@ -299,26 +339,39 @@ SCHEMAS = _schemas(
     (
         TableSchema(
             "raw",
-            1,
+            2,
             "a tracked rigid body's poses as exported, one row per frame",
             (_TIME, *_pose("", "rigid body in the tracking frame", _TRACKING, nan=True),
              Column("valid", "bool", "", "False for an occluded frame")),
         ),
         TableSchema(
+            "truth",
+            2,
+            "the demo world's noise-free recording of a trial: the raw table's columns, the "
+            "true interaction phase and what the simulated person aimed at",
+            (_TIME, *_pose("", "rigid body in the tracking frame", _TRACKING),
+             Column("valid", "bool", "", "always True: nothing is occluded"),
+             Column("contact", "bool", "", "the true interaction phase"),
+             *_pose("tool", "TCP in the object frame O", _TRACKING),
+             *(Column(f"path_p{a}", "float", "m", "the contact point the person follows, in O "
+                      "(NaN in free motion)", -_OBJECT, _OBJECT, nan=True) for a in "xyz")),
+            extends="raw",
+        ),
+        TableSchema(
             "filtered",
-            1,
+            2,
             "the rigid body filtered and resampled",
             (_PART, _TIME, *_pose("", "rigid body in the tracking frame", _TRACKING)),
         ),
         TableSchema(
             "tool",
-            1,
+            2,
             "the TCP in the object frame",
             (_PART, _TIME, *_pose("tool", "TCP in the object frame O", _TRACKING)),
         ),
         TableSchema(
             "segmented",
-            1,
+            2,
             "the TCP with the interaction phases",
             (
                 _PART,
@@ -331,7 +384,7 @@ SCHEMAS = _schemas(
         ),
         TableSchema(
             "projected",
-            1,
+            2,
             "the interaction phases projected onto the surface",
             (
                 _SAMPLE, _PART, _PHASE, _TIME,
@@ -342,24 +395,26 @@ SCHEMAS = _schemas(
         ),
         TableSchema(
             "features",
-            1,
-            "one row per interaction sample: xi, the features, the contact frame",
-            (
-                _SERIES, _TRIAL, _SAMPLE, _PART, _PHASE, _TRIAL_TIME, _S,
-                *_XI_COLUMNS, *_FEATURES,
-                *_pose("eta", "contact frame C in O", _OBJECT),
-                _OBJECT_NAME,
-            ),
+            2,
+            "one trial's rows: one per interaction sample, xi, the features, the contact frame",
+            _FEATURES_TABLE,
+        ),
+        TableSchema(
+            "dataset",
+            2,
+            "every trial's features rows in one table (also partitioned by series and trial)",
+            _FEATURES_TABLE,
+            extends="features",
         ),
         TableSchema(
             "path",
-            1,
+            2,
             "a new surface path: points every spacing, contact frames, features",
             _PATH,
         ),
         TableSchema(
             "motion",
-            1,
+            2,
             "a generated motion on a path: the path, xi, its variances, the sub-models, the tool",
             (
                 *_PATH,
@@ -378,17 +433,33 @@ SCHEMAS = _schemas(
         ),
         TableSchema(
             "trajectory",
-            1,
+            2,
             "a robot trajectory at the control rate",
             (
                 Column("t", "float", "s", "time", 0.0, 1e5, increasing=True),
                 Column("s", "float", "m", "the timing's path parameter", 0.0, 1e3),
                 Column("segment", "int", "", "0 approach, 1 path, 2 retreat", 0, 2),
                 Column("path_point", "float", "1", "fractional index along the path", 0.0),
-                *_JOINTS,
+                *_joints("q", "qd", "qdd", "tau"),
                 *_pose("tcp", "commanded TCP in the robot base R", _OBJECT),
                 *(Column(f"eta_p{a}", "float", "m", "the surface point cleaned, in O",
                          -_OBJECT, _OBJECT) for a in "xyz"),
+            ),
+        ),
+        TableSchema(
+            "run",
+            2,
+            "a simulated run of a trajectory, one row per simulation step",
+            (
+                Column("t", "float", "s", "simulated time", 0.0, 1e5),
+                *_joints("q"),
+                *_pose("tcp", "simulated rigid TCP in the robot base R", _OBJECT),
+                *_pose("pad", "the sponge pad's face in the robot base R", _OBJECT),
+                *(Column(f"{name}_contact", "bool", "", f"{what} touches the object")
+                  for name, what in _CONTACT),
+                Column("torque_saturated", "bool", "", "a joint torque is at its limit"),
+                Column("normal_force", "float", "N", "contact force along the surface normal"),
+                Column("cleaned_faces", "int", "", "mesh faces cleaned up to this step", 0),
             ),
         ),
     )

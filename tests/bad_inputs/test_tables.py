@@ -61,7 +61,7 @@ FEATURES: list[tuple[str, Mutation, str]] = [
      r"column 'd_x' .* holds \w+ values; it must hold float"),
     ("zero_contact_quaternion", _zero_quaternion("eta_"),
      r"eta_qw, eta_qx, eta_qy, eta_qz .* norm 0"),
-    ("no_rows", lambda t: t.iloc[:0], r"the features table has no rows"),
+    ("no_rows", lambda t: t.iloc[:0], r"the dataset table has no rows"),
 ]  # fmt: skip
 
 

@@ -1,47 +1,96 @@
 """``prosip demonstration``: every dataset stage of a trial in one process, the same bytes as
-the stage verbs one after the other."""
+the stage verbs one after the other.
+
+Each table records its provenance, whose inputs are named by the paths given on the command
+line (``prosip demonstration`` names each stage's input by its path in ``--out-dir``, as the
+stage verb would be given it). So both are run with the same relative paths, each in a folder
+of its own whose ``demo`` and ``sink_a.npz`` link to the chain's dataset and curvature file.
+"""
 
 from __future__ import annotations
 
+import contextlib
 import hashlib
 from pathlib import Path
 
 import pytest
 
 from prosip.cli import main
-from tests.chain import SERIES, TRIALS, Chain
+from tests.chain import SERIES, TRIALS, Chain, ok
 
 STAGES = ("raw", "filtered", "tool", "segmented", "projected", "features")
+EXPORT = f"demo/demos/{SERIES}/{TRIALS[0]}.csv"
+DATASET = "demo/dataset.yaml"
+SURFACE = "sink_a.npz"
 
 
 def _digest(path: Path) -> str:
     return hashlib.sha256(path.read_bytes()).hexdigest()
 
 
-def _demonstration(chain: Chain, source: Path, series: str, out: Path) -> list[str]:
+def _folder(chain: Chain, folder: Path) -> Path:
+    """``folder`` with links to the chain's dataset and curvature file."""
+    folder.mkdir()
+    (folder / "demo").symlink_to(chain.data, target_is_directory=True)
+    (folder / SURFACE).symlink_to(chain.surface)
+    return folder
+
+
+def _demonstration(source: str, series: str, out: str) -> list[str]:
     return [
-        "demonstration", str(source), "--dataset", str(chain.description), "--series", series,
-        "--trial", TRIALS[0], "--surface", str(chain.surface), "--out-dir", str(out),
+        "demonstration", source, "--dataset", DATASET, "--series", series, "--trial", TRIALS[0],
+        "--surface", SURFACE, "--out-dir", out,
     ]  # fmt: skip
 
 
+@pytest.fixture(scope="module")
+def stage_verbs(chain: Chain, tmp_path_factory: pytest.TempPathFactory) -> Path:
+    """A folder where the stage verbs made the first trial's tables, in ``trial/``."""
+    folder = _folder(chain, tmp_path_factory.mktemp("stages") / "run")
+    raw, filtered, tool, segmented, projected, features = (f"trial/{s}.parquet" for s in STAGES)
+    on_sink = ["--dataset", DATASET, "--object", "sink_a"]
+    with contextlib.chdir(folder):
+        ok("read-tracking", EXPORT, "--out", raw)
+        ok("filter", raw, "--out", filtered)
+        ok("transform", filtered, "--dataset", DATASET, "--series", SERIES, "--out", tool)
+        ok("segment", tool, *on_sink, "--out", segmented)
+        ok("project", segmented, *on_sink, "--out", projected)
+        ok("features", projected, *on_sink, "--surface", SURFACE, "--series", SERIES,
+           "--trial", TRIALS[0], "--out", features)  # fmt: skip
+    return folder
+
+
 def test_one_process_writes_the_tables_of_the_stage_verbs_byte_for_byte(
-    chain: Chain, tmp_path: Path
+    chain: Chain, stage_verbs: Path, tmp_path: Path, monkeypatch: pytest.MonkeyPatch
 ) -> None:
-    assert main(_demonstration(chain, chain.export(), SERIES, tmp_path)) == 0
+    monkeypatch.chdir(_folder(chain, tmp_path / "run"))
+    assert main(_demonstration(EXPORT, SERIES, "trial")) == 0
     for stage in STAGES:
-        assert _digest(tmp_path / f"{stage}.parquet") == _digest(chain.stage(stage)), stage
+        ours, theirs = Path("trial", f"{stage}.parquet"), stage_verbs / "trial" / f"{stage}.parquet"
+        assert _digest(ours) == _digest(theirs), stage
 
 
-def test_a_raw_table_as_input_runs_the_stages_after_it(chain: Chain, tmp_path: Path) -> None:
-    assert main(_demonstration(chain, chain.stage("raw"), SERIES, tmp_path)) == 0
-    assert not (tmp_path / "raw.parquet").exists()
-    assert _digest(tmp_path / "features.parquet") == _digest(chain.stage("features"))
+def test_a_raw_table_as_input_runs_the_stages_after_it(
+    chain: Chain, stage_verbs: Path, tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    monkeypatch.chdir(_folder(chain, tmp_path / "run"))
+    Path("trial").mkdir()
+    raw = Path("trial/raw.parquet")
+    raw.write_bytes((stage_verbs / raw).read_bytes())
+    assert main(_demonstration(str(raw), SERIES, "trial")) == 0
+    assert _digest(raw) == _digest(stage_verbs / raw)
+    assert _digest(Path("trial/features.parquet")) == _digest(
+        stage_verbs / "trial/features.parquet"
+    )
 
 
 def test_an_unknown_series_is_refused_before_anything_is_written(
     chain: Chain, tmp_path: Path, capsys: pytest.CaptureFixture[str]
 ) -> None:
-    assert main(_demonstration(chain, chain.export(), "mopping", tmp_path / "trial")) == 1
+    out = tmp_path / "trial"
+    argv = _demonstration(str(chain.export()), "mopping", str(out))
+    argv[argv.index(DATASET)] = str(chain.description)
+    argv[argv.index(SURFACE)] = str(chain.surface)
+    assert main(argv) == 1
     assert "series 'mopping' is not in the dataset" in capsys.readouterr().err
-    assert not (tmp_path / "trial").exists()
+    assert not out.exists()

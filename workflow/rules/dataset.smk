@@ -90,26 +90,28 @@ rule dataset:
     input:
         trial_features("demos"),
     output:
-        ANY.features(),
+        table=ANY.features(),
+        by_trial=directory(ANY.by_trial()),
     log:
         ANY.log("dataset", "dataset"),
     benchmark:
         ANY.benchmark("dataset", "dataset")
     shell:
-        "prosip dataset {input} --out {output} > {log} 2>&1"
+        "prosip dataset {input} --out {output.table} --by-trial {output.by_trial} > {log} 2>&1"
 
 
 rule reference_dataset:
     input:
         trial_features("reference"),
     output:
-        ANY.features("reference"),
+        table=ANY.features("reference"),
+        by_trial=directory(ANY.by_trial("reference")),
     log:
         ANY.log("dataset", "reference"),
     benchmark:
         ANY.benchmark("dataset", "reference")
     shell:
-        "prosip dataset {input} --out {output} > {log} 2>&1"
+        "prosip dataset {input} --out {output.table} --by-trial {output.by_trial} > {log} 2>&1"
 
 
 rule check_reference:

@@ -1,0 +1,158 @@
+"""What a prosip table or model file says about itself: its schema and its provenance, read
+without reading its data (``prosip info``)."""
+
+from __future__ import annotations
+
+import json
+import zipfile
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from prosip.errors import InputFormatError
+from prosip.io.arrow_schema import DESCRIPTION, UNIT, stored_schema
+from prosip.io.provenance import Provenance, read_provenance
+from prosip.io.record import sidecar_path
+from prosip.io.tables import META_KEY
+
+__all__ = ["Field", "FileInfo", "describe_file"]
+
+
+@dataclass(frozen=True)
+class Field:
+    """One column of a table (or one array of a model file).
+
+    Attributes:
+        name: its name.
+        type: its Arrow type (``double``), or an array's shape (``float64 (4, 12)``).
+        unit: its unit by the file's metadata (``""`` for none).
+        description: its description by the file's metadata.
+    """
+
+    name: str
+    type: str
+    unit: str
+    description: str
+
+
+@dataclass(frozen=True)
+class FileInfo:
+    """A prosip file's self-description.
+
+    Attributes:
+        what: ``features table``, ``prosip-submodel``...
+        version: its schema (or record format) version.
+        fields: its columns or arrays.
+        rows: the table's rows (None for a model file).
+        row_groups: the Parquet row groups (None for a model file).
+        partitioning: the columns the folders of a partitioned dataset name.
+        meta: what the stage recorded besides (sampling rate, object...).
+        provenance: what made it (None for a file from before provenance was stored).
+    """
+
+    what: str
+    version: int | None
+    fields: tuple[Field, ...]
+    rows: int | None
+    row_groups: int | None
+    partitioning: tuple[str, ...]
+    meta: dict[str, Any]
+    provenance: Provenance | None
+
+
+def describe_file(path: str | Path) -> FileInfo:
+    """The schema and provenance of a prosip table (``.parquet``) or model file (``.npz`` with
+    its ``.json`` sidecar).
+
+    Raises:
+        InputFormatError: naming ``path``: missing, unreadable, of another format, or a
+            table or archive that no prosip stage wrote (no prosip metadata).
+    """
+    path = Path(path)
+    if not path.is_file():
+        raise InputFormatError("is a folder, not a file" if path.is_dir() else "file not found",
+                               path=path)  # fmt: skip
+    if path.suffix == ".parquet":
+        return _table_info(path)
+    if path.suffix == ".npz":
+        return _model_info(path)
+    raise InputFormatError(
+        "is not a prosip table (.parquet) or model file (.npz with its .json sidecar)", path=path
+    )
+
+
+def _table_info(path: Path) -> FileInfo:
+    import pyarrow as pa
+    import pyarrow.parquet as pq
+
+    try:
+        parquet = pq.ParquetFile(path)
+    except (pa.ArrowException, OSError) as error:
+        raise InputFormatError(f"not a readable Parquet table ({error})", path=path) from error
+    schema = parquet.schema_arrow
+    stored = stored_schema(schema, path)
+    provenance = read_provenance(path)
+    if stored is None and provenance is None:
+        raise InputFormatError(
+            "is a Parquet table without prosip metadata (no table kind, schema or provenance): "
+            "no prosip stage wrote it",
+            path=path,
+        )
+    fields = tuple(
+        Field(
+            f.name,
+            str(f.type),
+            (f.metadata or {}).get(UNIT, b"").decode(errors="replace"),
+            (f.metadata or {}).get(DESCRIPTION, b"").decode(errors="replace"),
+        )
+        for f in schema
+    )
+    meta = json.loads((schema.metadata or {}).get(META_KEY, b"{}"))
+    return FileInfo(
+        what=f"{stored.kind} table" if stored else "table",
+        version=stored.version if stored else None,
+        fields=fields,
+        rows=parquet.metadata.num_rows,
+        row_groups=parquet.metadata.num_row_groups,
+        partitioning=stored.partitioning if stored else (),
+        meta=meta if isinstance(meta, dict) else {},
+        provenance=provenance,
+    )
+
+
+_MODEL_META = ("prosip_version", "index", "training")
+"""What a model's sidecar shows besides its arrays and provenance (not its basis and EM log)."""
+
+
+def _model_info(path: Path) -> FileInfo:
+    sidecar = sidecar_path(path)
+    try:
+        meta = json.loads(sidecar.read_text(encoding="utf-8"))
+        with np.load(path, allow_pickle=False) as archive:
+            arrays = {name: archive[name] for name in archive.files}
+    except FileNotFoundError as error:
+        raise InputFormatError(
+            f"has no sidecar {sidecar.name}: not a prosip model file", path=path
+        ) from error
+    except (OSError, ValueError, EOFError, zipfile.BadZipFile, UnicodeDecodeError) as error:
+        raise InputFormatError(f"not a readable prosip model file ({error})", path=path) from error
+    if not isinstance(meta, dict) or "format" not in meta:
+        raise InputFormatError(
+            f"its sidecar {sidecar.name} names no prosip format: not a prosip model file",
+            path=path,
+        )
+    fields = tuple(
+        Field(name, f"{array.dtype} {tuple(array.shape)}", "", "") for name, array in arrays.items()
+    )
+    return FileInfo(
+        what=str(meta["format"]),
+        version=meta.get("format_version"),
+        fields=fields,
+        rows=None,
+        row_groups=None,
+        partitioning=(),
+        meta={k: meta[k] for k in _MODEL_META if k in meta},
+        provenance=read_provenance(path),
+    )

@@ -1,0 +1,81 @@
+"""The data dictionary: every table kind's columns, types, units and meaning as Markdown, made
+from :data:`prosip.tables.schemas.SCHEMAS` so that it is never written twice
+(``docs/data_dictionary.py`` writes it to ``docs/data_dictionary.md``)."""
+
+from __future__ import annotations
+
+from collections.abc import Iterator, Mapping, Sequence
+
+from prosip.tables.schemas import SCHEMAS, Column, TableSchema
+
+__all__ = ["data_dictionary"]
+
+_INTRODUCTION = """\
+Every Parquet table prosip writes carries its schema and its provenance in its Arrow metadata,
+so that pandas, polars, DuckDB or a colleague's own reader can tell what a column is:
+
+- each declared column's field metadata holds its `unit` (SI; `1` for a number without unit,
+  empty for names, indices and flags) and its `description`; the column is stored as the Arrow
+  type given here;
+- the schema metadata key `prosip.schema` holds the table kind and its schema version
+  (`{"kind": "features", "version": 2}`; a file of a partitioned dataset adds the columns its
+  folders name); `prosip.provenance` what made the table: the stage, the prosip version and git
+  commit, the settings and their SHA-256, and the input and source files with their sizes and
+  SHA-256; `prosip` what a stage passes to the next (sampling rate, object...).
+
+`prosip info FILE` prints all of it, for a table or a model file. A stage refuses an input table
+whose stored schema is another kind's or another version's, or whose column has another type
+or unit, naming the file and the column; a table without a stored schema (your own) is checked
+by its values: the columns, their types and the plausible ranges below."""
+
+
+def data_dictionary(locations: Mapping[str, Sequence[str]]) -> str:
+    """The data dictionary as Markdown; ``locations`` gives where the tables of each kind are
+    (path patterns such as ``results/<ds>/dataset/features.parquet``)."""
+    lines = [
+        "# Data dictionary",
+        "",
+        "<!-- Generated from prosip/tables/schemas.py by `python docs/data_dictionary.py`; "
+        "do not edit. -->",
+        "",
+        _INTRODUCTION,
+    ]
+    for schema in SCHEMAS.values():
+        lines += ["", *_section(schema, locations.get(schema.kind, ()))]
+    return "\n".join(lines) + "\n"
+
+
+def _section(schema: TableSchema, locations: Sequence[str]) -> Iterator[str]:
+    yield f"## `{schema.kind}` (schema version {schema.version})"
+    yield ""
+    yield f"{schema.description[0].upper()}{schema.description[1:]}."
+    if locations:
+        yield f"Files: {', '.join(f'`{path}`' for path in locations)}."
+    if schema.extends:
+        yield f"It may be read wherever a `{schema.extends}` table is."
+    yield ""
+    yield "| column | type | unit | description | plausible range |"
+    yield "|---|---|---|---|---|"
+    for column in schema.columns:
+        optional = " (optional)" if column.name in schema.optional else ""
+        per_model = " (one per sub-model k = 0..N)" if "{k}" in column.name else ""
+        yield (
+            f"| `{column.name}` | {column.arrow_type} | {column.unit or ''} | "
+            f"{column.description}{optional}{per_model} | {_range(column)} |"
+        )
+
+
+def _range(column: Column) -> str:
+    """The plausible range and what else a column may hold (missing, infinite, rising)."""
+    parts = []
+    if column.low is not None or column.high is not None:
+        low = "-inf" if column.low is None else f"{column.low:g}"
+        high = "inf" if column.high is None else f"{column.high:g}"
+        parts.append(f"[{low}, {high}]")
+    if column.nan:
+        parts.append("NaN where missing")
+    if column.infinite:
+        parts.append("may be ±inf")
+    if column.increasing:
+        parts.append("rising strictly")
+    return "; ".join(parts)

@@ -1,0 +1,85 @@
+"""Every table of a finished run (the small chain, tests/chain.py) carries its kind's schema
+(each column's Arrow type, unit and description, the kind and version) and its provenance
+(settings and their hash; inputs and sources that are on disk with the recorded size and
+SHA-256), and so does every model file."""
+
+from __future__ import annotations
+
+import hashlib
+from pathlib import Path
+
+import pytest
+
+from prosip.io.fileinfo import describe_file
+from prosip.io.provenance import FileRecord
+from prosip.tables.schemas import SCHEMAS
+from tests.chain import Chain
+
+
+def _kind(path: Path, chain: Chain) -> str:
+    """The table kind a file of the chain must be, by where it is."""
+    if path.is_relative_to(chain.data / "truth"):
+        return "truth"
+    if path == chain.features or path.is_relative_to(chain.by_trial):
+        return "dataset"
+    if path == chain.simulation_run:
+        return "run"
+    if path.parent.parent.parent == chain.results:  # <series>/<trial>/<stage>.parquet
+        return path.stem
+    return path.stem  # path, motion, trajectory
+
+
+def _tables(chain: Chain) -> list[Path]:
+    return sorted([*chain.results.rglob("*.parquet"), *chain.data.rglob("*.parquet")])
+
+
+def _on_disk(record: FileRecord, chain: Chain) -> None:
+    """The file a record names (relative to the chain's folder, where it ran) has its size
+    and checksum."""
+    path = chain.data.parent / record.path
+    assert path.stat().st_size == record.size, record.path
+    assert hashlib.sha256(path.read_bytes()).hexdigest() == record.sha256, record.path
+
+
+def test_the_chain_writes_a_table_of_every_kind(chain: Chain) -> None:
+    kinds = {_kind(path, chain) for path in _tables(chain)}
+    assert kinds == set(SCHEMAS)
+
+
+@pytest.mark.parametrize("which", ["tables", "models"])
+def test_every_table_and_model_file_carries_its_schema_and_provenance(
+    chain: Chain, which: str
+) -> None:
+    files = _tables(chain) if which == "tables" else chain.models
+    assert len(files) >= (20 if which == "tables" else 2)
+    for path in files:
+        info = describe_file(path)
+        if which == "tables":
+            kind = _kind(path, chain)
+            schema = SCHEMAS[kind]
+            assert (info.what, info.version) == (f"{kind} table", schema.version), path
+            for field in info.fields:
+                declared = schema.column(field.name)
+                assert declared is not None, f"{path}: undeclared column {field.name}"
+                assert (field.unit, field.description) == (declared.unit, declared.description)
+        made = info.provenance
+        assert made is not None, path
+        assert len(made.settings_sha256) == 64
+        assert made.inputs or made.stage == "synth", path
+        for record in (*made.inputs, *made.sources):
+            _on_disk(record, chain)
+
+
+def test_the_datasets_sources_are_the_exports_the_description_the_mesh_and_the_surface(
+    chain: Chain,
+) -> None:
+    made = describe_file(chain.features).provenance
+    assert made is not None
+    assert [f.path for f in made.sources] == [
+        "demo/dataset.yaml",
+        "demo/demos/front_edge_ltr/trial_00.csv",
+        "demo/demos/front_edge_ltr/trial_01.csv",
+        "demo/objects/sink_a.ply",
+        "results/sink_a.npz",
+    ]
+    assert set(made.settings) == {"filter", "segmentation", "projection"}
