@@ -19,7 +19,7 @@ def _locations() -> dict[str, list[str]]:
     data, results = DataFolder(Path("data/<ds>")), ResultsFolder(Path("results/<ds>"))
     stages = ("raw", "filtered", "tool", "segmented", "projected", "features")
     files = {stage: [results.trial("demos", "<series>", "<trial>", stage)] for stage in stages}
-    files["raw"].append(data.truth("<series>", "<trial>"))
+    files["truth"] = [data.truth("<series>", "<trial>")]
     partition = results.by_trial() / "series=<series>" / "trial=<trial>" / PART_NAME
     files |= {
         "dataset": [results.features(), partition],
@@ -30,6 +30,13 @@ def _locations() -> dict[str, list[str]]:
         ],
         "trajectory": [results.trajectory("<object>", "<path>")],
         "run": [results.simulation_run("<object>", "<path>")],
+        "evaluation": [
+            results.evaluation("<object>", "<path>"),
+            results.report("generalization.csv"),
+        ],
+        "model_evaluation": [results.model_evaluation("<series>")],
+        "model_summary": [results.report("model_evaluation.csv")],
+        "validation": [results.report("validation.csv")],
     }
     return {kind: [path.as_posix() for path in paths] for kind, paths in files.items()}
 

@@ -67,7 +67,9 @@ def _provenance(provenance: Provenance | None) -> Iterator[str]:
     if provenance.arguments:
         yield f"arguments: {json.dumps(provenance.arguments, sort_keys=True)}"
     yield f"settings sha256: {provenance.settings_sha256}"
-    yield f"settings: {json.dumps(provenance.settings, sort_keys=True)}"
+    yield "settings:"
+    for section, values in sorted(provenance.settings.items()):
+        yield f"  {section}: {json.dumps(values, sort_keys=True)}"
     yield from _files("inputs", provenance.inputs)
     yield from _files("sources", provenance.sources)
 

@@ -53,6 +53,8 @@ def _section(schema: TableSchema, locations: Sequence[str]) -> Iterator[str]:
         yield f"Files: {', '.join(f'`{path}`' for path in locations)}."
     if schema.extends:
         yield f"It may be read wherever a `{schema.extends}` table is."
+    if schema.stored_as == "csv":
+        yield "A CSV report table: the file holds no metadata; its columns are these."
     yield ""
     yield "| column | type | unit | description | plausible range |"
     yield "|---|---|---|---|---|"

@@ -93,6 +93,8 @@ class TableSchema:
         optional: names of columns a table of this kind may lack.
         extends: the kind a table of this kind is also (the dataset is a features table of
             many trials: it may be read where one is asked for).
+        stored_as: ``parquet`` (the schema and provenance are in the file) or ``csv`` (a report
+            table: the schema documents it, the file holds no metadata).
     """
 
     kind: str
@@ -101,6 +103,7 @@ class TableSchema:
     columns: tuple[Column, ...]
     optional: frozenset[str] = field(default_factory=frozenset)
     extends: str | None = None
+    stored_as: Literal["parquet", "csv"] = "parquet"
 
     def serves_as(self, kind: str) -> bool:
         """Whether a table of this kind may be read where a ``kind`` table is asked for."""
@@ -331,6 +334,99 @@ _FEATURES_TABLE = (
 _CONTACT = ("sponge", "the sponge"), ("mount", "the sponge's mount"), ("link", "a robot link")
 
 
+_METHOD = Column("method", "str", "", "the generation method (prosip, promp_time, kernel, ...)")
+_SCORES = (
+    Column("log_lik", "float", "1", "log-likelihood of the held-out xi per point"),
+    *(
+        Column(f"rmse_{part}", "float", unit, f"RMSE of {what} against the held-out xi", 0.0)
+        for part, unit, what in (
+            ("xi", "m, 1", "xi"),
+            ("d", "m", "the position d"),
+            ("q", "1", "the quaternion vector part q"),
+        )
+    ),
+)
+_ERRORS = tuple(
+    Column(f"{name}_{stat}_{unit}", "float", unit, f"{what}, {label} along the path", 0.0)
+    for name, unit, what in (
+        ("pos_err", "mm", "TCP position error to the truth"),
+        ("rot_err", "deg", "TCP rotation error to the truth"),
+    )
+    for stat, label in (("median", "median"), ("p95", "95th percentile"))
+)
+_REPORT_TABLES = (
+    TableSchema(
+        "evaluation",
+        2,
+        "a generated motion's errors against the demo world's truth, a row per method and path "
+        "(report/generalization.csv pools every path's)",
+        (
+            _OBJECT_NAME, Column("path", "str", "", "the path"), _METHOD,
+            Column("heldout", "bool", "", "the object is not the training object"),
+            Column("curvature", "str", "", "the curvature scale of a ProSIP motion"),
+            Column("aggregation", "str", "", "the aggregation of a ProSIP motion"),
+            Column("out_of_range", "float", "1", "fraction of the path outside the training range",
+                   0.0, 1.0),
+            Column("extrapolated", "bool", "", "the path lies mostly outside the training range"),
+            *_ERRORS,
+            Column("smoothness", "float", "mm/mm",
+                   "largest change of xi's position between points per mm of path", 0.0),
+            Column("smoothness_rot_deg_per_mm", "float", "deg/mm",
+                   "largest change of xi's rotation between points per mm of path", 0.0),
+        ),
+        stored_as="csv",
+    ),
+    TableSchema(
+        "model_evaluation",
+        2,
+        "leave-one-trial-out scores, a row per method and held-out trial "
+        "(model_evaluation/<series>.csv)",
+        (_METHOD, _SERIES, _TRIAL, Column("n_points", "int", "", "points of the trial", 0),
+         *_SCORES),
+        stored_as="csv",
+    ),
+    TableSchema(
+        "model_summary",
+        2,
+        "leave-one-trial-out scores pooled per method and series (report/model_evaluation.csv)",
+        (_METHOD, _SERIES, Column("n_trials", "int", "", "held-out trials", 0),
+         Column("n_points", "int", "", "points of the held-out trials", 0), *_SCORES),
+        stored_as="csv",
+    ),
+    TableSchema(
+        "validation",
+        2,
+        "what the simulation of each path's trajectory measured (report/validation.csv)",
+        (
+            _OBJECT_NAME, Column("path", "str", "", "the path"),
+            Column("duration_s", "float", "s", "simulated time", 0.0),
+            Column("contact_fraction", "float", "1", "fraction of the path in contact", 0.0, 1.0),
+            Column("mean_force_n", "float", "N", "mean normal force in contact", 0.0),
+            Column("max_force_n", "float", "N", "largest normal force", 0.0),
+            Column("mount_collisions", "int", "", "steps the sponge's mount touched the object",
+                   0),
+            Column("link_collisions", "int", "", "steps a robot link touched near the path", 0),
+            Column("link_object_hits", "int", "", "checked instants a link was inside the object",
+                   0),
+            Column("tracking_err_mm", "float", "mm", "mean TCP error in the tool's x-y plane",
+                   0.0),
+            Column("tracking_err_max_mm", "float", "mm", "largest TCP error in that plane", 0.0),
+            Column("cleaned_area_m2", "float", "m^2", "area of the faces cleaned", 0.0),
+            Column("band_cleaned_fraction", "float", "1", "fraction of the path's band cleaned",
+                   0.0, 1.0),
+            *(Column(f"{name}_ratio", "float", "1", f"peak {what} / its limit (<= 1 within)", 0.0)
+              for name, what in (("velocity", "joint velocity"),
+                                 ("acceleration", "joint acceleration"),
+                                 ("torque", "joint torque"), ("tcp_speed", "TCP speed"))),
+            Column("shortfall", "str", "", "every target missed (empty when all are met)"),
+        ),
+        optional=frozenset({f"{n}_ratio" for n in ("velocity", "acceleration", "torque",
+                                                   "tcp_speed")}),
+        stored_as="csv",
+    ),
+)  # fmt: skip
+
+
 def _schemas(schemas: Iterable[TableSchema]) -> dict[str, TableSchema]:
     return {schema.kind: schema for schema in schemas}
 
@@ -462,9 +558,10 @@ SCHEMAS = _schemas(
                 Column("cleaned_faces", "int", "", "mesh faces cleaned up to this step", 0),
             ),
         ),
+        *_REPORT_TABLES,
     )
 )  # fmt: skip
-"""Every table kind between the stages."""
+"""Every table kind between the stages, and the report tables."""
 
 
 def schema_of(kind: str) -> TableSchema:

@@ -8,12 +8,14 @@ from __future__ import annotations
 import hashlib
 from pathlib import Path
 
+import pandas as pd
 import pytest
 
 from prosip.io.fileinfo import describe_file
 from prosip.io.provenance import FileRecord
+from prosip.model.evaluation import per_series
 from prosip.tables.schemas import SCHEMAS
-from tests.chain import Chain
+from tests.chain import Chain, ok
 
 
 def _kind(path: Path, chain: Chain) -> str:
@@ -41,9 +43,14 @@ def _on_disk(record: FileRecord, chain: Chain) -> None:
     assert hashlib.sha256(path.read_bytes()).hexdigest() == record.sha256, record.path
 
 
-def test_the_chain_writes_a_table_of_every_kind(chain: Chain) -> None:
+def test_the_chain_writes_a_parquet_table_of_every_kind(chain: Chain) -> None:
     kinds = {_kind(path, chain) for path in _tables(chain)}
-    assert kinds == set(SCHEMAS)
+    assert kinds == {kind for kind, schema in SCHEMAS.items() if schema.stored_as == "parquet"}
+
+
+def test_a_report_tables_columns_are_those_its_schema_declares(chain: Chain) -> None:
+    columns = pd.read_csv(chain.evaluation).columns
+    assert [str(c) for c in columns] == [c.name for c in SCHEMAS["evaluation"].columns]
 
 
 @pytest.mark.parametrize("which", ["tables", "models"])
@@ -83,3 +90,19 @@ def test_the_datasets_sources_are_the_exports_the_description_the_mesh_and_the_s
         "results/sink_a.npz",
     ]
     assert set(made.settings) == {"filter", "segmentation", "projection"}
+
+
+def test_the_validation_report_has_the_columns_its_schema_declares(
+    chain: Chain, tmp_path: Path
+) -> None:
+    out, markdown = tmp_path / "validation.csv", tmp_path / "validation.md"
+    ok("report-validation", str(chain.simulation), "--out", str(out), "--markdown", str(markdown))
+    declared = [c.name for c in SCHEMAS["validation"].columns]
+    assert [str(c) for c in pd.read_csv(out).columns] == declared
+
+
+def test_the_model_evaluation_summary_has_the_columns_its_schema_declares() -> None:
+    names = [c.name for c in SCHEMAS["model_evaluation"].columns]
+    rows = pd.DataFrame([["prosip", "ltr", "t1", 10, -1.0, 0.1, 0.1, 0.1]], columns=names)
+    summary = [c.name for c in SCHEMAS["model_summary"].columns]
+    assert [str(c) for c in per_series(rows).columns] == summary

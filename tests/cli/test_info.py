@@ -32,7 +32,8 @@ def test_info_on_the_dataset_shows_units_version_settings_hash_and_every_source_
     made = read_provenance(chain.features)
     assert made is not None
     assert f"settings sha256: {made.settings_sha256}" in lines
-    assert '"segmentation": {' in out and '"projection": {' in out and '"filter": {' in out
+    shown = {line.split(": {")[0].strip() for line in lines if line.startswith("  ")}
+    assert {"filter", "projection", "segmentation"} <= shown
     for trial in TRIALS:
         export = chain.export(trial)
         digest = hashlib.sha256(export.read_bytes()).hexdigest()
@@ -46,7 +47,7 @@ def test_info_on_a_model_file_shows_its_arrays_and_what_it_was_trained_on(
     code, out, _ = _info(chain.models[0], capsys)
     assert code == 0
     assert out.startswith(f"{chain.models[0]}: prosip-submodel, format version 2")
-    assert "made by: prosip train" in out and '"model": {' in out
+    assert "made by: prosip train" in out and "\n  model: {" in out
     assert "  results/features.parquet  " in out
     assert any(line.split()[:2] == ["mu_z", "float64"] for line in out.splitlines())
 
