@@ -255,7 +255,9 @@ def cmd_surface(args: argparse.Namespace) -> None:
     lo, hi = curvature.bounds
     if not hi > lo:
         raise MeshError(f"no curvature to normalise by: range [{lo}, {hi}] 1/m", path=loaded.path)
-    write_curvature(args.out, curvature, mesh.fingerprint)
+    inputs = [description_file(args.dataset), loaded.path]
+    made = made_by("surface", inputs, {"surface": config}, object=args.object)
+    write_curvature(args.out, curvature, mesh.fingerprint, made)
     log(
         f"{loaded.path}: {len(mesh.vertices)} vertices and {len(mesh.faces)} faces used, "
         f"curvature in [{lo:.2f}, {hi:.2f}] 1/m ({time.perf_counter() - start:.1f} s)"

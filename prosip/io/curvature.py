@@ -3,28 +3,35 @@
 from __future__ import annotations
 
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 
 from prosip.errors import MeshError
 from prosip.geometry.curvature import Curvature
 from prosip.io.atomic import atomic_path
+from prosip.io.provenance import PROVENANCE_ARRAY, Provenance, canonical_json
 
 __all__ = ["read_curvature", "write_curvature"]
 
 _FIELDS = ("k_max", "k_min", "d_max", "d_min")
 
 
-def write_curvature(path: str | Path, curvature: Curvature, mesh: str = "") -> None:
+def write_curvature(
+    path: str | Path, curvature: Curvature, mesh: str = "", provenance: Provenance | None = None
+) -> None:
     """Write the four per-vertex arrays of ``curvature`` atomically, with the fingerprint of
-    the mesh they belong to (:attr:`prosip.geometry.mesh.Mesh.fingerprint`)."""
+    the mesh they belong to (:attr:`prosip.geometry.mesh.Mesh.fingerprint`) and, given, what
+    made them (as JSON text in the array ``provenance``)."""
+    arrays: dict[str, Any] = {
+        "quantile": curvature.quantile,
+        "mesh": np.array(mesh),
+        **{name: getattr(curvature, name) for name in _FIELDS},
+    }
+    if provenance is not None:
+        arrays[PROVENANCE_ARRAY] = np.array(canonical_json(provenance.to_json()))
     with atomic_path(path) as tmp, tmp.open("wb") as fh:
-        np.savez(
-            fh,
-            quantile=curvature.quantile,
-            mesh=np.array(mesh),
-            **{name: getattr(curvature, name) for name in _FIELDS},
-        )
+        np.savez(fh, **arrays)
 
 
 def read_curvature(path: str | Path, n_vertices: int, mesh: str = "") -> Curvature:

@@ -13,7 +13,7 @@ import numpy as np
 
 from prosip.errors import InputFormatError
 from prosip.io.arrow_schema import DESCRIPTION, UNIT, stored_schema
-from prosip.io.provenance import Provenance, read_provenance
+from prosip.io.provenance import PROVENANCE_ARRAY, Provenance, read_provenance
 from prosip.io.record import sidecar_path
 from prosip.io.tables import META_KEY
 
@@ -127,32 +127,34 @@ _MODEL_META = ("prosip_version", "index", "training")
 
 
 def _model_info(path: Path) -> FileInfo:
+    """A model file (a record with its sidecar), or an archive that carries its provenance in
+    itself (a curvature file)."""
     sidecar = sidecar_path(path)
     try:
-        meta = json.loads(sidecar.read_text(encoding="utf-8"))
+        meta = json.loads(sidecar.read_text(encoding="utf-8")) if sidecar.is_file() else {}
         with np.load(path, allow_pickle=False) as archive:
             arrays = {name: archive[name] for name in archive.files}
-    except FileNotFoundError as error:
-        raise InputFormatError(
-            f"has no sidecar {sidecar.name}: not a prosip model file", path=path
-        ) from error
     except (OSError, ValueError, EOFError, zipfile.BadZipFile, UnicodeDecodeError) as error:
         raise InputFormatError(f"not a readable prosip model file ({error})", path=path) from error
-    if not isinstance(meta, dict) or "format" not in meta:
+    provenance = read_provenance(path)
+    if not isinstance(meta, dict) or ("format" not in meta and provenance is None):
         raise InputFormatError(
-            f"its sidecar {sidecar.name} names no prosip format: not a prosip model file",
+            f"has no sidecar {sidecar.name} naming a prosip format, nor provenance of its own: "
+            "not a prosip model or curvature file",
             path=path,
         )
     fields = tuple(
-        Field(name, f"{array.dtype} {tuple(array.shape)}", "", "") for name, array in arrays.items()
+        Field(name, f"{array.dtype} {tuple(array.shape)}", "", "")
+        for name, array in arrays.items()
+        if name != PROVENANCE_ARRAY
     )
     return FileInfo(
-        what=str(meta["format"]),
+        what=str(meta.get("format", "array file")),
         version=meta.get("format_version"),
         fields=fields,
         rows=None,
         row_groups=None,
         partitioning=(),
         meta={k: meta[k] for k in _MODEL_META if k in meta},
-        provenance=read_provenance(path),
+        provenance=provenance,
     )

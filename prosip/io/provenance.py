@@ -19,10 +19,13 @@ import functools
 import hashlib
 import json
 import os
+import zipfile
 from collections.abc import Iterable, Mapping, Sequence
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
+
+import numpy as np
 
 from prosip import __version__
 from prosip.errors import InputFormatError
@@ -31,6 +34,7 @@ from prosip.io.record import sidecar_path
 from prosip.settings import Settings, dict_from_settings
 
 __all__ = [
+    "PROVENANCE_ARRAY",
     "PROVENANCE_KEY",
     "SIDECAR_KEY",
     "FileRecord",
@@ -47,6 +51,10 @@ PROVENANCE_KEY = b"prosip.provenance"
 
 SIDECAR_KEY = "provenance"
 """The key of a record's JSON sidecar (a model file's) that holds its provenance."""
+
+PROVENANCE_ARRAY = "provenance"
+"""The array of an ``.npz`` without sidecar (a curvature file) that holds its provenance (JSON
+text)."""
 
 _CHUNK = 1 << 20
 
@@ -186,7 +194,7 @@ def read_provenance(path: str | Path) -> Provenance | None:
     """
     path = Path(path)
     if path.suffix == ".parquet":
-        import pyarrow as pa
+        import pyarrow as pa  # only here: the record and curvature readers need none of it
         import pyarrow.parquet as pq
 
         try:
@@ -195,14 +203,31 @@ def read_provenance(path: str | Path) -> Provenance | None:
             raise InputFormatError(f"not a readable Parquet table ({error})", path=path) from error
         return None if stored is None else Provenance.from_json(json.loads(stored), path)
     if path.suffix == ".npz":
-        sidecar = sidecar_path(path)
+        return _npz_provenance(path)
+    return None
+
+
+def _npz_provenance(path: Path) -> Provenance | None:
+    """A record's provenance from its sidecar, or an archive's from its ``provenance`` array."""
+    sidecar = sidecar_path(path)
+    if sidecar.is_file():
         try:
-            meta = json.loads(sidecar.read_text(encoding="utf-8")) if sidecar.is_file() else {}
+            meta = json.loads(sidecar.read_text(encoding="utf-8"))
         except (UnicodeDecodeError, json.JSONDecodeError) as error:
             raise InputFormatError(f"not a JSON sidecar ({error})", path=sidecar) from error
         stored = meta.get(SIDECAR_KEY) if isinstance(meta, dict) else None
         return None if stored is None else Provenance.from_json(stored, sidecar)
-    return None
+    try:
+        with np.load(path, allow_pickle=False) as archive:
+            if PROVENANCE_ARRAY not in archive.files:
+                return None
+            text = str(archive[PROVENANCE_ARRAY])
+    except (OSError, ValueError, EOFError, zipfile.BadZipFile) as error:
+        raise InputFormatError(f"not a readable .npz archive ({error})", path=path) from error
+    try:
+        return Provenance.from_json(json.loads(text), path)
+    except json.JSONDecodeError as error:
+        raise InputFormatError(f"its provenance is not JSON ({error})", path=path) from error
 
 
 def make_provenance(

@@ -57,8 +57,8 @@ def test_a_report_tables_columns_are_those_its_schema_declares(chain: Chain) -> 
 def test_every_table_and_model_file_carries_its_schema_and_provenance(
     chain: Chain, which: str
 ) -> None:
-    files = _tables(chain) if which == "tables" else chain.models
-    assert len(files) >= (20 if which == "tables" else 2)
+    files = _tables(chain) if which == "tables" else [*chain.models, chain.surface]
+    assert len(files) >= (20 if which == "tables" else 3)
     for path in files:
         info = describe_file(path)
         if which == "tables":
@@ -77,7 +77,7 @@ def test_every_table_and_model_file_carries_its_schema_and_provenance(
             _on_disk(record, chain)
 
 
-def test_the_datasets_sources_are_the_exports_the_description_the_mesh_and_the_surface(
+def test_the_datasets_sources_are_the_exports_the_description_and_the_mesh(
     chain: Chain,
 ) -> None:
     made = describe_file(chain.features).provenance
@@ -87,9 +87,8 @@ def test_the_datasets_sources_are_the_exports_the_description_the_mesh_and_the_s
         "demo/demos/front_edge_ltr/trial_00.csv",
         "demo/demos/front_edge_ltr/trial_01.csv",
         "demo/objects/sink_a.ply",
-        "results/sink_a.npz",
     ]
-    assert set(made.settings) == {"filter", "segmentation", "projection"}
+    assert set(made.settings) == {"filter", "segmentation", "projection", "surface"}
 
 
 def test_the_validation_report_has_the_columns_its_schema_declares(

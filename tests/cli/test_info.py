@@ -69,3 +69,12 @@ def test_info_on_another_kind_of_file_is_refused_in_one_line(
     code, _, err = _info(chain.export(), capsys)
     assert code == 1 and err.count("\n") == 1
     assert "is not a prosip table (.parquet) or model file (.npz" in err
+
+
+def test_info_on_a_curvature_file_shows_the_mesh_it_was_computed_on(
+    chain: Chain, capsys: pytest.CaptureFixture[str]
+) -> None:
+    code, out, _ = _info(chain.surface, capsys)
+    assert code == 0
+    assert out.startswith(f"{chain.surface}: array file, format version none stored")
+    assert "made by: prosip surface" in out and "  demo/objects/sink_a.ply  " in out
