@@ -55,6 +55,7 @@ class _Made:
     provenance: Provenance
 
     def write(self, path: str | Path, kind: str) -> None:
+        """Write the table as a ``kind`` table, with its metadata and provenance."""
         from prosip.io.tables import write_table
 
         write_table(self.table, path, self.meta, kind=kind, provenance=self.provenance)
@@ -71,6 +72,7 @@ class _OnObject:
 
 
 def _on_object(dataset: str, description: DatasetDescription, obj: str) -> _OnObject:
+    """Object ``obj`` of ``description``, read from the ``--dataset`` argument ``dataset``."""
     from prosip.project.objects import object_mesh
 
     loaded = object_mesh(description, obj)
@@ -125,6 +127,7 @@ def _tool(
 def _segmented(
     tool: pd.DataFrame, meta: Meta, on: _OnObject, config: SegmentationConfig, path: str | Path
 ) -> _Made:
+    """The interaction phases of the TCP table read from ``path``."""
     from prosip.dataset.segmentation import segment
 
     segmented = segment(tool, on.mesh, float(meta["rate_hz"]), config)
@@ -139,6 +142,7 @@ def _segmented(
 def _projected(
     segmented: pd.DataFrame, meta: Meta, on: _OnObject, config: ProjectionConfig, path: str | Path
 ) -> _Made:
+    """The segmented table read from ``path``, projected onto the surface."""
     from prosip.dataset.projection import project
 
     check_same_mesh(meta, on.mesh.fingerprint, path, on.name)
@@ -208,6 +212,7 @@ def cmd_transform(args: argparse.Namespace) -> None:
 
 
 def _object_of(args: argparse.Namespace) -> _OnObject:
+    """The verb's ``--object`` of its ``--dataset``."""
     from prosip.project.description import read_description
 
     return _on_object(args.dataset, read_description(args.dataset), args.object)

@@ -58,6 +58,7 @@ def _columns(info: FileInfo) -> Iterator[str]:
 
 
 def _provenance(provenance: Provenance | None) -> Iterator[str]:
+    """What made the file: stage, version, commit, arguments, settings, inputs, sources."""
     if provenance is None:
         yield "provenance: none stored (written before prosip stored it)"
         return

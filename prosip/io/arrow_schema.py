@@ -125,6 +125,7 @@ def check_arrow_schema(schema: pa.Schema, kind: str, path: str | Path) -> None:
 
 
 def _check_version(stored: StoredSchema, expected: TableSchema, path: str | Path) -> None:
+    """Refuse a file of another schema version than this prosip's, saying what to do."""
     if stored.version == expected.version:
         return
     remedy = (

@@ -84,6 +84,7 @@ def describe_file(path: str | Path) -> FileInfo:
 
 
 def _table_info(path: Path) -> FileInfo:
+    """A Parquet table's fields, stored schema and provenance, from its footer alone."""
     import pyarrow as pa
     import pyarrow.parquet as pq
 

@@ -46,6 +46,7 @@ def data_dictionary(locations: Mapping[str, Sequence[str]]) -> str:
 
 
 def _section(schema: TableSchema, locations: Sequence[str]) -> Iterator[str]:
+    """One kind's heading, description, files and table of columns."""
     yield f"## `{schema.kind}` (schema version {schema.version})"
     yield ""
     yield f"{schema.description[0].upper()}{schema.description[1:]}."
