@@ -1,9 +1,12 @@
 """A real one-node Slurm cluster for the tests (``../shared/SLURM.md``): Debian's ``slurm-wlm``
 and ``munge``, installed with apt where they are missing, run as root with every file of their
 own in one temporary folder: the munge key and socket, ``slurm.conf`` (which the clients and the
-daemons find through ``SLURM_CONF``), the state, spool and log files. Nothing is written to
-``/etc``, and a munged or Slurm the machine already runs is left alone (the cluster has its own
-socket and ports).
+daemons find through ``SLURM_CONF``), the state, spool and log files. Outside it, one file for
+the cluster's life: ``/etc/slurm/slurm.conf``, one ``Include`` line naming the temporary
+``slurm.conf``, because the Snakemake plugin's job step drops ``SLURM_CONF`` from the
+environment of the ``srun`` it starts inside each job, which then finds only the default
+location. A machine that has its own ``/etc/slurm/slurm.conf`` is left alone (the test skips), as
+is a munged it already runs (the cluster has its own socket and ports).
 
 :func:`one_node_cluster` starts munged, slurmctld and slurmd in the foreground, waits until the
 node is idle, yields a :class:`Cluster` and stops the three daemons by their process ids. Where
@@ -32,6 +35,8 @@ __all__ = ["Cluster", "SlurmJob", "one_node_cluster"]
 PACKAGES = ("slurm-wlm", "munge")
 EXECUTABLES = ("munged", "munge", "unmunge", "slurmctld", "slurmd", "sinfo", "sbatch", "squeue")
 PARTITION = "main"
+DEFAULT_CONF = Path("/etc/slurm/slurm.conf")
+"""Where a Slurm client looks for its configuration without ``SLURM_CONF``."""
 START_TIMEOUT_S = 60.0
 
 
@@ -266,6 +271,8 @@ def _succeeds(command: str, env: dict[str, str]) -> bool:
 def one_node_cluster() -> Iterator[Cluster]:
     """Start a one-node cluster, yield it, stop its daemons (skips the test where it cannot)."""
     _installed_or_skip()
+    if DEFAULT_CONF.exists():
+        pytest.skip(f"this machine has its own {DEFAULT_CONF}; the test leaves its Slurm alone")
     root = Path(tempfile.mkdtemp(prefix="prosip-slurm-"))  # short: munge's socket path
     daemons: list[_Daemon] = []
     try:
@@ -279,6 +286,8 @@ def one_node_cluster() -> Iterator[Cluster]:
         cpus, memory_mb, node_line = _node_hardware(node)
         conf = root / "slurm.conf"
         conf.write_text(_slurm_conf(root, node, node_line, munge_socket))
+        DEFAULT_CONF.parent.mkdir(parents=True, exist_ok=True)
+        DEFAULT_CONF.write_text(f"Include {conf}\n")
         env = {**os.environ, "SLURM_CONF": str(conf)}
 
         munged = ["munged", "--foreground", "--force", f"--key-file={key}"]
@@ -299,4 +308,5 @@ def one_node_cluster() -> Iterator[Cluster]:
             subprocess.run(["scancel", "--full", "--user", "root"], env=env, timeout=30)
         for daemon in reversed(daemons):
             daemon.stop()
+        DEFAULT_CONF.unlink(missing_ok=True)
         shutil.rmtree(root, ignore_errors=True)

@@ -27,7 +27,7 @@ from prosip.io.mesh import write_mesh
 from prosip.project.pathfile import format_path_spec
 from prosip.synth.sink import SinkSpec, make_sink, sink_profile, sink_surface_point
 from tests.slurm_cluster import Cluster, one_node_cluster
-from tests.workflow_runs import ROOT, SMALL, project_copy, run_env, snakemake
+from tests.workflow_runs import ROOT, SLICE, SMALL, project_copy, run_env, snakemake
 
 PROFILE = Path("workflow/profiles/slurm")
 """The profile, relative to a project folder (as the README's command line gives it)."""
@@ -257,9 +257,6 @@ def test_every_rule_asks_for_more_than_its_benchmarks_measured(tmp_path: Path) -
 # ---- a slice of the workflow through a real one-node Slurm cluster
 
 
-SLICE = "results/demo/validation/rabbit/back.json"
-"""One path through the whole chain: the small demo world (two trials a series) to its
-dataset, the sub-models, and the rabbit's path annotated, conditioned, planned, simulated."""
 TIMING_KEYS = ("compile_s", "step_us", "realtime_factor")
 """A validation file's measurements of the machine, not of the motion."""
 

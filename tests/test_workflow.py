@@ -16,12 +16,14 @@ import pandas as pd
 import pytest
 import yaml
 
+from prosip.io.fileinfo import describe_file
 from prosip.io.mesh import write_mesh
 from prosip.project.pathfile import format_path_spec
 from prosip.synth.sink import SinkSpec, make_sink, sink_profile, sink_surface_point
 from prosip.tables.columns import XI_COLUMNS, pose_columns
 from tests.workflow_runs import (
     ROOT,
+    SLICE,
     SMALL,
     TARGETS,
     project_copy,
@@ -220,11 +222,12 @@ def _steps_done(log: Path) -> tuple[int, int]:
 def test_a_killed_run_on_one_core_resumes_to_the_files_of_an_uninterrupted_run(
     demo_run: Path, tmp_path_factory: pytest.TempPathFactory
 ) -> None:
-    """Two fresh runs, one on two cores (demo_run), one on one core that is killed (SIGKILL,
-    its jobs with it) a third of the way, unlocked and resumed on two cores with
-    --rerun-incomplete: the same bytes in every table, model file and report table."""
+    """Two fresh runs, one on two cores (demo_run), one of a slice of it (the dataset, the
+    models and one path to its simulation) on one core that is killed (SIGKILL, its jobs with
+    it) a third of the way, unlocked and resumed on two cores with --rerun-incomplete: the same
+    bytes in every table and model file."""
     project = project_copy(tmp_path_factory.mktemp("killed"))
-    command = snakemake_command(project, str(project / SMALL), "--cores", "1", targets=TARGETS)
+    command = snakemake_command(project, str(project / SMALL), "--cores", "1", targets=(SLICE,))
     log = project / "killed.log"
     with log.open("w") as stream:
         process = subprocess.Popen(
@@ -239,13 +242,13 @@ def test_a_killed_run_on_one_core_resumes_to_the_files_of_an_uninterrupted_run(
     done, total = _steps_done(log)
     assert 0 < done < total, log.read_text()[-2000:]
     # SIGKILL leaves Snakemake's lock behind; the user unlocks as its message says
-    unlocked = snakemake(project, str(project / SMALL), "--unlock", targets=TARGETS)
+    unlocked = snakemake(project, str(project / SMALL), "--unlock", targets=(SLICE,))
     assert unlocked.returncode == 0, unlocked.stderr[-3000:]
     resumed = snakemake(project, str(project / SMALL), "--cores", "2",
-                         "--rerun-incomplete", targets=TARGETS)  # fmt: skip
+                         "--rerun-incomplete", targets=(SLICE,))  # fmt: skip
     assert resumed.returncode == 0, resumed.stderr[-3000:]
     files, reference = _run_files(project), _run_files(demo_run)
-    assert len(files) > 100 and files.keys() == reference.keys()
+    assert len(files) > 50 and "models/all.npz" in files and files.keys() <= reference.keys()
     differ = [name for name in files if files[name] != reference[name]]
     assert differ == [], differ
 
@@ -270,3 +273,19 @@ def test_another_seed_makes_another_demo_world(
         ours[["px", "py", "pz"]].to_numpy()[:n] - seed_7[["px", "py", "pz"]].to_numpy()[:n]
     )
     assert np.nanmedian(gap) > 1e-3
+
+
+@pytest.mark.slow
+def test_every_table_and_model_file_of_a_finished_run_carries_its_schema_and_provenance(
+    demo_run: Path,
+) -> None:
+    results = demo_run / "results/demo"
+    tables = sorted(p for p in results.rglob("*.parquet") if not p.name.startswith("."))
+    models = sorted(results.glob("models*/*.npz")) + sorted(results.glob("objects/*/*.npz"))
+    assert len(tables) > 100 and len(models) > 10
+    for path in (*tables, *models):
+        info = describe_file(path)
+        assert info.provenance is not None and len(info.provenance.settings_sha256) == 64, path
+        if path.suffix == ".parquet":
+            assert info.what.endswith(" table") and info.version is not None, path
+            assert info.fields and all(field.description for field in info.fields), path

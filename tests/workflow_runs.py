@@ -27,6 +27,9 @@ ROOT = Path(__file__).resolve().parents[1]
 SMALL = "small.yaml"
 """The small demo world's config file in a project copy: two trials a series, enough to train
 (the leave-one-trial-out report needs three and is not run)."""
+SLICE = "results/demo/validation/rabbit/back.json"
+"""One path through the whole chain: the small demo world to its dataset, the sub-models, and the
+rabbit's path annotated, conditioned, planned and simulated (the shortest simulation)."""
 TARGETS = (
     "results/demo/dataset/reference_check.json",
     "results/demo/report/dataset.png",
