@@ -33,25 +33,25 @@ default-resources:
 # cpus_per_task stays 1. Longer trials or paths need more: edit the numbers here
 # (`--set-resources` on the command line replaces this whole map).
 set-resources:
-  synth: # 521 MB, 15 s: the demo world
+  synth: # 521 MB, 17 s: the demo world
     mem_mb: 1500
-  demonstration: # 838 MB, 7 s per trial: every stage of a trial's tracking export
+  demonstration: # 844 MB, 9 s per trial: every stage of a trial's tracking export
     mem_mb: 2000
-  reference_demonstration: # the same for the demo world's noise-free poses
+  reference_demonstration: # 786 MB, 8 s: the same for the demo world's noise-free poses
     mem_mb: 2000
-  annotate: # 909 MB, 5 s per path
+  annotate: # 909 MB, 7 s per path
     mem_mb: 2000
   predict_kernel: # 666 MB, 3 s per path
     mem_mb: 1500
-  evaluate: # 620 MB, 6 s per path
+  evaluate: # 623 MB, 6 s per path
     mem_mb: 1500
-  evaluate_model: # 729 MB, 64 s per series: leave-one-trial-out, grows with the square of its trials
+  evaluate_model: # 552 MB, 64 s per series: leave-one-trial-out, grows with the square of its trials
     mem_mb: 2000
     runtime: 30
-  simulate: # 1.2 GB at its peak (measured outside Snakemake), 20-60 s per path
+  simulate: # 875 MB, 28 s per path (0.9 GB at its peak measured outside Snakemake); grows with the path
     mem_mb: 4000
     runtime: 30
-  record_dataset: # 586 MB, 4 s
+  record_dataset: # 611 MB, 4 s
     mem_mb: 1500
   record_path: # 574 MB, 4 s per path
     mem_mb: 1500
