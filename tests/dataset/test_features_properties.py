@@ -22,7 +22,6 @@ Tolerances are stated beside each test.
 from __future__ import annotations
 
 import dataclasses
-from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
@@ -39,9 +38,8 @@ from prosip.dataset.filtering import FilterConfig, filter_trajectory
 from prosip.dataset.projection import ProjectionConfig, project
 from prosip.dataset.segmentation import SegmentationConfig, segment
 from prosip.dataset.transform import tool_in_object
-from prosip.geometry.curvature import Curvature, principal_curvatures
 from prosip.geometry.mesh import Mesh
-from prosip.geometry.rotations import invert_transform, transform_points
+from prosip.geometry.rotations import invert_transform
 from prosip.io.tracking import TRACKING_COLUMNS, read_tracking
 from prosip.io.tracking.motive import format_motive_csv, write_motive_csv
 from prosip.synth.demonstrator import DemoConfig, Demonstration, Lab, demonstrate
@@ -50,6 +48,7 @@ from prosip.synth.sink import SINK_A, make_sink
 from prosip.tables.columns import XI_COLUMNS, pose_columns
 from prosip.tables.poses import poses_from_table, table_from_poses
 from tests.properties import DETERMINISTIC, rigid_transforms
+from tests.scene import Scene
 
 FloatArray = NDArray[np.float64]
 
@@ -70,23 +69,6 @@ LENGTHS = ["d_x", "d_y", "d_z", *pose_columns("eta")[:3]]
 """The feature columns in metres."""
 RATIOS = [c for c in [*FEATURES, *pose_columns("eta")] if c not in LENGTHS]
 """The dimensionless feature columns (phi in rad)."""
-
-
-@dataclass(frozen=True)
-class Scene:
-    """An object mesh with its per-vertex curvature."""
-
-    mesh: Mesh
-    curvature: Curvature
-
-    @classmethod
-    def of(cls, mesh: Mesh) -> Scene:
-        """The scene of ``mesh``, its curvature computed once."""
-        return cls(mesh, principal_curvatures(mesh))
-
-    def moved(self, M: FloatArray) -> Scene:
-        """The same object with its vertices moved by M (4, 4), the curvature recomputed."""
-        return Scene.of(Mesh(transform_points(M, self.mesh.vertices), self.mesh.faces))
 
 
 def features(

@@ -22,9 +22,7 @@ from prosip.dataset.filtering import FilterConfig, filter_trajectory
 from prosip.dataset.projection import ProjectionConfig, project
 from prosip.dataset.segmentation import SegmentationConfig, segment
 from prosip.dataset.transform import tool_in_object
-from prosip.geometry.curvature import Curvature, principal_curvatures
-from prosip.geometry.mesh import Mesh
-from prosip.geometry.rotations import invert_transform, pq_from_transform, transform_points
+from prosip.geometry.rotations import invert_transform, pq_from_transform
 from prosip.tables.columns import XI_COLUMNS, pose_columns
 from prosip.tables.poses import poses_from_table
 from tests.dataset.shapes import (
@@ -35,6 +33,7 @@ from tests.dataset.shapes import (
     rounded_edge,
     tool_table,
 )
+from tests.scene import Scene
 
 FloatArray = NDArray[np.float64]
 HALF_WIDTH = 0.03
@@ -46,27 +45,12 @@ MOTIONS = random_transforms(np.random.default_rng(2024), 4, scale=0.5)
 
 
 @dataclass(frozen=True)
-class World:
-    """An object mesh with its curvature."""
-
-    mesh: Mesh
-    curvature: Curvature
-
-    @classmethod
-    def of(cls, mesh: Mesh) -> World:
-        return cls(mesh, principal_curvatures(mesh))
-
-    def moved(self, M: FloatArray) -> World:
-        return World.of(Mesh(transform_points(M, self.mesh.vertices), self.mesh.faces))
-
-
-@dataclass(frozen=True)
 class Run:
     segmented: pd.DataFrame
     features: pd.DataFrame
 
 
-def run(tool: pd.DataFrame, world: World) -> Run:
+def run(tool: pd.DataFrame, world: Scene) -> Run:
     segmented = segment(tool, world.mesh, RATE, SegmentationConfig())
     projected = project(segmented, world.mesh, ProjectionConfig())
     return Run(segmented, trial_features(projected, world.mesh, world.curvature, HALF_WIDTH))
@@ -87,8 +71,8 @@ def assert_same_features(a: Run, b: Run, M: FloatArray) -> None:
 
 
 @pytest.fixture(scope="module")
-def home() -> World:
-    return World.of(rounded_edge(SPEC))
+def home() -> Scene:
+    return Scene.of(rounded_edge(SPEC))
 
 
 @pytest.fixture(scope="module")
@@ -96,7 +80,7 @@ def stroke() -> FloatArray:
     return edge_trial(SPEC, RATE)
 
 
-def test_the_stroke_presses_once_along_the_fillet(home: World, stroke: FloatArray) -> None:
+def test_the_stroke_presses_once_along_the_fillet(home: Scene, stroke: FloatArray) -> None:
     out = run(tool_table(stroke, RATE), home).features
     assert set(out["phase"]) == {0} and 0.5 * len(stroke) < len(out) < 0.9 * len(stroke)
     eta = out[pose_columns("eta")[:3]].to_numpy()
@@ -116,7 +100,7 @@ def test_the_stroke_presses_once_along_the_fillet(home: World, stroke: FloatArra
 
 @pytest.mark.parametrize("M", MOTIONS, ids=[f"motion{k}" for k in range(len(MOTIONS))])
 def test_curvature_of_a_smooth_mesh_is_invariant_to_a_rigid_motion(
-    home: World, M: FloatArray
+    home: Scene, M: FloatArray
 ) -> None:
     moved = home.moved(M).curvature
     np.testing.assert_allclose(moved.k_max, home.curvature.k_max, rtol=1e-9, atol=1e-6)
@@ -126,7 +110,7 @@ def test_curvature_of_a_smooth_mesh_is_invariant_to_a_rigid_motion(
 
 @pytest.mark.parametrize("M", MOTIONS, ids=[f"motion{k}" for k in range(len(MOTIONS))])
 def test_features_are_invariant_to_a_rigid_motion_of_object_and_demonstration(
-    home: World, stroke: FloatArray, M: FloatArray
+    home: Scene, stroke: FloatArray, M: FloatArray
 ) -> None:
     here = run(tool_table(stroke, RATE), home)
     there = run(tool_table(M @ stroke, RATE), home.moved(M))
@@ -148,7 +132,7 @@ def recording(T_object_tool: FloatArray, T_object_tracking: FloatArray) -> pd.Da
     return raw_table(np.arange(len(body)) / RAW_RATE, p, q, valid)
 
 
-def through_the_chain(raw: pd.DataFrame, T_object_tracking: FloatArray, world: World) -> Run:
+def through_the_chain(raw: pd.DataFrame, T_object_tracking: FloatArray, world: Scene) -> Run:
     filtered = filter_trajectory(raw, RAW_RATE, FilterConfig(target_rate_hz=RATE))
     return run(tool_in_object(filtered, T_object_tracking, T_BODY_TOOL), world)
 
@@ -159,7 +143,7 @@ def raw_stroke() -> FloatArray:
 
 
 def test_the_chain_gives_the_same_features_when_the_whole_world_moves(
-    home: World, raw_stroke: FloatArray
+    home: Scene, raw_stroke: FloatArray
 ) -> None:
     M = MOTIONS[1]
     raw = recording(raw_stroke, T_OBJECT_TRACKING)
@@ -169,7 +153,7 @@ def test_the_chain_gives_the_same_features_when_the_whole_world_moves(
 
 
 def test_the_chain_gives_the_same_features_when_the_tracking_system_is_placed_elsewhere(
-    home: World, raw_stroke: FloatArray
+    home: Scene, raw_stroke: FloatArray
 ) -> None:
     N = random_transforms(np.random.default_rng(5), 1, scale=2.0)[0]  # new tracking frame
     here = through_the_chain(recording(raw_stroke, T_OBJECT_TRACKING), T_OBJECT_TRACKING, home)

@@ -16,7 +16,6 @@ from __future__ import annotations
 
 import dataclasses
 from collections.abc import Callable
-from dataclasses import dataclass
 
 import numpy as np
 import pandas as pd
@@ -27,7 +26,6 @@ from numpy.typing import NDArray
 
 from prosip.dataset.annotation import path_table
 from prosip.dataset.projection import ProjectionConfig
-from prosip.geometry.curvature import Curvature, principal_curvatures
 from prosip.geometry.mesh import Mesh
 from prosip.geometry.rotations import transform_points
 from prosip.model.aggregation import Motion, generate
@@ -39,6 +37,7 @@ from prosip.tables.xi import motion_table
 from tests.model.synthetic_demos import FAST, synthetic_frame
 from tests.model.synthetic_demos import path_table as edge_path
 from tests.properties import DETERMINISTIC, rigid_transforms
+from tests.scene import Scene
 
 FloatArray = NDArray[np.float64]
 Warp = Callable[[FloatArray], FloatArray]
@@ -51,23 +50,6 @@ HALF_WIDTH = 0.03
 
 SEED = 5
 """Of the synthetic demonstrations."""
-
-
-@dataclass(frozen=True)
-class Scene:
-    """An object mesh with its per-vertex curvature."""
-
-    mesh: Mesh
-    curvature: Curvature
-
-    @classmethod
-    def of(cls, mesh: Mesh) -> Scene:
-        """The scene of ``mesh``, its curvature computed once."""
-        return cls(mesh, principal_curvatures(mesh))
-
-    def moved(self, M: FloatArray) -> Scene:
-        """The same object with its vertices moved by M (4, 4), the curvature recomputed."""
-        return Scene.of(Mesh(transform_points(M, self.mesh.vertices), self.mesh.faces))
 
 
 def front_edge_points(n: int = 600) -> FloatArray:
