@@ -129,9 +129,21 @@ def needs(runs: list[Path], results: str) -> pd.DataFrame:
     )
 
 
-def print_needs(runs: list[Path], results: str) -> None:
-    """:func:`needs` as ``measured.tsv``: two comment lines, a header and a row per rule."""
+def workflow_rules(workdir: Path) -> set[str]:
+    """The rules of the workflow in ``workdir`` (``snakemake --list-rules``)."""
+    command = [sys.executable, "-m", "snakemake", "--list-rules"]
+    result = subprocess.run(command, cwd=workdir, capture_output=True, text=True, check=False)
+    if result.returncode != 0:
+        raise SystemExit(f"snakemake --list-rules failed in {workdir}:\n{result.stderr[-2000:]}")
+    return {line.strip() for line in result.stdout.splitlines() if line.strip()}
+
+
+def print_needs(runs: list[Path], results: str, workdir: Path) -> None:
+    """:func:`needs` as ``measured.tsv``: two comment lines, a header and a row per rule of the
+    workflow in ``workdir`` (a run of an older workflow may measure a rule it no longer has, or
+    the only run of a rule that the demo world leaves out: the per-trial ``demonstration``)."""
     table = needs(runs, results)
+    table = table[table.index.isin(workflow_rules(workdir))]
     print("# The largest wall time [s] and max_rss [MB] of each rule's jobs in the benchmark files")
     print(f"# of {len(runs)} finished demo-world run(s): benchmarks/workflow.py --needs RUN ...")
     print("rule\tjobs\tmax_s\tmax_rss_mb")
@@ -147,7 +159,7 @@ def main() -> None:
     parser.add_argument("--needs", nargs="+", type=Path, help="print measured.tsv of these runs")
     args = parser.parse_args()
     if args.needs:
-        print_needs(args.needs, args.results)
+        print_needs(args.needs, args.results, Path(args.workdir))
         return
     table, totals = per_rule(Path(args.workdir), args.results)
     if args.compare is None:
@@ -160,7 +172,7 @@ def main() -> None:
         lines = {key: f"{value:.1f}" for key, value in totals.items()}
     else:
         other, other_totals = per_rule(Path(args.compare), args.results)
-        both = table.join(other, how="outer", rsuffix="_b").fillna(0.0)
+        both = table.join(other, how="outer", suffixes=("", "_b")).fillna(0.0)
         header = ["rule", "wall s", "wall s (b)", "b / a", "cpu s", "cpu s (b)", "b / a"]
         cells = [
             [str(rule), f"{r.s:.1f}", f"{r.s_b:.1f}", _ratio(r.s_b, r.s), f"{r.cpu:.1f}",

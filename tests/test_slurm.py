@@ -204,15 +204,20 @@ def read_measured(path: Path = MEASURED) -> dict[str, Measured]:
 
 
 def _default_dry_run(folder: Path) -> tuple[list[PlannedJob], list[str]]:
-    """The jobs of the default config's dry run through the profile (the whole demo world,
-    every rule) and the workflow's rules."""
+    """The jobs of dry runs through the profile of the default config (the whole demo world)
+    and of a small lab dataset (the per-trial rule the demo world leaves out), together every
+    rule; and the workflow's rules."""
     project = project_copy(folder)
-    planned = snakemake(project, "-n", "--profile", str(PROFILE))
-    assert planned.returncode == 0, planned.stderr[-3000:]
+    lab_dataset(project / "data/lab", n_trials=2, n_paths=1)
+    jobs = []
+    for config in ((), ("--config", "dataset=data/lab")):
+        planned = snakemake(project, "-n", "--profile", str(PROFILE), *config)
+        assert planned.returncode == 0, planned.stderr[-3000:]
+        jobs += planned_jobs(planned.stdout)
     listed = snakemake(project, "--list-rules")
     assert listed.returncode == 0, listed.stderr[-3000:]
     rules = [line.strip() for line in listed.stdout.splitlines() if line.strip()]
-    return planned_jobs(planned.stdout), rules
+    return jobs, rules
 
 
 def test_every_rule_asks_for_more_than_its_benchmarks_measured(tmp_path: Path) -> None:

@@ -55,24 +55,16 @@ def test_dry_run_of_the_default_config_plans_every_stage_for_45_trials(tmp_path:
         if len(parts) == 2 and parts[1].isdigit():
             counts[parts[0]] = int(parts[1])
     assert counts["synth"] == 1
-    # every stage of a trial in one job, for the tracking exports and the noise-free reference
-    assert counts["demonstration"] == counts["reference_demonstration"] == 45
+    # every stage of a trial in one job, for its tracking export and its noise-free reference
+    assert counts["demonstration_and_reference"] == 45 and "demonstration" not in counts
     assert counts["evaluate_model"] == 4  # one per held-out series
     assert counts["surface"] == 5
     assert counts["train"] == counts["train_promp"] == counts["train_curvature"] == 5
-    for stage in (
-        "annotate",
-        "condition",
-        "condition_promp",
-        "predict_kernel",
-        "predict_constant",
-        "evaluate",
-        "plan",
-        "simulate",
-    ):
+    for stage in ("annotate", "condition", "evaluate", "plan", "simulate"):
         assert counts[stage] == 10
-    # the three other pairs of curvature scale and aggregation, for the generalization table
-    assert counts["condition_variant"] == 3 * 10
+    # the three other pairs of curvature scale and aggregation and the three baselines, for
+    # the generalization table: one job a path
+    assert counts["comparison_motions"] == 10
     assert not (tmp_path / "data").exists()
 
 
@@ -276,16 +268,23 @@ def test_another_seed_makes_another_demo_world(
 
 
 @pytest.mark.slow
-def test_every_table_and_model_file_of_a_finished_run_carries_its_schema_and_provenance(
+def test_every_table_record_and_model_file_of_a_finished_run_carries_schema_and_provenance(
     demo_run: Path,
 ) -> None:
     results = demo_run / "results/demo"
     tables = sorted(p for p in results.rglob("*.parquet") if not p.name.startswith("."))
     models = sorted(results.glob("models*/*.npz")) + sorted(results.glob("objects/*/*.npz"))
     assert len(tables) > 100 and len(models) > 10
-    for path in (*tables, *models):
+    reports = sorted(p for p in results.rglob("*.csv") if "benchmarks" not in p.parts)
+    records = sorted(results.rglob("*.json"))
+    records = [p for p in records if p.suffix == ".json" and not p.name.endswith("-metadata.json")]
+    records = [p for p in records if not p.with_suffix(".npz").is_file()]  # a model's sidecar
+    assert len(reports) > 10 and len(records) > 8
+    for path in (*tables, *models, *reports, *records):
         info = describe_file(path)
         assert info.provenance is not None and len(info.provenance.settings_sha256) == 64, path
-        if path.suffix == ".parquet":
+        if path.suffix in (".parquet", ".csv"):
             assert info.what.endswith(" table") and info.version is not None, path
             assert info.fields and all(field.description for field in info.fields), path
+    for markdown in results.rglob("*.md"):
+        assert "`prosip info " in markdown.read_text().splitlines()[-1], markdown

@@ -45,12 +45,13 @@ def run_env(extra: dict[str, str] | None = None) -> dict[str, str]:
 
 
 def project_copy(folder: Path, synth: dict[str, object] | None = None) -> Path:
-    """``folder`` with the workflow's files (Snakefile, config.yaml, workflow/ and its profiles)
-    and :data:`SMALL`: the demo world's ``synth`` settings, by default two trials a series."""
+    """``folder`` with the workflow's files (Snakefile, config.yaml, workflow/, profiles/) and
+    :data:`SMALL`: the demo world's ``synth`` settings, by default two trials a series."""
     folder.mkdir(parents=True, exist_ok=True)
     for name in ("Snakefile", "config.yaml"):
         shutil.copy(ROOT / name, folder / name)
-    shutil.copytree(ROOT / "workflow", folder / "workflow")
+    for name in ("workflow", "profiles"):
+        shutil.copytree(ROOT / name, folder / name)
     (folder / SMALL).write_text(yaml.safe_dump({"synth": synth or {"trials": [2, 2, 2, 2]}}))
     return folder
 

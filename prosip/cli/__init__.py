@@ -14,7 +14,7 @@ import os
 import sys
 from collections.abc import Sequence
 
-from prosip.cli import dataset, info, model, paths, record, report, robot, synth
+from prosip.cli import batch, dataset, info, model, paths, record, report, robot, synth
 from prosip.cli.common import Verb
 from prosip.errors import ProsipError
 
@@ -29,6 +29,7 @@ VERBS: tuple[Verb, ...] = (
     *report.VERBS,
     *record.VERBS,
     *info.VERBS,
+    *batch.VERBS,
 )
 
 
@@ -72,7 +73,7 @@ def main(argv: Sequence[str] | None = None) -> int:
 _OUTPUTS = ("out", "run_out", "xi_out", "weights_out", "markdown")
 """The arguments that name a verb's output files."""
 
-_FOLDERS = ("out_dir", "by_trial")
+_FOLDERS = ("out_dir", "reference_dir", "by_trial")
 """The arguments that name a verb's output folders."""
 
 

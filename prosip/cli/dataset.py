@@ -303,19 +303,41 @@ def _demonstration_arguments(p: argparse.ArgumentParser) -> None:
     p.add_argument("--surface", required=True, help="the series object's curvature file")
     p.add_argument("--out-dir", required=True, help="the trial's folder of stage tables")
     p.add_argument("--rigid-body", help="the body to read (needed when the export has several)")
+    p.add_argument(
+        "--reference",
+        metavar="TRUTH",
+        help="then the same stages, in the same process, on the demo world's noise-free poses "
+        "of the trial (its truth table), into --reference-dir",
+    )
+    p.add_argument("--reference-dir", help="the folder of the reference's stage tables")
     add_settings(p, "filter", "segmentation", "projection")
+
+
+@dataclass(frozen=True)
+class _Trial:
+    """What the stages of every trial of a ``prosip demonstration`` share: its series and
+    trial names, the description, the object, the curvature file and its curvature, and the
+    stages' settings."""
+
+    series: str
+    trial: str
+    dataset: str
+    description: DatasetDescription
+    on: _OnObject
+    surface: tuple[str, Curvature]
+    configs: tuple[FilterConfig, SegmentationConfig, ProjectionConfig]
 
 
 def cmd_demonstration(args: argparse.Namespace) -> None:
     """Every dataset stage of one trial in one process: the same tables as the stage verbs
     one after the other (raw for an export, filtered, tool, segmented, projected, features),
     each table written as soon as it is made, with the provenance the stage verb would give
-    it (each stage's input is the table before it, by its path in ``--out-dir``)."""
+    it (each stage's input is the table before it, by its path in ``--out-dir``); with
+    ``--reference``, then the same for the trial's noise-free poses."""
     from prosip.dataset.filtering import FilterConfig
     from prosip.dataset.projection import ProjectionConfig
     from prosip.dataset.segmentation import SegmentationConfig
     from prosip.io.curvature import read_curvature
-    from prosip.io.tables import read_table
     from prosip.project.description import read_description
 
     configs = (
@@ -323,32 +345,49 @@ def cmd_demonstration(args: argparse.Namespace) -> None:
         settings(args, "segmentation", SegmentationConfig),
         settings(args, "projection", ProjectionConfig),
     )
+    if (args.reference is None) != (args.reference_dir is None):
+        raise ConfigError("--reference and --reference-dir go together: give both or neither")
     description = read_description(args.dataset)
     description.calibration(args.series)  # a bad series before anything is written
     on = _on_object(args.dataset, description, description.series[args.series].object)
     curvature = read_curvature(args.surface, len(on.mesh.vertices), on.mesh.fingerprint)
-    out = Path(args.out_dir)
+    trial = _Trial(
+        args.series, args.trial, args.dataset, description, on, (args.surface, curvature), configs
+    )
+    _demonstration_stages(trial, args.input, args.rigid_body, Path(args.out_dir))
+    if args.reference:
+        _demonstration_stages(trial, args.reference, None, Path(args.reference_dir))
+
+
+def _demonstration_stages(
+    trial: _Trial, source: str | Path, rigid_body: str | None, out: Path
+) -> None:
+    """The stage tables of one trial from its export or raw table ``source``, into ``out``."""
+    from prosip.io.tables import read_table
 
     def table(stage: str) -> Path:
         return out / f"{stage}.parquet"
 
-    raw_path: str | Path = args.input
-    if Path(args.input).suffix == ".parquet":
-        raw, meta = read_table(args.input, "raw")
+    raw_path: str | Path = source
+    if Path(source).suffix == ".parquet":
+        raw, meta = read_table(source, "raw")
     else:
-        made = _raw(args.input, args.rigid_body)
+        made = _raw(source, rigid_body)
         made.write(raw_path := table("raw"), "raw")
         raw, meta = made.table, made.meta
-    made = _filtered(raw, meta, configs[0], raw_path)
+    filter_config, segmentation_config, projection_config = trial.configs
+    made = _filtered(raw, meta, filter_config, raw_path)
     made.write(table("filtered"), "filtered")
-    made = _tool(made.table, made.meta, description, args.dataset, args.series, table("filtered"))
+    made = _tool(
+        made.table, made.meta, trial.description, trial.dataset, trial.series, table("filtered")
+    )
     made.write(table("tool"), "tool")
-    made = _segmented(made.table, made.meta, on, configs[1], table("tool"))
+    made = _segmented(made.table, made.meta, trial.on, segmentation_config, table("tool"))
     made.write(table("segmented"), "segmented")
-    made = _projected(made.table, made.meta, on, configs[2], table("segmented"))
+    made = _projected(made.table, made.meta, trial.on, projection_config, table("segmented"))
     made.write(table("projected"), "projected")
-    names = (args.series, args.trial, table("projected"))
-    made = _features(made.table, made.meta, on, (args.surface, curvature), description, names)
+    names = (trial.series, trial.trial, table("projected"))
+    made = _features(made.table, made.meta, trial.on, trial.surface, trial.description, names)
     made.write(table("features"), "features")
 
 
@@ -406,27 +445,29 @@ def _check_reference_arguments(p: argparse.ArgumentParser) -> None:
 def cmd_check_reference(args: argparse.Namespace) -> None:
     from prosip.dataset.filtering import FilterConfig
     from prosip.dataset.reference import compare_with_reference, switching_errors
-    from prosip.io.atomic import write_atomic
+    from prosip.io.jsonfile import write_json
     from prosip.io.tables import read_table
     from prosip.project.description import read_description
 
-    rate = settings(args, "filter", FilterConfig).target_rate_hz
+    config = settings(args, "filter", FilterConfig)
     description = read_description(args.dataset)
     if description.truth is None:
         raise ConfigError("names no truth folder: only the demo world has one", path=args.dataset)
     dataset, _ = read_table(args.features, "dataset")
     reference, _ = read_table(args.reference, "dataset")
     truth = {}
-    for path in sorted(description.truth.glob("*/*.parquet")):
+    truth_files = sorted(description.truth.glob("*/*.parquet"))
+    for path in truth_files:
         _, meta = read_table(path)
         truth[(path.parent.name, path.stem)] = (float(meta["t_touch"]), float(meta["t_leave"]))
     report = {
         **compare_with_reference(dataset, reference),
-        **switching_errors(dataset, truth, rate),
+        **switching_errors(dataset, truth, config.target_rate_hz),
     }
-    text = json.dumps(report, indent=2)
-    write_atomic(args.out, lambda tmp: tmp.write_text(text + "\n"))
-    log(text)
+    inputs = [args.features, args.reference, description_file(args.dataset), *truth_files]
+    made = made_by("check-reference", inputs, {"filter": config})
+    write_json(args.out, report, indent=2, provenance=made)
+    log(json.dumps(report, indent=2))
 
 
 VERBS = (

@@ -1,7 +1,7 @@
-"""``prosip info FILE``: what a table or model file says about itself: its schema (columns,
-types, units, descriptions) and version, and its provenance (the stage, prosip version and
-commit, the settings and their hash, and the input and source files with sizes and
-checksums)."""
+"""``prosip info FILE``: what a table, report table, record or model file says about itself:
+its schema (columns, types, units, descriptions) and version, and its provenance (the stage,
+prosip version and commit, the settings and their hash, and the input and source files with
+sizes and checksums)."""
 
 from __future__ import annotations
 
@@ -20,7 +20,10 @@ __all__ = ["VERBS", "info_lines"]
 
 
 def _info_arguments(p: argparse.ArgumentParser) -> None:
-    p.add_argument("file", help="a prosip table (.parquet) or model file (.npz)")
+    p.add_argument(
+        "file",
+        help="a prosip table (.parquet), report table (.csv), JSON record or model file (.npz)",
+    )
 
 
 def cmd_info(args: argparse.Namespace) -> None:
@@ -34,8 +37,11 @@ def info_lines(info: FileInfo, name: str) -> list[str]:
     version = "none stored" if info.version is None else str(info.version)
     label = "format" if info.rows is None else "schema"  # a model file's record format
     lines = [f"{name}: {info.what}, {label} version {version}"]
+    if info.what == "JSON record":  # its keys are its own: no version to state
+        lines = [f"{name}: {info.what}"]
     if info.rows is not None:
-        lines.append(f"rows: {info.rows} in {info.row_groups} row group(s)")
+        groups = "" if info.row_groups is None else f" in {info.row_groups} row group(s)"
+        lines.append(f"rows: {info.rows}{groups}")
     if info.partitioning:
         lines.append(f"partitioned by: {', '.join(info.partitioning)} (the folder names)")
     lines.append("")

@@ -13,6 +13,8 @@ from prosip.cli.common import Verb, add_settings, log, made_by, naming_file, set
 if TYPE_CHECKING:
     import pandas as pd
 
+    from prosip.io.provenance import Provenance
+
 __all__ = ["VERBS"]
 
 
@@ -193,6 +195,7 @@ def _evaluate_model_arguments(p: argparse.ArgumentParser) -> None:
 
 
 def cmd_evaluate_model(args: argparse.Namespace) -> None:
+    from prosip.io.csv_tables import write_csv_table
     from prosip.io.tables import read_table
     from prosip.model.config import ModelConfig
     from prosip.model.evaluation import EvaluationConfig, leave_one_trial_out
@@ -201,10 +204,16 @@ def cmd_evaluate_model(args: argparse.Namespace) -> None:
     evaluation = settings(args, "evaluation", EvaluationConfig)
     frame, _ = read_table(args.features, "dataset")
     table = leave_one_trial_out(frame, config, evaluation, series=args.series, progress=True)
+    made = made_by(
+        "evaluate-model",
+        [args.features],
+        {"model": config, "evaluation": evaluation},
+        series=args.series,
+    )
     if args.series is None:
-        _write_summary(table, args.out)
+        _write_summary(table, args.out, made)
     else:
-        _write_csv(table, args.out, "%.17g")
+        write_csv_table(table, args.out, "model_evaluation", made, "%.17g")
 
 
 def _report_model_evaluation_arguments(p: argparse.ArgumentParser) -> None:
@@ -215,28 +224,25 @@ def _report_model_evaluation_arguments(p: argparse.ArgumentParser) -> None:
 def cmd_report_model_evaluation(args: argparse.Namespace) -> None:
     import pandas as pd
 
-    from prosip.io.tables import read_csv_table
+    from prosip.io.csv_tables import read_csv_table
 
     columns = ["method", "series", "trial", "n_points", "log_lik", "rmse_xi", "rmse_d", "rmse_q"]
     tables = [
-        read_csv_table(path, columns, dtype={"series": str, "trial": str}) for path in args.inputs
+        read_csv_table(path, columns, "model_evaluation", dtype={"series": str, "trial": str})
+        for path in args.inputs
     ]
-    _write_summary(pd.concat(tables, ignore_index=True), args.out)
+    made = made_by(args.verb, args.inputs)
+    _write_summary(pd.concat(tables, ignore_index=True), args.out, made)
 
 
-def _write_summary(table: pd.DataFrame, path: str) -> None:
+def _write_summary(table: pd.DataFrame, path: str, made: Provenance) -> None:
     """The per-series summary of leave-one-trial-out rows, to the log and to ``path``."""
+    from prosip.io.csv_tables import write_csv_table
     from prosip.model.evaluation import per_series
 
     summary = per_series(table)
-    _write_csv(summary, path, "%.6g")
+    write_csv_table(summary, path, "model_summary", made, "%.6g")
     log(summary.to_string(index=False))
-
-
-def _write_csv(table: pd.DataFrame, path: str, float_format: str) -> None:
-    from prosip.io.atomic import write_atomic
-
-    write_atomic(path, lambda tmp: table.to_csv(tmp, index=False, float_format=float_format))
 
 
 VERBS = (

@@ -100,7 +100,7 @@ def cmd_evaluate(args: argparse.Namespace) -> None:
     import pandas as pd
 
     from prosip.dataset.projection import ProjectionConfig
-    from prosip.io.atomic import write_atomic
+    from prosip.io.csv_tables import write_csv_table
     from prosip.io.curvature import read_curvature
     from prosip.io.tables import read_table
     from prosip.project.description import read_description
@@ -144,7 +144,10 @@ def cmd_evaluate(args: argparse.Namespace) -> None:
             | errors
         )
     table = extrapolation_flags(pd.DataFrame(rows))
-    write_atomic(args.out, lambda tmp: table.to_csv(tmp, index=False, float_format="%.6g"))
+    files = [description_file(args.dataset), args.path_file, args.path, args.surface]
+    motions = [file for _, _, file in methods]
+    made = made_by("evaluate", [*files, *motions], {"projection": projection})
+    write_csv_table(table, args.out, "evaluation", made, "%.6g")
     log(table.to_string(index=False))
 
 

@@ -165,7 +165,8 @@ def _report_page_arguments(p: argparse.ArgumentParser) -> None:
 def cmd_report_page(args: argparse.Namespace) -> None:
 
     from prosip.io.atomic import write_atomic
-    from prosip.io.tables import read_csv_table, read_table
+    from prosip.io.csv_tables import read_csv_table
+    from prosip.io.tables import read_table
     from prosip.viz.report_page import (
         RecordingLink,
         ReportFigure,

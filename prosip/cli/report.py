@@ -6,7 +6,7 @@ from __future__ import annotations
 import argparse
 from typing import TYPE_CHECKING
 
-from prosip.cli.common import Verb, log
+from prosip.cli.common import Verb, log, made_by
 from prosip.errors import ConfigError, InputFormatError
 
 if TYPE_CHECKING:
@@ -14,8 +14,9 @@ if TYPE_CHECKING:
 
 __all__ = ["VERBS"]
 
-_RUN_KEYS = ("object", "path", "trajectory", "limit_ratios")
-"""What a validation record (``prosip simulate``) holds besides the metrics: which run it is."""
+_RUN_KEYS = ("object", "path", "trajectory", "limit_ratios", "provenance")
+"""What a validation record (``prosip simulate``) holds besides the metrics: which run it is,
+and what made it."""
 
 
 def _table_arguments(p: argparse.ArgumentParser) -> None:
@@ -25,15 +26,25 @@ def _table_arguments(p: argparse.ArgumentParser) -> None:
 
 
 def _write_report(
-    table: pd.DataFrame, args: argparse.Namespace, markdown: str | None = None
+    table: pd.DataFrame, args: argparse.Namespace, kind: str, markdown: str | None = None
 ) -> None:
-    """A report table to ``args.out`` (CSV) and ``args.markdown`` (the table itself unless
-    ``markdown`` is given), and the markdown to the log."""
+    """A report table of ``kind`` to ``args.out`` (CSV, its schema and provenance in its
+    sidecar) and ``args.markdown`` (the table itself unless ``markdown`` is given, and a line
+    on what made it), and the markdown to the log."""
     from prosip.io.atomic import write_atomic
+    from prosip.io.csv_tables import csv_metadata_path, write_csv_table
 
-    write_atomic(args.out, lambda tmp: table.to_csv(tmp, index=False, float_format="%.4g"))
+    made = made_by(args.verb, args.inputs)
+    write_csv_table(table, args.out, kind, made, "%.4g")
     text = _markdown(table) if markdown is None else markdown
-    write_atomic(args.markdown, lambda tmp: tmp.write_text(text + "\n", encoding="utf-8"))
+    commit = f", commit {made.git_commit[:12]}" if made.git_commit else ""
+    footer = (
+        f"Made by `prosip {made.stage}` (prosip {made.prosip_version}{commit}) from "
+        f"{len(made.inputs)} files and {len(made.sources)} sources, settings SHA-256 "
+        f"{made.settings_sha256[:16]}; the columns' units and the whole provenance are in "
+        f"`{csv_metadata_path(args.out).name}` (`prosip info {args.out}`)."
+    )
+    write_atomic(args.markdown, lambda tmp: tmp.write_text(f"{text}\n\n{footer}\n", "utf-8"))
     log(text)
 
 
@@ -44,10 +55,11 @@ def _markdown(table: pd.DataFrame) -> str:
 def cmd_report_generalization(args: argparse.Namespace) -> None:
     import pandas as pd
 
-    from prosip.io.tables import read_csv_table
+    from prosip.io.csv_tables import read_csv_table
 
     columns = ["object", "path", "method", "extrapolated"]
-    table = pd.concat([read_csv_table(f, columns) for f in args.inputs], ignore_index=True)
+    tables = [read_csv_table(f, columns, "evaluation") for f in args.inputs]
+    table = pd.concat(tables, ignore_index=True)
     inside, outside = table[~table["extrapolated"]], table[table["extrapolated"]]
     markdown = (
         "Paths within the training range of the default ProSIP motion's sub-models:\n\n"
@@ -56,7 +68,7 @@ def cmd_report_generalization(args: argparse.Namespace) -> None:
         "can know the truth (reported apart):\n\n"
         + (_markdown(outside.drop(columns="extrapolated")) if len(outside) else "none")
     )
-    _write_report(table, args, markdown)
+    _write_report(table, args, "evaluation", markdown)
 
 
 def cmd_report_validation(args: argparse.Namespace) -> None:
@@ -74,7 +86,7 @@ def cmd_report_validation(args: argparse.Namespace) -> None:
         run = {key: record.pop(key, None) for key in _RUN_KEYS}
         metrics = metrics_from_record(record, file)
         rows.append(validation_row(metrics, run["object"], run["path"], run["limit_ratios"]))
-    _write_report(pd.DataFrame(rows), args)
+    _write_report(pd.DataFrame(rows), args, "validation")
 
 
 def _figure_dataset_arguments(p: argparse.ArgumentParser) -> None:

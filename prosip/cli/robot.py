@@ -160,12 +160,12 @@ def cmd_simulate(args: argparse.Namespace) -> None:
     }
     # Both outputs are made before either is written: a fault leaves neither behind.
     steps, cleaned = run_table(validation.run, validation.cleaning)
+    inputs = [description_file(args.dataset), args.trajectory, mesh_file]
+    made = made_by("simulate", inputs, {"simulation": config}, object=args.object)
     if args.run_out:
         run_of = {key: record[key] for key in ("object", "path", "trajectory")}
-        inputs = [description_file(args.dataset), args.trajectory, mesh_file]
-        made = made_by("simulate", inputs, {"simulation": config}, object=args.object)
         write_table(steps, args.run_out, {**run_of, **cleaned}, kind="run", provenance=made)
-    write_json(args.out, record)
+    write_json(args.out, record, provenance=made)
     log(
         f"{args.trajectory}: {metrics.duration_s:.1f} s simulated at "
         f"{metrics.realtime_factor:.1f}x real time; contact {metrics.contact_fraction:.3f}, "

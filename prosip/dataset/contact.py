@@ -79,14 +79,23 @@ def face_gaps(
         standoff: rays start this far behind the face [m], so that surface pushed into the
             sponge (negative gap) is still found.
     """
-    R = T_object_tool[:, :3, :3]
-    local = np.zeros((len(pattern.xy), 3))
-    local[:, :2] = pattern.xy
-    local[:, 2] = -standoff
-    origins = np.einsum("nij,mj->nmi", R, local) + T_object_tool[:, None, :3, 3]
-    directions = np.broadcast_to(R[:, None, :, 2], origins.shape)
+    origins = _ray_origins(T_object_tool, pattern.xy, standoff)
+    directions = np.broadcast_to(T_object_tool[:, None, :3, 2], origins.shape)
     t, _ = mesh.cast_rays(origins.reshape(-1, 3), directions.reshape(-1, 3))
     t = t.reshape(origins.shape[:2])
     with np.errstate(invalid="ignore"):
         points = origins + directions * np.where(np.isfinite(t), t, np.nan)[..., None]
     return FaceGaps(t - standoff, points)
+
+
+def _ray_origins(T_object_tool: FloatArray, xy: FloatArray, standoff: float) -> FloatArray:
+    """(n, m, 3) the face points ``xy`` (m, 2), ``standoff`` [m] behind the face, of every
+    pose (n, 4, 4), in the object frame [m].
+
+    R @ (x, y, -standoff) + p, summed in the order ``np.einsum("nij,mj->nmi")`` sums it (x,
+    then the standoff, then y), so that the points are those it gives to the bit, at a third
+    of its time: the standoff term is the same for every face point.
+    """
+    R, p = T_object_tool[:, None, :3, :3], T_object_tool[:, None, :3, 3]
+    behind = R[..., 2] * -standoff
+    return ((R[..., 0] * xy[None, :, 0, None] + behind) + R[..., 1] * xy[None, :, 1, None]) + p

@@ -227,7 +227,9 @@ class Mesh:
         """
         o = _checked_queries(origins, "ray origin")
         d = _checked_queries(directions, "ray direction")
-        rays = _open3d().core.Tensor(np.hstack([o, d]).astype(np.float32))
+        packed = np.empty((len(o), 6), dtype=np.float32)  # one cast, no float64 copy
+        packed[:, :3], packed[:, 3:] = o, d
+        rays = _open3d().core.Tensor(packed)
         face_ids = self.scene.cast_rays(rays)["primitive_ids"].numpy().astype(np.int64)
         hit = face_ids != _open3d().t.geometry.RaycastingScene.INVALID_ID
         face_ids = np.where(hit, face_ids, -1)

@@ -20,7 +20,14 @@ import pyarrow as pa
 from prosip.errors import SchemaError
 from prosip.tables.schemas import SCHEMAS, Column, TableSchema
 
-__all__ = ["SCHEMA_KEY", "StoredSchema", "check_arrow_schema", "stored_schema", "with_schema"]
+__all__ = [
+    "SCHEMA_KEY",
+    "StoredSchema",
+    "check_arrow_schema",
+    "expected_schema",
+    "stored_schema",
+    "with_schema",
+]
 
 SCHEMA_KEY = b"prosip.schema"
 """The key of a Parquet file's schema metadata that names its table kind and schema version."""
@@ -114,20 +121,26 @@ def check_arrow_schema(schema: pa.Schema, kind: str, path: str | Path) -> None:
     stored = stored_schema(schema, path)
     if stored is None:
         return
-    expected = SCHEMAS.get(stored.kind)
-    if expected is None or not expected.serves_as(kind):
-        raise SchemaError(f"is a {stored.kind} table, not a {kind} table", path=path)
-    _check_version(stored, expected, path)
+    expected = expected_schema(stored, kind, path)
     for field in schema:
         declared = expected.column(field.name)
         if declared is not None:
             _check_field(field, declared, expected, path)
 
 
-def _check_version(stored: StoredSchema, expected: TableSchema, path: str | Path) -> None:
-    """Refuse a file of another schema version than this prosip's, saying what to do."""
+def expected_schema(stored: StoredSchema, kind: str, path: str | Path) -> TableSchema:
+    """The schema a file of stored schema ``stored`` is read with where a ``kind`` table is
+    asked for.
+
+    Raises:
+        SchemaError: naming ``path``: a table of another kind, or of another schema version
+            than this prosip's (saying what to do).
+    """
+    expected = SCHEMAS.get(stored.kind)
+    if expected is None or not expected.serves_as(kind):
+        raise SchemaError(f"is a {stored.kind} table, not a {kind} table", path=path)
     if stored.version == expected.version:
-        return
+        return expected
     remedy = (
         "make it again with this prosip (run its stage again)"
         if stored.version < expected.version

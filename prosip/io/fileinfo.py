@@ -13,7 +13,9 @@ import numpy as np
 
 from prosip.errors import InputFormatError
 from prosip.io.arrow_schema import DESCRIPTION, UNIT, stored_schema
-from prosip.io.provenance import PROVENANCE_ARRAY, Provenance, read_provenance
+from prosip.io.csv_tables import csv_metadata_path, read_csv_metadata
+from prosip.io.jsonfile import read_json
+from prosip.io.provenance import PROVENANCE_ARRAY, SIDECAR_KEY, Provenance, read_provenance
 from prosip.io.record import sidecar_path
 from prosip.io.tables import META_KEY
 
@@ -63,12 +65,13 @@ class FileInfo:
 
 
 def describe_file(path: str | Path) -> FileInfo:
-    """The schema and provenance of a prosip table (``.parquet``) or model file (``.npz`` with
-    its ``.json`` sidecar).
+    """The schema and provenance of a prosip table (``.parquet``), report table (``.csv`` with
+    its CSVW sidecar), JSON record (``.json``) or model file (``.npz`` with its ``.json``
+    sidecar).
 
     Raises:
         InputFormatError: naming ``path``: missing, unreadable, of another format, or a
-            table or archive that no prosip stage wrote (no prosip metadata).
+            table, record or archive that no prosip stage wrote (no prosip metadata).
     """
     path = Path(path)
     if not path.is_file():
@@ -78,8 +81,14 @@ def describe_file(path: str | Path) -> FileInfo:
         return _table_info(path)
     if path.suffix == ".npz":
         return _model_info(path)
+    if path.suffix == ".csv":
+        return _csv_info(path)
+    if path.suffix == ".json":
+        return _json_info(path)
     raise InputFormatError(
-        "is not a prosip table (.parquet) or model file (.npz with its .json sidecar)", path=path
+        "is not a prosip table (.parquet), report table (.csv with its -metadata.json sidecar), "
+        "JSON record or model file (.npz with its .json sidecar)",
+        path=path,
     )
 
 
@@ -159,3 +168,45 @@ def _model_info(path: Path) -> FileInfo:
         meta={k: meta[k] for k in _MODEL_META if k in meta},
         provenance=provenance,
     )
+
+
+def _csv_info(path: Path) -> FileInfo:
+    """A report table's columns, schema and provenance, from its sidecar."""
+    metadata = read_csv_metadata(path)
+    if metadata is None:
+        raise InputFormatError(
+            f"is a CSV table without its sidecar {csv_metadata_path(path).name}: no prosip "
+            "stage wrote it, or the sidecar was not copied with it",
+            path=path,
+        )
+    try:
+        with path.open("rb") as stream:
+            rows = max(sum(1 for _ in stream) - 1, 0)
+    except OSError as error:
+        raise InputFormatError(f"not readable ({error.strerror})", path=path) from error
+    return FileInfo(
+        what=f"{metadata.schema.kind} table",
+        version=metadata.schema.version,
+        fields=tuple(Field(c.name, c.datatype, c.unit, c.description) for c in metadata.columns),
+        rows=rows,
+        row_groups=None,
+        partitioning=(),
+        meta={},
+        provenance=read_provenance(path),
+    )
+
+
+def _json_info(path: Path) -> FileInfo:
+    """A JSON record's keys and its provenance."""
+    value = read_json(path)
+    provenance = read_provenance(path)
+    if not isinstance(value, dict) or provenance is None:
+        raise InputFormatError(
+            f"is a JSON file without a {SIDECAR_KEY!r} key: no prosip stage wrote it", path=path
+        )
+    fields = tuple(
+        Field(str(key), type(item).__name__, "", "")
+        for key, item in value.items()
+        if key != SIDECAR_KEY
+    )
+    return FileInfo("JSON record", None, fields, None, None, (), {}, provenance)

@@ -50,7 +50,8 @@ PROVENANCE_KEY = b"prosip.provenance"
 """The key of a Parquet file's schema metadata that holds its provenance (JSON)."""
 
 SIDECAR_KEY = "provenance"
-"""The key of a record's JSON sidecar (a model file's) that holds its provenance."""
+"""The key of a record's JSON sidecar (a model file's), or of a JSON record (a simulation's
+metrics), that holds its provenance."""
 
 PROVENANCE_ARRAY = "provenance"
 """The array of an ``.npz`` without sidecar (a curvature file) that holds its provenance (JSON
@@ -186,8 +187,9 @@ def _digest(real_path: str, version: tuple[int, int, int, int]) -> str:
 
 
 def read_provenance(path: str | Path) -> Provenance | None:
-    """The provenance stored in a Parquet table or a model file (its sidecar), None for a file
-    without one (an export, a mesh, a table from elsewhere).
+    """The provenance stored in a Parquet table, a model file (its sidecar), a report table
+    (its CSVW sidecar) or a JSON record; None for a file without one (an export, a mesh, a
+    table from elsewhere).
 
     Raises:
         InputFormatError: the stored provenance is malformed; the file cannot be read.
@@ -204,19 +206,38 @@ def read_provenance(path: str | Path) -> Provenance | None:
         return None if stored is None else Provenance.from_json(json.loads(stored), path)
     if path.suffix == ".npz":
         return _npz_provenance(path)
+    if path.suffix == ".csv":
+        return _csv_provenance(path)
+    if path.suffix == ".json":
+        return _json_provenance(path)
     return None
+
+
+def _csv_provenance(path: Path) -> Provenance | None:
+    """A report table's provenance, from its sidecar."""
+    from prosip.io.csv_tables import csv_metadata_path, read_csv_metadata
+
+    metadata = read_csv_metadata(path)
+    if metadata is None or metadata.provenance is None:
+        return None
+    return Provenance.from_json(metadata.provenance, csv_metadata_path(path))
+
+
+def _json_provenance(path: Path) -> Provenance | None:
+    """A JSON record's (or a model's sidecar's) provenance, under its ``provenance`` key."""
+    try:
+        value = json.loads(path.read_text(encoding="utf-8"))
+    except (UnicodeDecodeError, json.JSONDecodeError) as error:
+        raise InputFormatError(f"not a JSON file ({error})", path=path) from error
+    stored = value.get(SIDECAR_KEY) if isinstance(value, dict) else None
+    return None if stored is None else Provenance.from_json(stored, path)
 
 
 def _npz_provenance(path: Path) -> Provenance | None:
     """A record's provenance from its sidecar, or an archive's from its ``provenance`` array."""
     sidecar = sidecar_path(path)
     if sidecar.is_file():
-        try:
-            meta = json.loads(sidecar.read_text(encoding="utf-8"))
-        except (UnicodeDecodeError, json.JSONDecodeError) as error:
-            raise InputFormatError(f"not a JSON sidecar ({error})", path=sidecar) from error
-        stored = meta.get(SIDECAR_KEY) if isinstance(meta, dict) else None
-        return None if stored is None else Provenance.from_json(stored, sidecar)
+        return _json_provenance(sidecar)
     try:
         with np.load(path, allow_pickle=False) as archive:
             if PROVENANCE_ARRAY not in archive.files:

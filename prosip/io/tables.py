@@ -25,7 +25,7 @@ from prosip.io.atomic import atomic_path
 from prosip.io.provenance import PROVENANCE_KEY, Provenance, canonical_json
 from prosip.tables.schemas import SCHEMAS, require_columns
 
-__all__ = ["META_KEY", "ROW_GROUP_ROWS", "read_csv_table", "read_table", "write_table"]
+__all__ = ["META_KEY", "ROW_GROUP_ROWS", "read_table", "write_table"]
 
 META_KEY = b"prosip"
 """The key of a Parquet file's schema metadata that holds the stage's metadata record."""
@@ -120,27 +120,3 @@ def _check_parquet_file(path: Path) -> None:
             "short or in another format",
             path=path,
         )
-
-
-def read_csv_table(path: str | Path, columns: Iterable[str] = (), **options: Any) -> pd.DataFrame:
-    """Read a report table (CSV) with at least one row and the ``columns``; ``options`` go to
-    :func:`pandas.read_csv`.
-
-    Raises:
-        InputFormatError: the file is missing or a folder, not UTF-8 CSV, has no rows, or
-            lacks a required column.
-    """
-    path = Path(path)
-    if not path.is_file():
-        raise InputFormatError(
-            "is a folder, not a CSV table" if path.is_dir() else "file not found", path=path
-        )
-    try:
-        table = pd.read_csv(path, **options)
-    except (pd.errors.EmptyDataError, pd.errors.ParserError, UnicodeDecodeError) as err:
-        reason = " ".join(str(err).split())
-        raise InputFormatError(f"not a readable CSV table ({reason})", path=path) from err
-    if table.empty:
-        raise InputFormatError("the CSV table has no rows", path=path)
-    require_columns(table, columns, path)
-    return table

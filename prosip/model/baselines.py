@@ -27,7 +27,7 @@ from numpy.typing import NDArray
 from prosip.errors import ConfigError, ModelError
 from prosip.model.config import FeatureMap, ModelConfig
 from prosip.model.data import CONTEXT_COLUMNS, N_XI, path_features, path_observation, training_data
-from prosip.model.prosip import ProSIPModel, train
+from prosip.model.prosip import ProSIPModel, SubModel, train
 from prosip.settings import Settings, setting
 
 __all__ = [
@@ -136,13 +136,18 @@ def promp_config(config: ModelConfig | None = None) -> ModelConfig:
     return dataclasses.replace(config or ModelConfig(), features="phase")
 
 
-def fit_promp(frame: pd.DataFrame, config: ModelConfig | None = None) -> ProSIPModel:
-    """The time-indexed ProMP: ProSIP's sub-models with the phase as the only feature.
+def fit_promp(
+    frame: pd.DataFrame,
+    config: ModelConfig | None = None,
+    trained: dict[str, SubModel] | None = None,
+) -> ProSIPModel:
+    """The time-indexed ProMP: ProSIP's sub-models with the phase as the only feature
+    (``trained`` as for :func:`prosip.model.prosip.train`).
 
     Predict with :func:`prosip.model.aggregation.generate`; on a path the phase is its arc
     length ``s``.
     """
-    return train(frame, promp_config(config))
+    return train(frame, promp_config(config), trained)
 
 
 def fit_kernel_regression(

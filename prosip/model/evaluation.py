@@ -28,7 +28,7 @@ from prosip.model.baselines import (
 from prosip.model.config import ModelConfig
 from prosip.model.data import XI_COLUMNS
 from prosip.model.linalg import gaussian_logpdf
-from prosip.model.prosip import train
+from prosip.model.prosip import SubModel, train
 from prosip.settings import Settings, setting
 
 __all__ = ["METHODS", "EvaluationConfig", "leave_one_trial_out", "per_series", "score"]
@@ -89,13 +89,14 @@ def leave_one_trial_out(
             raise ModelError(f"no series {series!r} in the feature table (it has {known})")
         trials = trials[trials["series"] == series]
     rows = []
+    trained: dict[str, SubModel] = {}  # the other series' sub-models, trained once
     held_out = tqdm(trials.itertuples(index=False), total=len(trials), disable=not progress)
     for series, trial in held_out:
         held = (frame["series"].astype(str) == series) & (frame["trial"].astype(str) == trial)
         rest, test = frame[~held], frame[held].iloc[:: evaluation.point_stride]
         truth = test[list(XI_COLUMNS)].to_numpy(dtype=float)
-        prosip = generate(train(rest, config), test, observation_noise=True)
-        promp = generate(fit_promp(rest, config), test, observation_noise=True)
+        prosip = generate(train(rest, config, trained), test, observation_noise=True)
+        promp = generate(fit_promp(rest, config, trained), test, observation_noise=True)
         kernel_model = fit_kernel_regression(rest, config.feature_map, evaluation.kernel)
         regression = predict_kernel_regression(kernel_model, test)
         predictions = [

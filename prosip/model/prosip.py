@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import hashlib
 from dataclasses import dataclass
 
 import numpy as np
@@ -107,12 +108,20 @@ class ProSIPModel:
         return tuple(sub.name for sub in self.submodels[1:])
 
 
-def train(frame: pd.DataFrame, config: ModelConfig | None = None) -> ProSIPModel:
+def train(
+    frame: pd.DataFrame,
+    config: ModelConfig | None = None,
+    trained: dict[str, SubModel] | None = None,
+) -> ProSIPModel:
     """Train sub-model 0 on all trials and sub-model k on series k (series sorted by name).
 
     Args:
         frame: the feature table, one row per sample (see :mod:`prosip.model.data`).
         config: settings; defaults to ``ModelConfig()``.
+        trained: sub-models trained before, by :func:`_training_key`, filled as it goes: a
+            sub-model of the same index, name, settings and data, to the byte, is taken from
+            it instead of being trained again (EM is deterministic, so it is the same). Leaving
+            one trial out keeps the other series' data as it is.
 
     Raises:
         ModelError: bad table (missing columns, NaN, a series with < 2 trials, a constant
@@ -120,11 +129,27 @@ def train(frame: pd.DataFrame, config: ModelConfig | None = None) -> ProSIPModel
     """
     config = config or ModelConfig()
     data = training_data(frame, config.feature_map)
-    combined = train_submodel(data, 0, ALL_SERIES, config)
-    per_series = [
-        train_submodel(data.select(k), k + 1, name, config) for k, name in enumerate(data.series)
-    ]
+    memo = {} if trained is None else trained
+
+    def submodel(part: TrainingData, index: int, name: str) -> SubModel:
+        key = _training_key(part, index, name, config)
+        if key not in memo:
+            memo[key] = train_submodel(part, index, name, config)
+        return memo[key]
+
+    combined = submodel(data, 0, ALL_SERIES)
+    per_series = [submodel(data.select(k), k + 1, name) for k, name in enumerate(data.series)]
     return ProSIPModel(submodels=(combined, *per_series))
+
+
+def _training_key(data: TrainingData, index: int, name: str, config: ModelConfig) -> str:
+    """SHA-256 of everything a sub-model is trained from: its index, name and settings, and
+    its data's arrays (values, shapes and types) and names."""
+    digest = hashlib.sha256(repr((index, name, config, data.trials, data.feature_names)).encode())
+    for array in (data.x, data.y, data.starts):
+        digest.update(repr((array.dtype.str, array.shape)).encode())
+        digest.update(np.ascontiguousarray(array).tobytes())
+    return digest.hexdigest()
 
 
 def submodel_data(data: TrainingData, series: str) -> tuple[int, TrainingData]:

@@ -23,10 +23,19 @@ so that pandas, polars, DuckDB or a colleague's own reader can tell what a colum
   commit, the settings and their SHA-256, and the input and source files with their sizes and
   SHA-256; `prosip` what a stage passes to the next (sampling rate, object...).
 
-`prosip info FILE` prints all of it, for a table or a model file. A stage refuses an input table
-whose stored schema is another kind's or another version's, or whose column has another type
-or unit, naming the file and the column; a table without a stored schema (your own) is checked
-by its values: the columns, their types and the plausible ranges below."""
+A CSV report table cannot hold metadata, so its schema and provenance are in a sidecar beside
+it, where the W3C's CSV on the Web recommendation looks for them: `validation.csv` has
+`validation.csv-metadata.json`, whose `tableSchema` lists each column's `datatype`,
+`dc:description` and unit (`schema:unitText`), and whose `prosip.schema` and
+`prosip.provenance` are those of a Parquet table. Its Markdown twin ends with a line naming what
+made it. A JSON record (a simulation's metrics, the reference check) holds its provenance
+under the key `provenance`.
+
+`prosip info FILE` prints all of it, for a table, a report table, a record or a model file. A
+stage refuses an input table whose stored schema is another kind's or another version's, or
+whose column has another type or unit, naming the file and the column; a table without a
+stored schema (your own) is checked by its values: the columns, their types and the plausible
+ranges below."""
 
 
 def data_dictionary(locations: Mapping[str, Sequence[str]]) -> str:
@@ -55,7 +64,7 @@ def _section(schema: TableSchema, locations: Sequence[str]) -> Iterator[str]:
     if schema.extends:
         yield f"It may be read wherever a `{schema.extends}` table is."
     if schema.stored_as == "csv":
-        yield "A CSV report table: the file holds no metadata; its columns are these."
+        yield "A CSV report table: its schema and provenance are in its `-metadata.json` sidecar."
     yield ""
     yield "| column | type | unit | description | plausible range |"
     yield "|---|---|---|---|---|"

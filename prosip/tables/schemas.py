@@ -94,7 +94,7 @@ class TableSchema:
         extends: the kind a table of this kind is also (the dataset is a features table of
             many trials: it may be read where one is asked for).
         stored_as: ``parquet`` (the schema and provenance are in the file) or ``csv`` (a report
-            table: the schema documents it, the file holds no metadata).
+            table: they are in its CSVW sidecar, :mod:`prosip.io.csv_tables`).
     """
 
     kind: str

@@ -84,6 +84,37 @@ def test_a_raw_table_as_input_runs_the_stages_after_it(
     )
 
 
+def test_the_reference_in_the_same_process_is_the_reference_of_a_process_of_its_own(
+    chain: Chain, stage_verbs: Path, tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    truth = Path("truth/raw.parquet")
+    digests = []
+    for name, argv in (
+        ("both", [*_demonstration(EXPORT, SERIES, "trial"), "--reference", str(truth),
+                  "--reference-dir", "reference"]),
+        ("alone", _demonstration(str(truth), SERIES, "reference")),
+    ):  # fmt: skip
+        monkeypatch.chdir(_folder(chain, tmp_path / name))
+        truth.parent.mkdir()
+        truth.write_bytes((stage_verbs / "trial/raw.parquet").read_bytes())
+        assert main(argv) == 0
+        digests.append([_digest(Path("reference", f"{s}.parquet")) for s in STAGES[1:]])
+    assert digests[0] == digests[1]
+    assert Path(tmp_path, "both/trial/features.parquet").is_file()
+
+
+def test_a_reference_without_its_folder_is_refused_before_anything_is_written(
+    chain: Chain, tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    out = tmp_path / "trial"
+    argv = [*_demonstration(str(chain.export()), SERIES, str(out)), "--reference", "t.parquet"]
+    argv[argv.index(DATASET)] = str(chain.description)
+    argv[argv.index(SURFACE)] = str(chain.surface)
+    assert main(argv) == 1
+    assert "--reference and --reference-dir go together" in capsys.readouterr().err
+    assert not out.exists()
+
+
 def test_an_unknown_series_is_refused_before_anything_is_written(
     chain: Chain, tmp_path: Path, capsys: pytest.CaptureFixture[str]
 ) -> None:

@@ -12,7 +12,7 @@ import pandas as pd
 import pytest
 
 from prosip.io.fileinfo import describe_file
-from prosip.io.provenance import FileRecord
+from prosip.io.provenance import FileRecord, recorded_path
 from prosip.model.evaluation import per_series
 from prosip.tables.schemas import SCHEMAS
 from tests.chain import Chain, ok
@@ -91,6 +91,22 @@ def test_the_datasets_sources_are_the_exports_the_description_and_the_mesh(
     assert set(made.settings) == {"filter", "segmentation", "projection", "surface"}
 
 
+def test_the_report_table_and_the_validation_record_carry_their_provenance(
+    chain: Chain,
+) -> None:
+    table, record = describe_file(chain.evaluation), describe_file(chain.simulation)
+    assert (table.what, table.version) == ("evaluation table", SCHEMAS["evaluation"].version)
+    assert [f.name for f in table.fields] == [c.name for c in SCHEMAS["evaluation"].columns]
+    assert all(f.description for f in table.fields)
+    for made in (table.provenance, record.provenance):
+        assert made is not None and len(made.settings_sha256) == 64
+        for file in (*made.inputs, *made.sources):
+            _on_disk(file, chain)
+    assert table.provenance is not None and record.provenance is not None
+    assert "demo/objects/sink_a.ply" in {f.path for f in table.provenance.sources}
+    assert "simulation" in record.provenance.settings
+
+
 def test_the_validation_report_has_the_columns_its_schema_declares(
     chain: Chain, tmp_path: Path
 ) -> None:
@@ -98,6 +114,12 @@ def test_the_validation_report_has_the_columns_its_schema_declares(
     ok("report-validation", str(chain.simulation), "--out", str(out), "--markdown", str(markdown))
     declared = [c.name for c in SCHEMAS["validation"].columns]
     assert [str(c) for c in pd.read_csv(out).columns] == declared
+    made = describe_file(out).provenance
+    assert made is not None and [f.path for f in made.inputs] == [recorded_path(chain.simulation)]
+    footer = markdown.read_text().splitlines()[-1]
+    assert footer.startswith("Made by `prosip report-validation` (prosip ")
+    assert f"settings SHA-256 {made.settings_sha256[:16]}" in footer
+    assert "`validation.csv-metadata.json`" in footer
 
 
 def test_the_model_evaluation_summary_has_the_columns_its_schema_declares() -> None:

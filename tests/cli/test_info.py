@@ -66,9 +66,38 @@ def test_info_on_a_table_prosip_did_not_write_is_refused_in_one_line(
 def test_info_on_another_kind_of_file_is_refused_in_one_line(
     chain: Chain, capsys: pytest.CaptureFixture[str]
 ) -> None:
+    code, _, err = _info(chain.path_file, capsys)
+    assert code == 1 and err.count("\n") == 1
+    assert "is not a prosip table (.parquet), report table (.csv with its" in err
+
+
+def test_info_on_a_csv_without_its_sidecar_says_it_is_missing(
+    chain: Chain, capsys: pytest.CaptureFixture[str]
+) -> None:
     code, _, err = _info(chain.export(), capsys)
     assert code == 1 and err.count("\n") == 1
-    assert "is not a prosip table (.parquet) or model file (.npz" in err
+    assert f"{chain.export()}: is a CSV table without its sidecar trial_00.csv-metadata.json" in err
+
+
+def test_info_on_a_report_table_shows_its_columns_units_and_provenance(
+    chain: Chain, capsys: pytest.CaptureFixture[str]
+) -> None:
+    code, out, _ = _info(chain.evaluation, capsys)
+    assert code == 0
+    lines = out.splitlines()
+    assert lines[:2] == [f"{chain.evaluation}: evaluation table, schema version 2", "rows: 1"]
+    assert any(line.split()[:3] == ["pos_err_median_mm", "double", "mm"] for line in lines)
+    assert "made by: prosip evaluate" in out and "  results/motion.parquet  " in out
+
+
+def test_info_on_a_validation_record_shows_its_keys_and_provenance(
+    chain: Chain, capsys: pytest.CaptureFixture[str]
+) -> None:
+    code, out, _ = _info(chain.simulation, capsys)
+    assert code == 0
+    assert out.startswith(f"{chain.simulation}: JSON record\n")
+    assert any(line.split()[:2] == ["contact_fraction", "float"] for line in out.splitlines())
+    assert "made by: prosip simulate" in out and "  results/trajectory.parquet  " in out
 
 
 def test_info_on_a_curvature_file_shows_the_mesh_it_was_computed_on(

@@ -73,7 +73,7 @@ def test_a_row_scores_the_models_trained_without_its_trial(
     for method, motion in motions.items():
         row = table[(table["method"] == method) & held_row(table, "S2", "T3")].iloc[0]
         expected = score(truth, motion.xi, motion.cov)
-        assert row[list(expected)].to_dict() == pytest.approx(expected, rel=1e-12)
+        assert row[list(expected)].to_dict() == expected  # the sub-models taken are the same
     regression = predict_kernel_regression(fit_kernel_regression(rest, FAST.feature_map), test)
     row = table[(table["method"] == "kernel_regression") & held_row(table, "S2", "T3")].iloc[0]
     assert row["rmse_xi"] == pytest.approx(score(truth, regression.xi, regression.cov)["rmse_xi"])

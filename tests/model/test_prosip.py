@@ -10,7 +10,7 @@ import pytest
 
 from prosip.errors import ConfigError, ModelError, ProsipError
 from prosip.model.config import ModelConfig
-from prosip.model.prosip import ALL_SERIES, ProSIPModel, train
+from prosip.model.prosip import ALL_SERIES, ProSIPModel, SubModel, train
 from prosip.settings import dict_from_settings, settings_from_dict
 from tests.model.synthetic_demos import FAST, synthetic_frame
 
@@ -32,6 +32,25 @@ def test_training_gives_the_combined_sub_model_and_one_per_series(frame: pd.Data
     assert model.submodels[0].summary.feature_min == pytest.approx((mean_curvature.min(),))
     assert model.submodels[0].summary.feature_max == pytest.approx((mean_curvature.max(),))
     assert all(sub.basis.n_latent == 7 * FAST.n_basis for sub in model.submodels)
+
+
+def test_a_sub_model_trained_before_on_the_same_data_is_taken_and_not_trained_again(
+    frame: pd.DataFrame,
+) -> None:
+    trained: dict[str, SubModel] = {}
+    full = train(frame, FAST, trained)
+    assert len(trained) == 4
+    one_less = frame[(frame["series"] != "S1") | (frame["trial"] != frame["trial"].iloc[0])]
+    rest = train(one_less, FAST, trained)
+    assert len(trained) == 6  # the combined and S1's are new, S2's and S3's are taken
+    assert rest.submodels[2] is full.submodels[2] and rest.submodels[3] is full.submodels[3]
+    assert rest.submodels[1].summary.n_trials == 2
+    again = train(one_less, FAST)
+    for taken, trained_again in zip(rest.submodels, again.submodels, strict=True):
+        for name in ("mu_z", "sigma_z", "sigma_y"):
+            assert np.array_equal(getattr(taken.params, name), getattr(trained_again.params, name))
+    other = train(frame, dataclasses.replace(FAST, n_basis=FAST.n_basis + 1), trained)
+    assert all(sub is not old for sub, old in zip(other.submodels, full.submodels, strict=True))
 
 
 def test_each_sub_models_basis_spans_its_own_data(frame: pd.DataFrame) -> None:

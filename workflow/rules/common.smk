@@ -2,11 +2,13 @@
 # the helpers every rule uses. File names come from prosip.project.folders, as in the CLI.
 import json
 import re
+import shlex
 import sys
 from pathlib import Path
 
 from prosip.errors import ProsipError
 
+from prosip.io.csv_tables import csv_metadata_path
 from prosip.io.record import sidecar_path
 from prosip.project.folders import RESULTS_ROOT, DataFolder, ResultsFolder
 from prosip.project.layout import discover_layout

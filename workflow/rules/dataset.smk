@@ -1,6 +1,6 @@
 # Paper Section IV: raw tracking exports -> filtered, transformed, segmented, projected
 # demonstrations -> one features table. The same stages run on the demo world's noise-free
-# poses ("reference" stream) to check the dataset against the truth.
+# poses ("reference" stream), in the same job, to check the dataset against the truth.
 
 
 # These rules build the dataset of either dataset of the run (the one the models come from,
@@ -46,23 +46,33 @@ rule demonstration:
         "prosip demonstration {input.export} --dataset {input.description} --series {wildcards.series} --trial {wildcards.trial} --surface {input.surface} --out-dir {params.folder} --settings '{params.settings}' > {log} 2>&1"
 
 
-rule reference_demonstration:
-    input:
-        truth=lambda w: layout(w).data.truth(w.series, w.trial),
-        mesh=series_mesh,
-        surface=series_curvature,
-        description=description,
-    output:
-        trial_tables("reference", STAGES),
-    params:
-        folder=lambda w: layout(w).results.trial("reference", w.series, w.trial, "features").parent,
-        settings=settings("filter", "segmentation", "projection"),
-    log:
-        ANY.log("reference_demonstration", "{series}/{trial}"),
-    benchmark:
-        ANY.benchmark("reference_demonstration", "{series}/{trial}")
-    shell:
-        "prosip demonstration {input.truth} --dataset {input.description} --series {wildcards.series} --trial {wildcards.trial} --surface {input.surface} --out-dir {params.folder} --settings '{params.settings}' > {log} 2>&1"
+if GENERATED:
+
+    # In the demo world, a trial's noise-free poses (the "reference" stream) go through the
+    # same stages in the same job as its export: one process instead of two, and the same
+    # tables as two.
+    rule demonstration_and_reference:
+        input:
+            export=DATA.tracking_export("{series}", "{trial}"),
+            truth=DATA.truth("{series}", "{trial}"),
+            mesh=lambda w: LAYOUT.object_files[LAYOUT.series_objects[w.series]],
+            surface=lambda w: RESULTS.curvature(LAYOUT.series_objects[w.series]),
+            description=DATA.description,
+        output:
+            [RESULTS.trial("demos", "{series}", "{trial}", s) for s in ("raw", *STAGES)],
+            [RESULTS.trial("reference", "{series}", "{trial}", s) for s in STAGES],
+        params:
+            folder=lambda w: RESULTS.trial("demos", w.series, w.trial, "raw").parent,
+            reference=lambda w: RESULTS.trial("reference", w.series, w.trial, "raw").parent,
+            settings=settings("filter", "segmentation", "projection"),
+        log:
+            logfile("demonstration_and_reference", "{series}/{trial}"),
+        benchmark:
+            benchfile("demonstration_and_reference", "{series}/{trial}")
+        shell:
+            "prosip demonstration {input.export} --dataset {input.description} --series {wildcards.series} --trial {wildcards.trial} --surface {input.surface} --out-dir {params.folder} --reference {input.truth} --reference-dir {params.reference} --settings '{params.settings}' > {log} 2>&1"
+
+    ruleorder: demonstration_and_reference > demonstration
 
 
 rule surface:

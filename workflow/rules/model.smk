@@ -59,6 +59,7 @@ rule evaluate_model:
         ANY.features(),
     output:
         ANY.model_evaluation("{series}"),
+        csv_metadata_path(ANY.model_evaluation("{series}")),
     params:
         settings=settings("model", "evaluation"),
     log:
@@ -66,7 +67,7 @@ rule evaluate_model:
     benchmark:
         ANY.benchmark("evaluate_model", "{series}")
     shell:
-        "prosip evaluate-model --features {input} --series {wildcards.series} --out {output} --settings '{params.settings}' > {log} 2>&1"
+        "prosip evaluate-model --features {input} --series {wildcards.series} --out {output[0]} --settings '{params.settings}' > {log} 2>&1"
 
 
 rule model_evaluation:
@@ -77,9 +78,10 @@ rule model_evaluation:
         ],
     output:
         ANY.report("model_evaluation.csv"),
+        csv_metadata_path(ANY.report("model_evaluation.csv")),
     log:
         ANY.log("model_evaluation", "model_evaluation"),
     benchmark:
         ANY.benchmark("model_evaluation", "model_evaluation")
     shell:
-        "prosip report-model-evaluation {input} --out {output} > {log} 2>&1"
+        "prosip report-model-evaluation {input} --out {output[0]} > {log} 2>&1"

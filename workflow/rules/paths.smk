@@ -50,67 +50,48 @@ rule condition:
         "prosip condition --models {input.models} --path {input.path} --settings '{params.settings}' --out {output} > {log} 2>&1"
 
 
-rule condition_variant:
-    input:
-        models=lambda w: SOURCE.files(models_of(w.curvature)),
-        path=RESULTS.path_table("{object}", "{path}"),
-    output:
-        RESULTS.motion("{object}", "{path}", "prosip-{curvature}-{aggregation}"),
-    log:
-        logfile("condition_variant", "{object}/{path}.{curvature}-{aggregation}"),
-    benchmark:
-        benchfile("condition_variant", "{object}/{path}.{curvature}-{aggregation}")
-    shell:
-        "prosip condition --models {input.models} --path {input.path} --aggregation {wildcards.aggregation} --out {output} > {log} 2>&1"
-
-
-rule condition_promp:
-    input:
-        models=SOURCE.files("models_promp"),
-        path=RESULTS.path_table("{object}", "{path}"),
-    output:
-        RESULTS.motion("{object}", "{path}", "promp_time"),
-    params:
-        settings=settings("conditioning"),
-    log:
-        logfile("condition_promp", "{object}/{path}"),
-    benchmark:
-        benchfile("condition_promp", "{object}/{path}")
-    shell:
-        "prosip condition --models {input.models} --path {input.path} --settings '{params.settings}' --out {output} > {log} 2>&1"
-
-
-rule predict_kernel:
-    input:
-        features=SOURCE.features,
-        path=RESULTS.path_table("{object}", "{path}"),
-    output:
-        RESULTS.motion("{object}", "{path}", "kernel_regression"),
-    params:
-        settings=settings("model", "evaluation"),
-    log:
-        logfile("predict_kernel", "{object}/{path}"),
-    benchmark:
-        benchfile("predict_kernel", "{object}/{path}")
-    shell:
-        "prosip predict-kernel --features {input.features} --path {input.path} --settings '{params.settings}' --out {output} > {log} 2>&1"
-
-
-rule predict_constant:
-    input:
-        features=SOURCE.features,
-        path=RESULTS.path_table("{object}", "{path}"),
-    output:
-        RESULTS.motion("{object}", "{path}", "constant"),
-    log:
-        logfile("predict_constant", "{object}/{path}"),
-    benchmark:
-        benchfile("predict_constant", "{object}/{path}")
-    shell:
-        "prosip predict-constant --features {input.features} --path {input.path} --out {output} > {log} 2>&1"
-
-
 BASELINES = ["promp_time", "kernel_regression", "constant"]
+
+
+def comparison_commands(wildcards, input, output):
+    """The verbs that make the path's comparison motions (the other ProSIP variants and the
+    baselines), each as its own rule would run it, for one ``prosip batch``."""
+    path = input.path
+    commands = [
+        ["condition", "--models", *SOURCE.files(models_of(c)), "--path", path,
+         "--aggregation", a, "--out", output[i]]
+        for i, (c, a) in enumerate(VARIANTS)
+    ]  # fmt: skip
+    promp, kernel, constant = output[len(VARIANTS) :]
+    commands += [
+        ["condition", "--models", *SOURCE.files("models_promp"), "--path", path,
+         "--settings", settings("conditioning"), "--out", promp],
+        ["predict-kernel", "--features", *SOURCE.features, "--path", path,
+         "--settings", settings("model", "evaluation"), "--out", kernel],
+        ["predict-constant", "--features", *SOURCE.features, "--path", path, "--out", constant],
+    ]  # fmt: skip
+    return " ".join(f"-c {shlex.quote(shlex.join(map(str, c)))}" for c in commands)
+
+
+# The motions the generalization table compares with the configured one, in one process per
+# path: they are made in a second each, so starting Python for each would take longer.
+rule comparison_motions:
+    input:
+        models=sorted({str(f) for c, _ in VARIANTS for f in SOURCE.files(models_of(c))}),
+        promp=SOURCE.files("models_promp"),
+        features=SOURCE.features,
+        path=RESULTS.path_table("{object}", "{path}"),
+    output:
+        [RESULTS.motion("{object}", "{path}", variant(c, a)) for c, a in VARIANTS],
+        [RESULTS.motion("{object}", "{path}", m) for m in BASELINES],
+    params:
+        commands=comparison_commands,
+    log:
+        logfile("comparison_motions", "{object}/{path}"),
+    benchmark:
+        benchfile("comparison_motions", "{object}/{path}")
+    shell:
+        "prosip batch {params.commands} > {log} 2>&1"
 
 
 def evaluated_motions(wildcards):
@@ -130,6 +111,7 @@ rule evaluate:
         description=DATA.description,
     output:
         RESULTS.evaluation("{object}", "{path}"),
+        csv_metadata_path(RESULTS.evaluation("{object}", "{path}")),
     params:
         settings=settings("projection"),
         motions=lambda w: " ".join(f"{m}={f}" for m, f in evaluated_motions(w).items()),
@@ -138,4 +120,4 @@ rule evaluate:
     benchmark:
         benchfile("evaluate", "{object}/{path}")
     shell:
-        "prosip evaluate --dataset {input.description} --path-file {input.path_file} --path {input.path} --surface {input.surface} --motion {params.motions} --settings '{params.settings}' --out {output} > {log} 2>&1"
+        "prosip evaluate --dataset {input.description} --path-file {input.path_file} --path {input.path} --surface {input.surface} --motion {params.motions} --settings '{params.settings}' --out {output[0]} > {log} 2>&1"

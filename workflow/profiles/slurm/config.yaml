@@ -33,27 +33,27 @@ default-resources:
 # cpus_per_task stays 1. Longer trials or paths need more: edit the numbers here
 # (`--set-resources` on the command line replaces this whole map).
 set-resources:
-  synth: # 521 MB, 17 s: the demo world
+  synth: # 482 MB, 47 s: the demo world
     mem_mb: 1500
-  demonstration: # 844 MB, 9 s per trial: every stage of a trial's tracking export
+  demonstration: # 809 MB, 24 s per trial: every stage of a trial's tracking export
     mem_mb: 2000
-  reference_demonstration: # 786 MB, 8 s: the same for the demo world's noise-free poses
+  demonstration_and_reference: # 867 MB, 18 s: the same and the demo world's noise-free poses
     mem_mb: 2000
-  annotate: # 909 MB, 7 s per path
+  annotate: # 881 MB, 18 s per path
     mem_mb: 2000
-  predict_kernel: # 666 MB, 3 s per path
+  comparison_motions: # 476 MB, 8 s per path: the other ProSIP variants and the baselines
     mem_mb: 1500
-  evaluate: # 623 MB, 6 s per path
+  evaluate: # 741 MB, 13 s per path
     mem_mb: 1500
-  evaluate_model: # 552 MB, 64 s per series: leave-one-trial-out, grows with the square of its trials
+  evaluate_model: # 545 MB, 169 s per series: leave-one-trial-out, grows with the square of its trials
     mem_mb: 2000
     runtime: 30
-  simulate: # 875 MB, 28 s per path (0.9 GB at its peak measured outside Snakemake); grows with the path
+  simulate: # 859 MB, 101 s per path (0.9 GB at its peak measured outside Snakemake); grows with the path
     mem_mb: 4000
     runtime: 30
-  record_dataset: # 611 MB, 4 s
+  record_dataset: # 563 MB, 14 s
     mem_mb: 1500
-  record_path: # 574 MB, 4 s per path
+  record_path: # 552 MB, 11 s per path
     mem_mb: 1500
 
 # A cluster without job accounting (no slurmdbd; the one-node cluster of the tests): job states

@@ -1,0 +1,68 @@
+"""``prosip batch``: several verbs one after the other in one process, as if each were run on
+its own (the same outputs, byte for byte), without starting Python and importing the stages'
+libraries again for each. The workflow runs the comparison motions of a path so."""
+
+from __future__ import annotations
+
+import argparse
+import shlex
+
+from prosip.cli.common import Verb, log
+from prosip.errors import ConfigError, ProsipError
+
+__all__ = ["VERBS"]
+
+
+def _batch_arguments(p: argparse.ArgumentParser) -> None:
+    p.add_argument(
+        "-c",
+        "--command",
+        dest="commands",
+        action="append",
+        required=True,
+        metavar="'VERB ARGS'",
+        help="one verb and its arguments, quoted as for a shell (repeat for each)",
+    )
+
+
+def cmd_batch(args: argparse.Namespace) -> None:
+    """Run each ``--command`` in turn; the first that fails ends the batch.
+
+    Raises:
+        ConfigError: a command is empty, unparsable or itself a batch (before any runs).
+        ProsipError: a command failed (its own error is on stderr before it).
+    """
+    from prosip.cli import main
+
+    commands = []
+    for text in args.commands:
+        try:
+            argv = shlex.split(text)
+        except ValueError as error:
+            raise ConfigError(
+                f"command {text!r} cannot be split into arguments ({error})"
+            ) from error
+        if not argv or argv[0] == "batch":
+            raise ConfigError(f"command {text!r}: give a verb other than batch and its arguments")
+        commands.append(argv)
+    for i, argv in enumerate(commands, start=1):
+        log(f"prosip batch: {i} of {len(commands)}: prosip {shlex.join(argv)}")
+        try:
+            status = main(argv)
+        except SystemExit as stop:  # argparse's refusal of the command's arguments
+            status = stop.code if isinstance(stop.code, int) else 2
+        if status != 0:
+            raise ProsipError(
+                f"command {i} of {len(commands)} (prosip {argv[0]}) failed with status "
+                f"{status}; the {len(commands) - i} after it did not run"
+            )
+
+
+VERBS = (
+    Verb(
+        "batch",
+        "run several verbs one after the other in one process (-c 'VERB ARGS' for each)",
+        _batch_arguments,
+        cmd_batch,
+    ),
+)
