@@ -354,27 +354,38 @@ def cmd_demonstration(args: argparse.Namespace) -> None:
     trial = _Trial(
         args.series, args.trial, args.dataset, description, on, (args.surface, curvature), configs
     )
-    _demonstration_stages(trial, args.input, args.rigid_body, Path(args.out_dir))
-    if args.reference:
-        _demonstration_stages(trial, args.reference, None, Path(args.reference_dir))
+    # both raw tables are read before anything is written: a bad one leaves no table behind
+    reference = _raw_table(args.reference, None, None) if args.reference else None
+    out = Path(args.out_dir)
+    _demonstration_stages(trial, _raw_table(args.input, args.rigid_body, out), out)
+    if reference is not None:
+        _demonstration_stages(trial, reference, Path(args.reference_dir))
+
+
+def _raw_table(
+    source: str | Path, rigid_body: str | None, out: Path | None
+) -> tuple[pd.DataFrame, Meta, str | Path]:
+    """The raw table of a trial, its metadata and its path: read from ``source`` when it is
+    a raw table (.parquet) or no ``out`` is given, else read from the export and written as
+    ``out/raw.parquet``."""
+    from prosip.io.tables import read_table
+
+    if Path(source).suffix == ".parquet" or out is None:
+        return (*read_table(source, "raw"), source)
+    made = _raw(source, rigid_body)
+    made.write(out / "raw.parquet", "raw")
+    return made.table, made.meta, out / "raw.parquet"
 
 
 def _demonstration_stages(
-    trial: _Trial, source: str | Path, rigid_body: str | None, out: Path
+    trial: _Trial, raw_table: tuple[pd.DataFrame, Meta, str | Path], out: Path
 ) -> None:
-    """The stage tables of one trial from its export or raw table ``source``, into ``out``."""
-    from prosip.io.tables import read_table
+    """The stage tables of one trial from its raw table (and its path), into ``out``."""
 
     def table(stage: str) -> Path:
         return out / f"{stage}.parquet"
 
-    raw_path: str | Path = source
-    if Path(source).suffix == ".parquet":
-        raw, meta = read_table(source, "raw")
-    else:
-        made = _raw(source, rigid_body)
-        made.write(raw_path := table("raw"), "raw")
-        raw, meta = made.table, made.meta
+    raw, meta, raw_path = raw_table
     filter_config, segmentation_config, projection_config = trial.configs
     made = _filtered(raw, meta, filter_config, raw_path)
     made.write(table("filtered"), "filtered")

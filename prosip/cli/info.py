@@ -36,9 +36,10 @@ def info_lines(info: FileInfo, name: str) -> list[str]:
     """The report of ``prosip info`` on the file ``name``, line by line."""
     version = "none stored" if info.version is None else str(info.version)
     label = "format" if info.rows is None else "schema"  # a model file's record format
-    lines = [f"{name}: {info.what}, {label} version {version}"]
-    if info.what == "JSON record":  # its keys are its own: no version to state
-        lines = [f"{name}: {info.what}"]
+    heading = f"{name}: {info.what}"
+    if info.what != "JSON record":  # a record's keys are its own: it has no version
+        heading += f", {label} version {version}"
+    lines = [heading]
     if info.rows is not None:
         groups = "" if info.row_groups is None else f" in {info.row_groups} row group(s)"
         lines.append(f"rows: {info.rows}{groups}")

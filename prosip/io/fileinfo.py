@@ -15,7 +15,13 @@ from prosip.errors import InputFormatError
 from prosip.io.arrow_schema import DESCRIPTION, UNIT, stored_schema
 from prosip.io.csv_tables import csv_metadata_path, read_csv_metadata
 from prosip.io.jsonfile import read_json
-from prosip.io.provenance import PROVENANCE_ARRAY, SIDECAR_KEY, Provenance, read_provenance
+from prosip.io.provenance import (
+    PROVENANCE_ARRAY,
+    SIDECAR_KEY,
+    Provenance,
+    read_provenance,
+    record_provenance,
+)
 from prosip.io.record import sidecar_path
 from prosip.io.tables import META_KEY
 
@@ -199,7 +205,7 @@ def _csv_info(path: Path) -> FileInfo:
 def _json_info(path: Path) -> FileInfo:
     """A JSON record's keys and its provenance."""
     value = read_json(path)
-    provenance = read_provenance(path)
+    provenance = record_provenance(value, path)
     if not isinstance(value, dict) or provenance is None:
         raise InputFormatError(
             f"is a JSON file without a {SIDECAR_KEY!r} key: no prosip stage wrote it", path=path

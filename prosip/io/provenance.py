@@ -43,6 +43,7 @@ __all__ = [
     "file_record",
     "make_provenance",
     "read_provenance",
+    "record_provenance",
     "recorded_path",
 ]
 
@@ -224,11 +225,19 @@ def _csv_provenance(path: Path) -> Provenance | None:
 
 
 def _json_provenance(path: Path) -> Provenance | None:
-    """A JSON record's (or a model's sidecar's) provenance, under its ``provenance`` key."""
-    try:
-        value = json.loads(path.read_text(encoding="utf-8"))
-    except (UnicodeDecodeError, json.JSONDecodeError) as error:
-        raise InputFormatError(f"not a JSON file ({error})", path=path) from error
+    """A JSON record's (or a model's sidecar's) provenance."""
+    from prosip.io.jsonfile import read_json  # it imports this module
+
+    return record_provenance(read_json(path), path)
+
+
+def record_provenance(value: Any, path: str | Path) -> Provenance | None:
+    """The provenance under the ``provenance`` key of a JSON value read from ``path`` (a
+    record, a model's sidecar); None if it has none.
+
+    Raises:
+        InputFormatError: naming ``path``: the stored provenance is malformed.
+    """
     stored = value.get(SIDECAR_KEY) if isinstance(value, dict) else None
     return None if stored is None else Provenance.from_json(stored, path)
 

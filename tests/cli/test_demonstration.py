@@ -115,6 +115,20 @@ def test_a_reference_without_its_folder_is_refused_before_anything_is_written(
     assert not out.exists()
 
 
+def test_a_missing_reference_is_refused_before_anything_is_written(
+    chain: Chain, tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    out, truth = tmp_path / "trial", tmp_path / "truth.parquet"
+    argv = [*_demonstration(str(chain.export()), SERIES, str(out)), "--reference", str(truth),
+            "--reference-dir", str(tmp_path / "reference")]  # fmt: skip
+    argv[argv.index(DATASET)] = str(chain.description)
+    argv[argv.index(SURFACE)] = str(chain.surface)
+    assert main(argv) == 1
+    err = capsys.readouterr().err
+    assert err.count("\n") == 1 and f"{truth}: file not found" in err
+    assert not out.exists() and not (tmp_path / "reference").exists()
+
+
 def test_an_unknown_series_is_refused_before_anything_is_written(
     chain: Chain, tmp_path: Path, capsys: pytest.CaptureFixture[str]
 ) -> None:
