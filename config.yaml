@@ -12,6 +12,11 @@ demo: data/demo
 # folder of sub-model files (<name>.npz + <name>.json, e.g. a copy of results/demo/models).
 models: null
 
+# Jobs of the dataset stages: `series` runs every trial of a series in one job (Python started and
+# the object's mesh loaded once a series: the quicker on one machine); `trial` gives each trial
+# its own job (for a cluster: the Slurm profile sets it). The tables are the same either way.
+dataset_jobs: series
+
 synth:
   seed: 7
   trials: [12, 11, 11, 11]

@@ -14,7 +14,8 @@ their ratio: the spread between two runs of the same workflow, or before and aft
 
 With ``--needs RUN [RUN ...]`` (finished runs' workflow folders), instead, the Slurm profile's
 ``measured.tsv``: per rule the most jobs of one run, the longest wall time and the largest
-max_rss of any job (tests/test_slurm.py holds the profile's resources to it).
+max_rss of any job (tests/test_slurm.py holds the profile's resources to it), for the rules
+the profile runs (one job a trial: measure them in runs with ``--config dataset_jobs=trial``).
 
 Nothing is asserted: the script only prints. Run from the workflow's folder after a run::
 
@@ -33,6 +34,9 @@ from pathlib import Path
 import pandas as pd
 from runs import elapsed_seconds, job_seconds, newest_log
 from table import print_table
+
+PROFILE = Path("workflow/profiles/slurm")
+"""The Slurm profile, relative to the workflow's folder."""
 
 
 @dataclass
@@ -98,7 +102,9 @@ def per_rule(workdir: Path, results: str) -> tuple[pd.DataFrame, dict[str, float
     files = jobs["file"].map(lambda f: str(Path(f).relative_to(workdir)))
     seconds = dict(zip(files, jobs["s"], strict=True))
     path = critical_path(dry_run_jobs(workdir), seconds)
-    on_path = pd.Series([seconds.get(j.benchmark or "", 0.0) for j in path], [j.rule for j in path])
+    # by benchmark folder, as the table: one folder holds the jobs of the per-series rules
+    folders = [Path(j.benchmark).parts[3] if j.benchmark else j.rule for j in path]
+    on_path = pd.Series([seconds.get(j.benchmark or "", 0.0) for j in path], folders)
     table = jobs.groupby("rule").agg(
         jobs=("s", "size"), s=("s", "sum"), cpu=("cpu", "sum"), max_rss=("max_rss", "max")
     )
@@ -130,8 +136,9 @@ def needs(runs: list[Path], results: str) -> pd.DataFrame:
 
 
 def workflow_rules(workdir: Path) -> set[str]:
-    """The rules of the workflow in ``workdir`` (``snakemake --list-rules``)."""
-    command = [sys.executable, "-m", "snakemake", "--list-rules"]
+    """The rules of the workflow in ``workdir`` through the Slurm profile (``snakemake
+    --list-rules``): with its one job a trial (``dataset_jobs=trial``)."""
+    command = [sys.executable, "-m", "snakemake", "--list-rules", "--profile", str(PROFILE)]
     result = subprocess.run(command, cwd=workdir, capture_output=True, text=True, check=False)
     if result.returncode != 0:
         raise SystemExit(f"snakemake --list-rules failed in {workdir}:\n{result.stderr[-2000:]}")
@@ -140,8 +147,10 @@ def workflow_rules(workdir: Path) -> set[str]:
 
 def print_needs(runs: list[Path], results: str, workdir: Path) -> None:
     """:func:`needs` as ``measured.tsv``: two comment lines, a header and a row per rule of the
-    workflow in ``workdir`` (a run of an older workflow may measure a rule it no longer has, or
-    the only run of a rule that the demo world leaves out: the per-trial ``demonstration``)."""
+    workflow in ``workdir`` through the Slurm profile (a run of an older workflow may measure a
+    rule it no longer has, or the only run of a rule that the demo world leaves out: the
+    per-trial ``demonstration``). The per-trial rules are measured by runs with
+    ``--config dataset_jobs=trial``, as the profile runs them."""
     table = needs(runs, results)
     table = table[table.index.isin(workflow_rules(workdir))]
     print("# The largest wall time [s] and max_rss [MB] of each rule's jobs in the benchmark files")

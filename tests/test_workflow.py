@@ -46,17 +46,28 @@ REQUIRED = [
 ]
 
 
-def test_dry_run_of_the_default_config_plans_every_stage_for_45_trials(tmp_path: Path) -> None:
-    result = snakemake(tmp_path, "-n", "--cores", "1")
+def _job_counts(workdir: Path, *args: str) -> dict[str, int]:
+    """A dry run's jobs per rule."""
+    result = snakemake(workdir, "-n", "--cores", "1", *args)
     assert result.returncode == 0, result.stderr
     counts = {}
     for line in result.stdout.splitlines():
         parts = line.split()
         if len(parts) == 2 and parts[1].isdigit():
             counts[parts[0]] = int(parts[1])
+    return counts
+
+
+def test_dry_run_of_the_default_config_plans_every_stage_for_45_trials(tmp_path: Path) -> None:
+    counts = _job_counts(tmp_path)
     assert counts["synth"] == 1
-    # every stage of a trial in one job, for its tracking export and its noise-free reference
-    assert counts["demonstration_and_reference"] == 45 and "demonstration" not in counts
+    # every stage of every trial of a series in one job, for its tracking exports and their
+    # noise-free references
+    series = ["front_edge_ltr", "front_edge_ltr_turned", "front_edge_rtl", "front_edge_rtl_turned"]
+    assert {rule for rule in counts if "demonstration" in rule} == {
+        f"demonstrations_demo_{name}" for name in series
+    }
+    assert all(counts[f"demonstrations_demo_{name}"] == 1 for name in series)
     assert counts["evaluate_model"] == 4  # one per held-out series
     assert counts["surface"] == 5
     assert counts["train"] == counts["train_promp"] == counts["train_curvature"] == 5
@@ -66,6 +77,14 @@ def test_dry_run_of_the_default_config_plans_every_stage_for_45_trials(tmp_path:
     # the generalization table: one job a path
     assert counts["comparison_motions"] == 10
     assert not (tmp_path / "data").exists()
+
+
+def test_dry_run_with_a_job_a_trial_plans_the_stages_of_each_of_45_trials(tmp_path: Path) -> None:
+    counts = _job_counts(tmp_path, "--config", "dataset_jobs=trial")
+    assert counts["demonstration_and_reference"] == 45
+    assert not any(rule.startswith("demonstrations") for rule in counts)
+    assert "demonstration" not in counts  # the demo world's trials have their references
+    assert counts["total"] == _job_counts(tmp_path)["total"] - 4 + 45
 
 
 @pytest.mark.slow

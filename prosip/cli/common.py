@@ -19,6 +19,8 @@ if TYPE_CHECKING:
 
     from prosip.geometry.mesh import Mesh
     from prosip.io.provenance import Provenance
+    from prosip.project.description import DatasetDescription
+    from prosip.project.objects import ObjectMesh
 
 __all__ = [
     "Verb",
@@ -26,6 +28,7 @@ __all__ = [
     "add_settings",
     "check_same_mesh",
     "description_file",
+    "loaded_object_mesh",
     "log",
     "made_by",
     "naming_file",
@@ -127,9 +130,30 @@ def made_by(
 def object_mesh_of(args: argparse.Namespace) -> Mesh:
     """The mesh of the verb's ``--object``, in metres and repaired, as the stages use it."""
     from prosip.project.description import read_description
+
+    return loaded_object_mesh(read_description(args.dataset), args.object).mesh
+
+
+_LOADED: dict[tuple[str, int, int, float], ObjectMesh] = {}
+"""The object meshes loaded by this process, by their file (path, size, modification time) and
+scale."""
+
+
+def loaded_object_mesh(description: DatasetDescription, obj: str) -> ObjectMesh:
+    """:func:`prosip.project.objects.object_mesh`, loaded once a process for the same file:
+    the verbs of a ``prosip batch`` (a series' trials) share the mesh and its ray-casting
+    scene. Its repair is logged the first time only."""
     from prosip.project.objects import object_mesh
 
-    return object_mesh(read_description(args.dataset), args.object).mesh
+    path = description.mesh_path(obj)
+    try:
+        stat = path.stat()
+    except OSError:
+        return object_mesh(description, obj)  # its own error names the file
+    key = (str(path.resolve()), stat.st_size, stat.st_mtime_ns, description.object_scales[obj])
+    if key not in _LOADED:
+        _LOADED[key] = object_mesh(description, obj)
+    return _LOADED[key]
 
 
 def check_same_mesh(meta: dict[str, Any], fingerprint: str, path: str | Path, obj: str) -> None:

@@ -16,6 +16,7 @@ from prosip.cli.common import (
     add_settings,
     check_same_mesh,
     description_file,
+    loaded_object_mesh,
     log,
     made_by,
     naming_file,
@@ -73,9 +74,7 @@ class _OnObject:
 
 def _on_object(dataset: str, description: DatasetDescription, obj: str) -> _OnObject:
     """Object ``obj`` of ``description``, read from the ``--dataset`` argument ``dataset``."""
-    from prosip.project.objects import object_mesh
-
-    loaded = object_mesh(description, obj)
+    loaded = loaded_object_mesh(description, obj)
     return _OnObject(obj, loaded.mesh, (description_file(dataset), loaded.path))
 
 

@@ -369,6 +369,12 @@ def _add_actuators(spec: mujoco.MjSpec, config: SceneConfig) -> None:
         motor.set_to_motor()
 
 
+_PRISMS_A_PART = 1000
+"""Prisms are built in specs of their own, a thousand each, attached to the scene's: MuJoCo
+rebuilds all of a spec's element lists whenever a geom is added, so 30k prisms added to the
+scene one by one took 9 s and so take 2 s, for the same compiled model (but the meshes' names)."""
+
+
 def _add_prisms(
     spec: mujoco.MjSpec,
     mesh: Mesh,
@@ -394,15 +400,18 @@ def _add_prisms(
     normals = mesh.face_normals[faces[usable]] @ T[:3, :3].T
     top = transform_points(T, mesh.corners[faces[usable]].reshape(-1, 3)).reshape(-1, 3, 3)
     prisms = np.concatenate([top, top - config.prism_depth * normals[:, None, :]], axis=1)
-    for k, vertices in enumerate(prisms):
-        name = f"prism_{k}"
-        spec.add_mesh(name=name, uservert=vertices.ravel().tolist())
-        geom = spec.worldbody.add_geom(
-            name=f"object_{k}", type=mujoco.mjtGeom.mjGEOM_MESH, meshname=name
-        )
-        geom.contype, geom.conaffinity = _OBJECT_CONTYPE, _OBJECT_CONAFFINITY
-        _set_contact(geom, config, 1)
-        geom.group = _OBJECT_GROUP
+    for start in range(0, len(prisms), _PRISMS_A_PART):
+        part = mujoco.MjSpec()
+        for k in range(start, min(start + _PRISMS_A_PART, len(prisms))):
+            # the mesh and the geom of prism k are both named object_k once attached
+            part.add_mesh(name=str(k), uservert=prisms[k].ravel().tolist())
+            geom = part.worldbody.add_geom(
+                name=str(k), type=mujoco.mjtGeom.mjGEOM_MESH, meshname=str(k)
+            )
+            geom.contype, geom.conaffinity = _OBJECT_CONTYPE, _OBJECT_CONAFFINITY
+            _set_contact(geom, config, 1)
+            geom.group = _OBJECT_GROUP
+        spec.attach(part, frame=spec.worldbody.add_frame(), prefix="object_")
     return faces[usable], faces[~usable]
 
 

@@ -11,11 +11,15 @@ from __future__ import annotations
 
 import contextlib
 import hashlib
+import os
+import shlex
 from pathlib import Path
 
 import pytest
 
-from prosip.cli import main
+from prosip.cli import common, main
+from prosip.project import objects
+from prosip.project.description import DatasetDescription, read_description
 from tests.chain import SERIES, TRIALS, Chain, ok
 
 STAGES = ("raw", "filtered", "tool", "segmented", "projected", "features")
@@ -68,6 +72,54 @@ def test_one_process_writes_the_tables_of_the_stage_verbs_byte_for_byte(
     for stage in STAGES:
         ours, theirs = Path("trial", f"{stage}.parquet"), stage_verbs / "trial" / f"{stage}.parquet"
         assert _digest(ours) == _digest(theirs), stage
+
+
+def test_a_batch_of_trials_loads_the_mesh_once_and_writes_the_bytes_of_each_run_alone(
+    chain: Chain, tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    loads: list[str] = []
+    load = objects.object_mesh
+
+    def counted(description: DatasetDescription, obj: str) -> objects.ObjectMesh:
+        loads.append(obj)
+        return load(description, obj)
+
+    monkeypatch.setattr(objects, "object_mesh", counted)
+    commands = [_demonstration(EXPORT, SERIES, out) for out in ("one", "two")]
+    digests: list[dict[tuple[str, str], str]] = []
+    for name, runs in (
+        ("alone", commands),
+        ("batch", [["batch", *(a for c in commands for a in ("-c", shlex.join(c)))]]),
+    ):
+        monkeypatch.chdir(_folder(chain, tmp_path / name))
+        loads.clear()
+        for argv in runs:
+            monkeypatch.setattr(common, "_LOADED", {})  # a process of its own
+            assert main(argv) == 0
+        assert len(loads) == len(runs), name
+        digests.append(
+            {(o, s): _digest(Path(o, f"{s}.parquet")) for o in ("one", "two") for s in STAGES}
+        )
+    assert digests[0] == digests[1]
+
+
+def test_a_mesh_file_that_changed_is_loaded_again(
+    chain: Chain, tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    monkeypatch.chdir(_folder(chain, tmp_path / "run"))
+    monkeypatch.setattr(common, "_LOADED", {})
+    description = read_description(DATASET)
+    first = common.loaded_object_mesh(description, "sink_a")
+    assert common.loaded_object_mesh(description, "sink_a") is first
+    mesh_file = description.mesh_path("sink_a")
+    stat = mesh_file.stat()
+    os.utime(mesh_file, ns=(stat.st_atime_ns, stat.st_mtime_ns + 1))
+    try:
+        again = common.loaded_object_mesh(description, "sink_a")
+    finally:
+        os.utime(mesh_file, ns=(stat.st_atime_ns, stat.st_mtime_ns))
+    assert again is not first
+    assert again.mesh.fingerprint == first.mesh.fingerprint
 
 
 def test_a_raw_table_as_input_runs_the_stages_after_it(

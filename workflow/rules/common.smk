@@ -89,14 +89,6 @@ def layout(wildcards):
     return LAYOUTS[wildcards.ds]
 
 
-def series_object(wildcards):
-    return layout(wildcards).series_objects[wildcards.series]
-
-
-def series_mesh(wildcards):
-    return layout(wildcards).object_files[series_object(wildcards)]
-
-
 def object_mesh(wildcards):
     return layout(wildcards).object_files[wildcards.object]
 

@@ -12,67 +12,123 @@ STAGES = ("filtered", "tool", "segmented", "projected", "features")
 export's trials start with its raw table, `raw`)."""
 
 
-def trial_tables(stream, stages):
-    return [ANY.trial(stream, "{series}", "{trial}", stage) for stage in stages]
-
-
 def description(wildcards):
     return layout(wildcards).data.description
 
 
-def series_curvature(wildcards):
-    return layout(wildcards).results.curvature(series_object(wildcards))
+DATASET_JOBS = config["dataset_jobs"]
+"""``series``: one job runs every trial of a series (Python started, its libraries imported and
+the object's mesh loaded once a series); ``trial``: one job a trial (the Slurm profile's: many
+small jobs for many nodes). The tables are the same byte for byte."""
 
 
-# Every stage of a trial in one job: starting Python, loading the object's mesh and reading the
-# tables between the stages once instead of five times. The stages' verbs (`prosip filter`,
-# `prosip segment`, ...) make the same tables one at a time.
-rule demonstration:
-    input:
-        export=lambda w: layout(w).data.tracking_export(w.series, w.trial),
-        mesh=series_mesh,
-        surface=series_curvature,
-        description=description,
-    output:
-        trial_tables("demos", ("raw", *STAGES)),
-    params:
-        folder=lambda w: layout(w).results.trial("demos", w.series, w.trial, "raw").parent,
-        settings=settings("filter", "segmentation", "projection"),
-    log:
-        ANY.log("demonstration", "{series}/{trial}"),
-    benchmark:
-        ANY.benchmark("demonstration", "{series}/{trial}")
-    shell:
-        "prosip demonstration {input.export} --dataset {input.description} --series {wildcards.series} --trial {wildcards.trial} --surface {input.surface} --out-dir {params.folder} --settings '{params.settings}' > {log} 2>&1"
+def with_reference(lay):
+    """Whether a dataset's trials also go through the stages on their noise-free poses: the
+    demo world's, when it is the run's own dataset."""
+    return GENERATED and lay is LAYOUT
 
 
-if GENERATED:
+def demonstration_command(lay, series, trial):
+    """``prosip demonstration`` of one trial: every stage of its tracking export (and, with
+    :func:`with_reference`, of its noise-free poses), as one quoted command line."""
+    folder = lambda stream: lay.results.trial(stream, series, trial, "raw").parent
+    command = [
+        "demonstration", lay.data.tracking_export(series, trial),
+        "--dataset", lay.data.description, "--series", series, "--trial", trial,
+        "--surface", lay.results.curvature(lay.series_objects[series]),
+        "--out-dir", folder("demos"),
+    ]  # fmt: skip
+    if with_reference(lay):
+        command += ["--reference", lay.data.truth(series, trial)]
+        command += ["--reference-dir", folder("reference")]
+    command += ["--settings", settings("filter", "segmentation", "projection")]
+    return shlex.join(map(str, command))
 
-    # In the demo world, a trial's noise-free poses (the "reference" stream) go through the
-    # same stages in the same job as its export: one process instead of two, and the same
-    # tables as two.
-    rule demonstration_and_reference:
+
+def demonstration_input(lay, series, trials):
+    """The exports (and truths) of a series' trials, its object's mesh and curvature, and the
+    description."""
+    files = {
+        "exports": [lay.data.tracking_export(series, t) for t in trials],
+        "mesh": lay.object_files[lay.series_objects[series]],
+        "surface": lay.results.curvature(lay.series_objects[series]),
+        "description": lay.data.description,
+    }
+    if with_reference(lay):
+        files["truths"] = [lay.data.truth(series, t) for t in trials]
+    return files
+
+
+def demonstration_output(results, series, trials, reference):
+    """Every stage table of a series' trials in a results folder, with their reference's."""
+    streams = [("demos", ("raw", *STAGES))] + ([("reference", STAGES)] if reference else [])
+    return [
+        results.trial(stream, series, t, stage)
+        for t in trials
+        for stream, stages in streams
+        for stage in stages
+    ]
+
+
+if DATASET_JOBS == "trial":
+
+    rule demonstration:
         input:
-            export=DATA.tracking_export("{series}", "{trial}"),
-            truth=DATA.truth("{series}", "{trial}"),
-            mesh=lambda w: LAYOUT.object_files[LAYOUT.series_objects[w.series]],
-            surface=lambda w: RESULTS.curvature(LAYOUT.series_objects[w.series]),
-            description=DATA.description,
+            unpack(lambda w: demonstration_input(layout(w), w.series, [w.trial])),
         output:
-            [RESULTS.trial("demos", "{series}", "{trial}", s) for s in ("raw", *STAGES)],
-            [RESULTS.trial("reference", "{series}", "{trial}", s) for s in STAGES],
+            demonstration_output(ANY, "{series}", ["{trial}"], reference=False),
         params:
-            folder=lambda w: RESULTS.trial("demos", w.series, w.trial, "raw").parent,
-            reference=lambda w: RESULTS.trial("reference", w.series, w.trial, "raw").parent,
-            settings=settings("filter", "segmentation", "projection"),
+            command=lambda w: demonstration_command(layout(w), w.series, w.trial),
         log:
-            logfile("demonstration_and_reference", "{series}/{trial}"),
+            ANY.log("demonstration", "{series}/{trial}"),
         benchmark:
-            benchfile("demonstration_and_reference", "{series}/{trial}")
+            ANY.benchmark("demonstration", "{series}/{trial}")
         shell:
-            "prosip demonstration {input.export} --dataset {input.description} --series {wildcards.series} --trial {wildcards.trial} --surface {input.surface} --out-dir {params.folder} --reference {input.truth} --reference-dir {params.reference} --settings '{params.settings}' > {log} 2>&1"
+            "prosip {params.command} > {log} 2>&1"
 
-    ruleorder: demonstration_and_reference > demonstration
+    if GENERATED:
+
+        # the demo world's trials, with their noise-free poses in the same job
+        rule demonstration_and_reference:
+            input:
+                unpack(lambda w: demonstration_input(LAYOUT, w.series, [w.trial])),
+            output:
+                demonstration_output(RESULTS, "{series}", ["{trial}"], reference=True),
+            params:
+                command=lambda w: demonstration_command(LAYOUT, w.series, w.trial),
+            log:
+                logfile("demonstration_and_reference", "{series}/{trial}"),
+            benchmark:
+                benchfile("demonstration_and_reference", "{series}/{trial}")
+            shell:
+                "prosip {params.command} > {log} 2>&1"
+
+        ruleorder: demonstration_and_reference > demonstration
+
+else:
+    # One rule a series, named for its dataset and series: its trials are its outputs, which
+    # one pattern cannot give. The trials' commands run in one `prosip batch`.
+    for lay in LAYOUTS.values():
+        for series in dict.fromkeys(s for s, _ in lay.trials):
+            trials = [t for s, t in lay.trials if s == series]
+
+            rule:
+                name:
+                    re.sub(r"\W", "_", f"demonstrations_{lay.data.name}_{series}")
+                input:
+                    **demonstration_input(lay, series, trials),
+                output:
+                    demonstration_output(lay.results, series, trials, with_reference(lay)),
+                params:
+                    commands=" ".join(
+                        f"-c {shlex.quote(demonstration_command(lay, series, t))}" for t in trials
+                    ),
+                log:
+                    lay.results.log("demonstrations", series),
+                benchmark:
+                    lay.results.benchmark("demonstrations", series)
+                shell:
+                    "prosip batch {params.commands} > {log} 2>&1"
 
 
 rule surface:

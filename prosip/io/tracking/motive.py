@@ -380,7 +380,14 @@ def _motive_text(info: dict[str, str], columns: Sequence[_Column], t: FloatArray
     writer.writerow(["", "ID", *(c.asset_id for c in columns)])
     writer.writerow(["", "", *(c.prop for c in columns)])
     writer.writerow(["Frame", "Time (Seconds)", *(c.axis for c in columns)])
-    frames = pd.DataFrame(np.column_stack([t, *(c.values for c in columns)]))
-    frames.insert(0, "frame", np.arange(len(t)))
-    frames.to_csv(out, header=False, index=False, float_format="%.6f", lineterminator="\r\n")
+    frames = np.column_stack([t, *(c.values for c in columns)])
+    cells = [[str(k) for k in range(len(t))], *(_six_decimals(x) for x in frames.T)]
+    out.write("".join(",".join(row) + "\r\n" for row in zip(*cells, strict=True)))
     return out.getvalue()
+
+
+def _six_decimals(values: FloatArray) -> list[str]:
+    """Each value with 6 decimals, an empty cell for NaN: the cells ``DataFrame.to_csv`` writes
+    with ``float_format="%.6f"``, in a third of its time (it formats a cell at a time through
+    pandas' formatter)."""
+    return ["" if v != v else f"{v:.6f}" for v in values.tolist()]

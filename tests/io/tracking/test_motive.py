@@ -5,11 +5,17 @@ from __future__ import annotations
 from pathlib import Path
 
 import numpy as np
+import pandas as pd
 import pytest
 
 from prosip.errors import ConfigError, InputFormatError
 from prosip.io.tracking import read_tracking
-from prosip.io.tracking.motive import MotiveMarkers, format_motive_csv, write_motive_csv
+from prosip.io.tracking.motive import (
+    MotiveMarkers,
+    _six_decimals,
+    format_motive_csv,
+    write_motive_csv,
+)
 from tests.io.tracking.takes import (
     HEADER_LINES,
     assert_tracking_table,
@@ -209,3 +215,14 @@ def test_writer_refuses_markers_of_another_frame_count() -> None:
     )
     with pytest.raises(ConfigError, match=r"cover the 3 frames .* got expected \(4, 2, 3\)"):
         format_motive_csv(make_poses(3, seed=18), rigid_body="s", rate_hz=100.0, markers=markers)
+
+
+def test_writer_cells_are_those_of_pandas_to_csv_with_six_decimals() -> None:
+    # rounding edges: to a negative zero, half-way, below a unit of the last place, huge, NaN
+    values = np.array([-4e-10, 5e-7, 2.5e-7, 1e-6 / 3, 0.1 + 0.2, -1.25, 1.5e12, np.nan, np.inf])
+    # beside another column: a row of one empty cell is written as ""
+    written = pd.DataFrame({"x": values, "y": 1.0}).to_csv(
+        header=False, index=False, float_format="%.6f", lineterminator="\n"
+    )
+    assert _six_decimals(values) == [row.split(",")[0] for row in written.split("\n")[:-1]]
+    assert _six_decimals(values)[:2] == ["-0.000000", "0.000000"]

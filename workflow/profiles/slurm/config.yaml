@@ -1,6 +1,6 @@
 # Snakemake profile for a Slurm cluster (README, "On a Slurm cluster"):
 #
-#   snakemake --profile workflow/profiles/slurm [--config dataset=data/mylab ...]
+#   snakemake --profile workflow/profiles/slurm [--config dataset_jobs=trial dataset=data/mylab ...]
 #
 # Every job is submitted with sbatch by snakemake-executor-plugin-slurm (a dependency of
 # prosip). The jobs run `prosip <verb>` from the project's .venv, which therefore must be on a
@@ -9,6 +9,12 @@
 
 executor: slurm
 jobs: 100 # jobs queued or running at a time
+
+# One job a trial for the dataset stages (config.yaml's dataset_jobs; on one machine a job runs a
+# series). A --config on the command line replaces this list rather than adding to it: give
+# dataset_jobs=trial there too, e.g. --config dataset_jobs=trial dataset=data/mylab.
+config:
+  - dataset_jobs=trial
 latency-wait: 60 # seconds an output may take to show up on the shared file system
 
 # Every job's request unless set-resources says otherwise: one core, 1000 MB, 10 minutes.
