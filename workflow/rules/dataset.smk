@@ -28,9 +28,9 @@ def with_reference(lay):
     return GENERATED and lay is LAYOUT
 
 
-def demonstration_command(lay, series, trial):
-    """``prosip demonstration`` of one trial: every stage of its tracking export (and, with
-    :func:`with_reference`, of its noise-free poses), as one quoted command line."""
+def demonstration_command(lay, series, trial, reference):
+    """``prosip demonstration`` of one trial: every stage of its tracking export (and with
+    ``reference`` of its noise-free poses), as one quoted command line."""
     folder = lambda stream: lay.results.trial(stream, series, trial, "raw").parent
     command = [
         "demonstration", lay.data.tracking_export(series, trial),
@@ -38,23 +38,23 @@ def demonstration_command(lay, series, trial):
         "--surface", lay.results.curvature(lay.series_objects[series]),
         "--out-dir", folder("demos"),
     ]  # fmt: skip
-    if with_reference(lay):
+    if reference:
         command += ["--reference", lay.data.truth(series, trial)]
         command += ["--reference-dir", folder("reference")]
     command += ["--settings", settings("filter", "segmentation", "projection")]
     return shlex.join(map(str, command))
 
 
-def demonstration_input(lay, series, trials):
-    """The exports (and truths) of a series' trials, its object's mesh and curvature, and the
-    description."""
+def demonstration_input(lay, series, trials, reference):
+    """The exports (and with ``reference`` the truths) of a series' trials, its object's mesh
+    and curvature, and the description."""
     files = {
         "exports": [lay.data.tracking_export(series, t) for t in trials],
         "mesh": lay.object_files[lay.series_objects[series]],
         "surface": lay.results.curvature(lay.series_objects[series]),
         "description": lay.data.description,
     }
-    if with_reference(lay):
+    if reference:
         files["truths"] = [lay.data.truth(series, t) for t in trials]
     return files
 
@@ -74,11 +74,11 @@ if DATASET_JOBS == "trial":
 
     rule demonstration:
         input:
-            unpack(lambda w: demonstration_input(layout(w), w.series, [w.trial])),
+            unpack(lambda w: demonstration_input(layout(w), w.series, [w.trial], False)),
         output:
             demonstration_output(ANY, "{series}", ["{trial}"], reference=False),
         params:
-            command=lambda w: demonstration_command(layout(w), w.series, w.trial),
+            command=lambda w: demonstration_command(layout(w), w.series, w.trial, False),
         log:
             ANY.log("demonstration", "{series}/{trial}"),
         benchmark:
@@ -91,11 +91,11 @@ if DATASET_JOBS == "trial":
         # the demo world's trials, with their noise-free poses in the same job
         rule demonstration_and_reference:
             input:
-                unpack(lambda w: demonstration_input(LAYOUT, w.series, [w.trial])),
+                unpack(lambda w: demonstration_input(LAYOUT, w.series, [w.trial], True)),
             output:
                 demonstration_output(RESULTS, "{series}", ["{trial}"], reference=True),
             params:
-                command=lambda w: demonstration_command(LAYOUT, w.series, w.trial),
+                command=lambda w: demonstration_command(LAYOUT, w.series, w.trial, True),
             log:
                 logfile("demonstration_and_reference", "{series}/{trial}"),
             benchmark:
@@ -111,17 +111,19 @@ else:
     for lay in LAYOUTS.values():
         for series in dict.fromkeys(s for s, _ in lay.trials):
             trials = [t for s, t in lay.trials if s == series]
+            reference = with_reference(lay)
 
             rule:
                 name:
                     re.sub(r"\W", "_", f"demonstrations_{lay.data.name}_{series}")
                 input:
-                    **demonstration_input(lay, series, trials),
+                    **demonstration_input(lay, series, trials, reference),
                 output:
-                    demonstration_output(lay.results, series, trials, with_reference(lay)),
+                    demonstration_output(lay.results, series, trials, reference),
                 params:
                     commands=" ".join(
-                        f"-c {shlex.quote(demonstration_command(lay, series, t))}" for t in trials
+                        f"-c {shlex.quote(demonstration_command(lay, series, t, reference))}"
+                        for t in trials
                     ),
                 log:
                     lay.results.log("demonstrations", series),
