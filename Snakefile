@@ -36,6 +36,7 @@ include: "workflow/rules/paths.smk"
 include: "workflow/rules/robot.smk"
 include: "workflow/rules/report.smk"
 include: "workflow/rules/record.smk"
+include: "workflow/rules/path_stages.smk"
 
 
 TRAINED_HERE = SOURCE.layout is LAYOUT

@@ -12,10 +12,11 @@ demo: data/demo
 # folder of sub-model files (<name>.npz + <name>.json, e.g. a copy of results/demo/models).
 models: null
 
-# Jobs of the dataset stages: `series` runs every trial of a series in one job (Python started and
-# the object's mesh loaded once a series: the quicker on one machine); `trial` gives each trial
-# its own job (for a cluster: the Slurm profile sets it). The tables are the same either way.
-dataset_jobs: series
+# batched: one job runs every trial of a series through the dataset stages, and one job every
+# stage of a path (Python started, its libraries imported and the meshes loaded once a job: the
+# quicker on one machine); split: one job a trial and one a stage of a path (for a cluster: the
+# Slurm profile sets it). The outputs are the same either way.
+job_grouping: batched
 
 synth:
   seed: 7

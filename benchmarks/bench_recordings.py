@@ -11,6 +11,9 @@ workflow, and the size of the recordings.
    upper bound, since they run beside the other jobs);
 2. size: the files under ``results/<ds>/recordings``, target < 300 MB in all.
 
+The recording rules have jobs of their own only in a run with ``--config job_grouping=split``
+(batched, ``prosip record-path`` runs inside each path's ``path_robot`` job).
+
 Nothing is asserted: the script only prints. Run from the workflow's folder after a run::
 
     .venv/bin/python benchmarks/bench_recordings.py [--results results/demo] [--log FILE]
@@ -40,6 +43,11 @@ def main() -> None:
     jobs = job_seconds(results)
     if jobs.empty:
         raise SystemExit(f"{results}/benchmarks has no benchmark file: run the workflow first")
+    if "path_robot" in set(jobs["rule"]):
+        raise SystemExit(
+            f"{results}: a batched run records each path inside its path_robot job; time the "
+            "recordings in a run with --config job_grouping=split"
+        )
     recording = jobs["rule"].isin(RECORDING_RULES)
     cells = [
         ["recording", rule, str(len(rows)), f"{rows['s'].sum():.1f}", f"{rows['cpu'].sum():.1f}"]

@@ -44,9 +44,10 @@ from table import print_table
 from prosip.geometry.mesh import Mesh
 from prosip.robot.ik import IKConfig, IKProblem, solve_path, solve_pose
 from prosip.robot.kinematics import pinocchio_model
-from prosip.robot.planning import PATH, PlanConfig, plan_motion
+from prosip.robot.planning import PlanConfig, plan_motion
 from prosip.robot.platform import TCP_FRAME, Platform, build_platform
 from prosip.robot.timing import TimingConfig, time_optimal
+from prosip.robot.trajectory import PATH
 from prosip.sim.validation import validate_trajectory
 from prosip.tables.poses import poses_from_table
 

@@ -155,8 +155,8 @@ def test_a_dry_run_through_the_profile_fans_out_per_trial_and_path_with_its_reso
 ) -> None:
     project = project_copy(tmp_path / "project")
     trials, paths = lab_dataset(project / "data/lab", n_trials=3, n_paths=100)
-    # as the README gives it: a --config replaces the profile's, so it repeats dataset_jobs
-    config = ("--config", "dataset_jobs=trial", "dataset=data/lab")
+    # as the README gives it: a --config replaces the profile's, so it repeats job_grouping
+    config = ("--config", "job_grouping=split", "dataset=data/lab")
     result = snakemake(project, "-n", "--profile", str(PROFILE), *config)
     assert result.returncode == 0, result.stderr[-3000:]
     jobs = planned_jobs(result.stdout)
@@ -212,7 +212,7 @@ def _default_dry_run(folder: Path) -> tuple[list[PlannedJob], list[str]]:
     project = project_copy(folder)
     lab_dataset(project / "data/lab", n_trials=2, n_paths=1)
     jobs = []
-    for config in ((), ("--config", "dataset_jobs=trial", "dataset=data/lab")):
+    for config in ((), ("--config", "job_grouping=split", "dataset=data/lab")):
         planned = snakemake(project, "-n", "--profile", str(PROFILE), *config)
         assert planned.returncode == 0, planned.stderr[-3000:]
         jobs += planned_jobs(planned.stdout)
@@ -304,8 +304,9 @@ def test_a_slice_of_the_workflow_runs_through_slurm_to_the_bytes_of_a_local_run(
 ) -> None:
     cluster = slurm_cluster
     project = project_copy(tmp_path / "slurm")
-    # the jobs the profile runs (one a trial); the local run below ran a job a series
-    trial_jobs = ("--config", "dataset_jobs=trial")
+    # the jobs the profile runs (one a trial and a path's stage); the local run below ran a job
+    # a series and a path
+    trial_jobs = ("--config", "job_grouping=split")
     planned = snakemake(project, str(project / SMALL), "-n", *trial_jobs, targets=(SLICE,))
     assert planned.returncode == 0, planned.stderr[-3000:]
     expected = _job_stats(planned.stdout + planned.stderr)

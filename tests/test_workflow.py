@@ -32,6 +32,16 @@ from tests.workflow_runs import (
     snakemake_command,
 )
 
+PATH_STAGE_RULES = {
+    "annotate",
+    "condition",
+    "comparison_motions",
+    "evaluate",
+    "plan",
+    "simulate",
+    "record_path",
+}
+
 REQUIRED = [
     "series",
     "trial",
@@ -71,20 +81,24 @@ def test_dry_run_of_the_default_config_plans_every_stage_for_45_trials(tmp_path:
     assert counts["evaluate_model"] == 4  # one per held-out series
     assert counts["surface"] == 5
     assert counts["train"] == counts["train_promp"] == counts["train_curvature"] == 5
-    for stage in ("annotate", "condition", "evaluate", "plan", "simulate"):
-        assert counts[stage] == 10
-    # the three other pairs of curvature scale and aggregation and the three baselines, for
-    # the generalization table: one job a path
-    assert counts["comparison_motions"] == 10
+    # the motion stages of a path in one job, its robot stages in another
+    assert counts["path_motions"] == counts["path_robot"] == 10
+    assert not PATH_STAGE_RULES & counts.keys()
     assert not (tmp_path / "data").exists()
 
 
-def test_dry_run_with_a_job_a_trial_plans_the_stages_of_each_of_45_trials(tmp_path: Path) -> None:
-    counts = _job_counts(tmp_path, "--config", "dataset_jobs=trial")
+def test_dry_run_with_split_jobs_plans_each_trial_and_each_stage_of_a_path_apart(
+    tmp_path: Path,
+) -> None:
+    counts = _job_counts(tmp_path, "--config", "job_grouping=split")
     assert counts["demonstration_and_reference"] == 45
     assert not any(rule.startswith("demonstrations") for rule in counts)
     assert "demonstration" not in counts  # the demo world's trials have their references
-    assert counts["total"] == _job_counts(tmp_path)["total"] - 4 + 45
+    # each a job a path (comparison_motions: the three other pairs of curvature scale and
+    # aggregation and the three baselines, for the generalization table, together)
+    assert all(counts[stage] == 10 for stage in PATH_STAGE_RULES)
+    assert not {"path_motions", "path_robot"} & counts.keys()
+    assert counts["total"] == _job_counts(tmp_path)["total"] - 4 + 45 - 20 + 70
 
 
 @pytest.mark.slow

@@ -118,8 +118,8 @@ def cmd_simulate(args: argparse.Namespace) -> None:
     from prosip.io.jsonfile import write_json
     from prosip.io.tables import read_table, write_table
     from prosip.project.description import read_description
-    from prosip.robot.planning import PATH
     from prosip.robot.table import trajectory_from_table
+    from prosip.robot.trajectory import PATH
     from prosip.sim.metrics import record_from_metrics
     from prosip.sim.validation import ValidationConfig, run_table, validate_trajectory
 

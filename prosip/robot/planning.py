@@ -17,13 +17,10 @@ from prosip.robot.limits import limit_report
 from prosip.robot.path_parameter import path_parameter
 from prosip.robot.platform import TCP_FRAME, Platform
 from prosip.robot.timing import TimingConfig, time_optimal
-from prosip.robot.trajectory import Trajectory
+from prosip.robot.trajectory import APPROACH, PATH, RETREAT, Trajectory
 from prosip.settings import Settings, setting
 
 __all__ = [
-    "APPROACH",
-    "PATH",
-    "RETREAT",
     "Plan",
     "PlanConfig",
     "plan_limit_ratios",
@@ -32,9 +29,6 @@ __all__ = [
 ]
 
 FloatArray = NDArray[np.float64]
-
-APPROACH, PATH, RETREAT = 0, 1, 2
-"""Segments of a plan: down onto the first path point, along the path, up from the last."""
 
 
 @dataclass(frozen=True)

@@ -3,15 +3,19 @@ control period, the data contract between planning and simulation."""
 
 from __future__ import annotations
 
+from typing import TYPE_CHECKING
+
 import numpy as np
 import pandas as pd
 from numpy.typing import NDArray
 
 from prosip.errors import InputFormatError
-from prosip.robot.planning import Plan
 from prosip.robot.trajectory import Trajectory
 from prosip.tables.columns import joint_columns, pose_columns
 from prosip.tables.poses import poses_from_table, table_from_poses
+
+if TYPE_CHECKING:
+    from prosip.robot.planning import Plan
 
 __all__ = ["table_from_plan", "trajectory_from_table"]
 

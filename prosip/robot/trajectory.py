@@ -7,9 +7,13 @@ from dataclasses import dataclass
 import numpy as np
 from numpy.typing import NDArray
 
-__all__ = ["Trajectory"]
+__all__ = ["APPROACH", "PATH", "RETREAT", "Trajectory"]
 
 FloatArray = NDArray[np.float64]
+
+APPROACH, PATH, RETREAT = 0, 1, 2
+"""Segments of a planned trajectory: down onto the first path point, along the path, up from
+the last."""
 
 
 @dataclass(frozen=True)

@@ -32,7 +32,7 @@ from prosip.errors import SimulationError
 from prosip.geometry.mesh import Mesh
 from prosip.geometry.rotations import transform_points
 from prosip.robot.platform import SPONGE_LINK, Platform
-from prosip.robot.timing import Trajectory
+from prosip.robot.trajectory import Trajectory
 from prosip.settings import Settings, setting
 from prosip.sim.cleaning import NEVER_CLEANED, cleaning_steps, faces_near_path
 from prosip.sim.clearance import LinkHits, link_hits

@@ -8,7 +8,7 @@ from pathlib import Path
 import pytest
 
 from prosip.io.tables import read_table, write_table
-from prosip.robot.planning import PATH
+from prosip.robot.trajectory import PATH
 from tests.bad_inputs.conftest import assert_refused, run
 from tests.chain import Chain
 

@@ -16,7 +16,7 @@ from prosip.io.mesh import write_mesh
 from prosip.io.tables import read_table, write_table
 from prosip.project.description import dict_from_pose
 from prosip.project.pathfile import format_path_spec
-from prosip.robot.planning import PATH
+from prosip.robot.trajectory import PATH
 from prosip.tables.poses import table_from_poses
 from tests.dataset.shapes import plane_grid
 

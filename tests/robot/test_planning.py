@@ -9,15 +9,13 @@ from prosip.errors import ConfigError, ReachError
 from prosip.robot.kinematics import pinocchio_model, tcp_pose
 from prosip.robot.limits import limit_report
 from prosip.robot.planning import (
-    APPROACH,
-    PATH,
-    RETREAT,
     PlanConfig,
     plan_limit_ratios,
     plan_motion,
     with_approach,
 )
 from prosip.robot.platform import TCP_FRAME, build_platform
+from prosip.robot.trajectory import APPROACH, PATH, RETREAT
 from tests.robot.robots import stroke
 
 PLATFORM = build_platform()

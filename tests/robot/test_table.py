@@ -7,9 +7,10 @@ import pandas as pd
 import pytest
 
 from prosip.errors import InputFormatError
-from prosip.robot.planning import PATH, Plan, PlanConfig, plan_motion
+from prosip.robot.planning import Plan, PlanConfig, plan_motion
 from prosip.robot.platform import build_platform
 from prosip.robot.table import table_from_plan, trajectory_from_table
+from prosip.robot.trajectory import PATH
 from prosip.tables.columns import TRAJECTORY_COLUMNS
 from tests.robot.robots import stroke
 

@@ -12,7 +12,8 @@ import pytest
 from numpy.typing import NDArray
 
 from prosip.errors import InputFormatError
-from prosip.robot import build_platform, pinocchio_model, tcp_pose
+from prosip.robot.kinematics import pinocchio_model, tcp_pose
+from prosip.robot.platform import build_platform
 from prosip.sim.controller import ControllerGains, TaskSpaceImpedance, reference_at_steps
 from prosip.sim.scene import Scene, build_scene
 

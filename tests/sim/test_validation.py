@@ -13,8 +13,8 @@ from numpy.typing import NDArray
 
 from prosip.errors import ConfigError
 from prosip.geometry.mesh import Mesh
-from prosip.robot import TCP_FRAME, build_platform, pinocchio_model
-from prosip.robot.kinematics import frame_pose
+from prosip.robot.kinematics import TCP_FRAME, frame_pose, pinocchio_model
+from prosip.robot.platform import build_platform
 from prosip.robot.timing import Trajectory
 from prosip.sim.metrics import record_from_metrics
 from prosip.sim.scene import SceneConfig, build_scene

@@ -15,7 +15,7 @@ from rerun.chunk import RrdReader
 
 from prosip.geometry.curvature import Curvature
 from prosip.geometry.mesh import Mesh
-from prosip.robot import build_platform
+from prosip.robot.platform import build_platform
 from prosip.tables.columns import XI_COLUMNS, joint_columns
 from prosip.tables.poses import table_from_poses
 from prosip.viz.recording_dataset import DatasetRecording, DemoTrial

@@ -79,6 +79,23 @@ def benchfile(rule_name, pattern):
     return RESULTS.benchmark(rule_name, pattern)
 
 
+BATCH_JOBS = config["job_grouping"] == "batched"
+"""``batched``: one job runs every trial of a series through the dataset stages, and one job every
+stage of a path (Python started, its libraries imported and the meshes loaded once a job, each
+verb run in one ``prosip batch``); ``split``: one job a trial and a job a stage of a path (the
+Slurm profile's: many small jobs for many nodes). The outputs are the same byte for byte."""
+
+
+def command_line(verb, *arguments):
+    """One ``prosip`` verb and its arguments as one quoted command line (without ``prosip``)."""
+    return shlex.join(map(str, (verb, *arguments)))
+
+
+def batch_options(commands):
+    """The ``-c '<command>'`` options of one ``prosip batch`` running each command in turn."""
+    return " ".join(f"-c {shlex.quote(c)}" for c in commands)
+
+
 def settings(*sections):
     """The JSON of config sections, handed to a verb's --settings."""
     return json.dumps({s: config[s] for s in sections}, separators=(",", ":"))

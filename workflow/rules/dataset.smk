@@ -16,12 +16,6 @@ def description(wildcards):
     return layout(wildcards).data.description
 
 
-DATASET_JOBS = config["dataset_jobs"]
-"""``series``: one job runs every trial of a series (Python started, its libraries imported and
-the object's mesh loaded once a series); ``trial``: one job a trial (the Slurm profile's: many
-small jobs for many nodes). The tables are the same byte for byte."""
-
-
 def with_reference(lay):
     """Whether a dataset's trials also go through the stages on their noise-free poses: the
     demo world's, when it is the run's own dataset."""
@@ -32,17 +26,17 @@ def demonstration_command(lay, series, trial, reference):
     """``prosip demonstration`` of one trial: every stage of its tracking export (and with
     ``reference`` of its noise-free poses), as one quoted command line."""
     folder = lambda stream: lay.results.trial(stream, series, trial, "raw").parent
-    command = [
-        "demonstration", lay.data.tracking_export(series, trial),
+    arguments = [
+        lay.data.tracking_export(series, trial),
         "--dataset", lay.data.description, "--series", series, "--trial", trial,
         "--surface", lay.results.curvature(lay.series_objects[series]),
         "--out-dir", folder("demos"),
     ]  # fmt: skip
     if reference:
-        command += ["--reference", lay.data.truth(series, trial)]
-        command += ["--reference-dir", folder("reference")]
-    command += ["--settings", settings("filter", "segmentation", "projection")]
-    return shlex.join(map(str, command))
+        arguments += ["--reference", lay.data.truth(series, trial)]
+        arguments += ["--reference-dir", folder("reference")]
+    arguments += ["--settings", settings("filter", "segmentation", "projection")]
+    return command_line("demonstration", *arguments)
 
 
 def demonstration_input(lay, series, trials, reference):
@@ -70,7 +64,7 @@ def demonstration_output(results, series, trials, reference):
     ]
 
 
-if DATASET_JOBS == "trial":
+if not BATCH_JOBS:
 
     rule demonstration:
         input:
@@ -121,9 +115,8 @@ else:
                 output:
                     demonstration_output(lay.results, series, trials, reference),
                 params:
-                    commands=" ".join(
-                        f"-c {shlex.quote(demonstration_command(lay, series, t, reference))}"
-                        for t in trials
+                    commands=batch_options(
+                        demonstration_command(lay, series, t, reference) for t in trials
                     ),
                 log:
                     lay.results.log("demonstrations", series),

@@ -1,6 +1,7 @@
 # Paper V-C and VI-B: new surface paths on (unseen) objects, the motions the models and the
 # baselines generate on them, and, in the demo world, their errors against the demonstrator's
-# own motion.
+# own motion. Each verb's command line is built by one function, which the rule of its stage
+# (job_grouping: split) and a path's batched jobs (workflow/rules/path_stages.smk) both run.
 
 
 def annotate_input(wildcards):
@@ -19,105 +20,141 @@ def annotate_input(wildcards):
     return files
 
 
-rule annotate:
-    input:
-        unpack(annotate_input),
-    output:
-        RESULTS.path_table("{object}", "{path}"),
-    params:
-        settings=settings("paths", "projection", "surface"),
-    log:
-        logfile("annotate", "{object}/{path}"),
-    benchmark:
-        benchfile("annotate", "{object}/{path}")
-    shell:
-        "prosip annotate --dataset {input.description} --path-file {input.path} --surface {input.surface} --settings '{params.settings}' --out {output} > {log} 2>&1"
+def annotate_command(obj, path):
+    """``prosip annotate``: the path file as a path table."""
+    return command_line(
+        "annotate", "--dataset", DATA.description, "--path-file", DATA.path_file(obj, path),
+        "--surface", RESULTS.curvature(obj), "--settings", settings("paths", "projection", "surface"),
+        "--out", RESULTS.path_table(obj, path),
+    )  # fmt: skip
 
 
-rule condition:
-    input:
-        models=SOURCE.files(),
-        path=RESULTS.path_table("{object}", "{path}"),
-    output:
-        RESULTS.motion("{object}", "{path}"),
-    params:
-        settings=settings("conditioning"),
-    log:
-        logfile("condition", "{object}/{path}"),
-    benchmark:
-        benchfile("condition", "{object}/{path}")
-    shell:
-        "prosip condition --models {input.models} --path {input.path} --settings '{params.settings}' --out {output} > {log} 2>&1"
+def condition_command(obj, path):
+    """``prosip condition``: the configured ProSIP motion on the path."""
+    return command_line(
+        "condition", "--models", *SOURCE.files(), "--path", RESULTS.path_table(obj, path),
+        "--settings", settings("conditioning"), "--out", RESULTS.motion(obj, path),
+    )  # fmt: skip
 
 
 BASELINES = ["promp_time", "kernel_regression", "constant"]
+COMPARED = [*(variant(c, a) for c, a in VARIANTS), *BASELINES]
+"""The methods whose motions the generalization table compares with the configured one."""
 
 
-def comparison_commands(wildcards, input, output):
+def comparison_input():
+    """The sub-models of the other ProSIP variants and of the ProMP, and the features."""
+    return {
+        "variant_models": sorted({str(f) for c, _ in VARIANTS for f in SOURCE.files(models_of(c))}),
+        "promp": SOURCE.files("models_promp"),
+        "features": SOURCE.features,
+    }
+
+
+def comparison_commands(obj, path):
     """The verbs that make the path's comparison motions (the other ProSIP variants and the
-    baselines), each as its own rule would run it, for one ``prosip batch``."""
-    path = input.path
+    baselines), in the order of ``COMPARED``."""
+    table = RESULTS.path_table(obj, path)
+    out = lambda method: RESULTS.motion(obj, path, method)
     commands = [
-        ["condition", "--models", *SOURCE.files(models_of(c)), "--path", path,
-         "--aggregation", a, "--out", output[i]]
-        for i, (c, a) in enumerate(VARIANTS)
+        command_line("condition", "--models", *SOURCE.files(models_of(c)), "--path", table,
+                     "--aggregation", a, "--out", out(variant(c, a)))
+        for c, a in VARIANTS
     ]  # fmt: skip
-    promp, kernel, constant = output[len(VARIANTS) :]
-    commands += [
-        ["condition", "--models", *SOURCE.files("models_promp"), "--path", path,
-         "--settings", settings("conditioning"), "--out", promp],
-        ["predict-kernel", "--features", *SOURCE.features, "--path", path,
-         "--settings", settings("model", "evaluation"), "--out", kernel],
-        ["predict-constant", "--features", *SOURCE.features, "--path", path, "--out", constant],
+    return commands + [
+        command_line("condition", "--models", *SOURCE.files("models_promp"), "--path", table,
+                     "--settings", settings("conditioning"), "--out", out("promp_time")),
+        command_line("predict-kernel", "--features", *SOURCE.features, "--path", table,
+                     "--settings", settings("model", "evaluation"), "--out", out("kernel_regression")),
+        command_line("predict-constant", "--features", *SOURCE.features, "--path", table,
+                     "--out", out("constant")),
     ]  # fmt: skip
-    return " ".join(f"-c {shlex.quote(shlex.join(map(str, c)))}" for c in commands)
 
 
-# The motions the generalization table compares with the configured one, in one process per
-# path: they are made in a second each, so starting Python for each would take longer.
-rule comparison_motions:
-    input:
-        models=sorted({str(f) for c, _ in VARIANTS for f in SOURCE.files(models_of(c))}),
-        promp=SOURCE.files("models_promp"),
-        features=SOURCE.features,
-        path=RESULTS.path_table("{object}", "{path}"),
-    output:
-        [RESULTS.motion("{object}", "{path}", variant(c, a)) for c, a in VARIANTS],
-        [RESULTS.motion("{object}", "{path}", m) for m in BASELINES],
-    params:
-        commands=comparison_commands,
-    log:
-        logfile("comparison_motions", "{object}/{path}"),
-    benchmark:
-        benchfile("comparison_motions", "{object}/{path}")
-    shell:
-        "prosip batch {params.commands} > {log} 2>&1"
-
-
-def evaluated_motions(wildcards):
+def evaluated_motions(obj, path):
     """Every method's motion on the path, by method name."""
-    key = (wildcards.object, wildcards.path)
-    methods = ["prosip", *(variant(c, a) for c, a in VARIANTS), *BASELINES]
-    return {m: RESULTS.motion(*key, m) for m in methods}
+    return {m: RESULTS.motion(obj, path, m) for m in ["prosip", *COMPARED]}
 
 
-rule evaluate:
-    input:
-        unpack(evaluated_motions),
-        path_file=DATA.path_file("{object}", "{path}"),
-        path=RESULTS.path_table("{object}", "{path}"),
-        surface=RESULTS.curvature("{object}"),
-        mesh=target_mesh,
-        description=DATA.description,
-    output:
-        RESULTS.evaluation("{object}", "{path}"),
-        csv_metadata_path(RESULTS.evaluation("{object}", "{path}")),
-    params:
-        settings=settings("projection"),
-        motions=lambda w: " ".join(f"{m}={f}" for m, f in evaluated_motions(w).items()),
-    log:
-        logfile("evaluate", "{object}/{path}"),
-    benchmark:
-        benchfile("evaluate", "{object}/{path}")
-    shell:
-        "prosip evaluate --dataset {input.description} --path-file {input.path_file} --path {input.path} --surface {input.surface} --motion {params.motions} --settings '{params.settings}' --out {output[0]} > {log} 2>&1"
+def evaluate_command(obj, path):
+    """``prosip evaluate``: every method's motion against the demonstrator's own."""
+    motions = [f"{m}={f}" for m, f in evaluated_motions(obj, path).items()]
+    return command_line(
+        "evaluate", "--dataset", DATA.description, "--path-file", DATA.path_file(obj, path),
+        "--path", RESULTS.path_table(obj, path), "--surface", RESULTS.curvature(obj),
+        "--motion", *motions, "--settings", settings("projection"),
+        "--out", RESULTS.evaluation(obj, path),
+    )  # fmt: skip
+
+
+def evaluation_output(obj, path):
+    """The evaluation table and its metadata."""
+    return [RESULTS.evaluation(obj, path), csv_metadata_path(RESULTS.evaluation(obj, path))]
+
+
+if not BATCH_JOBS:
+
+    rule annotate:
+        input:
+            unpack(annotate_input),
+        output:
+            RESULTS.path_table("{object}", "{path}"),
+        params:
+            command=lambda w: annotate_command(w.object, w.path),
+        log:
+            logfile("annotate", "{object}/{path}"),
+        benchmark:
+            benchfile("annotate", "{object}/{path}")
+        shell:
+            "prosip {params.command} > {log} 2>&1"
+
+    rule condition:
+        input:
+            models=SOURCE.files(),
+            path=RESULTS.path_table("{object}", "{path}"),
+        output:
+            RESULTS.motion("{object}", "{path}"),
+        params:
+            command=lambda w: condition_command(w.object, w.path),
+        log:
+            logfile("condition", "{object}/{path}"),
+        benchmark:
+            benchfile("condition", "{object}/{path}")
+        shell:
+            "prosip {params.command} > {log} 2>&1"
+
+    # The comparison motions are made in a second each: one process a path, as starting Python
+    # for each would take longer.
+    rule comparison_motions:
+        input:
+            **comparison_input(),
+            path=RESULTS.path_table("{object}", "{path}"),
+        output:
+            [RESULTS.motion("{object}", "{path}", m) for m in COMPARED],
+        params:
+            commands=lambda w: batch_options(comparison_commands(w.object, w.path)),
+        log:
+            logfile("comparison_motions", "{object}/{path}"),
+        benchmark:
+            benchfile("comparison_motions", "{object}/{path}")
+        shell:
+            "prosip batch {params.commands} > {log} 2>&1"
+
+    rule evaluate:
+        input:
+            unpack(lambda w: evaluated_motions(w.object, w.path)),
+            path_file=DATA.path_file("{object}", "{path}"),
+            path=RESULTS.path_table("{object}", "{path}"),
+            surface=RESULTS.curvature("{object}"),
+            mesh=target_mesh,
+            description=DATA.description,
+        output:
+            evaluation_output("{object}", "{path}"),
+        params:
+            command=lambda w: evaluate_command(w.object, w.path),
+        log:
+            logfile("evaluate", "{object}/{path}"),
+        benchmark:
+            benchfile("evaluate", "{object}/{path}")
+        shell:
+            "prosip {params.command} > {log} 2>&1"

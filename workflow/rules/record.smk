@@ -36,21 +36,34 @@ if RECORDED:
             "prosip record-dataset --dataset {input.description} --object {params.object} --curvature {input.curvature} --features {input.features} --trials {params.trials} --out {output} > {log} 2>&1"
 
 
-rule record_path:
-    input:
-        motion=RESULTS.motion("{object}", "{path}"),
-        trajectory=RESULTS.trajectory("{object}", "{path}"),
-        simulation=RESULTS.simulation_run("{object}", "{path}"),
-        description=DATA.description,
-        mesh=target_mesh,
-    output:
-        RESULTS.recording("{object}", "{path}"),
-    log:
-        logfile("record_path", "{object}/{path}"),
-    benchmark:
-        benchfile("record_path", "{object}/{path}")
-    shell:
-        "prosip record-path --dataset {input.description} --object {wildcards.object} --motion {input.motion} --trajectory {input.trajectory} --simulation {input.simulation} --out {output} > {log} 2>&1"
+def record_path_command(obj, path):
+    """``prosip record-path``: the path's motion, plan and simulation as a Rerun recording."""
+    return command_line(
+        "record-path", "--dataset", DATA.description, "--object", obj,
+        "--motion", RESULTS.motion(obj, path), "--trajectory", RESULTS.trajectory(obj, path),
+        "--simulation", RESULTS.simulation_run(obj, path), "--out", RESULTS.recording(obj, path),
+    )  # fmt: skip
+
+
+if not BATCH_JOBS:
+
+    rule record_path:
+        input:
+            motion=RESULTS.motion("{object}", "{path}"),
+            trajectory=RESULTS.trajectory("{object}", "{path}"),
+            simulation=RESULTS.simulation_run("{object}", "{path}"),
+            description=DATA.description,
+            mesh=target_mesh,
+        output:
+            RESULTS.recording("{object}", "{path}"),
+        params:
+            command=lambda w: record_path_command(w.object, w.path),
+        log:
+            logfile("record_path", "{object}/{path}"),
+        benchmark:
+            benchfile("record_path", "{object}/{path}")
+        shell:
+            "prosip {params.command} > {log} 2>&1"
 
 
 rule report_page:

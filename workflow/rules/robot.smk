@@ -2,36 +2,55 @@
 # checked in a MuJoCo simulation of the robot cleaning the object.
 
 
-rule plan:
-    input:
-        motion=RESULTS.motion("{object}", "{path}"),
-        models=SOURCE.files(),
-        description=DATA.description,
-    output:
-        RESULTS.trajectory("{object}", "{path}"),
-    params:
-        settings=settings("robot"),
-    log:
-        logfile("plan", "{object}/{path}"),
-    benchmark:
-        benchfile("plan", "{object}/{path}")
-    shell:
-        "prosip plan --dataset {input.description} --motion {input.motion} --models {input.models} --settings '{params.settings}' --out {output} > {log} 2>&1"
+def plan_command(obj, path):
+    """``prosip plan``: the configured motion as a trajectory of the platform."""
+    return command_line(
+        "plan", "--dataset", DATA.description, "--motion", RESULTS.motion(obj, path),
+        "--models", *SOURCE.files(), "--settings", settings("robot"),
+        "--out", RESULTS.trajectory(obj, path),
+    )  # fmt: skip
 
 
-rule simulate:
-    input:
-        trajectory=RESULTS.trajectory("{object}", "{path}"),
-        description=DATA.description,
-        mesh=target_mesh,
-    output:
-        metrics=RESULTS.validation("{object}", "{path}"),
-        run=RESULTS.simulation_run("{object}", "{path}"),
-    params:
-        settings=settings("simulation"),
-    log:
-        logfile("simulate", "{object}/{path}"),
-    benchmark:
-        benchfile("simulate", "{object}/{path}")
-    shell:
-        "prosip simulate --dataset {input.description} --object {wildcards.object} --trajectory {input.trajectory} --settings '{params.settings}' --out {output.metrics} --run-out {output.run} > {log} 2>&1"
+def simulate_command(obj, path):
+    """``prosip simulate``: the trajectory run in MuJoCo, its metrics and its run table."""
+    return command_line(
+        "simulate", "--dataset", DATA.description, "--object", obj,
+        "--trajectory", RESULTS.trajectory(obj, path), "--settings", settings("simulation"),
+        "--out", RESULTS.validation(obj, path), "--run-out", RESULTS.simulation_run(obj, path),
+    )  # fmt: skip
+
+
+if not BATCH_JOBS:
+
+    rule plan:
+        input:
+            motion=RESULTS.motion("{object}", "{path}"),
+            models=SOURCE.files(),
+            description=DATA.description,
+        output:
+            RESULTS.trajectory("{object}", "{path}"),
+        params:
+            command=lambda w: plan_command(w.object, w.path),
+        log:
+            logfile("plan", "{object}/{path}"),
+        benchmark:
+            benchfile("plan", "{object}/{path}")
+        shell:
+            "prosip {params.command} > {log} 2>&1"
+
+    rule simulate:
+        input:
+            trajectory=RESULTS.trajectory("{object}", "{path}"),
+            description=DATA.description,
+            mesh=target_mesh,
+        output:
+            metrics=RESULTS.validation("{object}", "{path}"),
+            run=RESULTS.simulation_run("{object}", "{path}"),
+        params:
+            command=lambda w: simulate_command(w.object, w.path),
+        log:
+            logfile("simulate", "{object}/{path}"),
+        benchmark:
+            benchfile("simulate", "{object}/{path}")
+        shell:
+            "prosip {params.command} > {log} 2>&1"

@@ -18,10 +18,10 @@ properties:
     description: where the models come from; null trains them on the dataset's own demonstrations, a dataset folder trains them on that dataset's, any other folder is read as a folder of sub-model files
     type: [string, "null"]
     default: null
-  dataset_jobs:
-    description: "jobs of the dataset stages: series (one job runs every trial of a series) or trial (one job a trial, for a cluster); the tables are the same"
-    enum: [series, trial]
-    default: series
+  job_grouping:
+    description: "batched: one job a series of trials and one a path, each running its verbs in one prosip batch; split: one job a trial and one a stage of a path (for a cluster); the outputs are the same"
+    enum: [batched, split]
+    default: batched
   synth:
     description: the demo world (prosip synth)
     type: object

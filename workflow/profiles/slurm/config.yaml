@@ -1,6 +1,6 @@
 # Snakemake profile for a Slurm cluster (README, "On a Slurm cluster"):
 #
-#   snakemake --profile workflow/profiles/slurm [--config dataset_jobs=trial dataset=data/mylab ...]
+#   snakemake --profile workflow/profiles/slurm [--config job_grouping=split dataset=data/mylab ...]
 #
 # Every job is submitted with sbatch by snakemake-executor-plugin-slurm (a dependency of
 # prosip). The jobs run `prosip <verb>` from the project's .venv, which therefore must be on a
@@ -10,11 +10,11 @@
 executor: slurm
 jobs: 100 # jobs queued or running at a time
 
-# One job a trial for the dataset stages (config.yaml's dataset_jobs; on one machine a job runs a
-# series). A --config on the command line replaces this list rather than adding to it: give
-# dataset_jobs=trial there too, e.g. --config dataset_jobs=trial dataset=data/mylab.
+# One job a trial and one a stage of a path (config.yaml's job_grouping; on one machine a job runs
+# a series or a path). A --config on the command line replaces this list rather than adding to
+# it: give job_grouping=split there too, e.g. --config job_grouping=split dataset=data/mylab.
 config:
-  - dataset_jobs=trial
+  - job_grouping=split
 latency-wait: 60 # seconds an output may take to show up on the shared file system
 
 # Every job's request unless set-resources says otherwise: one core, 1000 MB, 10 minutes.
