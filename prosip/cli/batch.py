@@ -1,6 +1,7 @@
 """``prosip batch``: several verbs one after the other in one process, as if each were run on
 its own (the same outputs, byte for byte), without starting Python and importing the stages'
-libraries again for each. The workflow runs the comparison motions of a path so."""
+libraries again for each. The workflow runs a series' trials so, and a path's stages (with
+``job_grouping: batched``), and the comparison motions of a path in any case."""
 
 from __future__ import annotations
 
