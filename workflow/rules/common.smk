@@ -80,10 +80,11 @@ def benchfile(rule_name, pattern):
 
 
 BATCH_JOBS = config["job_grouping"] == "batched"
-"""``batched``: one job runs every trial of a series through the dataset stages, and one job every
-stage of a path (Python started, its libraries imported and the meshes loaded once a job, each
-verb run in one ``prosip batch``); ``split``: one job a trial and a job a stage of a path (the
-Slurm profile's: many small jobs for many nodes). The outputs are the same byte for byte."""
+"""``batched``: one job runs every trial of a series through the dataset stages, and two jobs the
+stages of a path, its motions and then the robot's (Python started, its libraries imported and
+the meshes loaded once a job, each verb run in one ``prosip batch``); ``split``: one job a trial
+and one a stage of a path (the Slurm profile's: many small jobs for many nodes). The outputs
+are the same byte for byte."""
 
 
 def command_line(verb, *arguments):

@@ -24,7 +24,8 @@ def annotate_command(obj, path):
     """``prosip annotate``: the path file as a path table."""
     return command_line(
         "annotate", "--dataset", DATA.description, "--path-file", DATA.path_file(obj, path),
-        "--surface", RESULTS.curvature(obj), "--settings", settings("paths", "projection", "surface"),
+        "--surface", RESULTS.curvature(obj),
+        "--settings", settings("paths", "projection", "surface"),
         "--out", RESULTS.path_table(obj, path),
     )  # fmt: skip
 
@@ -65,7 +66,8 @@ def comparison_commands(obj, path):
         command_line("condition", "--models", *SOURCE.files("models_promp"), "--path", table,
                      "--settings", settings("conditioning"), "--out", out("promp_time")),
         command_line("predict-kernel", "--features", *SOURCE.features, "--path", table,
-                     "--settings", settings("model", "evaluation"), "--out", out("kernel_regression")),
+                     "--settings", settings("model", "evaluation"),
+                     "--out", out("kernel_regression")),
         command_line("predict-constant", "--features", *SOURCE.features, "--path", table,
                      "--out", out("constant")),
     ]  # fmt: skip

@@ -19,7 +19,7 @@ properties:
     type: [string, "null"]
     default: null
   job_grouping:
-    description: "batched: one job a series of trials and one a path, each running its verbs in one prosip batch; split: one job a trial and one a stage of a path (for a cluster); the outputs are the same"
+    description: "batched: one job a series of trials and two a path (its motions, the robot's), each running its verbs in one prosip batch; split: one job a trial and one a stage of a path (for a cluster); the outputs are the same"
     enum: [batched, split]
     default: batched
   synth:
