@@ -9,7 +9,7 @@
 def path_motions_input(wildcards):
     """What a path's motion stages read that none of them makes."""
     files = annotate_input(wildcards) | {"models": SOURCE.files()}
-    return files | comparison_input() if GENERATED else files
+    return (files | comparison_input()) if GENERATED else files
 
 
 def path_motions_commands(wildcards):
