@@ -141,8 +141,8 @@ scale."""
 
 def loaded_object_mesh(description: DatasetDescription, obj: str) -> ObjectMesh:
     """:func:`prosip.project.objects.object_mesh`, loaded once a process for the same file:
-    the verbs of a ``prosip batch`` (a series' trials) share the mesh and its ray-casting
-    scene. Its repair is logged the first time only."""
+    the verbs of a ``prosip batch`` (a series' trials, a path's stages) share the mesh and its
+    ray-casting scene. Its repair is logged the first time only."""
     from prosip.project.objects import object_mesh
 
     path = description.mesh_path(obj)

@@ -11,6 +11,7 @@ from prosip.cli.common import (
     Verb,
     add_settings,
     description_file,
+    loaded_object_mesh,
     log,
     made_by,
     naming_file,
@@ -36,7 +37,6 @@ def cmd_annotate(args: argparse.Namespace) -> None:
     from prosip.io.curvature import read_curvature
     from prosip.io.tables import write_table
     from prosip.project.description import read_description
-    from prosip.project.objects import object_mesh
     from prosip.project.pathfile import read_path_spec
     from prosip.project.polylines import path_points
 
@@ -52,10 +52,10 @@ def cmd_annotate(args: argparse.Namespace) -> None:
             f"({', '.join(description.objects)})",
             path=spec.file,
         )
-    polyline = path_points(spec, description, paths.snap_tolerance)
+    polyline = path_points(spec, description, paths.snap_tolerance, loaded_object_mesh)
     points = polyline.points
     with naming_file(spec.file):
-        loaded = object_mesh(description, spec.object)
+        loaded = loaded_object_mesh(description, spec.object)
         mesh = loaded.mesh
         curvature = (
             read_curvature(args.surface, len(mesh.vertices))
@@ -104,7 +104,6 @@ def cmd_evaluate(args: argparse.Namespace) -> None:
     from prosip.io.curvature import read_curvature
     from prosip.io.tables import read_table
     from prosip.project.description import read_description
-    from prosip.project.objects import object_mesh
     from prosip.project.pathfile import read_path_spec
     from prosip.synth.policy import SERIES
     from prosip.synth.truth import extrapolation_flags, motion_errors, true_xi
@@ -122,7 +121,7 @@ def cmd_evaluate(args: argparse.Namespace) -> None:
         )
     methods = [item.partition("=") for item in args.motion]
     path, _ = read_table(args.path, "path")
-    mesh = object_mesh(description, spec.object).mesh
+    mesh = loaded_object_mesh(description, spec.object).mesh
     curvature = read_curvature(args.surface, len(mesh.vertices))
     points = path[["eta_px", "eta_py", "eta_pz"]].to_numpy()
     style = styles[spec.series]

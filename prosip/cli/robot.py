@@ -11,6 +11,7 @@ from prosip.cli.common import (
     add_object,
     add_settings,
     description_file,
+    loaded_object_mesh,
     log,
     made_by,
     naming_file,
@@ -208,7 +209,6 @@ def cmd_place(args: argparse.Namespace) -> None:
     from prosip.dataset.projection import ProjectionConfig
     from prosip.project.description import dict_from_pose, read_description
     from prosip.project.folders import DataFolder
-    from prosip.project.objects import object_mesh
     from prosip.project.pathfile import find_path_specs
     from prosip.project.polylines import path_points
     from prosip.robot.placement import check_placement, propose_placement
@@ -216,7 +216,7 @@ def cmd_place(args: argparse.Namespace) -> None:
     paths = settings(args, "paths", PathsConfig)
     window = settings(args, "projection", ProjectionConfig).tangent_window
     description = read_description(args.dataset)
-    mesh = object_mesh(description, args.object).mesh
+    mesh = loaded_object_mesh(description, args.object).mesh
     specs = [s for s in find_path_specs(DataFolder(description.root)) if s.object == args.object]
     if not specs:
         raise ConfigError(
@@ -227,7 +227,7 @@ def cmd_place(args: argparse.Namespace) -> None:
     press[2, 3] = _NOMINAL_DEPTH
     poses, names = [], []
     for spec in specs:
-        polyline = path_points(spec, description, paths.snap_tolerance)
+        polyline = path_points(spec, description, paths.snap_tolerance, loaded_object_mesh)
         with naming_file(spec.file):
             _, _, T_object_contact = path_frames(mesh, polyline.points, _CHECK_SPACING, window)
         poses.append(T_object_contact @ press)

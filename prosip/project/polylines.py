@@ -4,6 +4,7 @@ from, carried over by face and barycentric coordinates."""
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from dataclasses import dataclass
 
 import numpy as np
@@ -36,13 +37,20 @@ class Polyline:
     snaps: FloatArray
 
 
-def path_points(spec: PathSpec, description: DatasetDescription, snap_tolerance: float) -> Polyline:
+def path_points(
+    spec: PathSpec,
+    description: DatasetDescription,
+    snap_tolerance: float,
+    load: Callable[[DatasetDescription, str], ObjectMesh] = object_mesh,
+) -> Polyline:
     """The path's polyline on its object.
 
     Args:
         spec: the path file.
         description: its dataset.
         snap_tolerance: a picked point farther than this from every vertex is refused [m].
+        load: the mesh of an object of the dataset (the command line's loads each file once a
+            process, for the verb that then uses the mesh itself and for the verbs after it).
 
     Raises:
         ConfigError: the object (or the transfer's source object) is not in the dataset, a
@@ -51,13 +59,13 @@ def path_points(spec: PathSpec, description: DatasetDescription, snap_tolerance:
             it names a file of its own.
     """
     try:
-        target = object_mesh(description, spec.object)
+        target = load(description, spec.object)
         if spec.transfer is None:
             return _through_picks(spec, target, description, snap_tolerance)
         source = transfer_source(spec, DataFolder(description.root))
         if source.object not in description.objects:
             raise ConfigError(f"transfers from object {source.object!r}, which the dataset lacks")
-        origin = object_mesh(description, source.object)
+        origin = load(description, source.object)
         picked = _through_picks(source, origin, description, snap_tolerance)
         return Polyline(transfer(origin.mesh, target.mesh, picked.points), picked.snaps)
     except ProsipError as error:

@@ -9,13 +9,15 @@ import numpy as np
 import pytest
 import yaml
 
-from prosip.cli import main
+from prosip.cli import common, main
 from prosip.dataset.annotation import path_table
 from prosip.dataset.projection import ProjectionConfig
 from prosip.geometry.curvature import principal_curvatures
 from prosip.geometry.geodesic import geodesic_through
 from prosip.io.mesh import write_mesh
 from prosip.io.tables import read_table
+from prosip.project import objects
+from prosip.project.description import DatasetDescription
 from prosip.project.objects import load_mesh
 from prosip.project.pathfile import format_path_spec
 from tests.dataset.shapes import cylinder
@@ -84,6 +86,27 @@ def test_annotate_writes_a_path_through_the_picked_vertices(
     table, meta = read_table(out, "path", ["s", "kappa1", "eta_px", "face"])
     assert meta["series"] == "ltr" and set(table["object"]) == {"tube"}
     assert np.all(np.diff(table["s"]) > 0)
+
+
+def test_annotate_loads_the_mesh_once_for_its_path_and_its_table(
+    dataset: Path,
+    tmp_path: Path,
+    capsys: pytest.CaptureFixture[str],
+    monkeypatch: pytest.MonkeyPatch,
+) -> None:
+    loads: list[str] = []
+    load = objects.object_mesh
+
+    def counted(description: DatasetDescription, obj: str) -> objects.ObjectMesh:
+        loads.append(obj)
+        return load(description, obj)
+
+    monkeypatch.setattr(objects, "object_mesh", counted)
+    monkeypatch.setattr(common, "_LOADED", {})
+    file = _path_file(dataset, "tube", "along", vertices=[_ring_vertex(0, 2), _ring_vertex(0, 30)])
+    code, err = _annotate(dataset, file, tmp_path / "along.parquet", capsys)
+    assert code == 0, err
+    assert loads == ["tube"]
 
 
 def test_a_configured_tangent_window_reaches_the_path_features(
