@@ -33,26 +33,11 @@ include: "workflow/rules/synth.smk"
 include: "workflow/rules/dataset.smk"
 include: "workflow/rules/model.smk"
 include: "workflow/rules/paths.smk"
-include: "workflow/rules/robot.smk"
 include: "workflow/rules/report.smk"
 include: "workflow/rules/record.smk"
-include: "workflow/rules/path_stages.smk"
-
-
-TRAINED_HERE = SOURCE.layout is LAYOUT
 
 
 rule all:
     input:
-        [RESULTS.features(), RESULTS.report("dataset.png")] if TRAINED_HERE else [],
-        [RESULTS.report("model_evaluation.csv"), *SOURCE.files()] if TRAINED_HERE else [],
-        [RESULTS.motion(o, p) for o, p in PATHS],
-        [RESULTS.report("validation.csv")] if PATHS else [],
-        [RESULTS.report("generalization.csv")] if GENERATED else [],
-        [RESULTS.report("motion_xi.png")] if GENERATED else [],
-        [DATA.mesh(o) for o in OBJECTS] if GENERATED else [],
-        [RESULTS.reference_check] if GENERATED else [],
-        [RESULTS.dataset_recording] if RECORDED else [],
-        [RESULTS.recording(o, p) for o, p in PATHS],
-        RESULTS.report("index.html"),
+        final_targets(),
     default_target: True

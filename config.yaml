@@ -12,13 +12,6 @@ demo: data/demo
 # folder of sub-model files (<name>.npz + <name>.json, e.g. a copy of results/demo/models).
 models: null
 
-# batched: one job runs every trial of a series through the dataset stages, and two jobs the
-# stages of a path, its motions and then the robot's (Python started, its libraries imported
-# and the meshes loaded once a job: the quicker on one machine); split: one job a trial and one
-# a stage of a path (for a cluster: the Slurm profile sets it). The outputs are the same either
-# way.
-job_grouping: batched
-
 synth:
   seed: 7
   trials: [12, 11, 11, 11]

@@ -12,9 +12,8 @@ from prosip.settings import Settings, settings_from_dict
 
 __all__ = ["WORKFLOW_KEYS", "check_workflow_config", "section_classes"]
 
-WORKFLOW_KEYS = ("dataset", "demo", "models", "job_grouping")
-"""Top-level keys that are no stage's settings: what the workflow runs on and how it splits
-its jobs."""
+WORKFLOW_KEYS = ("dataset", "demo", "models")
+"""Top-level keys that are no stage's settings: what the workflow runs on."""
 
 
 def section_classes() -> dict[str, type[Settings]]:

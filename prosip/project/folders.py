@@ -12,10 +12,15 @@ from __future__ import annotations
 from dataclasses import dataclass
 from pathlib import Path
 
-__all__ = ["RESULTS_ROOT", "DataFolder", "ResultsFolder"]
+__all__ = ["RESULTS_ROOT", "TRIAL_STAGES", "DataFolder", "ResultsFolder"]
 
 RESULTS_ROOT = Path("results")
 """The results of dataset ``data/<ds>`` go to ``results/<ds>`` (relative to the workflow)."""
+
+TRIAL_STAGES = ("raw", "filtered", "tool", "segmented", "projected", "features")
+"""The tables of a trial's folder, in the order the dataset stages make them (a tracking
+export's ``raw`` table; a raw pose table, such as the demo world's truth, starts the chain
+itself and has none in the folder)."""
 
 
 @dataclass(frozen=True)
@@ -70,10 +75,14 @@ class ResultsFolder:
     def of(cls, data: DataFolder) -> ResultsFolder:
         return cls(RESULTS_ROOT / data.name)
 
+    def series(self, stream: str, series: str) -> Path:
+        """The folder of a series' trial folders; ``stream`` is ``demos`` or, in the demo world,
+        ``reference`` (noise-free poses)."""
+        return self.root / stream / series
+
     def trial(self, stream: str, series: str, trial: str, stage: str) -> Path:
-        """A trial's table after a dataset stage (``raw``, ``filtered``, ``tool``, ...);
-        ``stream`` is ``demos`` or, in the demo world, ``reference`` (noise-free poses)."""
-        return self.root / stream / series / trial / f"{stage}.parquet"
+        """A trial's table after a dataset stage (one of :data:`TRIAL_STAGES`)."""
+        return self.series(stream, series) / trial / f"{stage}.parquet"
 
     def curvature(self, obj: str) -> Path:
         return self.root / "objects" / obj / "curvature.npz"

@@ -39,6 +39,15 @@ class Layout:
     def results(self) -> ResultsFolder:
         return ResultsFolder.of(self.data)
 
+    @property
+    def series(self) -> list[str]:
+        """The series that have tracking exports, in the order of :attr:`trials`."""
+        return list(dict.fromkeys(s for s, _ in self.trials))
+
+    def series_trials(self, series: str) -> list[str]:
+        """The trials of a series, in the order of :attr:`trials`."""
+        return [t for s, t in self.trials if s == series]
+
 
 def discover_layout(root: str | Path) -> Layout:
     """The layout of a dataset folder that holds its files (``dataset.yaml``, exports, paths).

@@ -1,5 +1,11 @@
-# What the workflow runs on and where its models come from (layouts from prosip.project), and
-# the helpers every rule uses. File names come from prosip.project.folders, as in the CLI.
+# What the workflow runs on, where its models come from (layouts from prosip.project), and every
+# function the rules use: the rule files hold rules only. File names come from
+# prosip.project.folders, as in the CLI.
+#
+# One job graph for one machine and a cluster alike: one job a series runs its trials through
+# the dataset stages, and two jobs a path run its stages (its motions, then the robot's), each
+# running its verbs one after the other in one `prosip batch` (Python started, its libraries
+# imported and the mesh loaded once a job, which is half of what a single stage costs).
 import json
 import re
 import shlex
@@ -36,16 +42,20 @@ try:
 except ProsipError as error:
     sys.exit(f"prosip workflow: error: {error}")
 GENERATED = str(LAYOUT.data.root) == DEMO
+"""The run's dataset is the demo world: its truth is known (reference stream, scores)."""
 DATA = LAYOUT.data
 RESULTS = LAYOUT.results
 OBJECTS = LAYOUT.objects
 TRIALS = LAYOUT.trials
 PATHS = LAYOUT.paths
+TRAINED_HERE = SOURCE.layout is LAYOUT
+"""The models are trained on the run's own demonstrations."""
+RECORDED = TRAINED_HERE and bool(TRIALS)
+"""This run's own demonstrations (it trained its models on them) get a dataset recording."""
 
 LAYOUTS = {layout.data.name: layout for layout in (LAYOUT, SOURCE.layout) if layout is not None}
 ANY = ResultsFolder(RESULTS_ROOT / "{ds}")
 """The results of either dataset of the run: the rules that build a dataset and its models."""
-MODELS = SOURCE.names
 DEMO_LAYOUT = next((l for l in LAYOUTS.values() if str(l.data.root) == DEMO), None)
 # The generalization table compares ProSIP with both curvature scales and both aggregations;
 # the configured pair is the motion that is planned and simulated.
@@ -59,16 +69,21 @@ VARIANTS = [
 ]
 
 
+def _names(values):
+    """A wildcard constraint matching exactly these names."""
+    return "|".join(re.escape(v) for v in sorted(set(values))) or "(?!)"
+
+
 wildcard_constraints:
-    ds="|".join(re.escape(name) for name in LAYOUTS),
-    stream="demos|reference",
-    series="[^/]+",
-    trial="[^/]+",
+    ds=_names(LAYOUTS),
+    series=_names(s for l in LAYOUTS.values() for s in l.series),
     object="[^/]+",
     path="[^/]+",
     model="[^/]+",
     curvature="object|tool",
-    aggregation="paper|intent",
+
+
+# ---------------------------------------------------------------------------- the helpers
 
 
 def logfile(rule_name, pattern):
@@ -77,14 +92,6 @@ def logfile(rule_name, pattern):
 
 def benchfile(rule_name, pattern):
     return RESULTS.benchmark(rule_name, pattern)
-
-
-BATCH_JOBS = config["job_grouping"] == "batched"
-"""``batched``: one job runs every trial of a series through the dataset stages, and two jobs the
-stages of a path, its motions and then the robot's (Python started, its libraries imported and
-the meshes loaded once a job, each verb run in one ``prosip batch``); ``split``: one job a trial
-and one a stage of a path (the Slurm profile's: many small jobs for many nodes). The outputs
-are the same byte for byte."""
 
 
 def command_line(verb, *arguments):
@@ -107,6 +114,10 @@ def layout(wildcards):
     return LAYOUTS[wildcards.ds]
 
 
+def description(wildcards):
+    return layout(wildcards).data.description
+
+
 def object_mesh(wildcards):
     return layout(wildcards).object_files[wildcards.object]
 
@@ -114,6 +125,77 @@ def object_mesh(wildcards):
 def target_mesh(wildcards):
     """The mesh of an object of the run's dataset (the paths, plans and simulations are on it)."""
     return LAYOUT.object_files[wildcards.object]
+
+
+# ---------------------------------------------------------------------- the demonstrations
+
+
+def trial_source(lay, stream, series, trial):
+    """What a trial's stages start from: its tracking export, or (``reference``) the demo
+    world's noise-free poses."""
+    data = lay.data
+    return data.tracking_export(series, trial) if stream == "demos" else data.truth(series, trial)
+
+
+def series_input(stream):
+    """The sources of a series' trials, its object's mesh and curvature, and the description
+    (for a ``{ds}/{series}`` rule)."""
+
+    def files(wildcards):
+        lay, series = layout(wildcards), wildcards.series
+        obj = lay.series_objects[series]
+        return {
+            "sources": [trial_source(lay, stream, series, t) for t in lay.series_trials(series)],
+            "mesh": lay.object_files[obj],
+            "surface": lay.results.curvature(obj),
+            "description": lay.data.description,
+        }
+
+    return files
+
+
+def series_commands(stream):
+    """``prosip demonstration`` of every trial of a series, as ``prosip batch`` options."""
+
+    def commands(wildcards):
+        lay, series = layout(wildcards), wildcards.series
+        surface = lay.results.curvature(lay.series_objects[series])
+        return batch_options(
+            command_line(
+                "demonstration", trial_source(lay, stream, series, trial),
+                "--dataset", lay.data.description, "--series", series, "--trial", trial,
+                "--surface", surface, "--out-dir", lay.results.series(stream, series) / trial,
+                "--settings", settings("filter", "segmentation", "projection"),
+            )  # fmt: skip
+            for trial in lay.series_trials(series)
+        )
+
+    return commands
+
+
+def series_folders(stream):
+    """Every series folder of a stream (for a ``{ds}`` rule)."""
+    return lambda w: [layout(w).results.series(stream, s) for s in layout(w).series]
+
+
+def trial_tables(lay, stream, stage, trials=None):
+    """A stage's table of every trial (of ``trials``, default all) of a stream."""
+    return [lay.results.trial(stream, s, t, stage) for s, t in (trials or lay.trials)]
+
+
+def recorded_trials():
+    """The object of the dataset recording and its trials: those on the object the first
+    series is on (None and none when the run records no dataset)."""
+    if not RECORDED:
+        return None, []
+    recorded = LAYOUT.series_objects[TRIALS[0][0]]
+    return recorded, [(s, t) for s, t in TRIALS if LAYOUT.series_objects[s] == recorded]
+
+
+RECORDED_OBJECT, RECORDED_TRIALS = recorded_trials()
+
+
+# --------------------------------------------------------------------- the models and paths
 
 
 def models_of(curvature):
@@ -124,3 +206,182 @@ def models_of(curvature):
 def variant(curvature, aggregation):
     """The method name of a ProSIP variant's motion."""
     return f"prosip-{curvature}-{aggregation}"
+
+
+BASELINES = ["promp_time", "kernel_regression", "constant"]
+COMPARED = [*(variant(c, a) for c, a in VARIANTS), *BASELINES]
+"""The methods whose motions the generalization table compares with the configured one."""
+
+
+def annotate_input(obj, path):
+    """The path file, the object's mesh and curvature, and for a transferred path the path
+    file and the mesh it is taken from."""
+    files = {
+        "path": DATA.path_file(obj, path),
+        "mesh": LAYOUT.object_files[obj],
+        "surface": RESULTS.curvature(obj),
+        "description": DATA.description,
+    }
+    if (obj, path) in LAYOUT.transfers:
+        source = LAYOUT.transfers[obj, path]
+        files |= {"source": DATA.path_file(*source), "source_mesh": LAYOUT.object_files[source[0]]}
+    return files
+
+
+def comparison_input():
+    """The sub-models of the other ProSIP variants and of the ProMP, and the features."""
+    return {
+        "variant_models": sorted({str(f) for c, _ in VARIANTS for f in SOURCE.files(models_of(c))}),
+        "promp": SOURCE.files("models_promp"),
+        "features": SOURCE.features,
+    }
+
+
+def path_motions_input(wildcards):
+    """What a path's motion stages read that none of them makes."""
+    files = annotate_input(wildcards.object, wildcards.path) | {"models": SOURCE.files()}
+    return (files | comparison_input()) if GENERATED else files
+
+
+def path_motions_output(obj, path):
+    """A path's table, its configured motion and, in the demo world, the comparison motions
+    and their scores."""
+    compared = [RESULTS.motion(obj, path, m) for m in COMPARED] + evaluation_output(obj, path)
+    return [RESULTS.path_table(obj, path), RESULTS.motion(obj, path), *(compared if GENERATED else [])]
+
+
+def evaluation_output(obj, path):
+    """The evaluation table and its metadata."""
+    return [RESULTS.evaluation(obj, path), csv_metadata_path(RESULTS.evaluation(obj, path))]
+
+
+def annotate_command(obj, path):
+    """``prosip annotate``: the path file as a path table."""
+    return command_line(
+        "annotate", "--dataset", DATA.description, "--path-file", DATA.path_file(obj, path),
+        "--surface", RESULTS.curvature(obj),
+        "--settings", settings("paths", "projection", "surface"),
+        "--out", RESULTS.path_table(obj, path),
+    )  # fmt: skip
+
+
+def condition_command(obj, path):
+    """``prosip condition``: the configured ProSIP motion on the path."""
+    return command_line(
+        "condition", "--models", *SOURCE.files(), "--path", RESULTS.path_table(obj, path),
+        "--settings", settings("conditioning"), "--out", RESULTS.motion(obj, path),
+    )  # fmt: skip
+
+
+def comparison_commands(obj, path):
+    """The verbs that make the path's comparison motions (the other ProSIP variants and the
+    baselines), in the order of ``COMPARED``."""
+    table = RESULTS.path_table(obj, path)
+    out = lambda method: RESULTS.motion(obj, path, method)
+    commands = [
+        command_line("condition", "--models", *SOURCE.files(models_of(c)), "--path", table,
+                     "--aggregation", a, "--out", out(variant(c, a)))
+        for c, a in VARIANTS
+    ]  # fmt: skip
+    return commands + [
+        command_line("condition", "--models", *SOURCE.files("models_promp"), "--path", table,
+                     "--settings", settings("conditioning"), "--out", out("promp_time")),
+        command_line("predict-kernel", "--features", *SOURCE.features, "--path", table,
+                     "--settings", settings("model", "evaluation"),
+                     "--out", out("kernel_regression")),
+        command_line("predict-constant", "--features", *SOURCE.features, "--path", table,
+                     "--out", out("constant")),
+    ]  # fmt: skip
+
+
+def evaluate_command(obj, path):
+    """``prosip evaluate``: every method's motion against the demonstrator's own."""
+    motions = [f"{m}={RESULTS.motion(obj, path, m)}" for m in ["prosip", *COMPARED]]
+    return command_line(
+        "evaluate", "--dataset", DATA.description, "--path-file", DATA.path_file(obj, path),
+        "--path", RESULTS.path_table(obj, path), "--surface", RESULTS.curvature(obj),
+        "--motion", *motions, "--settings", settings("projection"),
+        "--out", RESULTS.evaluation(obj, path),
+    )  # fmt: skip
+
+
+def path_motions_commands(wildcards):
+    """The motion stages of a path, in the order they depend on each other."""
+    key = (wildcards.object, wildcards.path)
+    compared = [*comparison_commands(*key), evaluate_command(*key)] if GENERATED else []
+    return batch_options([annotate_command(*key), condition_command(*key), *compared])
+
+
+# ------------------------------------------------------------------------------ the robot
+
+
+def plan_command(obj, path):
+    """``prosip plan``: the configured motion as a trajectory of the platform."""
+    return command_line(
+        "plan", "--dataset", DATA.description, "--motion", RESULTS.motion(obj, path),
+        "--models", *SOURCE.files(), "--settings", settings("robot"),
+        "--out", RESULTS.trajectory(obj, path),
+    )  # fmt: skip
+
+
+def simulate_command(obj, path):
+    """``prosip simulate``: the trajectory run in MuJoCo, its metrics and its run table."""
+    return command_line(
+        "simulate", "--dataset", DATA.description, "--object", obj,
+        "--trajectory", RESULTS.trajectory(obj, path), "--settings", settings("simulation"),
+        "--out", RESULTS.validation(obj, path), "--run-out", RESULTS.simulation_run(obj, path),
+    )  # fmt: skip
+
+
+def record_path_command(obj, path):
+    """``prosip record-path``: the path's motion, plan and simulation as a Rerun recording."""
+    return command_line(
+        "record-path", "--dataset", DATA.description, "--object", obj,
+        "--motion", RESULTS.motion(obj, path), "--trajectory", RESULTS.trajectory(obj, path),
+        "--simulation", RESULTS.simulation_run(obj, path), "--out", RESULTS.recording(obj, path),
+    )  # fmt: skip
+
+
+def path_robot_commands(wildcards):
+    """The robot stages of a path, in the order they depend on each other."""
+    key = (wildcards.object, wildcards.path)
+    return batch_options([plan_command(*key), simulate_command(*key), record_path_command(*key)])
+
+
+# ----------------------------------------------------------------------------- the report
+
+
+def report_page_input():
+    """The tables, figures and recordings the report page shows, by kind."""
+    return {
+        "features": [RESULTS.features()] if RECORDED else [],
+        "tables": [
+            *([RESULTS.report("model_evaluation.csv")] if RECORDED else []),
+            *([RESULTS.report("generalization.csv")] if GENERATED else []),
+            *([RESULTS.report("validation.csv")] if PATHS else []),
+        ],
+        "figures": [
+            *([RESULTS.report("dataset.png")] if RECORDED else []),
+            *([RESULTS.report(f"motion_{f}.png") for f in ("xi", "weights")] if GENERATED else []),
+        ],
+        "recordings": [
+            *([RESULTS.dataset_recording] if RECORDED else []),
+            *(RESULTS.recording(o, p) for o, p in PATHS),
+        ],
+    }
+
+
+def final_targets():
+    """What a run makes: ``rule all``'s inputs."""
+    return [
+        *([RESULTS.features(), RESULTS.report("dataset.png")] if TRAINED_HERE else []),
+        *([RESULTS.report("model_evaluation.csv"), *SOURCE.files()] if TRAINED_HERE else []),
+        *(RESULTS.motion(o, p) for o, p in PATHS),
+        *([RESULTS.report("validation.csv")] if PATHS else []),
+        *([RESULTS.report("generalization.csv"), RESULTS.report("motion_xi.png")] if GENERATED else []),
+        *([DATA.mesh(o) for o in OBJECTS] if GENERATED else []),
+        *([RESULTS.reference_check] if GENERATED else []),
+        *([RESULTS.dataset_recording] if RECORDED else []),
+        *(RESULTS.recording(o, p) for o, p in PATHS),
+        RESULTS.report("index.html"),
+    ]

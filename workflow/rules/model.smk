@@ -7,8 +7,8 @@ rule train:
     input:
         ANY.features(),
     output:
-        ANY.model("{model}"),
-        sidecar_path(ANY.model("{model}")),
+        model=ANY.model("{model}"),
+        sidecar=sidecar_path(ANY.model("{model}")),
     params:
         settings=settings("model"),
     log:
@@ -16,15 +16,15 @@ rule train:
     benchmark:
         ANY.benchmark("train", "{model}")
     shell:
-        "prosip train --features {input} --series {wildcards.model} --out {output[0]} --settings '{params.settings}' > {log} 2>&1"
+        "prosip train --features {input} --series {wildcards.model} --out {output.model} --settings '{params.settings}' > {log} 2>&1"
 
 
 rule train_promp:
     input:
         ANY.features(),
     output:
-        ANY.model("{model}", "models_promp"),
-        sidecar_path(ANY.model("{model}", "models_promp")),
+        model=ANY.model("{model}", "models_promp"),
+        sidecar=sidecar_path(ANY.model("{model}", "models_promp")),
     params:
         settings=settings("model"),
     log:
@@ -32,7 +32,7 @@ rule train_promp:
     benchmark:
         ANY.benchmark("train_promp", "{model}")
     shell:
-        "prosip train --time-indexed --features {input} --series {wildcards.model} --out {output[0]} --settings '{params.settings}' > {log} 2>&1"
+        "prosip train --time-indexed --features {input} --series {wildcards.model} --out {output.model} --settings '{params.settings}' > {log} 2>&1"
 
 
 rule train_curvature:
@@ -40,8 +40,8 @@ rule train_curvature:
     input:
         ANY.features(),
     output:
-        ANY.model("{model}", "models_{curvature}"),
-        sidecar_path(ANY.model("{model}", "models_{curvature}")),
+        model=ANY.model("{model}", "models_{curvature}"),
+        sidecar=sidecar_path(ANY.model("{model}", "models_{curvature}")),
     params:
         settings=settings("model"),
     log:
@@ -49,7 +49,7 @@ rule train_curvature:
     benchmark:
         ANY.benchmark("train_curvature", "{curvature}/{model}")
     shell:
-        "prosip train --curvature {wildcards.curvature} --features {input} --series {wildcards.model} --out {output[0]} --settings '{params.settings}' > {log} 2>&1"
+        "prosip train --curvature {wildcards.curvature} --features {input} --series {wildcards.model} --out {output.model} --settings '{params.settings}' > {log} 2>&1"
 
 
 # The leave-one-trial-out comparison, one job per held-out series (they run in parallel), then
@@ -58,8 +58,8 @@ rule evaluate_model:
     input:
         ANY.features(),
     output:
-        ANY.model_evaluation("{series}"),
-        csv_metadata_path(ANY.model_evaluation("{series}")),
+        table=ANY.model_evaluation("{series}"),
+        metadata=csv_metadata_path(ANY.model_evaluation("{series}")),
     params:
         settings=settings("model", "evaluation"),
     log:
@@ -67,7 +67,7 @@ rule evaluate_model:
     benchmark:
         ANY.benchmark("evaluate_model", "{series}")
     shell:
-        "prosip evaluate-model --features {input} --series {wildcards.series} --out {output[0]} --settings '{params.settings}' > {log} 2>&1"
+        "prosip evaluate-model --features {input} --series {wildcards.series} --out {output.table} --settings '{params.settings}' > {log} 2>&1"
 
 
 rule model_evaluation:
@@ -77,11 +77,11 @@ rule model_evaluation:
             for series in dict.fromkeys(s for s, _ in layout(w).trials)
         ],
     output:
-        ANY.report("model_evaluation.csv"),
-        csv_metadata_path(ANY.report("model_evaluation.csv")),
+        table=ANY.report("model_evaluation.csv"),
+        metadata=csv_metadata_path(ANY.report("model_evaluation.csv")),
     log:
         ANY.log("model_evaluation", "model_evaluation"),
     benchmark:
         ANY.benchmark("model_evaluation", "model_evaluation")
     shell:
-        "prosip report-model-evaluation {input} --out {output[0]} > {log} 2>&1"
+        "prosip report-model-evaluation {input} --out {output.table} > {log} 2>&1"

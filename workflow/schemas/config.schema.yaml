@@ -18,10 +18,6 @@ properties:
     description: where the models come from; null trains them on the dataset's own demonstrations, a dataset folder trains them on that dataset's, any other folder is read as a folder of sub-model files
     type: [string, "null"]
     default: null
-  job_grouping:
-    description: "batched: one job a series of trials and two a path (its motions, the robot's), each running its verbs in one prosip batch; split: one job a trial and one a stage of a path (for a cluster); the outputs are the same"
-    enum: [batched, split]
-    default: batched
   synth:
     description: the demo world (prosip synth)
     type: object

@@ -1,6 +1,6 @@
 # Snakemake profile for a Slurm cluster (README, "On a Slurm cluster"):
 #
-#   snakemake --profile workflow/profiles/slurm [--config job_grouping=split dataset=data/mylab ...]
+#   snakemake --profile profiles/slurm [--config dataset=data/mylab ...]
 #
 # Every job is submitted with sbatch by snakemake-executor-plugin-slurm (a dependency of
 # prosip). The jobs run `prosip <verb>` from the project's .venv, which therefore must be on a
@@ -10,11 +10,6 @@
 executor: slurm
 jobs: 100 # jobs queued or running at a time
 
-# One job a trial and one a stage of a path (config.yaml's job_grouping; on one machine a job runs
-# a series or a path). A --config on the command line replaces this list rather than adding to
-# it: give job_grouping=split there too, e.g. --config job_grouping=split dataset=data/mylab.
-config:
-  - job_grouping=split
 latency-wait: 60 # seconds an output may take to show up on the shared file system
 
 # Every job's request unless set-resources says otherwise: one core, 1000 MB, 10 minutes.
@@ -41,25 +36,19 @@ default-resources:
 set-resources:
   synth: # 482 MB, 47 s: the demo world
     mem_mb: 1500
-  demonstration: # 809 MB, 24 s per trial: every stage of a trial's tracking export
+  demonstrations: # MEASURE per series: every stage of its trials' tracking exports
     mem_mb: 2000
-  demonstration_and_reference: # 867 MB, 18 s: the same and the demo world's noise-free poses
+  reference_demonstrations: # MEASURE per series: the same on the demo world's noise-free poses
     mem_mb: 2000
-  annotate: # 881 MB, 18 s per path
-    mem_mb: 2000
-  comparison_motions: # 476 MB, 8 s per path: the other ProSIP variants and the baselines
-    mem_mb: 1500
-  evaluate: # 741 MB, 13 s per path
-    mem_mb: 1500
   evaluate_model: # 545 MB, 169 s per series: leave-one-trial-out, grows with the square of its trials
     mem_mb: 2000
     runtime: 30
-  simulate: # 859 MB, 101 s per path (0.9 GB at its peak measured outside Snakemake); grows with the path
+  path_motions: # MEASURE per path: its table, its motions and their scores
+    mem_mb: 2000
+  path_robot: # MEASURE per path: plan, simulation (0.9 GB at its peak), recording; grows with the path
     mem_mb: 4000
     runtime: 30
   record_dataset: # 563 MB, 14 s
-    mem_mb: 1500
-  record_path: # 552 MB, 11 s per path
     mem_mb: 1500
 
 # A cluster without job accounting (no slurmdbd; the one-node cluster of the tests): job states
