@@ -25,10 +25,11 @@ test-fast: $(STAMP)
 	PATH="$(BIN):$$PATH" $(BIN)/pytest -m "not slow"
 
 lint: $(STAMP)
-	$(BIN)/ruff check prosip tests benchmarks
-	$(BIN)/ruff format --check prosip tests benchmarks
+	$(BIN)/ruff check prosip tests benchmarks tools
+	$(BIN)/ruff format --check prosip tests benchmarks tools
 	$(BIN)/mypy
 	$(BIN)/lint-imports
+	PATH="$(BIN):$$PATH" $(BIN)/python tools/lint_workflow.py
 
 dry-run: $(STAMP)
 	PATH="$(BIN):$$PATH" $(BIN)/snakemake -n --cores all

@@ -15,8 +15,7 @@ their ratio: the spread between two runs of the same workflow, or before and aft
 With ``--needs RUN [RUN ...]`` (finished runs' workflow folders), instead, the Slurm profile's
 ``measured.tsv``: per rule the most jobs of one run, the longest wall time and the largest
 max_rss of any job (tests/test_slurm.py holds the profile's resources to it), for the rules
-the profile runs (one job a trial and one a stage of a path: measure them in runs with
-``--config job_grouping=split``).
+of the workflow (the same jobs locally and through the profile).
 
 Nothing is asserted: the script only prints. Run from the workflow's folder after a run::
 
@@ -36,7 +35,7 @@ import pandas as pd
 from runs import elapsed_seconds, job_seconds, newest_log
 from table import print_table
 
-PROFILE = Path("workflow/profiles/slurm")
+PROFILE = Path("profiles/slurm")
 """The Slurm profile, relative to the workflow's folder."""
 
 
@@ -138,7 +137,7 @@ def needs(runs: list[Path], results: str) -> pd.DataFrame:
 
 def workflow_rules(workdir: Path) -> set[str]:
     """The rules of the workflow in ``workdir`` through the Slurm profile (``snakemake
-    --list-rules``): with its one job a trial and a stage (``job_grouping=split``)."""
+    --list-rules``)."""
     command = [sys.executable, "-m", "snakemake", "--list-rules", "--profile", str(PROFILE)]
     result = subprocess.run(command, cwd=workdir, capture_output=True, text=True, check=False)
     if result.returncode != 0:
@@ -149,9 +148,7 @@ def workflow_rules(workdir: Path) -> set[str]:
 def print_needs(runs: list[Path], results: str, workdir: Path) -> None:
     """:func:`needs` as ``measured.tsv``: two comment lines, a header and a row per rule of the
     workflow in ``workdir`` through the Slurm profile (a run of an older workflow may measure a
-    rule it no longer has, or the only run of a rule that the demo world leaves out: the
-    per-trial ``demonstration``). The per-trial and per-stage rules are measured by runs with
-    ``--config job_grouping=split``, as the profile runs them."""
+    rule it no longer has)."""
     table = needs(runs, results)
     table = table[table.index.isin(workflow_rules(workdir))]
     print("# The largest wall time [s] and max_rss [MB] of each rule's jobs in the benchmark files")

@@ -1,4 +1,4 @@
-"""The Slurm profile (``workflow/profiles/slurm``, README "On a Slurm cluster"): a dry run of a
+"""The Slurm profile (``profiles/slurm``, README "On a Slurm cluster"): a dry run of a
 dataset of 100 paths through it, its resources held against what every rule was measured to
 need, and a small slice of the workflow through a real one-node Slurm cluster
 (``tests/slurm_cluster.py``) to the same bytes as a local run.
@@ -29,7 +29,7 @@ from prosip.synth.sink import SinkSpec, make_sink, sink_profile, sink_surface_po
 from tests.slurm_cluster import Cluster, one_node_cluster
 from tests.workflow_runs import ROOT, SLICE, SMALL, project_copy, run_env, snakemake
 
-PROFILE = Path("workflow/profiles/slurm")
+PROFILE = Path("profiles/slurm")
 """The profile, relative to a project folder (as the README's command line gives it)."""
 MEASURED = ROOT / PROFILE / "measured.tsv"
 MEMORY_MARGIN = 1.5
@@ -150,28 +150,26 @@ def _fanned_out(jobs: list[PlannedJob], keys: tuple[str, ...]) -> dict[str, list
     return {rule: sorted(values) for rule, values in fanned.items()}
 
 
-def test_a_dry_run_through_the_profile_fans_out_per_trial_and_path_with_its_resources(
+def test_a_dry_run_through_the_profile_fans_out_per_series_and_path_with_its_resources(
     tmp_path: Path,
 ) -> None:
     project = project_copy(tmp_path / "project")
     trials, paths = lab_dataset(project / "data/lab", n_trials=3, n_paths=100)
-    # as the README gives it: a --config replaces the profile's, so it repeats job_grouping
-    config = ("--config", "job_grouping=split", "dataset=data/lab")
-    result = snakemake(project, "-n", "--profile", str(PROFILE), *config)
+    result = snakemake(project, "-n", "--profile", str(PROFILE), "--config", "dataset=data/lab")
     assert result.returncode == 0, result.stderr[-3000:]
     jobs = planned_jobs(result.stdout)
     assert not any(job.rule == "synth" for job in jobs)  # a dataset folder, not the demo world
 
-    # per trial: one job of every per-trial stage for each export, the first reading it
-    per_trial = _fanned_out(jobs, ("series", "trial"))
-    assert per_trial.keys() == {"demonstration"}  # every stage of a trial in one job
-    for rule, values in per_trial.items():
-        assert values == sorted(trials), rule
-    readers = {job.rule for job in jobs if any(i.startswith("data/lab/demos/") for i in job.inputs)}
-    assert readers and readers <= per_trial.keys()
-    # per path: the path table, the motion, the robot plan and the simulation of each of 100
+    # per series: one job runs every stage of its trials, and it alone reads their exports
+    per_series = _fanned_out(jobs, ("series",))
+    assert per_series["demonstrations"] == [[s] for s in SERIES]
+    readers = [job for job in jobs if any(i.startswith("data/lab/demos/") for i in job.inputs)]
+    assert {job.rule for job in readers} == {"demonstrations"}
+    read = sorted(i for job in readers for i in job.inputs if i.startswith("data/lab/demos/"))
+    assert read == sorted(f"data/lab/demos/{s}/{t}.csv" for s, t in trials)
+    # per path: its motions in one job, the robot's plan, simulation and recording in another
     per_path = _fanned_out(jobs, ("object", "path"))
-    assert {"annotate", "condition", "plan", "simulate"} <= per_path.keys()
+    assert per_path.keys() == {"path_motions", "path_robot"}
     for rule, values in per_path.items():
         assert values == sorted(paths), rule
     # one sub-model per series and the combined one, trained as separate jobs
@@ -180,12 +178,12 @@ def test_a_dry_run_through_the_profile_fans_out_per_trial_and_path_with_its_reso
 
     # every job that is submitted carries the profile's resources for its rule
     submitted = [job for job in jobs if job.rule not in LOCAL_RULES]
-    assert len(submitted) > 5 * 100
+    assert len(submitted) > 2 * 100
     for job in submitted:
         expected = {k: str(v) for k, v in profile_resources(job.rule).items()}
         carried = {k: job.resources.get(k) for k in expected}
         assert carried == expected, job.rule
-    simulate = next(job for job in jobs if job.rule == "simulate")
+    simulate = next(job for job in jobs if job.rule == "path_robot")
     assert int(simulate.resources["mem_mb"]) > int(profile_resources("")["mem_mb"])
 
 
@@ -206,16 +204,12 @@ def read_measured(path: Path = MEASURED) -> dict[str, Measured]:
 
 
 def _default_dry_run(folder: Path) -> tuple[list[PlannedJob], list[str]]:
-    """The jobs of dry runs through the profile of the default config (the whole demo world)
-    and of a small lab dataset (the per-trial rule the demo world leaves out), together every
-    rule; and the workflow's rules."""
+    """The jobs of a dry run through the profile of the default config (the whole demo world,
+    every rule); and the workflow's rules."""
     project = project_copy(folder)
-    lab_dataset(project / "data/lab", n_trials=2, n_paths=1)
-    jobs = []
-    for config in ((), ("--config", "job_grouping=split", "dataset=data/lab")):
-        planned = snakemake(project, "-n", "--profile", str(PROFILE), *config)
-        assert planned.returncode == 0, planned.stderr[-3000:]
-        jobs += planned_jobs(planned.stdout)
+    planned = snakemake(project, "-n", "--profile", str(PROFILE))
+    assert planned.returncode == 0, planned.stderr[-3000:]
+    jobs = planned_jobs(planned.stdout)
     listed = snakemake(project, "--list-rules", "--profile", str(PROFILE))
     assert listed.returncode == 0, listed.stderr[-3000:]
     rules = [line.strip() for line in listed.stdout.splitlines() if line.strip()]
@@ -304,10 +298,7 @@ def test_a_slice_of_the_workflow_runs_through_slurm_to_the_bytes_of_a_local_run(
 ) -> None:
     cluster = slurm_cluster
     project = project_copy(tmp_path / "slurm")
-    # the jobs the profile runs (one a trial and a path's stage); the local run below ran a job
-    # a series and a path
-    trial_jobs = ("--config", "job_grouping=split")
-    planned = snakemake(project, str(project / SMALL), "-n", *trial_jobs, targets=(SLICE,))
+    planned = snakemake(project, str(project / SMALL), "-n", targets=(SLICE,))
     assert planned.returncode == 0, planned.stderr[-3000:]
     expected = _job_stats(planned.stdout + planned.stderr)
     largest = max(int(profile_resources(rule)["mem_mb"]) for rule in expected)

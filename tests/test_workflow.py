@@ -32,16 +32,6 @@ from tests.workflow_runs import (
     snakemake_command,
 )
 
-PATH_STAGE_RULES = {
-    "annotate",
-    "condition",
-    "comparison_motions",
-    "evaluate",
-    "plan",
-    "simulate",
-    "record_path",
-}
-
 REQUIRED = [
     "series",
     "trial",
@@ -68,37 +58,21 @@ def _job_counts(workdir: Path, *args: str) -> dict[str, int]:
     return counts
 
 
-def test_dry_run_of_the_default_config_plans_every_stage_for_45_trials(tmp_path: Path) -> None:
+def test_dry_run_of_the_default_config_plans_one_job_a_series_and_two_a_path(
+    tmp_path: Path,
+) -> None:
     counts = _job_counts(tmp_path)
     assert counts["synth"] == 1
-    # every stage of every trial of a series in one job, for its tracking exports and their
+    # every stage of every trial of a series in one job, for the tracking exports and for their
     # noise-free references
-    series = ["front_edge_ltr", "front_edge_ltr_turned", "front_edge_rtl", "front_edge_rtl_turned"]
-    assert {rule for rule in counts if "demonstration" in rule} == {
-        f"demonstrations_demo_{name}" for name in series
-    }
-    assert all(counts[f"demonstrations_demo_{name}"] == 1 for name in series)
+    assert counts["demonstrations"] == counts["reference_demonstrations"] == 4
     assert counts["evaluate_model"] == 4  # one per held-out series
     assert counts["surface"] == 5
     assert counts["train"] == counts["train_promp"] == counts["train_curvature"] == 5
     # the motion stages of a path in one job, its robot stages in another
     assert counts["path_motions"] == counts["path_robot"] == 10
-    assert not PATH_STAGE_RULES & counts.keys()
+    assert counts["total"] == 65
     assert not (tmp_path / "data").exists()
-
-
-def test_dry_run_with_split_jobs_plans_each_trial_and_each_stage_of_a_path_apart(
-    tmp_path: Path,
-) -> None:
-    counts = _job_counts(tmp_path, "--config", "job_grouping=split")
-    assert counts["demonstration_and_reference"] == 45
-    assert not any(rule.startswith("demonstrations") for rule in counts)
-    assert "demonstration" not in counts  # the demo world's trials have their references
-    # each a job a path (comparison_motions: the three other pairs of curvature scale and
-    # aggregation and the three baselines, for the generalization table, together)
-    assert all(counts[stage] == 10 for stage in PATH_STAGE_RULES)
-    assert not {"path_motions", "path_robot"} & counts.keys()
-    assert counts["total"] == _job_counts(tmp_path)["total"] - 4 + 45 - 20 + 70
 
 
 @pytest.mark.slow

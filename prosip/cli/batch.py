@@ -1,8 +1,8 @@
 """``prosip batch``: several verbs one after the other in one process, as if each were run on
 its own (the same outputs, byte for byte), without starting Python and importing the stages'
 libraries again for each. The workflow runs a series' trials so, and a path's stages in two
-jobs (its motions, then the robot's). The log gives each command's wall time
-(``benchmarks/bench_recordings.py`` reads it)."""
+jobs (its motions, then the robot's). The log gives each command's wall and CPU
+seconds (``benchmarks/bench_recordings.py`` reads them)."""
 
 from __future__ import annotations
 
@@ -50,12 +50,13 @@ def cmd_batch(args: argparse.Namespace) -> None:
         commands.append(argv)
     for i, argv in enumerate(commands, start=1):
         log(f"prosip batch: {i} of {len(commands)}: prosip {shlex.join(argv)}")
-        start = time.perf_counter()
+        start, cpu = time.perf_counter(), time.process_time()
         try:
             status = main(argv)
         except SystemExit as stop:  # argparse's refusal of the command's arguments
             status = stop.code if isinstance(stop.code, int) else 2
-        log(f"prosip batch: {i} of {len(commands)}: {time.perf_counter() - start:.2f} s")
+        wall, cpu = time.perf_counter() - start, time.process_time() - cpu
+        log(f"prosip batch: {i} of {len(commands)}: {wall:.2f} s wall, {cpu:.2f} s CPU")
         if status != 0:
             raise ProsipError(
                 f"command {i} of {len(commands)} (prosip {argv[0]}) failed with status "
