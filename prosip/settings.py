@@ -1,11 +1,15 @@
-"""Settings: frozen dataclasses that hold every default, and the one loader from plain values.
+"""Settings: frozen dataclasses that hold every default, the one loader from plain values, and
+the JSON schema they make.
 
 Each stage's settings are a subclass of :class:`Settings`. Its fields carry their defaults and,
-in their metadata, their valid range (:func:`setting`); construction checks types, finiteness
-and ranges of every field the same way, and :meth:`Settings.check` adds the rules that tie
-fields together. :func:`settings_from_dict` turns a mapping as it comes from JSON or YAML (lists
-for tuples, ints for floats, nested mappings for nested settings) into such a dataclass and
-names the offending key in every error (``filter.cutoff_hz is nan; it must be finite``).
+in their metadata, their valid range and their description with its unit (:func:`setting`);
+construction checks types, finiteness and ranges of every field the same way, and
+:meth:`Settings.check` adds the rules that tie fields together. :func:`settings_from_dict` turns
+a mapping as it comes from JSON or YAML (lists for tuples, ints for floats, nested mappings for
+nested settings) into such a dataclass and names the offending key in every error
+(``filter.cutoff_hz is nan; it must be finite``). :func:`json_schema` writes the same types,
+ranges, defaults and descriptions as a JSON schema, for editors and readers: it is made from the
+dataclasses, never the other way round.
 """
 
 from __future__ import annotations
@@ -24,6 +28,7 @@ __all__ = [
     "Range",
     "Settings",
     "dict_from_settings",
+    "json_schema",
     "setting",
     "settings_from_dict",
 ]
@@ -64,10 +69,13 @@ def setting(
     high: float | None = None,
     low_open: bool = False,
     high_open: bool = False,
+    doc: str = "",
 ) -> Any:
-    """A settings field with a default (or a ``factory``) and the range of its value (of each
-    element, for a tuple): e.g. ``setting(0.1, low=0, low_open=True)`` for a value > 0."""
-    metadata = {}
+    """A settings field with a default (or a ``factory``), the range of its value (of each
+    element, for a tuple) and its description with its unit: e.g. ``setting(0.1, low=0,
+    low_open=True, doc="cut-off [Hz]")`` for a value > 0. A field that :func:`json_schema`
+    writes needs its ``doc``."""
+    metadata: dict[str, Any] = {"doc": doc} if doc else {}
     if low is not None or high is not None:
         metadata["range"] = Range(low, high, low_open, high_open)
     return dataclasses.field(default=default, default_factory=factory, metadata=metadata)
@@ -98,8 +106,8 @@ def settings_from_dict(cls: type[S], values: object, where: str) -> S:
         cls: a :class:`Settings` subclass.
         values: a mapping (parsed JSON or YAML); lists stand for tuples, mappings for nested
             settings, ints are accepted for floats.
-        where: the mapping's place in the configuration (``"filter"``, ``"simulation.scene"``),
-            which every error message starts with.
+        where: the mapping's place in the configuration (``"filter"``, ``"simulation.scene"``;
+            ``""`` for the whole configuration), which every error message starts with.
 
     Raises:
         SettingError: not a mapping, an unknown key, a value of the wrong type, non-finite or
@@ -115,7 +123,8 @@ def settings_from_dict(cls: type[S], values: object, where: str) -> S:
             )
     hints = _hints(cls)
     converted = {
-        key: _converted(hints[key], value, f"{where}.{key}") for key, value in values.items()
+        key: _converted(hints[key], value, _joined(where, str(key)))
+        for key, value in values.items()
     }
     try:
         return cls(**converted)
@@ -126,6 +135,11 @@ def settings_from_dict(cls: type[S], values: object, where: str) -> S:
 def dict_from_settings(settings: Settings) -> dict[str, Any]:
     """The settings as plain JSON-able values (tuples as lists, nested settings as dicts)."""
     return _plain(dataclasses.asdict(settings))
+
+
+def _joined(where: str, key: str) -> str:
+    """``where.key``, or ``key`` at the top."""
+    return f"{where}.{key}" if where else key
 
 
 def _plain(value: Any) -> Any:
@@ -193,7 +207,11 @@ def _converted(hint: Any, value: Any, where: str) -> Any:
     """``value`` as the type ``hint`` asks for; SettingError naming ``where`` if it cannot be."""
     inner = _optional(hint)
     if inner is not None:
-        return None if value is None else _converted(inner, value, where)
+        if value is None:
+            return None
+        if _is_settings(inner) or _tuple_items(inner) is not None or _fits(inner, value):
+            return _converted(inner, value, where)
+        raise _type_error(where, value, hint)
     if _is_settings(hint):
         return settings_from_dict(hint, value, where)
     items = _tuple_items(hint)
@@ -257,3 +275,95 @@ def _check_scalar(field: dataclasses.Field[Any], hint: Any, value: Any, shown: A
     if bounds is not None and not bounds.holds(value):
         subject = "each value" if shown is not value else "it"
         raise SettingError(field.name, f"is {shown!r}; {subject} must be {bounds.text()}")
+
+
+def json_schema(cls: type[Settings]) -> dict[str, Any]:
+    """The JSON schema (draft 2020-12) of the mappings :func:`settings_from_dict` reads into
+    ``cls``, its title the first line of ``cls``'s docstring.
+
+    Every field becomes a property with its description, type (``enum`` for a Literal, an
+    array of fixed length for a fixed tuple, ``null`` allowed for an optional value), range and
+    default; a nested settings class becomes an object whose default is ``{}`` (its own fields'
+    defaults), and no object admits other keys. The rules of :meth:`Settings.check` are not
+    in it.
+
+    Raises:
+        TypeError: a field has no description (``setting(..., doc=...)``) or a type that plain
+            values cannot hold.
+    """
+    title = (cls.__doc__ or cls.__name__).strip().splitlines()[0]
+    return {"$schema": _DRAFT, "title": title, **_object_schema(cls)}
+
+
+_DRAFT = "https://json-schema.org/draft/2020-12/schema"
+
+
+def _object_schema(cls: type[Settings]) -> dict[str, Any]:
+    hints = _hints(cls)
+    fields = dataclasses.fields(cls)
+    schema: dict[str, Any] = {
+        "type": "object",
+        "additionalProperties": False,
+        "properties": {f.name: _field_schema(cls, f, hints[f.name]) for f in fields},
+    }
+    required = [f.name for f in fields if _default(f) is dataclasses.MISSING]
+    return schema | ({"required": required} if required else {})
+
+
+def _field_schema(cls: type, field: dataclasses.Field[Any], hint: Any) -> dict[str, Any]:
+    """Description, default, type and range of one field."""
+    doc = field.metadata.get("doc")
+    if not doc:
+        raise TypeError(f"{cls.__name__}.{field.name} has no description: setting(doc=...)")
+    default = _default(field)
+    shown = {} if default is dataclasses.MISSING else {"default": _schema_default(hint, default)}
+    return {"description": doc, **shown, **_value_schema(hint, field.metadata.get("range"))}
+
+
+def _schema_default(hint: Any, default: Any) -> Any:
+    """A default as plain values; ``{}`` for nested settings (their fields carry their own)."""
+    return {} if _is_settings(hint) else _plain(default)
+
+
+def _default(field: dataclasses.Field[Any]) -> Any:
+    """The field's default (its factory's value), or MISSING."""
+    if field.default_factory is not dataclasses.MISSING:
+        return field.default_factory()
+    return field.default
+
+
+def _value_schema(hint: Any, bounds: Range | None) -> dict[str, Any]:
+    """The schema of a value of type ``hint`` (within ``bounds``, each element for a tuple)."""
+    inner = _optional(hint)
+    if inner is not None:
+        schema = _value_schema(inner, bounds)
+        if "enum" in schema:
+            return schema | {"enum": [*schema["enum"], None]}
+        return schema | {"type": [schema["type"], "null"]}
+    if _is_settings(hint):
+        return _object_schema(hint)
+    items = _tuple_items(hint)
+    if items is not None:
+        element, length = items
+        fixed = {} if length is None else {"minItems": length, "maxItems": length}
+        return {"type": "array", "items": _value_schema(element, bounds), **fixed}
+    if get_origin(hint) is Literal:
+        return {"enum": list(get_args(hint))}
+    if hint not in _JSON_TYPES:
+        raise TypeError(f"no JSON schema type holds values of type {hint}")
+    return {"type": _JSON_TYPES[hint], **_range_schema(bounds)}
+
+
+_JSON_TYPES = {bool: "boolean", int: "integer", float: "number", str: "string"}
+
+
+def _range_schema(bounds: Range | None) -> dict[str, float]:
+    """``minimum`` / ``exclusiveMinimum`` and ``maximum`` / ``exclusiveMaximum`` of a range."""
+    if bounds is None:
+        return {}
+    schema = {}
+    if bounds.low is not None:
+        schema["exclusiveMinimum" if bounds.low_open else "minimum"] = bounds.low
+    if bounds.high is not None:
+        schema["exclusiveMaximum" if bounds.high_open else "maximum"] = bounds.high
+    return schema
