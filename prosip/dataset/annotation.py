@@ -35,8 +35,16 @@ class PathsConfig(Settings):
             within this of it, else refused [m].
     """
 
-    spacing: float = setting(0.001, low=0, low_open=True)
-    snap_tolerance: float = setting(0.005, low=0, low_open=True)
+    spacing: float = setting(0.001, low=0, low_open=True, doc="point spacing along a new path [m]")
+    snap_tolerance: float = setting(
+        0.005,
+        low=0,
+        low_open=True,
+        doc=(
+            "a path file's picked point must lie this close to a vertex of its object, to which it"
+            " is snapped [m]"
+        ),
+    )
 
 
 def path_table(

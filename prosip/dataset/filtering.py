@@ -42,11 +42,15 @@ class FilterConfig(Settings):
         min_part_s: parts shorter than this [s] are dropped.
     """
 
-    max_gap_s: float = setting(0.1, low=0)
-    cutoff_hz: float = setting(12.0, low=0, low_open=True)
-    order: int = setting(3, low=1)
-    target_rate_hz: float = setting(200.0, low=0, low_open=True)
-    min_part_s: float = setting(0.5, low=0)
+    max_gap_s: float = setting(
+        0.1, low=0, doc="longest gap interpolated [s]; longer ones split the trial"
+    )
+    cutoff_hz: float = setting(
+        12.0, low=0, low_open=True, doc="Butterworth cut-off [Hz]; below half the target rate"
+    )
+    order: int = setting(3, low=1, doc="Butterworth order (the paper's: 3)")
+    target_rate_hz: float = setting(200.0, low=0, low_open=True, doc="rate after downsampling [Hz]")
+    min_part_s: float = setting(0.5, low=0, doc="shorter parts are dropped [s]")
 
     def check(self) -> None:
         if self.cutoff_hz >= self.target_rate_hz / 2:

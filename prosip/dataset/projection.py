@@ -53,11 +53,18 @@ class ProjectionConfig(Settings):
         tangent_window: arc length over which the path tangent is taken [m].
     """
 
-    radius: float = setting(0.02, low=0, low_open=True)
-    spacing: float = setting(0.0015, low=0, low_open=True)
-    band: float = setting(0.001, low=0, low_open=True)
-    smoothing_length: float = setting(0.005, low=0, low_open=True)
-    tangent_window: float = setting(0.006, low=0, low_open=True)
+    radius: float = setting(0.02, low=0, low_open=True, doc="face neighbourhood radius [m]")
+    spacing: float = setting(0.0015, low=0, low_open=True, doc="neighbourhood sample spacing [m]")
+    band: float = setting(0.001, low=0, low_open=True, doc="gap band forming the contact point [m]")
+    smoothing_length: float = setting(
+        0.005,
+        low=0,
+        low_open=True,
+        doc="cut-off wavelength of the contact path smoothing along its arc length [m]",
+    )
+    tangent_window: float = setting(
+        0.006, low=0, low_open=True, doc="arc length of the tangent chord [m]"
+    )
 
 
 def contact_points(

@@ -35,11 +35,17 @@ class SegmentationConfig(Settings):
         spacing: spacing of the neighbourhood's sample points [m].
     """
 
-    enter: float = -0.0001
-    leave: float = 0.0001
-    min_phase_s: float = setting(0.2, low=0)
-    radius: float = setting(0.02, low=0, low_open=True)
-    spacing: float = setting(0.002, low=0, low_open=True)
+    enter: float = setting(
+        -0.0001,
+        doc=(
+            "contact begins below this face-to-surface distance [m] (negative: the sponge is "
+            "pressed)"
+        ),
+    )
+    leave: float = setting(0.0001, doc="contact ends above this distance [m]; above enter")
+    min_phase_s: float = setting(0.2, low=0, doc="shortest interaction phase kept [s]")
+    radius: float = setting(0.02, low=0, low_open=True, doc="face neighbourhood radius [m]")
+    spacing: float = setting(0.002, low=0, low_open=True, doc="neighbourhood sample spacing [m]")
 
     def check(self) -> None:
         if not self.enter < self.leave:

@@ -88,8 +88,19 @@ class SurfaceConfig(Settings):
         bounds_quantile: of the normalisation range, see :class:`Curvature` (0: min/max).
     """
 
-    radius: int = setting(5, low=1)
-    bounds_quantile: float = setting(0.0, low=0, high=0.5, high_open=True)
+    radius: int = setting(
+        5, low=1, doc="libigl curvature fitting radius [rings of average edge length]"
+    )
+    bounds_quantile: float = setting(
+        0.0,
+        low=0,
+        high=0.5,
+        high_open=True,
+        doc=(
+            "normalise curvature by these quantiles of the object instead of its min and max (0, "
+            "the paper's choice) [-]"
+        ),
+    )
 
 
 def principal_curvatures(mesh: Mesh, config: SurfaceConfig | None = None) -> Curvature:

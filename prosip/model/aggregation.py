@@ -22,7 +22,7 @@ from prosip.model.conditioning import condition, marginal
 from prosip.model.data import N_XI, context_mask, path_features, path_observation
 from prosip.model.linalg import gaussian_logpdf
 from prosip.model.prosip import ProSIPModel, SubModel
-from prosip.settings import Settings
+from prosip.settings import Settings, setting
 
 __all__ = [
     "AggregationMode",
@@ -50,7 +50,13 @@ class ConditioningConfig(Settings):
             weighted by their likelihood between the two.
     """
 
-    aggregation: AggregationMode = "intent"
+    aggregation: AggregationMode = setting(
+        "intent",
+        doc=(
+            "paper: all N + 1 sub-models weighted by likelihood (eq. 12); intent: the sub-model of"
+            " the path's declared series against the combined one"
+        ),
+    )
 
 
 @dataclass(frozen=True)

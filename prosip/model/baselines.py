@@ -58,9 +58,18 @@ class KernelConfig(Settings):
         max_kernel_elements: kernel values evaluated at once (8 bytes each); bounds memory.
     """
 
-    bandwidth: float = setting(0.3, low=0, low_open=True)
-    noise: float = setting(1e-8, low=0)
-    max_kernel_elements: int = setting(2**23, low=1)
+    bandwidth: float = setting(
+        0.3,
+        low=0,
+        low_open=True,
+        doc="Gaussian kernel width in standard deviations of each input [-]",
+    )
+    noise: float = setting(
+        1e-8, low=0, doc="variance added to the diagonal of the predictive covariance [m^2, -]"
+    )
+    max_kernel_elements: int = setting(
+        2**23, low=1, doc="kernel values evaluated at once (8 bytes each); bounds the memory"
+    )
 
 
 @dataclass(frozen=True)

@@ -64,16 +64,44 @@ class ModelConfig(Settings):
             stay positive definite when a direction of z or a dimension of y is not excited.
     """
 
-    features: FeatureKind = "mean"
-    curvature: CurvatureScale = "tool"
-    n_basis: int = setting(8, low=1)
-    width_scale: float = setting(0.5, low=0, low_open=True)
-    k0: float = setting(1.0, low=0, low_open=True)
-    mle_max_iter: int = setting(300, low=1)
-    map_max_iter: int = setting(100, low=0)
-    tol: float = setting(1e-6, low=0)
-    eps_p: tuple[float, ...] = setting((0.0,) * N_Y, low=0)
-    jitter: float = setting(1e-10, low=0)
+    features: FeatureKind = setting(
+        "mean",
+        doc=(
+            "basis input: mean curvature (paper), [kappa1, kappa2], or normalised time (the ProMP "
+            "baseline)"
+        ),
+    )
+    curvature: CurvatureScale = setting(
+        "tool",
+        doc=(
+            "scale of the curvatures: normalised by each object's min and max (the paper's), or "
+            "times the sponge's half-width (the same for the same physical edge on any object)"
+        ),
+    )
+    n_basis: int = setting(8, low=1, doc="RBFs per output dimension")
+    width_scale: float = setting(
+        0.5, low=0, low_open=True, doc="RBF width in standard deviations of the feature [-]"
+    )
+    k0: float = setting(
+        1.0, low=0, low_open=True, doc="strength of the normal-inverse-Wishart prior [-]"
+    )
+    mle_max_iter: int = setting(300, low=1, doc="EM iterations at most in the MLE phase")
+    map_max_iter: int = setting(
+        100, low=0, doc="EM iterations at most in the MAP phase (0 skips it)"
+    )
+    tol: float = setting(
+        1e-6, low=0, doc="stop when the objective gains less than this per point [nats]"
+    )
+    eps_p: tuple[float, ...] = setting(
+        (0.0,) * N_Y,
+        low=0,
+        doc="path uncertainty vector of eq. 10, one entry per y [m, m, m, -, -, -, rad]",
+    )
+    jitter: float = setting(
+        1e-10,
+        low=0,
+        doc="added to the diagonals of Sigma_z and Sigma_y in every M-step [units of y squared]",
+    )
 
     def check(self) -> None:
         if len(self.eps_p) != N_Y:

@@ -49,8 +49,8 @@ class EvaluationConfig(Settings):
         kernel: the kernel-regression baseline.
     """
 
-    point_stride: int = setting(10, low=1)
-    kernel: KernelConfig = setting(factory=KernelConfig)
+    point_stride: int = setting(10, low=1, doc="score every k-th point of a held-out trial")
+    kernel: KernelConfig = setting(factory=KernelConfig, doc="the kernel-regression baseline")
 
 
 def leave_one_trial_out(

@@ -48,12 +48,31 @@ class PlanConfig(Settings):
             per 1 mm point, so the bound lies above that and below a branch flip (~1 rad).
     """
 
-    tcp_speed: float | None = setting(None, low=0, low_open=True)
-    clearance: float = setting(0.02, low=0)
-    spacing: float = setting(0.001, low=0, low_open=True)
-    rate_hz: float = setting(500.0, low=0, low_open=True)
-    margin: float = setting(0.0, low=0, high=1, high_open=True)
-    max_joint_jump: float = setting(0.25, low=0, low_open=True)
+    tcp_speed: float | None = setting(
+        None,
+        low=0,
+        low_open=True,
+        doc="TCP speed limit [m/s]; null: the median speed of the demonstrations",
+    )
+    clearance: float = setting(0.02, low=0, doc="approach and retreat along the tool axis [m]")
+    spacing: float = setting(
+        0.001, low=0, low_open=True, doc="spacing of the approach and retreat poses [m]"
+    )
+    rate_hz: float = setting(
+        500.0, low=0, low_open=True, doc="control rate of the trajectories [Hz]"
+    )
+    margin: float = setting(
+        0.0, low=0, high=1, high_open=True, doc="fraction taken off every limit before timing [-]"
+    )
+    max_joint_jump: float = setting(
+        0.25,
+        low=0,
+        low_open=True,
+        doc=(
+            "largest joint change between neighbouring poses before it counts as an IK branch jump"
+            " [rad, m]"
+        ),
+    )
 
 
 @dataclass(frozen=True)

@@ -52,15 +52,22 @@ class ControllerGains(Settings):
     """
 
     translation_stiffness: tuple[float, float, float] = setting(
-        (2000.0, 2000.0, 300.0), low=0, low_open=True
+        (2000.0, 2000.0, 300.0),
+        low=0,
+        low_open=True,
+        doc="impedance along the tool x, y, z [N/m]: soft along the tool normal",
     )
     rotation_stiffness: tuple[float, float, float] = setting(
-        (60.0, 60.0, 60.0), low=0, low_open=True
+        (60.0, 60.0, 60.0), low=0, low_open=True, doc="impedance about the tool x, y, z [N m/rad]"
     )
-    damping_ratio: float = setting(1.0, low=0)
-    posture_stiffness: float = setting(10.0, low=0)
-    posture_damping: float = setting(0.5, low=0)
-    acceleration_feedforward: bool = True
+    damping_ratio: float = setting(1.0, low=0, doc="zeta of the task-space damping [-]")
+    posture_stiffness: float = setting(
+        10.0, low=0, doc="null-space pull towards the commanded joints [N m/rad]"
+    )
+    posture_damping: float = setting(0.5, low=0, doc="null-space damping [N m s/rad]")
+    acceleration_feedforward: bool = setting(
+        True, doc="add M qdd of the commanded motion to the torques"
+    )
 
     @property
     def stiffness(self) -> FloatArray:

@@ -104,16 +104,40 @@ class SceneConfig(Settings):
         axis_damping: velocity gain of the linear axes' servos [N s/m].
     """
 
-    timestep: float = setting(0.002, low=0, low_open=True)
-    sponge_stiffness: float = setting(1500.0, low=0, low_open=True)
-    sponge_damping: float = setting(20.0, low=0)
-    friction: float = setting(0.5, low=0)
-    prism_depth: float = setting(0.004, low=0, low_open=True)
-    max_prisms: int = setting(50000, low=1)
-    pad_spheres: tuple[int, int] = setting((6, 4), low=1)
-    contact_solref: tuple[float, float] = setting((0.01, 2.0), low=0, low_open=True)
-    axis_stiffness: float = setting(1.0e5, low=0, low_open=True)
-    axis_damping: float = setting(5.0e3, low=0, low_open=True)
+    timestep: float = setting(
+        0.002, low=0, low_open=True, doc="simulation step [s]; at most half contact_solref[0]"
+    )
+    sponge_stiffness: float = setting(
+        1500.0, low=0, low_open=True, doc="spring of the sponge's slide [N/m]"
+    )
+    sponge_damping: float = setting(20.0, low=0, doc="damping of the sponge's slide [N s/m]")
+    friction: float = setting(0.5, low=0, doc="Coulomb friction of the sponge on the object [-]")
+    prism_depth: float = setting(
+        0.004,
+        low=0,
+        low_open=True,
+        doc="how far each face near the path is extruded inwards into a prism [m]",
+    )
+    max_prisms: int = setting(
+        50000, low=1, doc="refuse scenes with more prisms (compiling takes about 0.2 ms a prism)"
+    )
+    pad_spheres: tuple[int, int] = setting(
+        (6, 4),
+        low=1,
+        doc="the sponge's cleaning face collides as this bed of spheres (along tool x, y)",
+    )
+    contact_solref: tuple[float, float] = setting(
+        (0.01, 2.0),
+        low=0,
+        low_open=True,
+        doc="MuJoCo's contact (time constant [s], damping ratio [-])",
+    )
+    axis_stiffness: float = setting(
+        1.0e5, low=0, low_open=True, doc="position gain of the linear axes' servos [N/m]"
+    )
+    axis_damping: float = setting(
+        5.0e3, low=0, low_open=True, doc="velocity gain of the linear axes' servos [N s/m]"
+    )
 
     def check(self) -> None:
         if self.timestep > self.contact_solref[0] / 2:

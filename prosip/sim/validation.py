@@ -80,13 +80,35 @@ class ValidationConfig(Settings):
         progress_every: steps between calls of the progress hook.
     """
 
-    scene: SceneConfig = setting(factory=SceneConfig)
-    gains: ControllerGains = setting(factory=ControllerGains)
-    prism_margin: float = setting(0.03, low=0, low_open=True)
-    band_distance: float = setting(0.005, low=0, low_open=True)
-    contact_radius: float = setting(0.005, low=0, low_open=True)
-    clean_tolerance: float = setting(0.002, low=0)
-    progress_every: int = setting(250, low=1)
+    scene: SceneConfig = setting(factory=SceneConfig, doc="the simulated scene")
+    gains: ControllerGains = setting(
+        factory=ControllerGains, doc="the task-space impedance of the controller"
+    )
+    prism_margin: float = setting(
+        0.03,
+        low=0,
+        low_open=True,
+        doc=(
+            "faces within the sponge's half-diagonal plus this of the path are collidable prisms "
+            "[m]"
+        ),
+    )
+    band_distance: float = setting(
+        0.005, low=0, low_open=True, doc="faces within this of the path form the target band [m]"
+    )
+    contact_radius: float = setting(
+        0.005,
+        low=0,
+        low_open=True,
+        doc=(
+            "a path point is in contact when the pad's centre passed within this of it in contact "
+            "[m]"
+        ),
+    )
+    clean_tolerance: float = setting(
+        0.002, low=0, doc="a cleaned face's vertices lie within this of the pad's face plane [m]"
+    )
+    progress_every: int = setting(250, low=1, doc="simulation steps between progress updates")
 
 
 @dataclass(frozen=True)

@@ -59,10 +59,14 @@ class SynthConfig(Settings):
         length_units: the Motive exports' Length Units.
     """
 
-    seed: int = 7
-    trials: tuple[int, ...] = setting((12, 11, 11, 11), low=1)
-    rate_hz: float = setting(240.0, low=0, low_open=True)
-    length_units: Literal["Meters", "Centimeters", "Millimeters"] = "Millimeters"
+    seed: int = setting(7, doc="seed of every random draw of the demo world")
+    trials: tuple[int, ...] = setting(
+        (12, 11, 11, 11), low=1, doc="trials of each of the four demo series"
+    )
+    rate_hz: float = setting(240.0, low=0, low_open=True, doc="capture rate [Hz]")
+    length_units: Literal["Meters", "Centimeters", "Millimeters"] = setting(
+        "Millimeters", doc="Length Units of the Motive exports"
+    )
 
     def check(self) -> None:
         if len(self.trials) != len(SERIES):
