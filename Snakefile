@@ -2,7 +2,7 @@
 import sys
 from pathlib import Path
 
-from snakemake.utils import min_version, validate
+from snakemake.utils import min_version
 
 from prosip.cli.config import check_workflow_config
 from prosip.errors import ProsipError
@@ -13,19 +13,20 @@ min_version("9.0")
 configfile: "config.yaml"
 
 
-# One line naming the file and the key of a bad setting, before Snakemake's own check (which
-# prints the whole schema) and before any rule runs.
+# The configuration read into the settings dataclasses (prosip/cli/config.py: WorkflowConfig),
+# where every default lives: one line naming the file and the key of a bad setting, before any
+# rule runs; then every setting a config file leaves out takes its default.
 try:
-    check_workflow_config(
-        config,
-        Path(workflow.basedir) / "config.yaml",
-        workflow.overwrite_configfiles,
-        Path(workflow.basedir) / "workflow/schemas/config.schema.yaml",
-        workflow.config_settings.config,
+    config.update(
+        check_workflow_config(
+            config,
+            Path(workflow.basedir) / "config.yaml",
+            workflow.overwrite_configfiles,
+            workflow.config_settings.config,
+        )
     )
 except ProsipError as error:
     sys.exit(f"prosip workflow: error: {error}")
-validate(config, "workflow/schemas/config.schema.yaml")
 
 
 include: "workflow/rules/common.smk"

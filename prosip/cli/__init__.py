@@ -14,7 +14,7 @@ import os
 import sys
 from collections.abc import Sequence
 
-from prosip.cli import batch, dataset, info, model, paths, record, report, robot, synth
+from prosip.cli import batch, dataset, info, model, paths, record, report, robot, schema, synth
 from prosip.cli.common import Verb
 from prosip.errors import ProsipError
 
@@ -29,6 +29,7 @@ VERBS: tuple[Verb, ...] = (
     *report.VERBS,
     *record.VERBS,
     *info.VERBS,
+    *schema.VERBS,
     *batch.VERBS,
 )
 

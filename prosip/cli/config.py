@@ -1,66 +1,176 @@
-"""The sections of ``config.yaml``, the settings class each one is read into, and the check of
-the workflow's configuration that the Snakefile runs before any rule."""
+"""``config.yaml`` as one typed tree, :class:`WorkflowConfig`, and the one check of the
+workflow's configuration, which the Snakefile runs before any rule.
+
+Every default, range and description of the workflow's settings lives in the settings
+dataclasses: the sections' classes and the few keys of the workflow itself here.
+``workflow/schemas/config.schema.yaml`` is made from them (``prosip config-schema``), and
+nothing reads it back. Importing this module imports every stage (MuJoCo among them): the verbs
+import it when they run.
+"""
 
 from __future__ import annotations
 
+import typing
 from collections.abc import Mapping, Sequence
+from dataclasses import dataclass
 from pathlib import Path
-from typing import Any
+from typing import Any, Literal
 
+import yaml
+
+from prosip.dataset.annotation import PathsConfig
+from prosip.dataset.filtering import FilterConfig
+from prosip.dataset.projection import ProjectionConfig
+from prosip.dataset.segmentation import SegmentationConfig
 from prosip.errors import ConfigError, SettingError
-from prosip.settings import Settings, settings_from_dict
+from prosip.geometry.curvature import SurfaceConfig
+from prosip.model.aggregation import ConditioningConfig
+from prosip.model.config import ModelConfig
+from prosip.model.evaluation import EvaluationConfig
+from prosip.robot.planning import PlanConfig
+from prosip.settings import (
+    Settings,
+    dict_from_settings,
+    json_schema,
+    setting,
+    settings_from_dict,
+)
+from prosip.sim.validation import ValidationConfig
+from prosip.synth.world import SynthConfig
 
-__all__ = ["WORKFLOW_KEYS", "check_workflow_config", "section_classes"]
+__all__ = [
+    "SCHEMA_FILE",
+    "WorkflowConfig",
+    "check_workflow_config",
+    "schema_text",
+    "section_classes",
+]
 
-WORKFLOW_KEYS = ("dataset", "demo", "models", "job_grouping")
-"""Top-level keys that are no stage's settings: what the workflow runs on and how it splits
-its jobs."""
+SCHEMA_FILE = Path("workflow/schemas/config.schema.yaml")
+"""Where the schema made from :class:`WorkflowConfig` is committed, in the project folder."""
+
+
+@dataclass(frozen=True)
+class WorkflowConfig(Settings):
+    """prosip workflow configuration (config.yaml)
+
+    The first four keys say what the workflow runs on and how it groups its jobs; every other
+    one is a section of settings, read by the verbs of its stage (``--settings``).
+    """
+
+    dataset: str = setting(
+        "data/demo",
+        doc="dataset folder holding dataset.yaml, objects/, demos/ (results go to "
+        "results/<its name>)",
+    )
+    demo: str = setting(
+        "data/demo",
+        doc="the folder of the demo world; when `dataset` is this folder, the first rule "
+        "generates it with `prosip synth`",
+    )
+    models: str | None = setting(
+        None,
+        doc="where the models come from; null trains them on the dataset's own "
+        "demonstrations, a dataset folder trains them on that dataset's, any other folder is "
+        "read as a folder of sub-model files",
+    )
+    job_grouping: Literal["batched", "split"] = setting(
+        "batched",
+        doc="batched: one job a series of trials and two a path (its motions, the robot's), "
+        "each running its verbs in one prosip batch; split: one job a trial and one a stage of "
+        "a path (for a cluster); the outputs are the same",
+    )
+    synth: SynthConfig = setting(factory=SynthConfig, doc="the demo world (prosip synth)")
+    filter: FilterConfig = setting(
+        factory=FilterConfig,
+        doc="gap filling, filtering and downsampling of the tracked recordings (paper IV-A.1)",
+    )
+    segmentation: SegmentationConfig = setting(
+        factory=SegmentationConfig,
+        doc="free motion and interaction of every demonstration (paper IV-A.3)",
+    )
+    projection: ProjectionConfig = setting(
+        factory=ProjectionConfig,
+        doc="projection of the interaction onto the surface (paper IV-A.4)",
+    )
+    surface: SurfaceConfig = setting(
+        factory=SurfaceConfig, doc="the objects' principal curvatures and their normalisation"
+    )
+    paths: PathsConfig = setting(
+        factory=PathsConfig,
+        doc="new surface paths (data/<ds>/paths/<object>/<path>.yaml) as tables",
+    )
+    model: ModelConfig = setting(factory=ModelConfig, doc="the ProSIP model (paper Section V)")
+    conditioning: ConditioningConfig = setting(
+        factory=ConditioningConfig, doc="generating a motion on a path (paper V-C)"
+    )
+    evaluation: EvaluationConfig = setting(
+        factory=EvaluationConfig,
+        doc="leave-one-trial-out comparison of ProSIP with the baselines",
+    )
+    robot: PlanConfig = setting(
+        factory=PlanConfig,
+        doc="planning the generated motions for the 9-DoF platform (the platform itself is in "
+        "dataset.yaml)",
+    )
+    simulation: ValidationConfig = setting(
+        factory=ValidationConfig,
+        doc="the MuJoCo validation of every trajectory (paper V-D, VI-B.3)",
+    )
 
 
 def section_classes() -> dict[str, type[Settings]]:
-    """The settings class of every section, in the order of ``config.yaml`` (imported when
-    asked for: the simulation's settings bring in MuJoCo)."""
-    from prosip.dataset.annotation import PathsConfig
-    from prosip.dataset.filtering import FilterConfig
-    from prosip.dataset.projection import ProjectionConfig
-    from prosip.dataset.segmentation import SegmentationConfig
-    from prosip.geometry.curvature import SurfaceConfig
-    from prosip.model.aggregation import ConditioningConfig
-    from prosip.model.config import ModelConfig
-    from prosip.model.evaluation import EvaluationConfig
-    from prosip.robot.planning import PlanConfig
-    from prosip.sim.validation import ValidationConfig
-    from prosip.synth.world import SynthConfig
-
+    """The settings class of every section, in the order of ``config.yaml``."""
+    hints = typing.get_type_hints(WorkflowConfig)
     return {
-        "synth": SynthConfig,
-        "filter": FilterConfig,
-        "segmentation": SegmentationConfig,
-        "projection": ProjectionConfig,
-        "surface": SurfaceConfig,
-        "paths": PathsConfig,
-        "model": ModelConfig,
-        "conditioning": ConditioningConfig,
-        "evaluation": EvaluationConfig,
-        "robot": PlanConfig,
-        "simulation": ValidationConfig,
+        name: hint
+        for name, hint in hints.items()
+        if isinstance(hint, type) and issubclass(hint, Settings)
     }
+
+
+def schema_text() -> str:
+    """``workflow/schemas/config.schema.yaml`` as it must be committed."""
+    header = (
+        "# Generated from the settings dataclasses (prosip/cli/config.py: WorkflowConfig) by\n"
+        f"#   prosip config-schema --out {SCHEMA_FILE.as_posix()}\n"
+        "# Do not edit: change a setting's default, range or description in its dataclass.\n"
+    )
+    body = yaml.dump(json_schema(WorkflowConfig), Dumper=_SchemaDumper, sort_keys=False, width=88)
+    return header + body
+
+
+class _SchemaDumper(yaml.SafeDumper):
+    """YAML with lists of plain values on one line (``default: [12, 11, 11, 11]``)."""
+
+
+def _list(dumper: yaml.SafeDumper, values: list[Any]) -> yaml.Node:
+    flow = not any(isinstance(value, dict | list) for value in values)
+    return dumper.represent_sequence("tag:yaml.org,2002:seq", values, flow_style=flow)
+
+
+_SchemaDumper.add_representer(list, _list)
 
 
 def check_workflow_config(
     config: Mapping[str, Any],
     workflow_file: Path,
     given: Sequence[Path],
-    schema: Path,
     command_line: Mapping[str, Any] | None = None,
-) -> None:
-    """Refuse a workflow configuration that a stage would refuse, before any rule runs.
+) -> dict[str, Any]:
+    """The workflow's configuration read into :class:`WorkflowConfig`, as plain values with
+    every default filled in; refused, before any rule runs, if a stage would refuse it.
 
     Snakemake merges ``config.yaml`` (``workflow_file``), the ``--configfile`` files
     (``given``) and ``--config`` (``command_line``) into ``config``. The given files together
     must be complete (one whole file, or a whole file and others that override some of it): a
     key they lack would silently take ``config.yaml``'s value, and a file cut short looks like
     a valid one. Single settings are changed with ``--config``.
+
+    Returns:
+        every key of :class:`WorkflowConfig`, those of ``config`` first in its order and then
+        the defaults it lacks (as Snakemake's schema validation filled them in), so that the
+        rules' ``--settings`` read as they did.
 
     Raises:
         ConfigError: one line naming the file the faulty key comes from (``--config`` for the
@@ -75,6 +185,21 @@ def check_workflow_config(
     files = [
         (str(path), read_yaml(path, "configuration file", {"type": "object"})) for path in given
     ]
+    _check_complete(template, files, workflow_file)
+    sources.extend(files)
+    sources.append(("--config", command_line or {}))
+    try:
+        checked = settings_from_dict(WorkflowConfig, config, "")
+    except SettingError as error:
+        blamed = _source_of(sources, _key_path(error))
+        raise ConfigError(_shortened(str(error)), path=blamed) from None
+    return _ordered_as(config, dict_from_settings(checked))
+
+
+def _check_complete(
+    template: Mapping[str, Any], files: Sequence[tuple[str, Any]], workflow_file: Path
+) -> None:
+    """Refuse ``--configfile`` files that together lack a key of ``config.yaml``."""
     merged: dict[str, Any] = {}
     for _, raw in files:
         merged = _merged(merged, raw)
@@ -86,47 +211,31 @@ def check_workflow_config(
             "the copy); to change single settings use --config key=value",
             path=files[-1][0],
         )
-    sources.extend(files)
-    sources.append(("--config", command_line or {}))
-    fault = _fault(config, read_yaml(schema, "workflow schema", {"type": "object"}))
-    if fault is not None:
-        keys, problem = fault
-        where = f"{'.'.join(keys)}: " if keys else ""
-        raise ConfigError(f"{where}{_shortened(problem)}", path=_source_of(sources, keys))
+
+
+def _key_path(error: SettingError) -> list[str]:
+    """The keys from the top of the configuration to the faulty one (``synth.trials[2]``:
+    ``["synth", "trials"]``)."""
+    keys = [*error.owner.split("."), error.key.partition("[")[0]]
+    return [key for key in keys if key]
 
 
 def _shortened(problem: str, limit: int = 200) -> str:
-    """A problem on one line of at most ``limit`` characters (jsonschema quotes whole values)."""
+    """A problem on one line of at most ``limit`` characters (a message quotes whole values)."""
     line = " ".join(problem.split())
     return line if len(line) <= limit else line[: limit - 3] + "..."
 
 
-def _fault(config: Mapping[str, Any], schema: dict[str, Any]) -> tuple[list[str], str] | None:
-    """The first fault of the merged configuration (its key path and what is wrong): against
-    the schema, a non-finite number, or a value a section's settings refuse."""
-    from prosip.io.yamlfile import non_finite, schema_fault
-
-    found = schema_fault(config, schema)
-    if found is not None:
-        keys, err = found
-        if (
-            err.validator == "additionalProperties"
-            and isinstance(err.instance, Mapping)
-            and isinstance(err.schema, Mapping)
-        ):
-            valid = err.schema.get("properties", {})
-            unknown = sorted(str(key) for key in err.instance if key not in valid)
-            return [*keys, unknown[0]], f"is not a setting; valid: {', '.join(valid)}"
-        return keys, err.message
-    number = non_finite(config)
-    if number is not None:
-        return number[0], f"{number[1]} is not a finite number"
-    for section, cls in section_classes().items():
-        try:
-            settings_from_dict(cls, config.get(section, {}), section)
-        except SettingError as error:
-            return [*error.owner.split("."), *([error.key] if error.key else [])], error.problem
-    return None
+def _ordered_as(given: Mapping[str, Any], plain: dict[str, Any]) -> dict[str, Any]:
+    """``plain`` with the keys of ``given`` first, in its order (nested mappings alike), then
+    the others in their own order."""
+    ordered = {
+        key: _ordered_as(given[key], plain[key])
+        if isinstance(plain[key], dict) and isinstance(given[key], Mapping)
+        else plain[key]
+        for key in given
+    }
+    return ordered | {key: value for key, value in plain.items() if key not in ordered}
 
 
 def _merged(base: Mapping[str, Any], update: Mapping[str, Any]) -> dict[str, Any]:

@@ -1,199 +1,471 @@
-$schema: "https://json-schema.org/draft/2020-12/schema"
-title: prosip workflow configuration
-description: >
-  Settings of every stage; the defaults here are the library's defaults (a test checks that
-  they agree with the settings dataclasses).
+# Generated from the settings dataclasses (prosip/cli/config.py: WorkflowConfig) by
+#   prosip config-schema --out workflow/schemas/config.schema.yaml
+# Do not edit: change a setting's default, range or description in its dataclass.
+$schema: https://json-schema.org/draft/2020-12/schema
+title: prosip workflow configuration (config.yaml)
 type: object
 additionalProperties: false
 properties:
   dataset:
-    description: dataset folder holding dataset.yaml, objects/, demos/ (results go to results/<its name>)
-    type: string
+    description: dataset folder holding dataset.yaml, objects/, demos/ (results go to results/<its
+      name>)
     default: data/demo
+    type: string
   demo:
-    description: the folder of the demo world; when `dataset` is this folder, the first rule generates it with `prosip synth`
-    type: string
+    description: the folder of the demo world; when `dataset` is this folder, the first rule
+      generates it with `prosip synth`
     default: data/demo
+    type: string
   models:
-    description: where the models come from; null trains them on the dataset's own demonstrations, a dataset folder trains them on that dataset's, any other folder is read as a folder of sub-model files
-    type: [string, "null"]
+    description: where the models come from; null trains them on the dataset's own demonstrations,
+      a dataset folder trains them on that dataset's, any other folder is read as a folder
+      of sub-model files
     default: null
+    type: [string, 'null']
   job_grouping:
-    description: "batched: one job a series of trials and two a path (its motions, the robot's), each running its verbs in one prosip batch; split: one job a trial and one a stage of a path (for a cluster); the outputs are the same"
-    enum: [batched, split]
+    description: 'batched: one job a series of trials and two a path (its motions, the robot''s),
+      each running its verbs in one prosip batch; split: one job a trial and one a stage of
+      a path (for a cluster); the outputs are the same'
     default: batched
+    enum: [batched, split]
   synth:
     description: the demo world (prosip synth)
-    type: object
     default: {}
+    type: object
     additionalProperties: false
     properties:
-      seed: {type: integer, default: 7}
+      seed:
+        description: seed of every random draw of the demo world
+        default: 7
+        type: integer
       trials:
-        type: array
-        items: {type: integer, minimum: 1}
-        minItems: 4
-        maxItems: 4
-        default: [12, 11, 11, 11]
         description: trials of each of the four demo series
-      rate_hz: {type: number, exclusiveMinimum: 0, default: 240.0, description: "capture rate [Hz]"}
-      length_units: {enum: [Meters, Centimeters, Millimeters], default: Millimeters, description: "Length Units of the Motive exports"}
-  filter:
-    type: object
-    default: {}
-    additionalProperties: false
-    properties:
-      max_gap_s: {type: number, minimum: 0, default: 0.1, description: "longest gap interpolated [s]; longer ones split the trial"}
-      cutoff_hz: {type: number, exclusiveMinimum: 0, default: 12.0, description: "Butterworth cut-off [Hz]"}
-      order: {type: integer, minimum: 1, default: 3}
-      target_rate_hz: {type: number, exclusiveMinimum: 0, default: 200.0, description: "rate after downsampling [Hz]"}
-      min_part_s: {type: number, minimum: 0, default: 0.5, description: "shorter parts are dropped [s]"}
-  segmentation:
-    type: object
-    default: {}
-    additionalProperties: false
-    properties:
-      enter: {type: number, default: -0.0001, description: "contact begins below this face-to-surface distance [m]"}
-      leave: {type: number, default: 0.0001, description: "contact ends above this distance [m]"}
-      min_phase_s: {type: number, minimum: 0, default: 0.2}
-      radius: {type: number, exclusiveMinimum: 0, default: 0.02, description: "face neighbourhood radius [m]"}
-      spacing: {type: number, exclusiveMinimum: 0, default: 0.002, description: "neighbourhood sample spacing [m]"}
-  projection:
-    type: object
-    default: {}
-    additionalProperties: false
-    properties:
-      radius: {type: number, exclusiveMinimum: 0, default: 0.02}
-      spacing: {type: number, exclusiveMinimum: 0, default: 0.0015}
-      band: {type: number, exclusiveMinimum: 0, default: 0.001, description: "gap band forming the contact point [m]"}
-      smoothing_length: {type: number, exclusiveMinimum: 0, default: 0.005, description: "cut-off wavelength of the contact path smoothing along its arc length [m]"}
-      tangent_window: {type: number, exclusiveMinimum: 0, default: 0.006, description: "arc length of the tangent chord [m]"}
-  surface:
-    type: object
-    default: {}
-    additionalProperties: false
-    properties:
-      radius: {type: integer, minimum: 1, default: 5, description: "libigl curvature fitting radius [rings]"}
-      bounds_quantile: {type: number, minimum: 0, exclusiveMaximum: 0.5, default: 0.0, description: "normalise curvature by these quantiles of the object instead of its min and max (0, the paper's choice)"}
-  paths:
-    type: object
-    default: {}
-    additionalProperties: false
-    properties:
-      spacing: {type: number, exclusiveMinimum: 0, default: 0.001, description: "point spacing along a new path [m]"}
-      snap_tolerance: {type: number, exclusiveMinimum: 0, default: 0.005, description: "a path file's picked point must lie this close to a vertex of its object, to which it is snapped [m]"}
-  model:
-    type: object
-    default: {}
-    additionalProperties: false
-    properties:
-      features: {enum: [mean, k1k2, phase], default: mean, description: "basis input: mean curvature (paper), [kappa1, kappa2], or normalised time (the ProMP baseline)"}
-      curvature: {enum: [object, tool], default: tool, description: "scale of the curvatures: normalised by each object's min and max (the paper's), or times the sponge's half-width (the same for the same physical edge on any object)"}
-      n_basis: {type: integer, minimum: 1, default: 8, description: "RBFs per output dimension"}
-      width_scale: {type: number, exclusiveMinimum: 0, default: 0.5, description: "RBF width in standard deviations of the feature"}
-      k0: {type: number, exclusiveMinimum: 0, default: 1.0, description: "strength of the normal-inverse-Wishart prior"}
-      mle_max_iter: {type: integer, minimum: 1, default: 300}
-      map_max_iter: {type: integer, minimum: 0, default: 100}
-      tol: {type: number, minimum: 0, default: 1.0e-06, description: "stop when the objective gains less than this per point [nats]"}
-      eps_p:
+        default: [12, 11, 11, 11]
         type: array
-        items: {type: number}
-        minItems: 7
-        maxItems: 7
+        items:
+          type: integer
+          minimum: 1
+      rate_hz:
+        description: capture rate [Hz]
+        default: 240.0
+        type: number
+        exclusiveMinimum: 0
+      length_units:
+        description: Length Units of the Motive exports
+        default: Millimeters
+        enum: [Meters, Centimeters, Millimeters]
+  filter:
+    description: gap filling, filtering and downsampling of the tracked recordings (paper
+      IV-A.1)
+    default: {}
+    type: object
+    additionalProperties: false
+    properties:
+      max_gap_s:
+        description: longest gap interpolated [s]; longer ones split the trial
+        default: 0.1
+        type: number
+        minimum: 0
+      cutoff_hz:
+        description: Butterworth cut-off [Hz]; below half the target rate
+        default: 12.0
+        type: number
+        exclusiveMinimum: 0
+      order:
+        description: 'Butterworth order (the paper''s: 3)'
+        default: 3
+        type: integer
+        minimum: 1
+      target_rate_hz:
+        description: rate after downsampling [Hz]
+        default: 200.0
+        type: number
+        exclusiveMinimum: 0
+      min_part_s:
+        description: shorter parts are dropped [s]
+        default: 0.5
+        type: number
+        minimum: 0
+  segmentation:
+    description: free motion and interaction of every demonstration (paper IV-A.3)
+    default: {}
+    type: object
+    additionalProperties: false
+    properties:
+      enter:
+        description: 'contact begins below this face-to-surface distance [m] (negative: the
+          sponge is pressed)'
+        default: -0.0001
+        type: number
+      leave:
+        description: contact ends above this distance [m]; above enter
+        default: 0.0001
+        type: number
+      min_phase_s:
+        description: shortest interaction phase kept [s]
+        default: 0.2
+        type: number
+        minimum: 0
+      radius:
+        description: face neighbourhood radius [m]
+        default: 0.02
+        type: number
+        exclusiveMinimum: 0
+      spacing:
+        description: neighbourhood sample spacing [m]
+        default: 0.002
+        type: number
+        exclusiveMinimum: 0
+  projection:
+    description: projection of the interaction onto the surface (paper IV-A.4)
+    default: {}
+    type: object
+    additionalProperties: false
+    properties:
+      radius:
+        description: face neighbourhood radius [m]
+        default: 0.02
+        type: number
+        exclusiveMinimum: 0
+      spacing:
+        description: neighbourhood sample spacing [m]
+        default: 0.0015
+        type: number
+        exclusiveMinimum: 0
+      band:
+        description: gap band forming the contact point [m]
+        default: 0.001
+        type: number
+        exclusiveMinimum: 0
+      smoothing_length:
+        description: cut-off wavelength of the contact path smoothing along its arc length
+          [m]
+        default: 0.005
+        type: number
+        exclusiveMinimum: 0
+      tangent_window:
+        description: arc length of the tangent chord [m]
+        default: 0.006
+        type: number
+        exclusiveMinimum: 0
+  surface:
+    description: the objects' principal curvatures and their normalisation
+    default: {}
+    type: object
+    additionalProperties: false
+    properties:
+      radius:
+        description: libigl curvature fitting radius [rings of average edge length]
+        default: 5
+        type: integer
+        minimum: 1
+      bounds_quantile:
+        description: normalise curvature by these quantiles of the object instead of its min
+          and max (0, the paper's choice) [-]
+        default: 0.0
+        type: number
+        minimum: 0
+        exclusiveMaximum: 0.5
+  paths:
+    description: new surface paths (data/<ds>/paths/<object>/<path>.yaml) as tables
+    default: {}
+    type: object
+    additionalProperties: false
+    properties:
+      spacing:
+        description: point spacing along a new path [m]
+        default: 0.001
+        type: number
+        exclusiveMinimum: 0
+      snap_tolerance:
+        description: a path file's picked point must lie this close to a vertex of its object,
+          to which it is snapped [m]
+        default: 0.005
+        type: number
+        exclusiveMinimum: 0
+  model:
+    description: the ProSIP model (paper Section V)
+    default: {}
+    type: object
+    additionalProperties: false
+    properties:
+      features:
+        description: 'basis input: mean curvature (paper), [kappa1, kappa2], or normalised
+          time (the ProMP baseline)'
+        default: mean
+        enum: [mean, k1k2, phase]
+      curvature:
+        description: 'scale of the curvatures: normalised by each object''s min and max (the
+          paper''s), or times the sponge''s half-width (the same for the same physical edge
+          on any object)'
+        default: tool
+        enum: [object, tool]
+      n_basis:
+        description: RBFs per output dimension
+        default: 8
+        type: integer
+        minimum: 1
+      width_scale:
+        description: RBF width in standard deviations of the feature [-]
+        default: 0.5
+        type: number
+        exclusiveMinimum: 0
+      k0:
+        description: strength of the normal-inverse-Wishart prior [-]
+        default: 1.0
+        type: number
+        exclusiveMinimum: 0
+      mle_max_iter:
+        description: EM iterations at most in the MLE phase
+        default: 300
+        type: integer
+        minimum: 1
+      map_max_iter:
+        description: EM iterations at most in the MAP phase (0 skips it)
+        default: 100
+        type: integer
+        minimum: 0
+      tol:
+        description: stop when the objective gains less than this per point [nats]
+        default: 1.0e-06
+        type: number
+        minimum: 0
+      eps_p:
+        description: path uncertainty vector of eq. 10, one entry per y [m, m, m, -, -, -,
+          rad]
         default: [0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0]
-        description: "path uncertainty vector of eq. 10 [m, m, m, -, -, -, rad]"
-      jitter: {type: number, minimum: 0, default: 1.0e-10}
+        type: array
+        items:
+          type: number
+          minimum: 0
+      jitter:
+        description: added to the diagonals of Sigma_z and Sigma_y in every M-step [units
+          of y squared]
+        default: 1.0e-10
+        type: number
+        minimum: 0
   conditioning:
     description: generating a motion on a path (paper V-C)
-    type: object
     default: {}
+    type: object
     additionalProperties: false
     properties:
-      aggregation: {enum: [paper, intent], default: intent, description: "paper: all N + 1 sub-models weighted by likelihood (eq. 12); intent: the sub-model of the path's declared series against the combined one"}
+      aggregation:
+        description: 'paper: all N + 1 sub-models weighted by likelihood (eq. 12); intent:
+          the sub-model of the path''s declared series against the combined one'
+        default: intent
+        enum: [paper, intent]
   evaluation:
-    type: object
+    description: leave-one-trial-out comparison of ProSIP with the baselines
     default: {}
+    type: object
     additionalProperties: false
     properties:
-      point_stride: {type: integer, minimum: 1, default: 10, description: "score every k-th point of a held-out trial"}
+      point_stride:
+        description: score every k-th point of a held-out trial
+        default: 10
+        type: integer
+        minimum: 1
       kernel:
-        type: object
+        description: the kernel-regression baseline
         default: {}
+        type: object
         additionalProperties: false
         properties:
-          bandwidth: {type: number, exclusiveMinimum: 0, default: 0.3}
-          noise: {type: number, minimum: 0, default: 1.0e-08}
-          max_kernel_elements: {type: integer, minimum: 1, default: 8388608}
+          bandwidth:
+            description: Gaussian kernel width in standard deviations of each input [-]
+            default: 0.3
+            type: number
+            exclusiveMinimum: 0
+          noise:
+            description: variance added to the diagonal of the predictive covariance [m^2,
+              -]
+            default: 1.0e-08
+            type: number
+            minimum: 0
+          max_kernel_elements:
+            description: kernel values evaluated at once (8 bytes each); bounds the memory
+            default: 8388608
+            type: integer
+            minimum: 1
   robot:
-    description: planning the generated motions for the 9-DoF platform (the platform itself is in dataset.yaml)
-    type: object
+    description: planning the generated motions for the 9-DoF platform (the platform itself
+      is in dataset.yaml)
     default: {}
+    type: object
     additionalProperties: false
     properties:
-      tcp_speed: {type: [number, "null"], exclusiveMinimum: 0, default: null, description: "TCP speed limit [m/s]; null: the median speed of the demonstrations"}
-      clearance: {type: number, minimum: 0, default: 0.02, description: "approach and retreat along the tool axis [m]"}
-      spacing: {type: number, exclusiveMinimum: 0, default: 0.001, description: "spacing of the approach and retreat poses [m]"}
-      rate_hz: {type: number, exclusiveMinimum: 0, default: 500.0, description: "control rate of the trajectories [Hz]"}
-      margin: {type: number, minimum: 0, exclusiveMaximum: 1, default: 0.0, description: "fraction taken off every limit before timing"}
-      max_joint_jump: {type: number, exclusiveMinimum: 0, default: 0.25, description: "largest joint change between neighbouring poses before it counts as an IK branch jump [rad, m]"}
+      tcp_speed:
+        description: 'TCP speed limit [m/s]; null: the median speed of the demonstrations'
+        default: null
+        type: [number, 'null']
+        exclusiveMinimum: 0
+      clearance:
+        description: approach and retreat along the tool axis [m]
+        default: 0.02
+        type: number
+        minimum: 0
+      spacing:
+        description: spacing of the approach and retreat poses [m]
+        default: 0.001
+        type: number
+        exclusiveMinimum: 0
+      rate_hz:
+        description: control rate of the trajectories [Hz]
+        default: 500.0
+        type: number
+        exclusiveMinimum: 0
+      margin:
+        description: fraction taken off every limit before timing [-]
+        default: 0.0
+        type: number
+        minimum: 0
+        exclusiveMaximum: 1
+      max_joint_jump:
+        description: largest joint change between neighbouring poses before it counts as an
+          IK branch jump [rad, m]
+        default: 0.25
+        type: number
+        exclusiveMinimum: 0
   simulation:
     description: the MuJoCo validation of every trajectory (paper V-D, VI-B.3)
-    type: object
     default: {}
+    type: object
     additionalProperties: false
     properties:
-      band_distance: {type: number, exclusiveMinimum: 0, default: 0.005, description: "faces within this of the path form the target band [m]"}
-      prism_margin: {type: number, exclusiveMinimum: 0, default: 0.03, description: "faces within the sponge's half-diagonal plus this of the path are collidable prisms [m]"}
-      contact_radius: {type: number, exclusiveMinimum: 0, default: 0.005, description: "a path point is in contact when the pad's centre passed within this of it in contact [m]"}
-      clean_tolerance: {type: number, minimum: 0, default: 0.002, description: "a cleaned face's vertices lie within this of the pad's face plane [m]"}
       scene:
-        type: object
+        description: the simulated scene
         default: {}
+        type: object
         additionalProperties: false
         properties:
-          timestep: {type: number, exclusiveMinimum: 0, default: 0.002, description: "[s]"}
-          sponge_stiffness: {type: number, exclusiveMinimum: 0, default: 1500.0, description: "spring of the sponge's slide [N/m]"}
-          sponge_damping: {type: number, minimum: 0, default: 20.0, description: "[N s/m]"}
-          friction: {type: number, minimum: 0, default: 0.5, description: "Coulomb friction of the sponge on the object"}
-          prism_depth: {type: number, exclusiveMinimum: 0, default: 0.004, description: "how far each face near the path is extruded inwards into a prism [m]"}
-          max_prisms: {type: integer, minimum: 1, default: 50000, description: "refuse scenes with more prisms (compiling takes about 0.2 ms a prism)"}
+          timestep:
+            description: simulation step [s]; at most half contact_solref[0]
+            default: 0.002
+            type: number
+            exclusiveMinimum: 0
+          sponge_stiffness:
+            description: spring of the sponge's slide [N/m]
+            default: 1500.0
+            type: number
+            exclusiveMinimum: 0
+          sponge_damping:
+            description: damping of the sponge's slide [N s/m]
+            default: 20.0
+            type: number
+            minimum: 0
+          friction:
+            description: Coulomb friction of the sponge on the object [-]
+            default: 0.5
+            type: number
+            minimum: 0
+          prism_depth:
+            description: how far each face near the path is extruded inwards into a prism
+              [m]
+            default: 0.004
+            type: number
+            exclusiveMinimum: 0
+          max_prisms:
+            description: refuse scenes with more prisms (compiling takes about 0.2 ms a prism)
+            default: 50000
+            type: integer
+            minimum: 1
           pad_spheres:
-            type: array
-            items: {type: integer, minimum: 1}
-            minItems: 2
-            maxItems: 2
+            description: the sponge's cleaning face collides as this bed of spheres (along
+              tool x, y)
             default: [6, 4]
-            description: "the sponge's cleaning face collides as this bed of spheres (along tool x, y)"
-          contact_solref:
             type: array
-            items: {type: number, exclusiveMinimum: 0}
+            items:
+              type: integer
+              minimum: 1
             minItems: 2
             maxItems: 2
+          contact_solref:
+            description: MuJoCo's contact (time constant [s], damping ratio [-])
             default: [0.01, 2.0]
-            description: "MuJoCo's contact (time constant [s], damping ratio)"
-          axis_stiffness: {type: number, exclusiveMinimum: 0, default: 100000.0, description: "position gain of the linear axes' servos [N/m]"}
-          axis_damping: {type: number, exclusiveMinimum: 0, default: 5000.0, description: "velocity gain of the linear axes' servos [N s/m]"}
+            type: array
+            items:
+              type: number
+              exclusiveMinimum: 0
+            minItems: 2
+            maxItems: 2
+          axis_stiffness:
+            description: position gain of the linear axes' servos [N/m]
+            default: 100000.0
+            type: number
+            exclusiveMinimum: 0
+          axis_damping:
+            description: velocity gain of the linear axes' servos [N s/m]
+            default: 5000.0
+            type: number
+            exclusiveMinimum: 0
       gains:
-        type: object
+        description: the task-space impedance of the controller
         default: {}
+        type: object
         additionalProperties: false
         properties:
           translation_stiffness:
-            type: array
-            items: {type: number, exclusiveMinimum: 0}
-            minItems: 3
-            maxItems: 3
+            description: 'impedance along the tool x, y, z [N/m]: soft along the tool normal'
             default: [2000.0, 2000.0, 300.0]
-            description: "impedance along the tool x, y, z [N/m]: soft along the tool normal"
-          rotation_stiffness:
             type: array
-            items: {type: number, exclusiveMinimum: 0}
+            items:
+              type: number
+              exclusiveMinimum: 0
             minItems: 3
             maxItems: 3
+          rotation_stiffness:
+            description: impedance about the tool x, y, z [N m/rad]
             default: [60.0, 60.0, 60.0]
-            description: "impedance about the tool x, y, z [N m/rad]"
-          damping_ratio: {type: number, minimum: 0, default: 1.0, description: "zeta of the task-space damping"}
-          posture_stiffness: {type: number, minimum: 0, default: 10.0, description: "null-space pull towards the commanded joints [N m/rad]"}
-          posture_damping: {type: number, minimum: 0, default: 0.5, description: "null-space damping [N m s/rad]"}
-          acceleration_feedforward: {type: boolean, default: true, description: "add M qdd of the commanded motion to the torques"}
-      progress_every: {type: integer, minimum: 1, default: 250, description: "simulation steps between progress updates"}
+            type: array
+            items:
+              type: number
+              exclusiveMinimum: 0
+            minItems: 3
+            maxItems: 3
+          damping_ratio:
+            description: zeta of the task-space damping [-]
+            default: 1.0
+            type: number
+            minimum: 0
+          posture_stiffness:
+            description: null-space pull towards the commanded joints [N m/rad]
+            default: 10.0
+            type: number
+            minimum: 0
+          posture_damping:
+            description: null-space damping [N m s/rad]
+            default: 0.5
+            type: number
+            minimum: 0
+          acceleration_feedforward:
+            description: add M qdd of the commanded motion to the torques
+            default: true
+            type: boolean
+      prism_margin:
+        description: faces within the sponge's half-diagonal plus this of the path are collidable
+          prisms [m]
+        default: 0.03
+        type: number
+        exclusiveMinimum: 0
+      band_distance:
+        description: faces within this of the path form the target band [m]
+        default: 0.005
+        type: number
+        exclusiveMinimum: 0
+      contact_radius:
+        description: a path point is in contact when the pad's centre passed within this of
+          it in contact [m]
+        default: 0.005
+        type: number
+        exclusiveMinimum: 0
+      clean_tolerance:
+        description: a cleaned face's vertices lie within this of the pad's face plane [m]
+        default: 0.002
+        type: number
+        minimum: 0
+      progress_every:
+        description: simulation steps between progress updates
+        default: 250
+        type: integer
+        minimum: 1
