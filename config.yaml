@@ -1,5 +1,9 @@
-# prosip workflow configuration (validated against workflow/schemas/config.schema.yaml, which
-# documents every setting with its default). Override on the command line, e.g.
+# prosip workflow configuration. Every setting's default, range and description (with its unit)
+# lives in its settings dataclass (prosip/cli/config.py: WorkflowConfig and the section classes it
+# names), which the Snakefile reads this file into; a setting left out here takes its default.
+# workflow/schemas/config.schema.yaml lists them all, generated from the dataclasses by
+#   prosip config-schema --out workflow/schemas/config.schema.yaml
+# Override on the command line, e.g.
 #   snakemake --cores all --config dataset=data/mylab
 dataset: data/demo
 
