@@ -36,16 +36,16 @@ default-resources:
 set-resources:
   synth: # 482 MB, 47 s: the demo world
     mem_mb: 1500
-  demonstrations: # MEASURE per series: every stage of its trials' tracking exports
+  demonstrations: # 911 MB, 76 s per series: every stage of its trials' tracking exports
     mem_mb: 2000
-  reference_demonstrations: # MEASURE per series: the same on the demo world's noise-free poses
+  reference_demonstrations: # 788 MB, 96 s per series: the same on the demo world's noise-free poses
     mem_mb: 2000
   evaluate_model: # 545 MB, 169 s per series: leave-one-trial-out, grows with the square of its trials
     mem_mb: 2000
     runtime: 30
-  path_motions: # MEASURE per path: its table, its motions and their scores
+  path_motions: # 1206 MB, 66 s per path: its table, its motions and their scores
     mem_mb: 2000
-  path_robot: # MEASURE per path: plan, simulation (0.9 GB at its peak), recording; grows with the path
+  path_robot: # 867 MB, 89 s per path: plan, simulation (0.9 GB at its peak), recording; grows with the path
     mem_mb: 4000
     runtime: 30
   record_dataset: # 563 MB, 14 s
