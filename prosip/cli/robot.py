@@ -1,5 +1,6 @@
-"""Verbs of paper V-D and VI-B.3 (``workflow/rules/robot.smk``): a generated motion planned for
-the 9-DoF platform, and the plan run in a MuJoCo simulation of the robot cleaning the object."""
+"""Verbs of paper V-D and VI-B.3 (``workflow/rules/paths.smk``, rule ``path_robot``): a generated
+motion planned for the 9-DoF platform, and the plan run in a MuJoCo simulation of the robot
+cleaning the object."""
 
 from __future__ import annotations
 
