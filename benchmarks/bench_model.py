@@ -1,15 +1,16 @@
-"""Training and generation cost of the ProSIP model against its two baselines.
+"""Training and generation cost of every motion method the comparison scores, through the
+methods' registry (:func:`prosip.model.methods.held_out_methods`: ProSIP, the time-indexed
+ProMP, kernel regression, the constant).
 
-Measures, on one feature table of about 200k points in 45 trials of 4 series:
+Measures, on one feature table of about 200k points in 45 trials of 4 series, for each method:
 
-1. ProSIP training: ``train`` of all N + 1 = 5 sub-models (target < 5 s);
-2. ProSIP generation: ``generate`` on a 1,000-point path for models trained on about 20k
-   points (every 10th sample of every trial) and on all 200k (target < 50 ms each; the time
-   must not grow with the training set, so their ratio is printed);
-3. the time-indexed ProMP baseline: ``fit_promp`` on the same 200k points;
-4. the kernel-regression baseline: ``fit_kernel_regression`` and
-   ``predict_kernel_regression`` on the same 20k / 200k points and path, against ProSIP's
-   training and generation time.
+1. fitting (``Method.fit``) on about 20k points (every 10th sample of every trial) and on all
+   200k; ProSIP's is the training of all N + 1 = 5 sub-models (target < 5 s on 200k);
+2. generating (``Generator.generate``) the motion on a 1,000-point path for the method fitted
+   on either set; ProSIP's target is < 50 ms, whatever the training-set size, so each
+   method's growth from the small to the large set is printed.
+
+Each method runs with the defaults of its settings (``config.yaml``'s).
 
 Data: the Parquet feature table given by ``--features`` when that file exists (the demo
 world's dataset), else a seeded synthetic table of the same size (``synthetic_table``). The
@@ -23,7 +24,14 @@ Nothing is asserted: the script only prints.
 Run from the repository root::
 
     .venv/bin/python benchmarks/bench_model.py [--features results/demo/dataset/features.parquet]
-        [--points 200000] [--small 20000] [--path-points 1000] [--repeats 3] [--seed 0]
+        [--points 200000] [--trials 45] [--small 20000] [--path-points 1000] [--repeats 3]
+        [--seed 0]
+
+In a smoke size (about 15 s; what a test can run so that the script cannot rot: the EM's
+cost grows with the trials, not the points)::
+
+    .venv/bin/python benchmarks/bench_model.py --points 3000 --trials 8 --small 1000 \
+        --path-points 100 --repeats 1
 """
 
 from __future__ import annotations
@@ -46,23 +54,24 @@ import pandas as pd
 from numpy.typing import NDArray
 from table import print_table
 
-from prosip.model.aggregation import generate
-from prosip.model.baselines import fit_kernel_regression, fit_promp, predict_kernel_regression
-from prosip.model.config import ModelConfig
 from prosip.model.data import Y_COLUMNS
-from prosip.model.prosip import ProSIPModel, train
+from prosip.model.methods import Generator, Method, MethodSettings, held_out_methods
+from prosip.model.methods.kernel_regression import KernelRegressor
+from prosip.model.methods.prosip import ConditionedModel
+from prosip.model.prosip import ProSIPModel
 
 FloatArray = NDArray[np.float64]
 T = TypeVar("T")
 
 TRAIN_TARGET = 5.0
-"""Seconds to train all N + 1 sub-models on ~200k points (2-core machine)."""
+"""Seconds to train all N + 1 sub-models of ProSIP on ~200k points (2-core machine)."""
 GENERATE_TARGET = 0.050
 """Seconds to generate a motion on a 1,000-point path, whatever the training-set size."""
 
 N_SERIES = 4
-N_TRIALS = 45
 SAMPLE_RATE = 100.0  # Hz of the synthetic demonstrations
+TOOL_SCALE = 2.5  # the synthetic curvature in the sponge's scale: times the normalised one
+CURVATURES = ("kappa1", "kappa2", "kappa1_tool", "kappa2_tool")
 
 
 @dataclass(frozen=True)
@@ -137,17 +146,17 @@ def policy(mean_curvature: FloatArray, series: int) -> FloatArray:
     )
 
 
-def synthetic_table(n_points: int, seed: int) -> pd.DataFrame:
-    """A feature table of ``N_TRIALS`` trials in ``N_SERIES`` series, ~n_points in total.
+def synthetic_table(n_points: int, seed: int, n_trials: int = 45) -> pd.DataFrame:
+    """A feature table of ``n_trials`` trials in ``N_SERIES`` series, ~n_points in total.
 
     Each trial follows its series' edge with its own speed profile and length (+-10 %), and
     xi = policy(mean curvature) + a per-trial offset and gain + a slow per-trial drift +
     per-sample noise; phi is a smooth function of the curvature plus noise.
     """
     rng = np.random.default_rng(seed)
-    per_trial = n_points / N_TRIALS
+    per_trial = n_points / n_trials
     tables = []
-    for j in range(N_TRIALS):
+    for j in range(n_trials):
         series = j % N_SERIES
         n = round(per_trial * rng.uniform(0.9, 1.1))
         u = np.linspace(0.0, 1.0, n)
@@ -168,32 +177,50 @@ def synthetic_table(n_points: int, seed: int) -> pd.DataFrame:
         table.insert(3, "s", s)
         table.insert(4, "t", 12.0 * j + np.arange(n) / SAMPLE_RATE)  # absolute clock
         table["kappa1"], table["kappa2"] = kappa[:, 0], kappa[:, 1]
+        table["kappa1_tool"], table["kappa2_tool"] = (
+            TOOL_SCALE * kappa[:, 0],
+            TOOL_SCALE * kappa[:, 1],
+        )
         tables.append(table)
     return pd.concat(tables, ignore_index=True)
 
 
 def synthetic_path(n_points: int, seed: int) -> pd.DataFrame:
-    """A path along the edge of series 1: kappa1, kappa2, s and a noisy policy phi."""
+    """A path along the edge of series 1, meant for it: both curvature scales, s and a noisy
+    policy phi."""
     rng = np.random.default_rng(seed + 1)
     s = np.linspace(0.0, 1.0, n_points)
     kappa = edge_curvatures(s, 0)
     phi = policy(kappa.mean(axis=1), 0)[:, -1] + rng.normal(0.0, 0.004, n_points)
-    return pd.DataFrame({"kappa1": kappa[:, 0], "kappa2": kappa[:, 1], "phi": phi, "s": s})
+    return pd.DataFrame(
+        {
+            "series": "S1",
+            "kappa1": kappa[:, 0],
+            "kappa2": kappa[:, 1],
+            "kappa1_tool": TOOL_SCALE * kappa[:, 0],
+            "kappa2_tool": TOOL_SCALE * kappa[:, 1],
+            "phi": phi,
+            "s": s,
+        }
+    )
 
 
 # --- real data -----------------------------------------------------------------------------
 
 
 def path_from_trial(frame: pd.DataFrame, n_points: int) -> pd.DataFrame:
-    """A path of n_points resampled (linear in the sample index) from the longest trial."""
+    """A path of n_points resampled (linear in the sample index) from the longest trial,
+    meant for its series."""
     sizes = frame.groupby(["series", "trial"], sort=True).size()
     series, trial = cast(tuple[object, object], sizes.idxmax())
     rows = frame[(frame["series"] == series) & (frame["trial"] == trial)]
     rows = rows.sort_values("sample") if "sample" in rows.columns else rows
     index = np.linspace(0.0, len(rows) - 1.0, n_points)
-    columns = {
+    columns: dict[str, object] = {"series": str(series)}
+    columns |= {
         c: np.interp(index, np.arange(len(rows)), rows[c].to_numpy(dtype=float))
-        for c in ("kappa1", "kappa2", "phi")
+        for c in (*CURVATURES, "phi")
+        if c in rows.columns
     }
     if "s" in rows.columns:
         s = np.interp(index, np.arange(len(rows)), rows["s"].to_numpy(dtype=float))
@@ -218,6 +245,16 @@ def n_trials(frame: pd.DataFrame) -> int:
 # --- benchmark -----------------------------------------------------------------------------
 
 
+def stored_bytes(generator: Generator) -> int | None:
+    """Bytes a fitted method keeps: ProSIP's parameters and bases of all sub-models, the
+    kernel regression's database; None for another method."""
+    if isinstance(generator, ConditionedModel):
+        return model_bytes(generator.model)
+    if isinstance(generator, KernelRegressor):
+        return generator.model.inputs.nbytes + generator.model.outputs.nbytes
+    return None
+
+
 def model_bytes(model: ProSIPModel) -> int:
     """Bytes of the parameters and basis of all sub-models."""
     return sum(
@@ -230,104 +267,83 @@ def model_bytes(model: ProSIPModel) -> int:
     )
 
 
+FIT, GENERATE = "1 fit", "2 generate"
+_TARGETS = {FIT: TRAIN_TARGET, GENERATE: GENERATE_TARGET}
+
+
+@dataclass(frozen=True)
+class Timed:
+    """A method's fitting and generation (by task) on one training set, and what it keeps."""
+
+    by_task: dict[str, Measurement]
+    stored: int | None
+
+
+def time_method(
+    method: Method,
+    frame: pd.DataFrame,
+    path: pd.DataFrame,
+    repeats: int,
+    budget: float,
+) -> Timed:
+    """Fit the method on ``frame`` and generate its motion on ``path``, each timed."""
+    settings = MethodSettings()
+    fit, generator = measure(repeats, budget, functools.partial(method.fit, frame, settings))
+    generated, _ = measure(repeats, budget, functools.partial(generator.generate, path))
+    return Timed({FIT: fit, GENERATE: generated}, stored_bytes(generator))
+
+
 def run(
     large: pd.DataFrame, small: pd.DataFrame, path: pd.DataFrame, repeats: int, budget: float
 ) -> tuple[list[Row], list[str]]:
-    config = ModelConfig()
-    n_large, n_small, n_path = len(large), len(small), len(path)
-    rows: list[Row] = []
-
-    train_large, model_large = measure(repeats, budget, lambda: train(large, config))
-    train_small, model_small = measure(repeats, budget, lambda: train(small, config))
-    k = len(model_large.submodels)
-    rows.append(
-        Row(
-            "1 training",
-            f"ProSIP train ({k} sub-models)",
-            n_large,
-            n_large,
-            train_large,
-            f"< {TRAIN_TARGET:g} s",
-            train_large.seconds / TRAIN_TARGET,
-            "of target",
-        )
+    n_small, n_large = len(small), len(large)
+    timed = {
+        (method.name, len(frame)): time_method(method, frame, path, repeats, budget)
+        for method in held_out_methods()
+        for frame in (small, large)
+    }
+    rows = [
+        _row(task, name, n, len(path) if task == GENERATE else n, t, timed["prosip", n], n_large)
+        for task in _TARGETS
+        for (name, n), t in timed.items()
+    ]
+    growth = ", ".join(
+        f"{name} {_ratio(timed[name, n_large], timed[name, n_small], GENERATE):.2f}x"
+        for name, n in timed
+        if n == n_large
     )
-
-    gen: dict[int, Measurement] = {}
-    for n_train, model in ((n_small, model_small), (n_large, model_large)):
-        gen[n_train], _ = measure(repeats, budget, functools.partial(generate, model, path))
-        rows.append(
-            Row(
-                "2 generation",
-                "ProSIP generate",
-                n_train,
-                n_path,
-                gen[n_train],
-                f"< {GENERATE_TARGET * 1000:g} ms",
-                gen[n_train].seconds / GENERATE_TARGET,
-                "of target",
-            )
-        )
-
-    promp, _ = measure(repeats, budget, lambda: fit_promp(large, config))
-    rows.append(
-        Row(
-            "3 ProMP",
-            f"fit_promp ({k} sub-models, phase)",
-            n_large,
-            n_large,
-            promp,
-            "-",
-            promp.seconds / train_large.seconds,
-            "x ProSIP train",
-        )
+    stored = ", ".join(
+        f"{name} {t.stored / 1e6:.3f} MB at {n:,} points"
+        for (name, n), t in timed.items()
+        if t.stored is not None
     )
-
-    kr_bytes: dict[int, int] = {}
-    for n_train, frame, prosip_train in (
-        (n_small, small, train_small),
-        (n_large, large, train_large),
-    ):
-        fit, kr = measure(repeats, budget, functools.partial(fit_kernel_regression, frame, "mean"))
-        kr_bytes[n_train] = kr.inputs.nbytes + kr.outputs.nbytes
-        predict, _ = measure(
-            repeats, budget, functools.partial(predict_kernel_regression, kr, path)
-        )
-        rows += [
-            Row(
-                "4 kernel regr.",
-                "fit_kernel_regression",
-                n_train,
-                n_train,
-                fit,
-                "-",
-                fit.seconds / prosip_train.seconds,
-                "x ProSIP train",
-            ),
-            Row(
-                "4 kernel regr.",
-                "predict_kernel_regression",
-                n_train,
-                n_path,
-                predict,
-                "-",
-                predict.seconds / gen[n_train].seconds,
-                "x ProSIP generate",
-            ),
-        ]
-
-    growth = gen[n_large].seconds / gen[n_small].seconds
-    kr_growth = rows[-1].measurement.seconds / rows[-3].measurement.seconds
     notes = [
-        f"generation time, {n_large:,} / {n_small:,} training points: ProSIP {growth:.2f}x, "
-        f"kernel regression {kr_growth:.2f}x (training points grew {n_large / n_small:.1f}x)",
-        f"stored model: ProSIP {model_bytes(model_large) / 1e3:.1f} kB ({k} sub-models, "
-        f"independent of n); kernel regression keeps its database: "
-        + ", ".join(f"{b / 1e6:.1f} MB at {n:,} points" for n, b in kr_bytes.items()),
-        f"ProSIP training on {n_small:,} points: {train_small.seconds:.3f} s, "
-        f"peak {train_small.peak_bytes / 1e6:.1f} MB",
+        f"generation time, {n_large:,} / {n_small:,} training points: {growth} (training "
+        f"points grew {n_large / n_small:.1f}x)",
+        f"stored models: {stored} (ProSIP's independent of n; kernel regression keeps its "
+        "database)",
     ]
     return rows, notes
+
+
+def _ratio(a: Timed, b: Timed, task: str) -> float:
+    return a.by_task[task].seconds / b.by_task[task].seconds
+
+
+def _row(
+    task: str, method: str, n_train: int, n: int, timed: Timed, prosip: Timed, n_large: int
+) -> Row:
+    """A line of the table: ProSIP's against its target (its fit on the large set only), the
+    others' against ProSIP's at the same training points."""
+    measured = timed.by_task[task]
+    if method != "prosip":
+        ratio = _ratio(timed, prosip, task)
+        return Row(task, method, n_train, n, measured, "-", ratio, "x prosip")
+    if task == FIT and n_train != n_large:
+        return Row(task, method, n_train, n, measured, "-", None, "")
+    target = _TARGETS[task]
+    text = f"< {target:g} s" if task == FIT else f"< {target * 1000:g} ms"
+    return Row(task, method, n_train, n, measured, text, measured.seconds / target, "of target")
 
 
 def print_results(rows: list[Row]) -> None:
@@ -368,6 +384,7 @@ def main(argv: list[str] | None = None) -> None:
         help="feature table (Parquet); synthetic data of --points when it does not exist",
     )
     parser.add_argument("--points", type=int, default=202_306, help="synthetic table size")
+    parser.add_argument("--trials", type=int, default=45, help="synthetic table's trials (>= 8)")
     parser.add_argument("--small", type=int, default=20_000, help="points of the small set")
     parser.add_argument("--path-points", type=int, default=1_000, help="points of the path")
     parser.add_argument("--repeats", type=int, default=3, help="best of this many timed runs")
@@ -383,7 +400,7 @@ def main(argv: list[str] | None = None) -> None:
         path = path_from_trial(large, args.path_points)
         source = f"feature table {args.features}"
     else:
-        large = synthetic_table(args.points, args.seed)
+        large = synthetic_table(args.points, args.seed, args.trials)
         path = synthetic_path(args.path_points, args.seed)
         source = f"synthetic table, seed {args.seed} ({args.features} does not exist)"
     small = subsample(large, args.small)
@@ -417,10 +434,10 @@ def main(argv: list[str] | None = None) -> None:
         "during the call (not BLAS work buffers, not the input table)"
     )
     print(
-        f"targets: ProSIP train of all sub-models on ~200k points < {TRAIN_TARGET:g} s "
-        f"(2 cores); ProSIP generate on a {args.path_points:,}-point path < "
+        f"targets: ProSIP's fit (all sub-models) on ~200k points < {TRAIN_TARGET:g} s "
+        f"(2 cores); its generation on a {args.path_points:,}-point path < "
         f"{GENERATE_TARGET * 1000:g} ms, flat in the training-set size; ratio 'of target' = "
-        "seconds / target, 'x ProSIP ...' = method seconds / ProSIP seconds at the same "
+        "seconds / target, 'x prosip' = method seconds / ProSIP seconds at the same "
         "training points"
     )
     print(f"total benchmark time: {time.perf_counter() - started:.0f} s")

@@ -31,7 +31,6 @@ import pandas as pd
 from numpy.typing import NDArray
 from scipy.spatial import cKDTree
 
-from prosip.cli.modelfiles import load_model
 from prosip.dataset.annotation import path_frames, path_table
 from prosip.dataset.projection import ProjectionConfig
 from prosip.geometry.curvature import principal_curvatures
@@ -46,6 +45,7 @@ from prosip.model.baselines import (
 )
 from prosip.model.config import ModelConfig
 from prosip.model.prosip import ProSIPModel
+from prosip.model.record import load_model
 from prosip.project.objects import load_mesh
 from prosip.robot.placement import propose_placement
 from prosip.robot.planning import PlanConfig, plan_motion

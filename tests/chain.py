@@ -153,8 +153,8 @@ def _build_chain(root: Path) -> Chain:
            "--settings", FAST_TRAINING)  # fmt: skip
     ok("annotate", *dataset, "--path-file", str(made.path_file), "--surface", str(made.surface),
        "--out", str(made.path))  # fmt: skip
-    ok("condition", "--models", *map(str, made.models), "--path", str(made.path),
-       "--out", str(made.motion))  # fmt: skip
+    ok("generate", "--method", "prosip", "--models", *map(str, made.models), "--path",
+       str(made.path), "--out", str(made.motion))  # fmt: skip
     ok("plan", *dataset, "--motion", str(made.motion), "--out", str(made.trajectory),
        "--settings", '{"robot": {"tcp_speed": 0.05}}')  # fmt: skip
     ok("simulate", *on_sink, "--trajectory", str(made.trajectory), "--out", str(made.simulation),

@@ -23,6 +23,7 @@ if TYPE_CHECKING:
     from prosip.project.objects import ObjectMesh
 
 __all__ = [
+    "SETTINGS_OPTION",
     "Verb",
     "add_object",
     "add_settings",
@@ -35,6 +36,7 @@ __all__ = [
     "object_mesh_of",
     "progress_bar",
     "settings",
+    "settings_json",
 ]
 
 S = TypeVar("S", bound=Settings)
@@ -74,29 +76,38 @@ def settings(args: argparse.Namespace, section: str, cls: type[S]) -> S:
         ConfigError: the JSON is malformed or not an object, or has a section the verb does
             not take; SettingError (a ConfigError) for a bad key or value in the section.
     """
-    with naming_file(_SETTINGS):
-        return settings_from_dict(cls, _sections(args).get(section, {}), section)
+    with naming_file(SETTINGS_OPTION):
+        return settings_from_dict(cls, settings_json(args).get(section, {}), section)
 
 
-_SETTINGS = "--settings"
+SETTINGS_OPTION = "--settings"
 """What settings errors name as their file."""
 
 
-def _sections(args: argparse.Namespace) -> dict[str, Any]:
+def settings_json(args: argparse.Namespace, taker: str = "this verb") -> dict[str, Any]:
+    """The verb's ``--settings`` as plain values by section.
+
+    Args:
+        args: the parsed arguments; ``args.settings_sections`` are the sections it takes.
+        taker: what takes the settings, for the message ("method 'constant'").
+
+    Raises:
+        ConfigError: the JSON is malformed or not an object, or has a section not taken.
+    """
     text = args.settings or "{}"
     try:
         values = json.loads(text)
     except json.JSONDecodeError as error:
-        raise ConfigError(f"is not valid JSON: {error}", path=_SETTINGS) from error
+        raise ConfigError(f"is not valid JSON: {error}", path=SETTINGS_OPTION) from error
     if not isinstance(values, dict):
-        raise ConfigError(f"must be a JSON object of sections, got {text!r}", path=_SETTINGS)
+        raise ConfigError(f"must be a JSON object of sections, got {text!r}", path=SETTINGS_OPTION)
     known = args.settings_sections
     unknown = [key for key in values if key not in known]
     if unknown:
         raise ConfigError(
-            f"has section {unknown[0]!r}, which this verb does not take "
-            f"(it takes {', '.join(known)})",
-            path=_SETTINGS,
+            f"has section {unknown[0]!r}, which {taker} does not take "
+            f"(it takes {', '.join(known) or 'none'})",
+            path=SETTINGS_OPTION,
         )
     return values
 

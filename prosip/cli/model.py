@@ -1,5 +1,6 @@
 """Verbs of paper Section V (``workflow/rules/model.smk``): training the sub-models, generating
-motions on a path, the baselines, and the leave-one-trial-out comparison."""
+a method's motion on a path (:mod:`prosip.model.methods`: ProSIP, its variants and the
+baselines), and the leave-one-trial-out comparison."""
 
 from __future__ import annotations
 
@@ -8,12 +9,23 @@ import dataclasses
 import time
 from typing import TYPE_CHECKING
 
-from prosip.cli.common import Verb, add_settings, log, made_by, naming_file, settings
+from prosip.cli.common import (
+    SETTINGS_OPTION,
+    Verb,
+    add_settings,
+    log,
+    made_by,
+    naming_file,
+    settings,
+    settings_json,
+)
+from prosip.errors import ConfigError
 
 if TYPE_CHECKING:
     import pandas as pd
 
     from prosip.io.provenance import Provenance
+    from prosip.model.methods import Method, MethodSettings
 
 __all__ = ["VERBS"]
 
@@ -36,13 +48,13 @@ def _train_arguments(p: argparse.ArgumentParser) -> None:
 
 
 def cmd_train(args: argparse.Namespace) -> None:
-    from prosip.cli.modelfiles import save_submodel
     from prosip.dataset.speed import process_speed
     from prosip.io.tables import read_table
     from prosip.model.baselines import promp_config
     from prosip.model.config import ModelConfig
     from prosip.model.data import training_data
     from prosip.model.prosip import submodel_data, train_submodel
+    from prosip.model.record import save_submodel
 
     config = settings(args, "model", ModelConfig)
     if args.curvature is not None:
@@ -68,119 +80,105 @@ def cmd_train(args: argparse.Namespace) -> None:
     )
 
 
-def _condition_arguments(p: argparse.ArgumentParser) -> None:
-    p.add_argument("--models", nargs="+", required=True, help="every sub-model file (.npz)")
+def _generate_arguments(p: argparse.ArgumentParser) -> None:
+    p.add_argument(
+        "--method", required=True, metavar="NAME", help="the method (listed below, with -h)"
+    )
     p.add_argument("--path", required=True, help="path table (prosip annotate)")
     p.add_argument("--out", required=True, help="the motion (.parquet)")
     p.add_argument(
-        "--aggregation",
-        choices=["paper", "intent"],
-        help="the aggregation, instead of conditioning.aggregation (to compare both)",
+        "--models", nargs="+", help="every sub-model file (.npz), for a method of prosip train"
     )
-    add_settings(p, "conditioning")
+    p.add_argument("--features", help="the dataset (.parquet), for a method fitted on it")
+    add_settings(p, "conditioning", "model", "evaluation")
+    p.formatter_class = _ListsMethods
+    p.epilog = _METHODS_HEADING
 
 
-def cmd_condition(args: argparse.Namespace) -> None:
-    import pandas as pd
+_METHODS_HEADING = "methods (what they are generated from; their --settings sections):"
 
-    from prosip.cli.modelfiles import load_model
+
+class _ListsMethods(argparse.RawDescriptionHelpFormatter):
+    """Help whose epilog lists the registered methods. They are imported only when the help is
+    shown: the registry imports the model's libraries, which every other command would pay for
+    when the parser is built."""
+
+    def _fill_text(self, text: str, width: int, indent: str) -> str:
+        if text == _METHODS_HEADING:
+            text = "\n".join([_METHODS_HEADING, *_method_lines()])
+        return super()._fill_text(text, width, indent)
+
+
+def _method_lines() -> list[str]:
+    from prosip.model.methods import METHODS
+
+    lines = []
+    for method in METHODS.values():
+        takes = ", ".join(method.sections) or "none"
+        lines += [
+            f"  {method.name}: {method.help}",
+            f"      from {method.trained_from.describe()}; settings: {takes}",
+        ]
+    return lines
+
+
+def cmd_generate(args: argparse.Namespace) -> None:
     from prosip.io.tables import read_table, write_table
-    from prosip.model.aggregation import ConditioningConfig, generate
-    from prosip.tables.columns import XI_COLUMNS
+    from prosip.model.methods import method_named
     from prosip.tables.xi import motion_table
 
-    conditioning = settings(args, "conditioning", ConditioningConfig)
-    aggregation = args.aggregation or conditioning.aggregation
-    model = load_model(args.models)
+    method = method_named(args.method)
+    from_models = _from_models(args, method)
+    method_settings = _method_settings(args, method)
     path, meta = read_table(args.path, "path")
-    series = str(path["series"].iloc[0]) if "series" in path.columns and len(path) else None
+    if from_models:
+        generator = method.load(args.models, method_settings)
+        inputs = [*args.models, args.path]
+    else:
+        features, _ = read_table(args.features, "dataset")
+        with naming_file(args.features):
+            generator = method.fit(features, method_settings)
+        inputs = [args.features, args.path]
     with naming_file(args.path):
-        motion = generate(model, path, aggregation=aggregation, series=series)
-    k = range(len(model.submodels))
-    means = motion.means.transpose(1, 0, 2).reshape(len(path), -1)
-    extra = [
-        pd.DataFrame(motion.weights, columns=[f"w_{i}" for i in k]),
-        pd.DataFrame(means, columns=[f"mean_{i}_{c}" for i in k for c in XI_COLUMNS]),
-        pd.DataFrame(motion.in_range, columns=[f"in_range_{i}" for i in k]),
-        pd.DataFrame({"extrapolated": motion.extrapolated}),
-    ]
-    out = motion_table(path, motion.xi, motion.cov, extra)
-    outside = float(motion.extrapolated.mean()) if len(path) else 0.0
-    used = [sub.name for sub, use in zip(model.submodels, motion.used, strict=True) if use]
-    info = {
-        **meta,
-        "series": list(model.series),
-        "aggregation": aggregation,
-        "used": used,
-        "features": model.config.features,
-        "curvature": model.config.curvature,
-        "in_range_fraction": [float(f) for f in motion.in_range.mean(axis=0)],
-        "extrapolated_fraction": outside,
-    }
-    made = made_by(
-        "condition", [*args.models, args.path], {"conditioning": conditioning},
-        aggregation=aggregation,
-    )  # fmt: skip
-    write_table(out, args.out, info, kind="motion", provenance=made)
-    log(
-        f"{args.path}: motion on {len(path)} points from sub-models {', '.join(used)} "
-        f"({aggregation} aggregation)"
-    )
-    if outside > 0.5:
-        log(
-            f"warning: {outside:.0%} of the path lies outside the training range of every "
-            f"sub-model used ({', '.join(used)}): there the motion is the models held at the "
-            "edge of what they were trained on, an extrapolation (column 'extrapolated')"
-        )
+        motion = generator.generate(path)
+    table = motion_table(path, motion.xi, motion.cov, motion.columns)
+    made = made_by("generate", inputs, method_settings.of(method.sections), method=method.name)
+    write_table(table, args.out, {**meta, **motion.info}, kind="motion", provenance=made)
+    log(f"{args.path}: {method.name} motion on {len(path)} points from {motion.described}")
+    for warning in motion.warnings:
+        log(f"warning: {warning}")
 
 
-def _predict_kernel_arguments(p: argparse.ArgumentParser) -> None:
-    p.add_argument("--features", required=True, help="the dataset (.parquet)")
-    p.add_argument("--path", required=True, help="path table with kappa1, kappa2, phi, eta_*")
-    p.add_argument("--out", required=True, help="the motion (.parquet)")
-    add_settings(p, "model", "evaluation")
+def _from_models(args: argparse.Namespace, method: Method) -> bool:
+    """Whether the method is generated from ``--models`` (else from ``--features``).
+
+    Raises:
+        ConfigError: the one it needs is missing, or the other is given.
+    """
+    from prosip.model.methods import SubModelFiles
+
+    from_models = isinstance(method.trained_from, SubModelFiles)
+    needed, other = ("--models", "--features") if from_models else ("--features", "--models")
+    given = {"--models": bool(args.models), "--features": args.features is not None}
+    source = f"method {method.name!r} is generated from {method.trained_from.describe()}"
+    if not given[needed]:
+        raise ConfigError(f"{source}: give {needed}")
+    if given[other]:
+        raise ConfigError(f"{source}, not from {other}: leave {other} out")
+    return from_models
 
 
-def cmd_predict_kernel(args: argparse.Namespace) -> None:
-    from prosip.io.tables import read_table, write_table
-    from prosip.model.baselines import fit_kernel_regression, predict_kernel_regression
-    from prosip.model.config import ModelConfig
-    from prosip.model.evaluation import EvaluationConfig
-    from prosip.tables.xi import motion_table
+def _method_settings(args: argparse.Namespace, method: Method) -> MethodSettings:
+    """The settings of the method's sections from ``--settings``; the others keep defaults.
 
-    config = settings(args, "model", ModelConfig)
-    evaluation = settings(args, "evaluation", EvaluationConfig)
-    kernel = evaluation.kernel
-    features, _ = read_table(args.features, "dataset")
-    path, meta = read_table(args.path, "path")
-    model = fit_kernel_regression(features, config.feature_map, kernel)
-    prediction = predict_kernel_regression(model, path)
-    made = made_by(
-        "predict-kernel", [args.features, args.path], {"model": config, "evaluation": evaluation}
-    )
-    table = motion_table(path, prediction.xi, prediction.cov)
-    write_table(table, args.out, meta, kind="motion", provenance=made)
+    Raises:
+        ConfigError: ``--settings`` has a section the method does not take, or a bad value.
+    """
+    from prosip.model.methods import MethodSettings
 
-
-def _predict_constant_arguments(p: argparse.ArgumentParser) -> None:
-    p.add_argument("--features", required=True, help="the dataset (.parquet)")
-    p.add_argument("--path", required=True, help="path table (prosip annotate)")
-    p.add_argument("--out", required=True, help="the motion (.parquet)")
-
-
-def cmd_predict_constant(args: argparse.Namespace) -> None:
-    from prosip.io.tables import read_table, write_table
-    from prosip.model.baselines import fit_constant, predict_constant
-    from prosip.tables.xi import motion_table
-
-    path, meta = read_table(args.path, "path")
-    features, _ = read_table(args.features, "dataset")
-    with naming_file(args.features):
-        model = fit_constant(features, str(path["series"].iloc[0]))
-    prediction = predict_constant(model, len(path))
-    made = made_by("predict-constant", [args.path, args.features])
-    table = motion_table(path, prediction.xi, prediction.cov)
-    write_table(table, args.out, meta, kind="motion", provenance=made)
+    args.settings_sections = method.sections
+    with naming_file(SETTINGS_OPTION):
+        return MethodSettings.from_sections(settings_json(args, f"method {method.name!r}"))
 
 
 def _evaluate_model_arguments(p: argparse.ArgumentParser) -> None:
@@ -198,7 +196,8 @@ def cmd_evaluate_model(args: argparse.Namespace) -> None:
     from prosip.io.csv_tables import write_csv_table
     from prosip.io.tables import read_table
     from prosip.model.config import ModelConfig
-    from prosip.model.evaluation import EvaluationConfig, leave_one_trial_out
+    from prosip.model.evaluation import EvaluationConfig
+    from prosip.model.held_out import leave_one_trial_out
 
     config = settings(args, "model", ModelConfig)
     evaluation = settings(args, "evaluation", EvaluationConfig)
@@ -250,22 +249,10 @@ VERBS = (
         "train", "train one sub-model (a series, or 'all' for k = 0)", _train_arguments, cmd_train
     ),
     Verb(
-        "condition",
-        "generate the tool motion on a path from the sub-models",
-        _condition_arguments,
-        cmd_condition,
-    ),
-    Verb(
-        "predict-kernel",
-        "the kernel-regression baseline's motion on a path",
-        _predict_kernel_arguments,
-        cmd_predict_kernel,
-    ),
-    Verb(
-        "predict-constant",
-        "the constant baseline's motion on a path: its series' mean xi",
-        _predict_constant_arguments,
-        cmd_predict_constant,
+        "generate",
+        "a method's tool motion on a path (ProSIP, its variants, the baselines)",
+        _generate_arguments,
+        cmd_generate,
     ),
     Verb(
         "report-model-evaluation",
@@ -275,7 +262,7 @@ VERBS = (
     ),
     Verb(
         "evaluate-model",
-        "leave-one-trial-out scores of all methods",
+        "leave-one-trial-out scores of every method scored held out",
         _evaluate_model_arguments,
         cmd_evaluate_model,
     ),

@@ -53,9 +53,9 @@ def _plan_arguments(p: argparse.ArgumentParser) -> None:
 def cmd_plan(args: argparse.Namespace) -> None:
     import dataclasses
 
-    from prosip.cli.modelfiles import load_model
     from prosip.dataset.speed import tcp_speed_limit
     from prosip.io.tables import read_table, write_table
+    from prosip.model.record import load_model
     from prosip.project.description import read_description
     from prosip.robot.planning import PlanConfig, plan_limit_ratios, plan_motion
     from prosip.robot.table import table_from_plan

@@ -26,15 +26,24 @@ from numpy.typing import NDArray
 
 from prosip.errors import ConfigError, ModelError
 from prosip.model.config import FeatureMap, ModelConfig
-from prosip.model.data import CONTEXT_COLUMNS, N_XI, path_features, path_observation, training_data
+from prosip.model.data import (
+    CONTEXT_COLUMNS,
+    N_XI,
+    TrainingData,
+    path_features,
+    path_observation,
+    training_data,
+)
 from prosip.model.prosip import ProSIPModel, SubModel, train
 from prosip.settings import Settings, setting
 
 __all__ = [
+    "CONSTANT_FEATURES",
     "ConstantMotion",
     "KernelConfig",
     "KernelRegression",
     "Prediction",
+    "constant_motion",
     "fit_constant",
     "fit_kernel_regression",
     "fit_promp",
@@ -112,6 +121,10 @@ class ConstantMotion:
     cov: FloatArray
 
 
+CONSTANT_FEATURES = FeatureMap("phase", "object")
+"""The constant reads no feature; the phase asks the least of the table (its time ``t``)."""
+
+
 def fit_constant(frame: pd.DataFrame, series: str) -> ConstantMotion:
     """The mean xi of one series' samples.
 
@@ -119,7 +132,15 @@ def fit_constant(frame: pd.DataFrame, series: str) -> ConstantMotion:
         ConfigError: the table has no such series (the message lists its series).
         ModelError: the table lacks xi columns or holds non-finite xi.
     """
-    data = training_data(frame, FeatureMap("phase", "object"))
+    return constant_motion(training_data(frame, CONSTANT_FEATURES), series)
+
+
+def constant_motion(data: TrainingData, series: str) -> ConstantMotion:
+    """The mean xi of one series' samples in ``data``.
+
+    Raises:
+        ConfigError: the data has no such series (the message lists its series).
+    """
     if series not in data.series:
         raise ConfigError(f"series {series!r} is not in the table (has {', '.join(data.series)})")
     xi = data.select(data.series.index(series)).y[:, :N_XI]

@@ -1,32 +1,97 @@
-"""A sub-model as plain data: its arrays and a JSON-able description, and back.
+"""The sub-model file format: a sub-model as plain data (its arrays and a JSON-able
+description) and back, stored as a record of :data:`SUBMODEL_FORMAT`.
 
 The arrays are ``mu_z`` (N_z,), ``sigma_z`` (N_z, N_z) and ``sigma_y`` (7,). The description
 holds the sub-model index, the settings, the RBF basis (centres and widths, (7, G, H) each, in
-feature units), the training data summary and the objective of every EM iteration. How the
-pair is stored is the file layer's business (:mod:`prosip.io.record`).
+feature units), the training data summary and the objective of every EM iteration. The file
+layer (:mod:`prosip.io.record`) writes the pair as ``<stem>.npz`` with its ``<stem>.json``
+sidecar and checks that they belong together.
 """
 
 from __future__ import annotations
 
-from collections.abc import Mapping
+from collections.abc import Iterable, Mapping
+from pathlib import Path
 from typing import Any
 
 import numpy as np
 from numpy.typing import NDArray
 
 from prosip.errors import ConfigError, ModelError
+from prosip.io.provenance import SIDECAR_KEY, Provenance
+from prosip.io.record import RecordFormat, read_record, sidecar_path, write_record
 from prosip.model.basis import RBFBasis
 from prosip.model.config import N_Y, ModelConfig
 from prosip.model.em import FitHistory, Params
-from prosip.model.prosip import SubModel, TrainingSummary
+from prosip.model.prosip import ProSIPModel, SubModel, TrainingSummary
 from prosip.settings import dict_from_settings, settings_from_dict
 
-__all__ = ["ARRAY_NAMES", "record_from_submodel", "submodel_from_record"]
+__all__ = [
+    "ARRAY_NAMES",
+    "SUBMODEL_FORMAT",
+    "files_named",
+    "load_model",
+    "load_submodel",
+    "record_from_submodel",
+    "save_submodel",
+    "submodel_from_record",
+]
 
 FloatArray = NDArray[np.float64]
 
 ARRAY_NAMES = ("mu_z", "sigma_z", "sigma_y")
 """The arrays of a sub-model, in file order."""
+
+SUBMODEL_FORMAT = RecordFormat("prosip-submodel", 2, "prosip sub-model", ARRAY_NAMES)
+"""Format tag and version of a sub-model file; the version rises when the record changes
+(2: the settings name the curvature scale)."""
+
+
+def save_submodel(sub: SubModel, path: str | Path, provenance: Provenance | None = None) -> Path:
+    """Write ``sub`` to ``path`` (``.npz``) and its sidecar, with ``provenance`` in the
+    sidecar; return ``path``.
+
+    Raises:
+        InputFormatError: ``path`` does not end in ``.npz`` or a value cannot be stored.
+    """
+    arrays, meta = record_from_submodel(sub)
+    if provenance is not None:
+        meta = {**meta, SIDECAR_KEY: provenance.to_json()}
+    return write_record(path, SUBMODEL_FORMAT, arrays, meta)
+
+
+def load_submodel(path: str | Path) -> SubModel:
+    """The sub-model written by :func:`save_submodel` to ``path``.
+
+    Raises:
+        InputFormatError: the files are missing, truncated, of another format or version, or
+            do not belong together; ModelError: the record is malformed (naming the sidecar).
+    """
+    meta, arrays = read_record(path, SUBMODEL_FORMAT)
+    try:
+        return submodel_from_record(meta, arrays)
+    except ModelError as error:
+        raise error.located(sidecar_path(path)) from error
+
+
+def load_model(paths: Iterable[str | Path]) -> ProSIPModel:
+    """Sub-model files (any order) as one model; their indices must be 0..N.
+
+    Raises:
+        InputFormatError, ModelError: a file is bad (see :func:`load_submodel`), or indices
+            are missing or repeated (the message lists the files).
+    """
+    files = [Path(p) for p in paths]
+    subs = sorted((load_submodel(p) for p in files), key=lambda sub: sub.index)
+    try:
+        return ProSIPModel(submodels=tuple(subs))
+    except ModelError as error:
+        raise ModelError(f"{error.message} (files: {files_named(files)})") from error
+
+
+def files_named(files: Iterable[str | Path]) -> str:
+    """The files of a model as its messages list them: ``a.npz, b.npz``."""
+    return ", ".join(str(p) for p in files)
 
 
 def record_from_submodel(sub: SubModel) -> tuple[dict[str, FloatArray], dict[str, Any]]:

@@ -60,12 +60,12 @@ VERBS: dict[str, list[Token]] = {
     "check-reference": ["--features", In("features"), "--reference", In("features"),
                         "--dataset", D, "--out", Out("check.json")],
     "train": ["--features", In("features"), "--series", "all", "--out", Out("all.npz")],
-    "condition": ["--models", In("models:0"), In("models:1"), "--path", In("path"), "--out",
-                  Out("motion.parquet")],
-    "predict-kernel": ["--features", In("features"), "--path", In("path"), "--out",
-                       Out("kernel.parquet")],
-    "predict-constant": ["--features", In("features"), "--path", In("path"), "--out",
-                         Out("constant.parquet")],
+    "generate --method prosip": ["--models", In("models:0"), In("models:1"), "--path",
+                                 In("path"), "--out", Out("motion.parquet")],
+    "generate --method kernel_regression": ["--features", In("features"), "--path", In("path"),
+                                            "--out", Out("kernel.parquet")],
+    "generate --method constant": ["--features", In("features"), "--path", In("path"), "--out",
+                                   Out("constant.parquet")],
     "evaluate-model": ["--features", In("features"), "--out", Out("evaluation.csv")],
     "annotate": ["--dataset", D, "--path-file", In("path_file"), "--surface", In("surface"),
                  "--out", Out("path.parquet")],
@@ -91,7 +91,8 @@ VERBS: dict[str, list[Token]] = {
     "report-page": ["--name", "demo", "--features", In("features"), "--tables",
                     In("evaluation"), "--out", Out("index.html")],
 }  # fmt: skip
-"""Each verb's arguments on the chain's valid files."""
+"""Each verb's arguments on the chain's valid files (``generate`` once a method of each kind:
+the key is the verb and its leading options)."""
 
 FAULTS = ("missing", "empty", "garbage", "folder")
 GARBAGE = b"\x00\x9c\xff garbage \x89PNG\r\n\x1a\n" * 40
@@ -121,7 +122,7 @@ def _broken(source: Path, fault: str, folder: Path, model: bool) -> Path:
 
 
 def _argv(chain: Chain, verb: str, out: Path, replace: dict[int, str] | None = None) -> list[str]:
-    argv = [verb]
+    argv = verb.split()
     for slot, token in enumerate(VERBS[verb]):
         if replace and slot in replace:
             argv.append(replace[slot])
@@ -155,7 +156,7 @@ def test_a_verb_given_a_broken_input_names_it_in_one_line(
     out = tmp_path / "out"
     result = run(_argv(chain, verb, out, {slot: f"{token.prefix}{broken}"}), capsys)
     named = sidecar_path(broken) if model and fault in ("missing", "folder") else broken
-    assert_refused(result, verb, named, r".", _outputs(verb, out))
+    assert_refused(result, verb.split()[0], named, r".", _outputs(verb, out))
 
 
 def _read_only_folder(tmp_path: Path) -> Path:
@@ -183,4 +184,5 @@ def test_a_verb_that_cannot_write_its_output_says_so_before_any_work(
         out = _read_only_folder(tmp_path)
     first = next(token for token in VERBS[verb] if isinstance(token, Out))
     result = run(_argv(chain, verb, out), capsys)
-    assert_refused(result, verb, out / first.name, r"cannot be written: ", _outputs(verb, out))
+    refused = (result, verb.split()[0], out / first.name, r"cannot be written: ")
+    assert_refused(*refused, _outputs(verb, out))

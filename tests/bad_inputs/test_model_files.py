@@ -1,4 +1,4 @@
-"""Tampered and broken sub-model files given to ``prosip condition``.
+"""Tampered and broken sub-model files given to ``prosip generate --method prosip``.
 
 The tampered files are written with a valid checksum, as another program (or a bug of ours)
 would write them: the values themselves must be refused.
@@ -16,8 +16,8 @@ from typing import Any
 import numpy as np
 import pytest
 
-from prosip.cli.modelfiles import SUBMODEL_FORMAT
 from prosip.io.record import read_record, sidecar_path, write_record
+from prosip.model.record import SUBMODEL_FORMAT
 from tests.bad_inputs.conftest import assert_refused, run
 from tests.chain import Chain, ok
 
@@ -71,9 +71,11 @@ TAMPERED: list[tuple[str, Tamper, str]] = [
 ]  # fmt: skip
 
 
-def _condition(chain: Chain, models: list[Path], out: Path) -> list[str]:
+def _generate(chain: Chain, models: list[Path], out: Path) -> list[str]:
     return [
-        "condition",
+        "generate",
+        "--method",
+        "prosip",
         "--models",
         *map(str, models),
         "--path",
@@ -108,11 +110,11 @@ def test_a_tampered_model_is_refused_naming_its_file_and_the_value(
     tamper(arrays, meta)
     write_record(models[1], SUBMODEL_FORMAT, arrays, meta)
     out = tmp_path / "motion.parquet"
-    result = run(_condition(chain, models, out), capsys)
-    assert_refused(result, "condition", sidecar_path(models[1]), fault, [out])
+    result = run(_generate(chain, models, out), capsys)
+    assert_refused(result, "generate", sidecar_path(models[1]), fault, [out])
     # The trained files back, the same command goes on.
     models = _copies(chain, tmp_path / "models")
-    ok(*_condition(chain, models, out))
+    ok(*_generate(chain, models, out))
 
 
 def _sidecar(edit: Callable[[Meta], None]) -> Callable[[Path], Path]:
@@ -162,7 +164,7 @@ def test_a_broken_model_file_is_refused_naming_it(
     models = _copies(chain, tmp_path / "models")
     named = breakage(models[1])
     out = tmp_path / "motion.parquet"
-    assert_refused(run(_condition(chain, models, out), capsys), "condition", named, fault, [out])
+    assert_refused(run(_generate(chain, models, out), capsys), "generate", named, fault, [out])
 
 
 def test_two_files_of_the_same_sub_model_are_refused(
@@ -170,7 +172,7 @@ def test_two_files_of_the_same_sub_model_are_refused(
 ) -> None:
     models = _copies(chain, tmp_path / "models")
     out = tmp_path / "motion.parquet"
-    result = run(_condition(chain, [models[0], models[0], models[1]], out), capsys)
+    result = run(_generate(chain, [models[0], models[0], models[1]], out), capsys)
     assert result.code == 1 and len(result.lines) == 1, result.lines
-    assert re.search(r"condition: error: sub-model indices are \[0, 0, 1\]", result.last)
+    assert re.search(r"generate: error: sub-model indices are \[0, 0, 1\]", result.last)
     assert str(models[0]) in result.last and not out.exists()

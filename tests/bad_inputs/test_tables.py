@@ -1,4 +1,4 @@
-"""Broken tables between the stages: features to ``train``, path to ``condition``, motion to
+"""Broken tables between the stages: features to ``train``, path to ``generate``, motion to
 ``plan``, trajectory to ``simulate``, trial rows to ``dataset`` and projected rows to
 ``features``."""
 
@@ -89,14 +89,14 @@ PATH: list[tuple[str, Mutation, str]] = [
 
 
 @pytest.mark.parametrize(("mutate", "fault"), [v[1:] for v in PATH], ids=[v[0] for v in PATH])
-def test_a_broken_path_table_is_refused_by_condition(
+def test_a_broken_path_table_is_refused_by_generate(
     chain: Chain, tmp_path: Path, capsys: pytest.CaptureFixture[str], mutate: Mutation, fault: str
 ) -> None:
     broken = _broken(chain.path, "path", tmp_path, mutate)
     out = tmp_path / "motion.parquet"
-    argv = ["condition", "--models", *map(str, chain.models), "--path", str(broken)]
-    argv += ["--out", str(out)]
-    assert_refused(run(argv, capsys), "condition", broken, fault, [out])
+    argv = ["generate", "--method", "prosip", "--models", *map(str, chain.models)]
+    argv += ["--path", str(broken), "--out", str(out)]
+    assert_refused(run(argv, capsys), "generate", broken, fault, [out])
 
 
 MOTION: list[tuple[str, Mutation, str]] = [

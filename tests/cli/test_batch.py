@@ -16,8 +16,15 @@ from tests.chain import Chain
 def _predictions(chain: Chain, out: Path) -> list[list[str]]:
     on_path = ["--features", str(chain.features), "--path", str(chain.path)]
     return [
-        ["predict-constant", *on_path, "--out", str(out / "constant.parquet")],
-        ["predict-kernel", *on_path, "--out", str(out / "kernel.parquet")],
+        ["generate", "--method", "constant", *on_path, "--out", str(out / "constant.parquet")],
+        [
+            "generate",
+            "--method",
+            "kernel_regression",
+            *on_path,
+            "--out",
+            str(out / "kernel.parquet"),
+        ],
     ]
 
 
@@ -41,14 +48,14 @@ def test_a_batch_writes_the_bytes_its_verbs_write_one_by_one(chain: Chain, tmp_p
 def test_the_first_failing_command_ends_the_batch_naming_it(
     chain: Chain, tmp_path: Path, capsys: pytest.CaptureFixture[str]
 ) -> None:
-    missing = ["predict-constant", "--features", str(tmp_path / "none.parquet"), "--path",
-               str(chain.path), "--out", str(tmp_path / "never.parquet")]  # fmt: skip
+    missing = ["generate", "--method", "constant", "--features", str(tmp_path / "none.parquet"),
+               "--path", str(chain.path), "--out", str(tmp_path / "never.parquet")]  # fmt: skip
     first, last = _predictions(chain, tmp_path)
     assert main(_batch([first, missing, last])) == 1
     err = capsys.readouterr().err.splitlines()
-    assert f"prosip predict-constant: error: {tmp_path / 'none.parquet'}: file not found" in err
+    assert f"prosip generate: error: {tmp_path / 'none.parquet'}: file not found" in err
     assert err[-1] == (
-        "prosip batch: error: command 2 of 3 (prosip predict-constant) failed with status 1; "
+        "prosip batch: error: command 2 of 3 (prosip generate) failed with status 1; "
         "the 1 after it did not run"
     )
     assert (tmp_path / "constant.parquet").is_file()

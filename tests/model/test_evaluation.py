@@ -1,4 +1,4 @@
-"""Leave-one-trial-out scores of ProSIP and the two baselines."""
+"""Leave-one-trial-out scores of every method the registry marks as scored held out."""
 
 from __future__ import annotations
 
@@ -8,15 +8,17 @@ import pytest
 
 from prosip.errors import ModelError
 from prosip.model.aggregation import generate
-from prosip.model.baselines import fit_kernel_regression, fit_promp, predict_kernel_regression
-from prosip.model.data import XI_COLUMNS
-from prosip.model.evaluation import (
-    METHODS,
-    EvaluationConfig,
-    leave_one_trial_out,
-    per_series,
-    score,
+from prosip.model.baselines import (
+    fit_constant,
+    fit_kernel_regression,
+    fit_promp,
+    predict_constant,
+    predict_kernel_regression,
 )
+from prosip.model.data import XI_COLUMNS
+from prosip.model.evaluation import EvaluationConfig, per_series, score
+from prosip.model.held_out import leave_one_trial_out
+from prosip.model.methods import METHODS
 from prosip.model.prosip import train
 from tests.model.synthetic_demos import FAST, synthetic_frame
 
@@ -51,9 +53,13 @@ def held_row(table: pd.DataFrame, series: str, trial: str) -> pd.Series:
     return (table["series"] == series) & (table["trial"] == trial)
 
 
-def test_every_trial_is_scored_for_every_method(table: pd.DataFrame) -> None:
-    assert len(table) == 3 * 8
-    assert set(table["method"]) == set(METHODS)
+def test_every_trial_is_scored_for_every_held_out_method_in_registry_order(
+    table: pd.DataFrame,
+) -> None:
+    held_out = ["prosip", "promp_time", "kernel_regression", "constant"]
+    assert [name for name, method in METHODS.items() if method.held_out] == held_out
+    assert len(table) == 4 * 8
+    assert list(table["method"].iloc[:4]) == held_out
     assert (table["n_points"] == 30).all()
     scores = table[["log_lik", "rmse_xi", "rmse_d", "rmse_q"]].to_numpy()
     assert np.isfinite(scores).all()
@@ -74,9 +80,16 @@ def test_a_row_scores_the_models_trained_without_its_trial(
         row = table[(table["method"] == method) & held_row(table, "S2", "T3")].iloc[0]
         expected = score(truth, motion.xi, motion.cov)
         assert row[list(expected)].to_dict() == expected  # the sub-models taken are the same
-    regression = predict_kernel_regression(fit_kernel_regression(rest, FAST.feature_map), test)
-    row = table[(table["method"] == "kernel_regression") & held_row(table, "S2", "T3")].iloc[0]
-    assert row["rmse_xi"] == pytest.approx(score(truth, regression.xi, regression.cov)["rmse_xi"])
+    predictions = {
+        "kernel_regression": predict_kernel_regression(
+            fit_kernel_regression(rest, FAST.feature_map), test
+        ),
+        "constant": predict_constant(fit_constant(rest, "S2"), len(test)),
+    }
+    for method, prediction in predictions.items():
+        row = table[(table["method"] == method) & held_row(table, "S2", "T3")].iloc[0]
+        expected = score(truth, prediction.xi, prediction.cov)
+        assert row[list(expected)].to_dict() == pytest.approx(expected, rel=1e-12)
 
 
 def test_per_series_pools_points_not_trials() -> None:

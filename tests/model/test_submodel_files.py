@@ -10,12 +10,12 @@ import numpy as np
 import pytest
 
 import prosip
-from prosip.cli.modelfiles import SUBMODEL_FORMAT, load_model, load_submodel, save_submodel
 from prosip.errors import InputFormatError, ModelError, ProsipError
 from prosip.io.record import sidecar_path
 from prosip.model.aggregation import generate
 from prosip.model.em import FitHistory
 from prosip.model.prosip import ProSIPModel, SubModel, train
+from prosip.model.record import SUBMODEL_FORMAT, load_model, load_submodel, save_submodel
 from tests.model.synthetic_demos import FAST, path_table, synthetic_frame
 
 FORMAT_VERSION = SUBMODEL_FORMAT.version
