@@ -1,7 +1,9 @@
 """``prosip batch``: several verbs one after the other in one process, as if each were run on
 its own (the same outputs, byte for byte), without starting Python and importing the stages'
 libraries again for each. The workflow runs a series' trials so, and a path's stages (with
-``job_grouping: batched``), and the comparison motions of a path in any case."""
+``job_grouping: batched``), and in any case the comparison motions of a path: one
+``prosip generate --method <name>`` for each method of :mod:`prosip.model.methods` besides the
+configured ProSIP."""
 
 from __future__ import annotations
 

@@ -95,7 +95,7 @@ def _trial(folder: Path, features: pd.DataFrame, description: DatasetDescription
 
 def _record_path_arguments(p: argparse.ArgumentParser) -> None:
     add_object(p)
-    p.add_argument("--motion", required=True, help="the motion table (prosip condition)")
+    p.add_argument("--motion", required=True, help="the motion table (prosip generate)")
     p.add_argument("--trajectory", required=True, help="the trajectory table (prosip plan)")
     p.add_argument(
         "--simulation", required=True, help="the simulation's steps (prosip simulate --run-out)"

@@ -40,7 +40,7 @@ def _platform(description: DatasetDescription) -> Platform:
 
 def _plan_arguments(p: argparse.ArgumentParser) -> None:
     p.add_argument("--dataset", required=True, help="dataset.yaml or its folder")
-    p.add_argument("--motion", required=True, help="a motion table (prosip condition)")
+    p.add_argument("--motion", required=True, help="a motion table (prosip generate)")
     p.add_argument("--out", required=True, help="trajectory table (.parquet)")
     p.add_argument(
         "--models",

@@ -41,7 +41,7 @@ class PathRecording:
         dataset, obj, path: the names of the dataset, the object and the path.
         mesh: the object in its frame O.
         T_robot_object: (4, 4) the pose of O in R.
-        motion: the generated motion (``prosip condition``).
+        motion: the generated motion (``prosip generate``).
         labels: the name of each sub-model k of the motion.
         trajectory: the planned trajectory (``prosip plan``).
         platform: the robot.

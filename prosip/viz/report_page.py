@@ -32,8 +32,8 @@ _TABLES = {
     "model_evaluation": (
         "Model evaluation",
         "Leave-one-trial-out on the training set (paper V): ProSIP against a time-indexed "
-        "ProMP and a kernel regression; log-likelihood and RMSE of xi (position d [m], "
-        "rotation q [-]) per series.",
+        "ProMP, a kernel regression and the constant motion (its series' mean xi); "
+        "log-likelihood and RMSE of xi (position d [m], rotation q [-]) per series.",
     ),
     "generalization": (
         "Generalization",

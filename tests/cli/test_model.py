@@ -7,6 +7,7 @@ sub-models and path, before ``generate`` replaced them."""
 from __future__ import annotations
 
 import json
+from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
@@ -15,7 +16,19 @@ import pytest
 
 from prosip.cli import main
 from prosip.io.tables import read_table, write_table
-from prosip.model.methods import METHODS, MethodSettings, SubModelFiles
+from prosip.model.config import FeatureMap
+from prosip.model.data import N_XI, TrainingData, path_features, path_observation, training_data
+from prosip.model.methods import (
+    METHODS,
+    FeaturesTable,
+    GeneratedMotion,
+    Generator,
+    Method,
+    MethodSettings,
+    SubModelFiles,
+    registry,
+)
+from prosip.model.prosip import SubModel
 from prosip.tables.columns import XI_COLUMNS, pose_columns
 from tests.model.synthetic_demos import path_table, synthetic_frame
 
@@ -384,3 +397,47 @@ def test_every_registered_method_round_trips_through_generate(
     np.testing.assert_array_equal(motion[list(XI_COLUMNS)].to_numpy(), expected.xi)
     np.testing.assert_array_equal(motion["var_q_z"], expected.cov[:, 5, 5])
     assert {key: meta[key] for key in expected.info} == expected.info
+
+
+@dataclass(frozen=True)
+class NearestSample:
+    """The README's example method's generator: the xi of the nearest training sample."""
+
+    data: TrainingData
+    features: FeatureMap
+
+    def generate(self, path: pd.DataFrame, *, observation_noise: bool = False) -> GeneratedMotion:
+        inputs = np.c_[self.data.x, self.data.y[:, N_XI:]]
+        queries = np.c_[path_features(path, self.features), path_observation(path)[:, N_XI:]]
+        nearest = np.argmin(((queries[:, None] - inputs[None]) ** 2).sum(axis=2), axis=1)
+        cov = np.tile(np.eye(N_XI) * 1e-6, (len(path), 1, 1))
+        return GeneratedMotion(self.data.y[nearest, :N_XI], cov, "the nearest samples")
+
+
+class Nearest(Method):
+    """The README's example: one class, and one line in the registry."""
+
+    name, help = "nearest", "the xi of the nearest training sample"
+    trained_from, sections, held_out = FeaturesTable(), ("model",), True
+
+    def fit(
+        self,
+        features: pd.DataFrame,
+        settings: MethodSettings,
+        trained: dict[str, SubModel] | None = None,
+    ) -> Generator:
+        data = training_data(features, settings.model.feature_map)
+        return NearestSample(data, settings.model.feature_map)
+
+
+def test_a_method_added_to_the_registry_is_generated_by_its_name(
+    features: Path, tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    monkeypatch.setattr(registry, "METHODS", {**registry.METHODS, "nearest": Nearest()})
+    out = tmp_path / "edge.nearest.parquet"
+    assert _fitted("nearest", features, _path(tmp_path), out, "--settings", FAST) == 0
+    motion, _ = read_table(out, "motion")
+    frame, _ = read_table(features)
+    # every generated pose is one of the demonstrated ones
+    demonstrated = {tuple(row) for row in frame[list(XI_COLUMNS)].to_numpy()}
+    assert {tuple(row) for row in motion[list(XI_COLUMNS)].to_numpy()} <= demonstrated
