@@ -13,6 +13,7 @@ import dataclasses
 from collections.abc import Sequence
 from dataclasses import dataclass
 from pathlib import Path
+from typing import Any
 
 import pandas as pd
 
@@ -33,7 +34,7 @@ from prosip.tables.columns import XI_COLUMNS
 
 __all__ = ["ConditionedModel", "Prosip", "ProsipVariant"]
 
-EXTRAPOLATION_WARNED = 0.5
+_WARNED_ABOVE = 0.5
 """The fraction of a path outside every used sub-model's range above which a motion warns."""
 
 
@@ -60,7 +61,19 @@ class ConditionedModel:
         )
         used = [sub.name for sub, use in zip(self.model.submodels, motion.used, strict=True) if use]
         outside = float(motion.extrapolated.mean()) if len(path) else 0.0
-        info = {
+        warned = outside > _WARNED_ABOVE
+        return GeneratedMotion(
+            xi=motion.xi,
+            cov=motion.cov,
+            described=f"sub-models {', '.join(used)} ({self.aggregation} aggregation)",
+            columns=_columns(motion),
+            info=self._info(motion, used, outside),
+            warnings=(_extrapolation_warning(outside, used),) if warned else (),
+        )
+
+    def _info(self, motion: Motion, used: list[str], outside: float) -> dict[str, Any]:
+        """The motion table's metadata: the series, how they were aggregated, the ranges."""
+        return {
             "series": list(self.model.series),
             "aggregation": self.aggregation,
             "used": used,
@@ -69,17 +82,6 @@ class ConditionedModel:
             "in_range_fraction": [float(f) for f in motion.in_range.mean(axis=0)],
             "extrapolated_fraction": outside,
         }
-        warnings = (
-            () if outside <= EXTRAPOLATION_WARNED else (_extrapolation_warning(outside, used),)
-        )
-        return GeneratedMotion(
-            xi=motion.xi,
-            cov=motion.cov,
-            described=f"sub-models {', '.join(used)} ({self.aggregation} aggregation)",
-            columns=_columns(motion),
-            info=info,
-            warnings=warnings,
-        )
 
 
 class Prosip(Method):
