@@ -72,7 +72,7 @@ model:
 conditioning:
   aggregation: intent
 
-# Leave-one-trial-out comparison of ProSIP with the two baselines.
+# Leave-one-trial-out comparison of ProSIP with the other methods (prosip.model.methods).
 evaluation:
   point_stride: 10
   kernel:

@@ -1,7 +1,8 @@
 """``prosip batch``: several verbs one after the other in one process, as if each were run on
 its own (the same outputs, byte for byte), without starting Python and importing the stages'
 libraries again for each. The workflow runs a series' trials so, and a path's stages in two
-jobs (its motions, then the robot's). The log gives each command's wall and CPU
+jobs (its motions, among them one ``prosip generate --method <name>`` for each method of
+:mod:`prosip.model.methods`, then the robot's). The log gives each command's wall and CPU
 seconds (``benchmarks/bench_recordings.py`` reads them)."""
 
 from __future__ import annotations

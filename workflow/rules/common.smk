@@ -16,6 +16,8 @@ from prosip.errors import ProsipError
 
 from prosip.io.csv_tables import csv_metadata_path
 from prosip.io.record import sidecar_path
+from prosip.model.methods.base import SubModelFiles
+from prosip.model.methods.registry import METHODS
 from prosip.project.folders import RESULTS_ROOT, DataFolder, ResultsFolder
 from prosip.project.layout import discover_layout
 from prosip.project.sources import model_source
@@ -57,16 +59,8 @@ LAYOUTS = {layout.data.name: layout for layout in (LAYOUT, SOURCE.layout) if lay
 ANY = ResultsFolder(RESULTS_ROOT / "{ds}")
 """The results of either dataset of the run: the rules that build a dataset and its models."""
 DEMO_LAYOUT = next((l for l in LAYOUTS.values() if str(l.data.root) == DEMO), None)
-# The generalization table compares ProSIP with both curvature scales and both aggregations;
-# the configured pair is the motion that is planned and simulated.
 CURVATURE = config["model"]["curvature"]
 AGGREGATION = config["conditioning"]["aggregation"]
-VARIANTS = [
-    (c, a)
-    for c in ("object", "tool")
-    for a in ("paper", "intent")
-    if (c, a) != (CURVATURE, AGGREGATION)
-]
 
 
 def _names(values):
@@ -198,19 +192,23 @@ RECORDED_OBJECT, RECORDED_TRIALS = recorded_trials()
 # --------------------------------------------------------------------- the models and paths
 
 
-def models_of(curvature):
-    """The folder kind of the sub-models with a curvature scale (the configured one: models)."""
-    return "models" if curvature == CURVATURE else f"models_{curvature}"
-
-
 def variant(curvature, aggregation):
     """The method name of a ProSIP variant's motion."""
     return f"prosip-{curvature}-{aggregation}"
 
 
-BASELINES = ["promp_time", "kernel_regression", "constant"]
-COMPARED = [*(variant(c, a) for c, a in VARIANTS), *BASELINES]
-"""The methods whose motions the generalization table compares with the configured one."""
+COMPARED = [name for name in METHODS if name not in ("prosip", variant(CURVATURE, AGGREGATION))]
+"""The methods whose motions the generalization table compares with the configured ProSIP:
+every registered one but the variant that repeats it, in the registry's order."""
+
+
+def method_source(name):
+    """The option and files ``prosip generate --method NAME`` is trained from: its sub-model
+    files (of the folder its curvature scale names) or the features table."""
+    trained = METHODS[name].trained_from
+    if isinstance(trained, SubModelFiles):
+        return "--models", [str(f) for f in SOURCE.files(trained.folder(CURVATURE))]
+    return "--features", [str(f) for f in SOURCE.features]
 
 
 def annotate_input(obj, path):
@@ -229,12 +227,8 @@ def annotate_input(obj, path):
 
 
 def comparison_input():
-    """The sub-models of the other ProSIP variants and of the ProMP, and the features."""
-    return {
-        "variant_models": sorted({str(f) for c, _ in VARIANTS for f in SOURCE.files(models_of(c))}),
-        "promp": SOURCE.files("models_promp"),
-        "features": SOURCE.features,
-    }
+    """The files the comparison methods are trained from."""
+    return {"compared": sorted({f for name in COMPARED for f in method_source(name)[1]})}
 
 
 def path_motions_input(wildcards):
@@ -265,33 +259,16 @@ def annotate_command(obj, path):
     )  # fmt: skip
 
 
-def condition_command(obj, path):
-    """``prosip condition``: the configured ProSIP motion on the path."""
+def generate_command(obj, path, name):
+    """``prosip generate``: method ``name``'s motion on the path, with the settings sections
+    the method takes."""
+    option, files = method_source(name)
+    sections = METHODS[name].sections
     return command_line(
-        "condition", "--models", *SOURCE.files(), "--path", RESULTS.path_table(obj, path),
-        "--settings", settings("conditioning"), "--out", RESULTS.motion(obj, path),
+        "generate", "--method", name, option, *files, "--path", RESULTS.path_table(obj, path),
+        *(["--settings", settings(*sections)] if sections else []),
+        "--out", RESULTS.motion(obj, path, name),
     )  # fmt: skip
-
-
-def comparison_commands(obj, path):
-    """The verbs that make the path's comparison motions (the other ProSIP variants and the
-    baselines), in the order of ``COMPARED``."""
-    table = RESULTS.path_table(obj, path)
-    out = lambda method: RESULTS.motion(obj, path, method)
-    commands = [
-        command_line("condition", "--models", *SOURCE.files(models_of(c)), "--path", table,
-                     "--aggregation", a, "--out", out(variant(c, a)))
-        for c, a in VARIANTS
-    ]  # fmt: skip
-    return commands + [
-        command_line("condition", "--models", *SOURCE.files("models_promp"), "--path", table,
-                     "--settings", settings("conditioning"), "--out", out("promp_time")),
-        command_line("predict-kernel", "--features", *SOURCE.features, "--path", table,
-                     "--settings", settings("model", "evaluation"),
-                     "--out", out("kernel_regression")),
-        command_line("predict-constant", "--features", *SOURCE.features, "--path", table,
-                     "--out", out("constant")),
-    ]  # fmt: skip
 
 
 def evaluate_command(obj, path):
@@ -308,8 +285,10 @@ def evaluate_command(obj, path):
 def path_motions_commands(wildcards):
     """The motion stages of a path, in the order they depend on each other."""
     key = (wildcards.object, wildcards.path)
-    compared = [*comparison_commands(*key), evaluate_command(*key)] if GENERATED else []
-    return batch_options([annotate_command(*key), condition_command(*key), *compared])
+    methods = ["prosip", *COMPARED] if GENERATED else ["prosip"]
+    motions = [generate_command(*key, name) for name in methods]
+    evaluated = [evaluate_command(*key)] if GENERATED else []
+    return batch_options([annotate_command(*key), *motions, *evaluated])
 
 
 # ------------------------------------------------------------------------------ the robot
