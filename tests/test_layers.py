@@ -1,5 +1,6 @@
-"""The package's layers (README, layout) are a contract that ``lint-imports`` enforces: it holds
-on the package as it is and breaks as soon as a lower layer imports a higher one."""
+"""The package's layers (README, layout) and the absence of import cycles inside any package
+are contracts that ``lint-imports`` enforces: they hold on the package as it is and break as soon
+as a lower layer imports a higher one, or two sibling modules import each other."""
 
 from __future__ import annotations
 
@@ -47,3 +48,12 @@ def test_io_importing_the_model_breaks_the_layer_contract(copy: Path) -> None:
     result = _lint(copy)
     assert result.returncode != 0
     assert "prosip.io is not allowed to import prosip.model" in result.stdout
+
+
+def test_two_io_modules_importing_each_other_break_the_acyclic_contract(copy: Path) -> None:
+    module = copy / "prosip/io/atomic.py"
+    module.write_text(module.read_text() + "\nimport prosip.io.jsonfile  # noqa: E402\n")
+    result = _lint(copy)
+    assert result.returncode != 0
+    assert "No cycles are allowed in prosip.io." in result.stdout
+    assert ".atomic -> .jsonfile" in result.stdout or ".jsonfile -> .atomic" in result.stdout

@@ -18,9 +18,9 @@ if TYPE_CHECKING:
     from tqdm import tqdm
 
     from prosip.geometry.mesh import Mesh
-    from prosip.io.provenance import Provenance
     from prosip.project.description import DatasetDescription
     from prosip.project.objects import ObjectMesh
+    from prosip.tables.provenance import Provenance
 
 __all__ = [
     "Verb",

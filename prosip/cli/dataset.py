@@ -32,8 +32,8 @@ if TYPE_CHECKING:
     from prosip.dataset.segmentation import SegmentationConfig
     from prosip.geometry.curvature import Curvature
     from prosip.geometry.mesh import Mesh
-    from prosip.io.provenance import Provenance
     from prosip.project.description import DatasetDescription
+    from prosip.tables.provenance import Provenance
 
 __all__ = ["VERBS"]
 

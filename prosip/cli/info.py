@@ -14,7 +14,7 @@ from prosip.cli.common import Verb
 
 if TYPE_CHECKING:
     from prosip.io.fileinfo import FileInfo
-    from prosip.io.provenance import FileRecord, Provenance
+    from prosip.tables.provenance import FileRecord, Provenance
 
 __all__ = ["VERBS", "info_lines"]
 

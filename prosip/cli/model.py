@@ -13,7 +13,7 @@ from prosip.cli.common import Verb, add_settings, log, made_by, naming_file, set
 if TYPE_CHECKING:
     import pandas as pd
 
-    from prosip.io.provenance import Provenance
+    from prosip.tables.provenance import Provenance
 
 __all__ = ["VERBS"]
 

@@ -7,10 +7,10 @@ from collections.abc import Iterable
 from pathlib import Path
 
 from prosip.errors import ModelError
-from prosip.io.provenance import SIDECAR_KEY, Provenance
 from prosip.io.record import RecordFormat, read_record, sidecar_path, write_record
 from prosip.model.prosip import ProSIPModel, SubModel
 from prosip.model.record import ARRAY_NAMES, record_from_submodel, submodel_from_record
+from prosip.tables.provenance import PROVENANCE_KEY, Provenance
 
 __all__ = ["SUBMODEL_FORMAT", "load_model", "load_submodel", "save_submodel"]
 
@@ -28,7 +28,7 @@ def save_submodel(sub: SubModel, path: str | Path, provenance: Provenance | None
     """
     arrays, meta = record_from_submodel(sub)
     if provenance is not None:
-        meta = {**meta, SIDECAR_KEY: provenance.to_json()}
+        meta = {**meta, PROVENANCE_KEY: provenance.to_json()}
     return write_record(path, SUBMODEL_FORMAT, arrays, meta)
 
 

@@ -8,13 +8,14 @@ from typing import TYPE_CHECKING
 
 from prosip.cli.common import Verb, log, made_by
 from prosip.errors import ConfigError, InputFormatError
+from prosip.tables.provenance import PROVENANCE_KEY
 
 if TYPE_CHECKING:
     import pandas as pd
 
 __all__ = ["VERBS"]
 
-_RUN_KEYS = ("object", "path", "trajectory", "limit_ratios", "provenance")
+_RUN_KEYS = ("object", "path", "trajectory", "limit_ratios", PROVENANCE_KEY)
 """What a validation record (``prosip simulate``) holds besides the metrics: which run it is,
 and what made it."""
 

@@ -16,20 +16,17 @@ import json
 from collections.abc import Iterable
 from dataclasses import dataclass
 from pathlib import Path
-from typing import TYPE_CHECKING, Any
+from typing import Any
 
 import pandas as pd
 
 from prosip.errors import InputFormatError, SchemaError
 from prosip.io.arrow_schema import StoredSchema, expected_schema
 from prosip.io.atomic import write_atomic
+from prosip.tables.provenance import PROVENANCE_KEY, Provenance
 from prosip.tables.schemas import SCHEMAS, require_columns
 
-if TYPE_CHECKING:
-    from prosip.io.provenance import Provenance
-
 __all__ = [
-    "CSV_PROVENANCE_KEY",
     "CSV_SCHEMA_KEY",
     "CsvColumn",
     "CsvMetadata",
@@ -40,8 +37,8 @@ __all__ = [
 ]
 
 CSV_SCHEMA_KEY = "prosip.schema"
-CSV_PROVENANCE_KEY = "prosip.provenance"
-"""The keys of a sidecar that hold the table kind and version, and the provenance."""
+"""The key of a sidecar that holds the table kind and version (its provenance is under
+:data:`~prosip.tables.provenance.PROVENANCE_KEY`)."""
 
 _CSVW_TYPES = {"float": "double", "int": "integer", "bool": "boolean", "str": "string"}
 """CSVW's datatype of a column of each declared kind."""
@@ -105,7 +102,7 @@ def write_csv_table(
         "dc:description": schema.description,
         "tableSchema": {"columns": columns},
         CSV_SCHEMA_KEY: {"kind": kind, "version": schema.version},
-        CSV_PROVENANCE_KEY: provenance.to_json(),
+        PROVENANCE_KEY: provenance.to_json(),
     }
     text = json.dumps(sidecar, indent=1, allow_nan=False)
     write_atomic(path, lambda tmp: table.to_csv(tmp, index=False, float_format=float_format))
@@ -135,7 +132,7 @@ def read_csv_metadata(path: str | Path) -> CsvMetadata | None:
             )
             for c in value["tableSchema"]["columns"]
         )
-        provenance = value.get(CSV_PROVENANCE_KEY)
+        provenance = value.get(PROVENANCE_KEY)
     except (UnicodeDecodeError, ValueError, KeyError, TypeError, AttributeError) as error:
         raise SchemaError(
             f"not a prosip report table's metadata ({type(error).__name__}: {error})", path=sidecar

@@ -10,7 +10,7 @@ import numpy as np
 from prosip.errors import MeshError
 from prosip.geometry.curvature import Curvature
 from prosip.io.atomic import atomic_path
-from prosip.io.provenance import PROVENANCE_ARRAY, Provenance, canonical_json
+from prosip.tables.provenance import PROVENANCE_KEY, Provenance, canonical_json
 
 __all__ = ["read_curvature", "write_curvature"]
 
@@ -22,14 +22,14 @@ def write_curvature(
 ) -> None:
     """Write the four per-vertex arrays of ``curvature`` atomically, with the fingerprint of
     the mesh they belong to (:attr:`prosip.geometry.mesh.Mesh.fingerprint`) and, given, what
-    made them (as JSON text in the array ``provenance``)."""
+    made them (as JSON text in the array ``prosip.provenance``)."""
     arrays: dict[str, Any] = {
         "quantile": curvature.quantile,
         "mesh": np.array(mesh),
         **{name: getattr(curvature, name) for name in _FIELDS},
     }
     if provenance is not None:
-        arrays[PROVENANCE_ARRAY] = np.array(canonical_json(provenance.to_json()))
+        arrays[PROVENANCE_KEY] = np.array(canonical_json(provenance.to_json()))
     with atomic_path(path) as tmp, tmp.open("wb") as fh:
         np.savez(fh, **arrays)
 

@@ -15,15 +15,10 @@ from prosip.errors import InputFormatError
 from prosip.io.arrow_schema import DESCRIPTION, UNIT, stored_schema
 from prosip.io.csv_tables import csv_metadata_path, read_csv_metadata
 from prosip.io.jsonfile import read_json
-from prosip.io.provenance import (
-    PROVENANCE_ARRAY,
-    SIDECAR_KEY,
-    Provenance,
-    read_provenance,
-    record_provenance,
-)
+from prosip.io.provenance import read_provenance
 from prosip.io.record import sidecar_path
 from prosip.io.tables import META_KEY
+from prosip.tables.provenance import PROVENANCE_KEY, Provenance, provenance_in
 
 __all__ = ["Field", "FileInfo", "describe_file"]
 
@@ -162,7 +157,7 @@ def _model_info(path: Path) -> FileInfo:
     fields = tuple(
         Field(name, f"{array.dtype} {tuple(array.shape)}", "", "")
         for name, array in arrays.items()
-        if name != PROVENANCE_ARRAY
+        if name != PROVENANCE_KEY
     )
     return FileInfo(
         what=str(meta.get("format", "array file")),
@@ -205,14 +200,15 @@ def _csv_info(path: Path) -> FileInfo:
 def _json_info(path: Path) -> FileInfo:
     """A JSON record's keys and its provenance."""
     value = read_json(path)
-    provenance = record_provenance(value, path)
+    provenance = provenance_in(value, path)
     if not isinstance(value, dict) or provenance is None:
         raise InputFormatError(
-            f"is a JSON file without a {SIDECAR_KEY!r} key: no prosip stage wrote it", path=path
+            f"is a JSON file without a {PROVENANCE_KEY!r} key: no prosip stage wrote it",
+            path=path,
         )
     fields = tuple(
         Field(str(key), type(item).__name__, "", "")
         for key, item in value.items()
-        if key != SIDECAR_KEY
+        if key != PROVENANCE_KEY
     )
     return FileInfo("JSON record", None, fields, None, None, (), {}, provenance)

@@ -5,14 +5,11 @@ from __future__ import annotations
 
 import json
 from pathlib import Path
-from typing import TYPE_CHECKING, Any
+from typing import Any
 
 from prosip.errors import InputFormatError
 from prosip.io.atomic import write_atomic
-from prosip.io.provenance import SIDECAR_KEY
-
-if TYPE_CHECKING:
-    from prosip.io.provenance import Provenance
+from prosip.tables.provenance import PROVENANCE_KEY, Provenance
 
 __all__ = ["read_json", "write_json"]
 
@@ -36,13 +33,13 @@ def write_json(
     path: str | Path, value: Any, indent: int = 1, provenance: Provenance | None = None
 ) -> Path:
     """Write ``value`` as JSON (``indent`` spaces, a final newline) atomically; return ``path``.
-    A ``provenance`` goes under the key ``provenance`` of the object ``value``.
+    A ``provenance`` goes under the key ``prosip.provenance`` of the object ``value``.
 
     Raises:
         InputFormatError: ``value`` holds a non-finite number or is not JSON-able.
     """
     if provenance is not None:
-        value = {**value, SIDECAR_KEY: provenance.to_json()}
+        value = {**value, PROVENANCE_KEY: provenance.to_json()}
     try:
         text = json.dumps(value, indent=indent, allow_nan=False)
     except (TypeError, ValueError) as error:

@@ -18,8 +18,8 @@ from urllib.parse import quote
 import pandas as pd
 
 from prosip.io.atomic import atomic_folder
-from prosip.io.provenance import Provenance
 from prosip.io.tables import write_table
+from prosip.tables.provenance import Provenance
 
 __all__ = ["PART_NAME", "partition_folder", "write_partitioned"]
 

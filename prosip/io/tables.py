@@ -2,10 +2,11 @@
 
 A table written with its kind carries that kind's declared schema (:mod:`prosip.io.arrow_schema`:
 Arrow types, units, descriptions, kind and version) and, given one, its provenance
-(:mod:`prosip.io.provenance`); the schema metadata key ``prosip`` holds what the stage records
-for the next (sampling rate, object, ...). Written atomically: a failed write leaves no file
-behind. Row groups hold at most :data:`ROW_GROUP_ROWS` rows, with min/max statistics, so a
-reader of one series skips the others'.
+(:mod:`prosip.tables.provenance`) under the schema metadata key ``prosip.provenance``; the key
+``prosip`` holds what the stage records for the next (sampling rate, object, ...). Written
+atomically: a failed write leaves no file behind. Row groups hold at most
+:data:`ROW_GROUP_ROWS` rows, with min/max statistics, so a reader of one series skips the
+others'.
 """
 
 from __future__ import annotations
@@ -22,7 +23,7 @@ import pyarrow.parquet as pq
 from prosip.errors import InputFormatError
 from prosip.io.arrow_schema import check_arrow_schema, with_schema
 from prosip.io.atomic import atomic_path
-from prosip.io.provenance import PROVENANCE_KEY, Provenance, canonical_json
+from prosip.tables.provenance import PROVENANCE_KEY, Provenance, canonical_json
 from prosip.tables.schemas import SCHEMAS, require_columns
 
 __all__ = ["META_KEY", "ROW_GROUP_ROWS", "read_table", "write_table"]
@@ -56,7 +57,7 @@ def write_table(
         arrow = with_schema(arrow, kind, partitioning)
     merged = {**(arrow.schema.metadata or {}), META_KEY: json.dumps(dict(meta or {})).encode()}
     if provenance is not None:
-        merged[PROVENANCE_KEY] = canonical_json(provenance.to_json()).encode()
+        merged[PROVENANCE_KEY.encode()] = canonical_json(provenance.to_json()).encode()
     with atomic_path(path) as tmp:
         pq.write_table(arrow.replace_schema_metadata(merged), tmp, row_group_size=ROW_GROUP_ROWS)
 

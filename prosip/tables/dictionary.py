@@ -28,8 +28,9 @@ it, where the W3C's CSV on the Web recommendation looks for them: `validation.cs
 `validation.csv-metadata.json`, whose `tableSchema` lists each column's `datatype`,
 `dc:description` and unit (`schema:unitText`), and whose `prosip.schema` and
 `prosip.provenance` are those of a Parquet table. Its Markdown twin ends with a line naming what
-made it. A JSON record (a simulation's metrics, the reference check) holds its provenance
-under the key `provenance`.
+made it. A JSON record (a simulation's metrics, the reference check) and a model file's
+sidecar hold their provenance under the same key `prosip.provenance`, and a curvature file
+(`.npz`) in its array of that name.
 
 `prosip info FILE` prints all of it, for a table, a report table, a record or a model file. A
 stage refuses an input table whose stored schema is another kind's or another version's, or

@@ -12,8 +12,9 @@ import pandas as pd
 import pytest
 
 from prosip.io.fileinfo import describe_file
-from prosip.io.provenance import FileRecord, recorded_path
+from prosip.io.provenance import recorded_path
 from prosip.model.evaluation import per_series
+from prosip.tables.provenance import FileRecord
 from prosip.tables.schemas import SCHEMAS
 from tests.chain import Chain, ok
 

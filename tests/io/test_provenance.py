@@ -7,20 +7,21 @@ import hashlib
 import json
 from pathlib import Path
 
+import numpy as np
 import pandas as pd
+import pyarrow.parquet as pq
 import pytest
 
 from prosip import __version__
 from prosip.dataset.filtering import FilterConfig
+from prosip.geometry.curvature import Curvature
 from prosip.io.checkout import head_commit
-from prosip.io.provenance import (
-    FileRecord,
-    file_record,
-    make_provenance,
-    read_provenance,
-    recorded_path,
-)
+from prosip.io.csv_tables import csv_metadata_path, write_csv_table
+from prosip.io.curvature import write_curvature
+from prosip.io.jsonfile import write_json
+from prosip.io.provenance import file_record, make_provenance, read_provenance, recorded_path
 from prosip.io.tables import write_table
+from prosip.tables.provenance import PROVENANCE_KEY, FileRecord
 
 TABLE = pd.DataFrame({"t": [0.0, 0.5], "x": [1.0, 2.0]})
 
@@ -109,6 +110,31 @@ def test_a_table_without_provenance_has_none(tmp_path: Path) -> None:
     TABLE.to_parquet(tmp_path / "mine.parquet")
     assert read_provenance(tmp_path / "mine.parquet") is None
     assert read_provenance(tmp_path / "export.csv") is None
+
+
+def test_every_format_stores_the_provenance_under_the_one_key_and_reads_it_back(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    monkeypatch.chdir(tmp_path)
+    Path("export.csv").write_text("t\n0\n")
+    made = make_provenance("stage", {"filter": {"cutoff_hz": 5.0}}, ["export.csv"])
+    write_table(TABLE, "table.parquet", provenance=made)
+    write_json("record.json", {"duration_s": 1.0}, provenance=made)
+    summary = pd.DataFrame({"method": ["prosip"], "series": ["ltr"], "n_trials": [3]})
+    write_csv_table(summary, "summary.csv", "model_summary", made, "%.6g")
+    flat = np.zeros(3)
+    curvature = Curvature(flat, flat, np.eye(3), np.eye(3))
+    write_curvature("surface.npz", curvature, provenance=made)
+    stored = made.to_json()
+    metadata = pq.read_schema("table.parquet").metadata
+    assert PROVENANCE_KEY == "prosip.provenance"
+    assert json.loads(metadata[PROVENANCE_KEY.encode()]) == stored
+    assert json.loads(Path("record.json").read_text())[PROVENANCE_KEY] == stored
+    assert json.loads(csv_metadata_path("summary.csv").read_text())[PROVENANCE_KEY] == stored
+    with np.load("surface.npz") as archive:
+        assert json.loads(str(archive[PROVENANCE_KEY])) == stored
+    for name in ("table.parquet", "record.json", "summary.csv", "surface.npz"):
+        assert read_provenance(name) == made, name
 
 
 SHA = "0123456789abcdef0123456789abcdef01234567"
