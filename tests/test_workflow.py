@@ -310,8 +310,7 @@ def test_every_table_record_and_model_file_of_a_finished_run_carries_schema_and_
     assert len(tables) > 100 and len(models) > 10
     reports = sorted(p for p in results.rglob("*.csv") if "benchmarks" not in p.parts)
     records = sorted(results.rglob("*.json"))
-    records = [p for p in records if p.suffix == ".json" and not p.name.endswith("-metadata.json")]
-    records = [p for p in records if not p.with_suffix(".npz").is_file()]  # a model's sidecar
+    records = [p for p in records if not p.name.endswith("-metadata.json")]  # sidecars
     assert len(reports) > 10 and len(records) > 8
     for path in (*tables, *models, *reports, *records):
         info = describe_file(path)

@@ -21,7 +21,9 @@ __all__ = ["VERBS"]
 def _train_arguments(p: argparse.ArgumentParser) -> None:
     p.add_argument("--features", required=True, help="the dataset (.parquet)")
     p.add_argument("--series", required=True, help="a series, or 'all' for the combined k = 0")
-    p.add_argument("--out", required=True, help="model file (.npz; a .json sidecar is written)")
+    p.add_argument(
+        "--out", required=True, help="model file (.npz; its -metadata.json sidecar is written)"
+    )
     p.add_argument(
         "--time-indexed",
         action="store_true",

@@ -1,5 +1,5 @@
 """Sub-model files: a sub-model's record (:mod:`prosip.model.record`) stored as ``<stem>.npz``
-with its ``<stem>.json`` sidecar (:mod:`prosip.io.record`)."""
+with its ``<stem>.npz-metadata.json`` sidecar (:mod:`prosip.io.record`)."""
 
 from __future__ import annotations
 
@@ -7,7 +7,8 @@ from collections.abc import Iterable
 from pathlib import Path
 
 from prosip.errors import ModelError
-from prosip.io.record import RecordFormat, read_record, sidecar_path, write_record
+from prosip.io.record import RecordFormat, read_record, write_record
+from prosip.io.sidecar import sidecar_path
 from prosip.model.prosip import ProSIPModel, SubModel
 from prosip.model.record import ARRAY_NAMES, record_from_submodel, submodel_from_record
 from prosip.tables.provenance import PROVENANCE_KEY, Provenance

@@ -33,7 +33,8 @@ def _write_report(
     sidecar) and ``args.markdown`` (the table itself unless ``markdown`` is given, and a line
     on what made it), and the markdown to the log."""
     from prosip.io.atomic import write_atomic
-    from prosip.io.csv_tables import csv_metadata_path, write_csv_table
+    from prosip.io.csv_tables import write_csv_table
+    from prosip.io.sidecar import sidecar_path
 
     made = made_by(args.verb, args.inputs)
     write_csv_table(table, args.out, kind, made, "%.4g")
@@ -43,7 +44,7 @@ def _write_report(
         f"Made by `prosip {made.stage}` (prosip {made.prosip_version}{commit}) from "
         f"{len(made.inputs)} files and {len(made.sources)} sources, settings SHA-256 "
         f"{made.settings_sha256[:16]}; the columns' units and the whole provenance are in "
-        f"`{csv_metadata_path(args.out).name}` (`prosip info {args.out}`)."
+        f"`{sidecar_path(args.out).name}` (`prosip info {args.out}`)."
     )
     write_atomic(args.markdown, lambda tmp: tmp.write_text(f"{text}\n\n{footer}\n", "utf-8"))
     log(text)

@@ -23,6 +23,7 @@ import pandas as pd
 from prosip.errors import InputFormatError, SchemaError
 from prosip.io.arrow_schema import StoredSchema, expected_schema
 from prosip.io.atomic import write_atomic
+from prosip.io.sidecar import sidecar_path
 from prosip.tables.provenance import PROVENANCE_KEY, Provenance
 from prosip.tables.schemas import SCHEMAS, require_columns
 
@@ -30,7 +31,6 @@ __all__ = [
     "CSV_SCHEMA_KEY",
     "CsvColumn",
     "CsvMetadata",
-    "csv_metadata_path",
     "read_csv_metadata",
     "read_csv_table",
     "write_csv_table",
@@ -44,10 +44,9 @@ _CSVW_TYPES = {"float": "double", "int": "integer", "bool": "boolean", "str": "s
 """CSVW's datatype of a column of each declared kind."""
 
 
-def csv_metadata_path(path: str | Path) -> Path:
-    """The sidecar of the CSV table ``path`` (``x.csv`` -> ``x.csv-metadata.json``)."""
-    path = Path(path)
-    return path.with_name(f"{path.name}-metadata.json")
+csv_metadata_path = sidecar_path
+"""The name ``workflow/rules/common.smk`` imports; delete it once the rules import
+:func:`prosip.io.sidecar.sidecar_path`."""
 
 
 @dataclass(frozen=True)
@@ -106,7 +105,7 @@ def write_csv_table(
     }
     text = json.dumps(sidecar, indent=1, allow_nan=False)
     write_atomic(path, lambda tmp: table.to_csv(tmp, index=False, float_format=float_format))
-    write_atomic(csv_metadata_path(path), lambda tmp: tmp.write_text(text + "\n", "utf-8"))
+    write_atomic(sidecar_path(path), lambda tmp: tmp.write_text(text + "\n", "utf-8"))
 
 
 def read_csv_metadata(path: str | Path) -> CsvMetadata | None:
@@ -116,7 +115,7 @@ def read_csv_metadata(path: str | Path) -> CsvMetadata | None:
         SchemaError: naming the sidecar: not JSON, or without a well-formed table kind and
             version or column list.
     """
-    sidecar = csv_metadata_path(path)
+    sidecar = sidecar_path(path)
     if not sidecar.is_file():
         return None
     try:
@@ -181,7 +180,7 @@ def _check_metadata(path: Path, kind: str) -> None:
         if declared is not None and column.unit != declared.unit:
             raise SchemaError(
                 f"column {column.name!r} of the {schema.kind} table (schema version "
-                f"{schema.version}) has unit {column.unit!r} in {csv_metadata_path(path).name}; "
+                f"{schema.version}) has unit {column.unit!r} in {sidecar_path(path).name}; "
                 f"its unit is {declared.unit!r} ({declared.description})",
                 path=path,
             )

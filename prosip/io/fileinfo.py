@@ -13,10 +13,10 @@ import numpy as np
 
 from prosip.errors import InputFormatError
 from prosip.io.arrow_schema import DESCRIPTION, UNIT, stored_schema
-from prosip.io.csv_tables import csv_metadata_path, read_csv_metadata
+from prosip.io.csv_tables import read_csv_metadata
 from prosip.io.jsonfile import read_json
 from prosip.io.provenance import read_provenance
-from prosip.io.record import sidecar_path
+from prosip.io.sidecar import sidecar_path
 from prosip.io.tables import META_KEY
 from prosip.tables.provenance import PROVENANCE_KEY, Provenance, provenance_in
 
@@ -67,8 +67,8 @@ class FileInfo:
 
 def describe_file(path: str | Path) -> FileInfo:
     """The schema and provenance of a prosip table (``.parquet``), report table (``.csv`` with
-    its CSVW sidecar), JSON record (``.json``) or model file (``.npz`` with its ``.json``
-    sidecar).
+    its CSVW sidecar), JSON record (``.json``) or model file (``.npz`` with its
+    ``.npz-metadata.json`` sidecar).
 
     Raises:
         InputFormatError: naming ``path``: missing, unreadable, of another format, or a
@@ -88,7 +88,7 @@ def describe_file(path: str | Path) -> FileInfo:
         return _json_info(path)
     raise InputFormatError(
         "is not a prosip table (.parquet), report table (.csv with its -metadata.json sidecar), "
-        "JSON record or model file (.npz with its .json sidecar)",
+        "JSON record or model file (.npz with its -metadata.json sidecar)",
         path=path,
     )
 
@@ -176,7 +176,7 @@ def _csv_info(path: Path) -> FileInfo:
     metadata = read_csv_metadata(path)
     if metadata is None:
         raise InputFormatError(
-            f"is a CSV table without its sidecar {csv_metadata_path(path).name}: no prosip "
+            f"is a CSV table without its sidecar {sidecar_path(path).name}: no prosip "
             "stage wrote it, or the sidecar was not copied with it",
             path=path,
         )

@@ -27,9 +27,9 @@ import pyarrow.parquet as pq
 from prosip import __version__
 from prosip.errors import InputFormatError
 from prosip.io.checkout import source_commit
-from prosip.io.csv_tables import csv_metadata_path, read_csv_metadata
+from prosip.io.csv_tables import read_csv_metadata
 from prosip.io.jsonfile import read_json
-from prosip.io.record import sidecar_path
+from prosip.io.sidecar import sidecar_path
 from prosip.settings import Settings, dict_from_settings
 from prosip.tables.provenance import (
     PROVENANCE_KEY,
@@ -110,7 +110,7 @@ def _csv_provenance(path: Path) -> Provenance | None:
     metadata = read_csv_metadata(path)
     if metadata is None or metadata.provenance is None:
         return None
-    return Provenance.from_json(metadata.provenance, csv_metadata_path(path))
+    return Provenance.from_json(metadata.provenance, sidecar_path(path))
 
 
 def _npz_provenance(path: Path) -> Provenance | None:

@@ -1,4 +1,5 @@
-"""Records: named float arrays in ``<stem>.npz`` with a JSON sidecar ``<stem>.json``.
+"""Records: named float arrays in ``<name>.npz`` with a JSON sidecar ``<name>.npz-metadata.json``
+(:func:`prosip.io.sidecar.sidecar_path`).
 
 The sidecar holds the record's format tag and version, the package version, whatever the
 writer describes the arrays with, and (under ``arrays``) the file name, the array names and the
@@ -23,8 +24,9 @@ from numpy.typing import NDArray
 from prosip import __version__
 from prosip.errors import InputFormatError
 from prosip.io.atomic import atomic_path
+from prosip.io.sidecar import sidecar_path
 
-__all__ = ["RecordFormat", "read_record", "sidecar_path", "write_record"]
+__all__ = ["RecordFormat", "read_record", "write_record"]
 
 FloatArray = NDArray[np.float64]
 
@@ -44,11 +46,6 @@ class RecordFormat:
     version: int
     what: str
     arrays: tuple[str, ...]
-
-
-def sidecar_path(path: str | Path) -> Path:
-    """The JSON sidecar of the record file ``path`` (``<stem>.npz`` -> ``<stem>.json``)."""
-    return Path(path).with_suffix(".json")
 
 
 def write_record(
@@ -118,8 +115,8 @@ def _read_sidecar(sidecar: Path, kind: RecordFormat) -> dict[str, Any]:
     """The parsed sidecar, checked to be a record of ``kind`` in a readable format version."""
     if not sidecar.is_file():
         raise InputFormatError(
-            f"{kind.what} sidecar not found; a {kind.what} is <stem>.npz with <stem>.json "
-            "beside it",
+            f"{kind.what} sidecar not found; a {kind.what} is <name>.npz with "
+            "<name>.npz-metadata.json beside it",
             path=sidecar,
         )
     try:

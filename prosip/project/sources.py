@@ -8,6 +8,7 @@ from dataclasses import dataclass
 from pathlib import Path
 
 from prosip.errors import ConfigError
+from prosip.io.sidecar import sidecar_path
 from prosip.project.layout import Layout
 
 __all__ = ["COMBINED", "ModelSource", "model_names", "model_source"]
@@ -52,13 +53,15 @@ def model_names(folder: Path) -> list[str]:
     """
     if not folder.is_dir():
         raise ConfigError(
-            "is not a folder of sub-model files (<name>.npz + <name>.json)", path=folder
+            f"is not a folder of sub-model files (<name>.npz + {sidecar_path('<name>.npz')})",
+            path=folder,
         )
-    names = sorted(p.stem for p in folder.glob("*.npz") if p.with_suffix(".json").is_file())
+    names = sorted(p.stem for p in folder.glob("*.npz") if sidecar_path(p).is_file())
     if COMBINED not in names:
+        combined = Path(f"{COMBINED}.npz")
         raise ConfigError(
-            f"holds no combined sub-model {COMBINED}.npz (with {COMBINED}.json beside it); found: "
-            f"{', '.join(names) or 'none'}",
+            f"holds no combined sub-model {combined} (with {sidecar_path(combined)} beside it); "
+            f"found: {', '.join(names) or 'none'}",
             path=folder,
         )
     return [COMBINED, *(n for n in names if n != COMBINED)]

@@ -11,7 +11,7 @@ from pathlib import Path
 
 import pytest
 
-from prosip.io.record import sidecar_path
+from prosip.io.sidecar import sidecar_path
 from tests.bad_inputs.conftest import assert_refused, run
 from tests.chain import SERIES, TRIALS, Chain
 

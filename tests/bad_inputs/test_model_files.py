@@ -17,7 +17,8 @@ import numpy as np
 import pytest
 
 from prosip.cli.modelfiles import SUBMODEL_FORMAT
-from prosip.io.record import read_record, sidecar_path, write_record
+from prosip.io.record import read_record, write_record
+from prosip.io.sidecar import sidecar_path
 from tests.bad_inputs.conftest import assert_refused, run
 from tests.chain import Chain, ok
 

@@ -11,6 +11,7 @@ import numpy as np
 import pandas as pd
 import pytest
 
+from prosip.io.sidecar import sidecar_path
 from prosip.io.tables import read_table, write_table
 from tests.bad_inputs.conftest import assert_refused, run
 from tests.chain import FAST_TRAINING, SERIES, TRIALS, Chain
@@ -75,7 +76,7 @@ def test_a_broken_features_table_is_refused_by_train(
     out = tmp_path / "all.npz"
     argv = ["train", "--features", str(broken), "--series", "all", "--out", str(out)]
     argv += ["--settings", FAST_TRAINING]
-    assert_refused(run(argv, capsys), "train", broken, fault, [out, out.with_suffix(".json")])
+    assert_refused(run(argv, capsys), "train", broken, fault, [out, sidecar_path(out)])
 
 
 PATH: list[tuple[str, Mutation, str]] = [

@@ -9,6 +9,7 @@ import pandas as pd
 import pytest
 
 from prosip.cli import main
+from prosip.io.sidecar import sidecar_path
 from prosip.io.tables import read_table, write_table
 from prosip.tables.columns import pose_columns
 from tests.model.synthetic_demos import path_table, synthetic_frame
@@ -61,7 +62,7 @@ def _path(folder: Path) -> Path:
 
 def test_trained_sub_models_are_written_with_their_sidecars(models: list[Path]) -> None:
     for model in models:
-        assert model.is_file() and model.with_suffix(".json").is_file()
+        assert model.is_file() and sidecar_path(model).is_file()
 
 
 def test_condition_writes_the_aggregated_motion_with_weights_and_tool_poses(
@@ -102,7 +103,7 @@ def test_train_refuses_a_table_missing_columns_and_writes_no_model(
     train = ["train", "--features", str(table), "--series", "all", "--settings", FAST]
     assert main([*train, "--out", str(out)]) == 1
     assert "kappa2" in capsys.readouterr().err
-    assert not out.exists() and not out.with_suffix(".json").exists()
+    assert not out.exists() and not sidecar_path(out).exists()
 
 
 def test_train_refuses_a_series_with_one_trial(
@@ -124,7 +125,7 @@ def test_condition_refuses_a_truncated_model_file_naming_it(
 ) -> None:
     broken = tmp_path / "S1.npz"
     broken.write_bytes(models[1].read_bytes()[:100])
-    broken.with_suffix(".json").write_bytes(models[1].with_suffix(".json").read_bytes())
+    sidecar_path(broken).write_bytes(sidecar_path(models[1]).read_bytes())
     out = tmp_path / "motion.parquet"
     code = main(
         [

@@ -12,7 +12,7 @@ import pytest
 import prosip
 from prosip.cli.modelfiles import SUBMODEL_FORMAT, load_model, load_submodel, save_submodel
 from prosip.errors import InputFormatError, ModelError, ProsipError
-from prosip.io.record import sidecar_path
+from prosip.io.sidecar import sidecar_path
 from prosip.model.aggregation import generate
 from prosip.model.em import FitHistory
 from prosip.model.prosip import ProSIPModel, SubModel, train
@@ -53,12 +53,12 @@ def test_a_saved_sub_model_loads_back_exactly(model: ProSIPModel, saved: Path) -
 def test_a_saved_model_generates_the_same_motion(model: ProSIPModel, tmp_path: Path) -> None:
     paths = save_model(model, tmp_path / "models")
     assert sorted(p.name for p in (tmp_path / "models").iterdir()) == [
-        "0.json",
         "0.npz",
-        "1.json",
+        "0.npz-metadata.json",
         "1.npz",
-        "2.json",
+        "1.npz-metadata.json",
         "2.npz",
+        "2.npz-metadata.json",
     ]
     loaded = load_model(reversed(paths))
     path = path_table(30)

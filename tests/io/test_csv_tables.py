@@ -10,13 +10,9 @@ import pandas as pd
 import pytest
 
 from prosip.errors import InputFormatError, SchemaError
-from prosip.io.csv_tables import (
-    csv_metadata_path,
-    read_csv_metadata,
-    read_csv_table,
-    write_csv_table,
-)
+from prosip.io.csv_tables import read_csv_metadata, read_csv_table, write_csv_table
 from prosip.io.provenance import make_provenance, read_provenance
+from prosip.io.sidecar import sidecar_path
 from prosip.tables.schemas import SCHEMAS
 
 SUMMARY = pd.DataFrame(
@@ -42,7 +38,7 @@ def _written(tmp_path: Path) -> Path:
 
 
 def _edit_sidecar(path: Path, edit: dict[str, object]) -> None:
-    sidecar = csv_metadata_path(path)
+    sidecar = sidecar_path(path)
     value = json.loads(sidecar.read_text())
     sidecar.write_text(json.dumps(value | edit))
 
@@ -51,7 +47,7 @@ def test_the_sidecar_declares_every_columns_datatype_unit_and_description(
     tmp_path: Path,
 ) -> None:
     path = _written(tmp_path)
-    assert csv_metadata_path(path).name == "model_evaluation.csv-metadata.json"
+    assert sidecar_path(path).name == "model_evaluation.csv-metadata.json"
     metadata = read_csv_metadata(path)
     assert metadata is not None
     assert (metadata.schema.kind, metadata.schema.version) == ("model_summary", 2)
@@ -67,7 +63,7 @@ def test_the_sidecar_declares_every_columns_datatype_unit_and_description(
         "integer",
         "double",
     )
-    sidecar = json.loads(csv_metadata_path(path).read_text())
+    sidecar = json.loads(sidecar_path(path).read_text())
     assert sidecar["@context"] == "http://www.w3.org/ns/csvw" and sidecar["url"] == path.name
 
 
@@ -100,11 +96,11 @@ def test_a_report_table_of_an_older_schema_version_is_refused(tmp_path: Path) ->
 
 def test_a_report_column_in_another_unit_is_refused_naming_the_column(tmp_path: Path) -> None:
     path = _written(tmp_path)
-    sidecar = json.loads(csv_metadata_path(path).read_text())
+    sidecar = json.loads(sidecar_path(path).read_text())
     for column in sidecar["tableSchema"]["columns"]:
         if column["name"] == "rmse_d":
             column["schema:unitText"] = "mm"
-    csv_metadata_path(path).write_text(json.dumps(sidecar))
+    sidecar_path(path).write_text(json.dumps(sidecar))
     with pytest.raises(SchemaError) as error:
         read_csv_table(path, kind="model_summary")
     message = str(error.value)
@@ -114,10 +110,10 @@ def test_a_report_column_in_another_unit_is_refused_naming_the_column(tmp_path: 
 
 def test_a_malformed_sidecar_is_a_schema_error_naming_the_sidecar(tmp_path: Path) -> None:
     path = _written(tmp_path)
-    csv_metadata_path(path).write_text('{"tableSchema": 3}')
+    sidecar_path(path).write_text('{"tableSchema": 3}')
     with pytest.raises(SchemaError) as error:
         read_csv_table(path, kind="model_summary")
-    assert str(error.value).startswith(f"{csv_metadata_path(path)}: not a prosip report table's")
+    assert str(error.value).startswith(f"{sidecar_path(path)}: not a prosip report table's")
 
 
 def test_a_csv_without_sidecar_is_read_as_it_is(tmp_path: Path) -> None:

@@ -16,10 +16,11 @@ from prosip import __version__
 from prosip.dataset.filtering import FilterConfig
 from prosip.geometry.curvature import Curvature
 from prosip.io.checkout import head_commit
-from prosip.io.csv_tables import csv_metadata_path, write_csv_table
+from prosip.io.csv_tables import write_csv_table
 from prosip.io.curvature import write_curvature
 from prosip.io.jsonfile import write_json
 from prosip.io.provenance import file_record, make_provenance, read_provenance, recorded_path
+from prosip.io.sidecar import sidecar_path
 from prosip.io.tables import write_table
 from prosip.tables.provenance import PROVENANCE_KEY, FileRecord
 
@@ -130,7 +131,7 @@ def test_every_format_stores_the_provenance_under_the_one_key_and_reads_it_back(
     assert PROVENANCE_KEY == "prosip.provenance"
     assert json.loads(metadata[PROVENANCE_KEY.encode()]) == stored
     assert json.loads(Path("record.json").read_text())[PROVENANCE_KEY] == stored
-    assert json.loads(csv_metadata_path("summary.csv").read_text())[PROVENANCE_KEY] == stored
+    assert json.loads(sidecar_path("summary.csv").read_text())[PROVENANCE_KEY] == stored
     with np.load("surface.npz") as archive:
         assert json.loads(str(archive[PROVENANCE_KEY])) == stored
     for name in ("table.parquet", "record.json", "summary.csv", "surface.npz"):

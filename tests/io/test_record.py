@@ -10,7 +10,8 @@ import pytest
 
 import prosip
 from prosip.errors import InputFormatError
-from prosip.io.record import RecordFormat, read_record, sidecar_path, write_record
+from prosip.io.record import RecordFormat, read_record, write_record
+from prosip.io.sidecar import sidecar_path
 
 KIND = RecordFormat("test-record", 2, "test record", ("a", "b"))
 
@@ -40,3 +41,10 @@ def test_an_older_reader_refuses_a_newer_version(tmp_path: Path) -> None:
     with pytest.raises(InputFormatError, match=r"format version 2 .* up to 1: upgrade"):
         read_record(path, older)
     assert json.loads(sidecar_path(path).read_text())["format_version"] == 2
+
+
+def test_a_record_s_sidecar_is_named_by_the_csvw_rule_of_a_report_table(tmp_path: Path) -> None:
+    path = write_record(tmp_path / "0.npz", KIND, {"a": np.ones(1), "b": np.ones(1)}, {})
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["0.npz", "0.npz-metadata.json"]
+    assert sidecar_path(path) == tmp_path / "0.npz-metadata.json"
+    assert sidecar_path("report/validation.csv") == Path("report/validation.csv-metadata.json")

@@ -40,7 +40,7 @@ def test_another_dataset_provides_its_models_and_features(tmp_path: Path) -> Non
 def test_a_folder_of_model_files_provides_them_all_first(tmp_path: Path) -> None:
     for name in ("b", "all", "a"):
         (tmp_path / f"{name}.npz").write_bytes(b"")
-        (tmp_path / f"{name}.json").write_text("{}")
+        (tmp_path / f"{name}.npz-metadata.json").write_text("{}")
     (tmp_path / "stray.npz").write_bytes(b"")  # no sidecar: not a sub-model
     assert model_names(tmp_path) == ["all", "a", "b"]
     source = model_source(str(tmp_path), _layout(tmp_path / "lab", []), lambda folder: None)
@@ -49,7 +49,7 @@ def test_a_folder_of_model_files_provides_them_all_first(tmp_path: Path) -> None
 
 def test_a_folder_without_the_combined_model_is_refused(tmp_path: Path) -> None:
     (tmp_path / "a.npz").write_bytes(b"")
-    (tmp_path / "a.json").write_text("{}")
+    (tmp_path / "a.npz-metadata.json").write_text("{}")
     with pytest.raises(ConfigError, match=r"holds no combined sub-model all.npz .* found: a"):
         model_names(tmp_path)
     with pytest.raises(ConfigError, match="is not a folder of sub-model files"):
