@@ -8,35 +8,43 @@ from pathlib import Path
 from prosip.io.partitions import PART_NAME
 from prosip.project.folders import DataFolder, ResultsFolder
 from prosip.tables.dictionary import data_dictionary
+from prosip.tables.schemas import TableKind
 
 __all__ = ["OUT", "dictionary_text"]
 
 OUT = Path(__file__).with_name("data_dictionary.md")
 
 
-def _locations() -> dict[str, list[str]]:
+def _locations() -> dict[TableKind, list[str]]:
     """Where the tables of each kind are, as path patterns (from the folder layout)."""
     data, results = DataFolder(Path("data/<ds>")), ResultsFolder(Path("results/<ds>"))
-    stages = ("raw", "filtered", "tool", "segmented", "projected", "features")
+    stages = (
+        TableKind.RAW,
+        TableKind.FILTERED,
+        TableKind.TOOL,
+        TableKind.SEGMENTED,
+        TableKind.PROJECTED,
+        TableKind.FEATURES,
+    )
     files = {stage: [results.trial("demos", "<series>", "<trial>", stage)] for stage in stages}
-    files["truth"] = [data.truth("<series>", "<trial>")]
+    files[TableKind.TRUTH] = [data.truth("<series>", "<trial>")]
     partition = results.by_trial() / "series=<series>" / "trial=<trial>" / PART_NAME
     files |= {
-        "dataset": [results.features(), partition],
-        "path": [results.path_table("<object>", "<path>")],
-        "motion": [
+        TableKind.DATASET: [results.features(), partition],
+        TableKind.PATH: [results.path_table("<object>", "<path>")],
+        TableKind.MOTION: [
             results.motion("<object>", "<path>"),
             results.motion("<object>", "<path>", "<method>"),
         ],
-        "trajectory": [results.trajectory("<object>", "<path>")],
-        "run": [results.simulation_run("<object>", "<path>")],
-        "evaluation": [
+        TableKind.TRAJECTORY: [results.trajectory("<object>", "<path>")],
+        TableKind.RUN: [results.simulation_run("<object>", "<path>")],
+        TableKind.EVALUATION: [
             results.evaluation("<object>", "<path>"),
             results.report("generalization.csv"),
         ],
-        "model_evaluation": [results.model_evaluation("<series>")],
-        "model_summary": [results.report("model_evaluation.csv")],
-        "validation": [results.report("validation.csv")],
+        TableKind.MODEL_EVALUATION: [results.model_evaluation("<series>")],
+        TableKind.MODEL_SUMMARY: [results.report("model_evaluation.csv")],
+        TableKind.VALIDATION: [results.report("validation.csv")],
     }
     return {kind: [path.as_posix() for path in paths] for kind, paths in files.items()}
 

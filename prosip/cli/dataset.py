@@ -34,6 +34,7 @@ if TYPE_CHECKING:
     from prosip.geometry.mesh import Mesh
     from prosip.project.description import DatasetDescription
     from prosip.tables.provenance import Provenance
+    from prosip.tables.schemas import TableKind
 
 __all__ = ["VERBS"]
 
@@ -55,7 +56,7 @@ class _Made:
     meta: Meta
     provenance: Provenance
 
-    def write(self, path: str | Path, kind: str) -> None:
+    def write(self, path: str | Path, kind: TableKind) -> None:
         """Write the table as a ``kind`` table, with its metadata and provenance."""
         from prosip.io.tables import write_table
 
@@ -172,7 +173,9 @@ def _features(
 
 
 def cmd_read_tracking(args: argparse.Namespace) -> None:
-    _raw(args.file, args.rigid_body).write(args.out, "raw")
+    from prosip.tables.schemas import TableKind
+
+    _raw(args.file, args.rigid_body).write(args.out, TableKind.RAW)
 
 
 def _stage_arguments(p: argparse.ArgumentParser, section: str, mesh: bool) -> None:
@@ -186,10 +189,11 @@ def _stage_arguments(p: argparse.ArgumentParser, section: str, mesh: bool) -> No
 def cmd_filter(args: argparse.Namespace) -> None:
     from prosip.dataset.filtering import FilterConfig
     from prosip.io.tables import read_table
+    from prosip.tables.schemas import TableKind
 
     config = settings(args, "filter", FilterConfig)
-    raw, meta = read_table(args.input, "raw")
-    _filtered(raw, meta, config, args.input).write(args.out, "filtered")
+    raw, meta = read_table(args.input, TableKind.RAW)
+    _filtered(raw, meta, config, args.input).write(args.out, TableKind.FILTERED)
 
 
 def _transform_arguments(p: argparse.ArgumentParser) -> None:
@@ -202,12 +206,13 @@ def _transform_arguments(p: argparse.ArgumentParser) -> None:
 def cmd_transform(args: argparse.Namespace) -> None:
     from prosip.io.tables import read_table
     from prosip.project.description import read_description
+    from prosip.tables.schemas import TableKind
 
     description = read_description(args.dataset)
     description.calibration(args.series)  # a bad series before the table is read
-    filtered, meta = read_table(args.input, "filtered")
+    filtered, meta = read_table(args.input, TableKind.FILTERED)
     made = _tool(filtered, meta, description, args.dataset, args.series, args.input)
-    made.write(args.out, "tool")
+    made.write(args.out, TableKind.TOOL)
 
 
 def _object_of(args: argparse.Namespace) -> _OnObject:
@@ -220,21 +225,23 @@ def _object_of(args: argparse.Namespace) -> _OnObject:
 def cmd_segment(args: argparse.Namespace) -> None:
     from prosip.dataset.segmentation import SegmentationConfig
     from prosip.io.tables import read_table
+    from prosip.tables.schemas import TableKind
 
     config = settings(args, "segmentation", SegmentationConfig)
-    tool, meta = read_table(args.input, "tool")
+    tool, meta = read_table(args.input, TableKind.TOOL)
     on = _object_of(args)
-    _segmented(tool, meta, on, config, args.input).write(args.out, "segmented")
+    _segmented(tool, meta, on, config, args.input).write(args.out, TableKind.SEGMENTED)
 
 
 def cmd_project(args: argparse.Namespace) -> None:
     from prosip.dataset.projection import ProjectionConfig
     from prosip.io.tables import read_table
+    from prosip.tables.schemas import TableKind
 
     config = settings(args, "projection", ProjectionConfig)
-    segmented, meta = read_table(args.input, "segmented")
+    segmented, meta = read_table(args.input, TableKind.SEGMENTED)
     on = _object_of(args)
-    _projected(segmented, meta, on, config, args.input).write(args.out, "projected")
+    _projected(segmented, meta, on, config, args.input).write(args.out, TableKind.PROJECTED)
 
 
 def _surface_arguments(p: argparse.ArgumentParser) -> None:
@@ -281,15 +288,16 @@ def cmd_features(args: argparse.Namespace) -> None:
     from prosip.io.curvature import read_curvature
     from prosip.io.tables import read_table
     from prosip.project.description import read_description
+    from prosip.tables.schemas import TableKind
 
     description = read_description(args.dataset)
-    projected, meta = read_table(args.input, "projected")
+    projected, meta = read_table(args.input, TableKind.PROJECTED)
     on = _on_object(args.dataset, description, args.object)
     check_same_mesh(meta, on.mesh.fingerprint, args.input, args.object)
     curvature = read_curvature(args.surface, len(on.mesh.vertices), on.mesh.fingerprint)
     names = (args.series, args.trial, args.input)
     made = _features(projected, meta, on, (args.surface, curvature), description, names)
-    made.write(args.out, "features")
+    made.write(args.out, TableKind.FEATURES)
 
 
 def _demonstration_arguments(p: argparse.ArgumentParser) -> None:
@@ -368,11 +376,12 @@ def _raw_table(
     a raw table (.parquet) or no ``out`` is given, else read from the export and written as
     ``out/raw.parquet``."""
     from prosip.io.tables import read_table
+    from prosip.tables.schemas import TableKind
 
     if Path(source).suffix == ".parquet" or out is None:
-        return (*read_table(source, "raw"), source)
+        return (*read_table(source, TableKind.RAW), source)
     made = _raw(source, rigid_body)
-    made.write(out / "raw.parquet", "raw")
+    made.write(out / "raw.parquet", TableKind.RAW)
     return made.table, made.meta, out / "raw.parquet"
 
 
@@ -381,24 +390,26 @@ def _demonstration_stages(
 ) -> None:
     """The stage tables of one trial from its raw table (and its path), into ``out``."""
 
+    from prosip.tables.schemas import TableKind
+
     def table(stage: str) -> Path:
         return out / f"{stage}.parquet"
 
     raw, meta, raw_path = raw_table
     filter_config, segmentation_config, projection_config = trial.configs
     made = _filtered(raw, meta, filter_config, raw_path)
-    made.write(table("filtered"), "filtered")
+    made.write(table("filtered"), TableKind.FILTERED)
     made = _tool(
         made.table, made.meta, trial.description, trial.dataset, trial.series, table("filtered")
     )
-    made.write(table("tool"), "tool")
+    made.write(table("tool"), TableKind.TOOL)
     made = _segmented(made.table, made.meta, trial.on, segmentation_config, table("tool"))
-    made.write(table("segmented"), "segmented")
+    made.write(table("segmented"), TableKind.SEGMENTED)
     made = _projected(made.table, made.meta, trial.on, projection_config, table("segmented"))
-    made.write(table("projected"), "projected")
+    made.write(table("projected"), TableKind.PROJECTED)
     names = (trial.series, trial.trial, table("projected"))
     made = _features(made.table, made.meta, trial.on, trial.surface, trial.description, names)
-    made.write(table("features"), "features")
+    made.write(table("features"), TableKind.FEATURES)
 
 
 def _dataset_arguments(p: argparse.ArgumentParser) -> None:
@@ -417,10 +428,11 @@ def cmd_dataset(args: argparse.Namespace) -> None:
 
     from prosip.io.partitions import write_partitioned
     from prosip.io.tables import read_table, write_table
+    from prosip.tables.schemas import TableKind
 
     tables, seen = [], dict[tuple[str, str], str]()
     for path in args.inputs:
-        table, _ = read_table(path, "features")
+        table, _ = read_table(path, TableKind.FEATURES)
         for series, trial in table[["series", "trial"]].drop_duplicates().itertuples(index=False):
             if (series, trial) in seen:
                 raise InputFormatError(
@@ -433,10 +445,12 @@ def cmd_dataset(args: argparse.Namespace) -> None:
     dataset = pd.concat(tables, ignore_index=True)
     trials = int(dataset.groupby(["series", "trial"]).ngroups)
     meta = {"trials": trials}
-    write_table(dataset, args.out, meta, kind="dataset", provenance=made_by("dataset", args.inputs))
+    write_table(
+        dataset, args.out, meta, kind=TableKind.DATASET, provenance=made_by("dataset", args.inputs)
+    )
     if args.by_trial:
         files = write_partitioned(
-            dataset, args.by_trial, ("series", "trial"), "dataset", {"trials": 1},
+            dataset, args.by_trial, ("series", "trial"), TableKind.DATASET, {"trials": 1},
             lambda key: made_by("dataset", [seen[(key[0], key[1])]]),
         )  # fmt: skip
         log(f"{args.by_trial}: {len(files)} partitions (series=.../trial=...)")
@@ -458,13 +472,14 @@ def cmd_check_reference(args: argparse.Namespace) -> None:
     from prosip.io.jsonfile import write_json
     from prosip.io.tables import read_table
     from prosip.project.description import read_description
+    from prosip.tables.schemas import TableKind
 
     config = settings(args, "filter", FilterConfig)
     description = read_description(args.dataset)
     if description.truth is None:
         raise ConfigError("names no truth folder: only the demo world has one", path=args.dataset)
-    dataset, _ = read_table(args.features, "dataset")
-    reference, _ = read_table(args.reference, "dataset")
+    dataset, _ = read_table(args.features, TableKind.DATASET)
+    reference, _ = read_table(args.reference, TableKind.DATASET)
     truth = {}
     truth_files = sorted(description.truth.glob("*/*.parquet"))
     for path in truth_files:

@@ -45,13 +45,14 @@ def cmd_train(args: argparse.Namespace) -> None:
     from prosip.model.config import ModelConfig
     from prosip.model.data import training_data
     from prosip.model.prosip import submodel_data, train_submodel
+    from prosip.tables.schemas import TableKind
 
     config = settings(args, "model", ModelConfig)
     if args.curvature is not None:
         config = dataclasses.replace(config, curvature=args.curvature)
     if args.time_indexed:
         config = promp_config(config)
-    frame, _ = read_table(args.features, "dataset")
+    frame, _ = read_table(args.features, TableKind.DATASET)
     with naming_file(args.features):
         index, subset = submodel_data(training_data(frame, config.feature_map), args.series)
         trials = frame if index == 0 else frame[frame["series"].astype(str) == args.series]
@@ -89,12 +90,13 @@ def cmd_condition(args: argparse.Namespace) -> None:
     from prosip.io.tables import read_table, write_table
     from prosip.model.aggregation import ConditioningConfig, generate
     from prosip.tables.columns import XI_COLUMNS
+    from prosip.tables.schemas import TableKind
     from prosip.tables.xi import motion_table
 
     conditioning = settings(args, "conditioning", ConditioningConfig)
     aggregation = args.aggregation or conditioning.aggregation
     model = load_model(args.models)
-    path, meta = read_table(args.path, "path")
+    path, meta = read_table(args.path, TableKind.PATH)
     series = str(path["series"].iloc[0]) if "series" in path.columns and len(path) else None
     with naming_file(args.path):
         motion = generate(model, path, aggregation=aggregation, series=series)
@@ -123,7 +125,7 @@ def cmd_condition(args: argparse.Namespace) -> None:
         "condition", [*args.models, args.path], {"conditioning": conditioning},
         aggregation=aggregation,
     )  # fmt: skip
-    write_table(out, args.out, info, kind="motion", provenance=made)
+    write_table(out, args.out, info, kind=TableKind.MOTION, provenance=made)
     log(
         f"{args.path}: motion on {len(path)} points from sub-models {', '.join(used)} "
         f"({aggregation} aggregation)"
@@ -148,20 +150,21 @@ def cmd_predict_kernel(args: argparse.Namespace) -> None:
     from prosip.model.baselines import fit_kernel_regression, predict_kernel_regression
     from prosip.model.config import ModelConfig
     from prosip.model.evaluation import EvaluationConfig
+    from prosip.tables.schemas import TableKind
     from prosip.tables.xi import motion_table
 
     config = settings(args, "model", ModelConfig)
     evaluation = settings(args, "evaluation", EvaluationConfig)
     kernel = evaluation.kernel
-    features, _ = read_table(args.features, "dataset")
-    path, meta = read_table(args.path, "path")
+    features, _ = read_table(args.features, TableKind.DATASET)
+    path, meta = read_table(args.path, TableKind.PATH)
     model = fit_kernel_regression(features, config.feature_map, kernel)
     prediction = predict_kernel_regression(model, path)
     made = made_by(
         "predict-kernel", [args.features, args.path], {"model": config, "evaluation": evaluation}
     )
     table = motion_table(path, prediction.xi, prediction.cov)
-    write_table(table, args.out, meta, kind="motion", provenance=made)
+    write_table(table, args.out, meta, kind=TableKind.MOTION, provenance=made)
 
 
 def _predict_constant_arguments(p: argparse.ArgumentParser) -> None:
@@ -173,16 +176,17 @@ def _predict_constant_arguments(p: argparse.ArgumentParser) -> None:
 def cmd_predict_constant(args: argparse.Namespace) -> None:
     from prosip.io.tables import read_table, write_table
     from prosip.model.baselines import fit_constant, predict_constant
+    from prosip.tables.schemas import TableKind
     from prosip.tables.xi import motion_table
 
-    path, meta = read_table(args.path, "path")
-    features, _ = read_table(args.features, "dataset")
+    path, meta = read_table(args.path, TableKind.PATH)
+    features, _ = read_table(args.features, TableKind.DATASET)
     with naming_file(args.features):
         model = fit_constant(features, str(path["series"].iloc[0]))
     prediction = predict_constant(model, len(path))
     made = made_by("predict-constant", [args.path, args.features])
     table = motion_table(path, prediction.xi, prediction.cov)
-    write_table(table, args.out, meta, kind="motion", provenance=made)
+    write_table(table, args.out, meta, kind=TableKind.MOTION, provenance=made)
 
 
 def _evaluate_model_arguments(p: argparse.ArgumentParser) -> None:
@@ -201,10 +205,11 @@ def cmd_evaluate_model(args: argparse.Namespace) -> None:
     from prosip.io.tables import read_table
     from prosip.model.config import ModelConfig
     from prosip.model.evaluation import EvaluationConfig, leave_one_trial_out
+    from prosip.tables.schemas import TableKind
 
     config = settings(args, "model", ModelConfig)
     evaluation = settings(args, "evaluation", EvaluationConfig)
-    frame, _ = read_table(args.features, "dataset")
+    frame, _ = read_table(args.features, TableKind.DATASET)
     table = leave_one_trial_out(frame, config, evaluation, series=args.series, progress=True)
     made = made_by(
         "evaluate-model",
@@ -215,7 +220,7 @@ def cmd_evaluate_model(args: argparse.Namespace) -> None:
     if args.series is None:
         _write_summary(table, args.out, made)
     else:
-        write_csv_table(table, args.out, "model_evaluation", made, "%.17g")
+        write_csv_table(table, args.out, TableKind.MODEL_EVALUATION, made, "%.17g")
 
 
 def _report_model_evaluation_arguments(p: argparse.ArgumentParser) -> None:
@@ -227,10 +232,13 @@ def cmd_report_model_evaluation(args: argparse.Namespace) -> None:
     import pandas as pd
 
     from prosip.io.csv_tables import read_csv_table
+    from prosip.tables.schemas import TableKind
 
     columns = ["method", "series", "trial", "n_points", "log_lik", "rmse_xi", "rmse_d", "rmse_q"]
     tables = [
-        read_csv_table(path, columns, "model_evaluation", dtype={"series": str, "trial": str})
+        read_csv_table(
+            path, columns, TableKind.MODEL_EVALUATION, dtype={"series": str, "trial": str}
+        )
         for path in args.inputs
     ]
     made = made_by(args.verb, args.inputs)
@@ -241,9 +249,10 @@ def _write_summary(table: pd.DataFrame, path: str, made: Provenance) -> None:
     """The per-series summary of leave-one-trial-out rows, to the log and to ``path``."""
     from prosip.io.csv_tables import write_csv_table
     from prosip.model.evaluation import per_series
+    from prosip.tables.schemas import TableKind
 
     summary = per_series(table)
-    write_csv_table(summary, path, "model_summary", made, "%.6g")
+    write_csv_table(summary, path, TableKind.MODEL_SUMMARY, made, "%.6g")
     log(summary.to_string(index=False))
 
 

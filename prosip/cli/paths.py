@@ -39,6 +39,7 @@ def cmd_annotate(args: argparse.Namespace) -> None:
     from prosip.project.description import read_description
     from prosip.project.pathfile import read_path_spec
     from prosip.project.polylines import path_points
+    from prosip.tables.schemas import TableKind
 
     paths = settings(args, "paths", PathsConfig)
     projection = settings(args, "projection", ProjectionConfig)
@@ -76,7 +77,7 @@ def cmd_annotate(args: argparse.Namespace) -> None:
         [*inputs, args.surface] if args.surface else inputs,
         sections if args.surface else {**sections, "surface": surface},
     )
-    write_table(table, args.out, meta, kind="path", provenance=made)
+    write_table(table, args.out, meta, kind=TableKind.PATH, provenance=made)
     length = float(np.sum(np.linalg.norm(np.diff(points, axis=0), axis=1)))
     log(f"{spec.file}: {len(table)} points along {length * 1000:.1f} mm")
     if snaps:
@@ -108,6 +109,7 @@ def cmd_evaluate(args: argparse.Namespace) -> None:
     from prosip.synth.policy import SERIES
     from prosip.synth.truth import extrapolation_flags, motion_errors, true_xi
     from prosip.tables.columns import XI_COLUMNS
+    from prosip.tables.schemas import TableKind
 
     projection = settings(args, "projection", ProjectionConfig)
     description = read_description(args.dataset)
@@ -120,7 +122,7 @@ def cmd_evaluate(args: argparse.Namespace) -> None:
             path=spec.file,
         )
     methods = [item.partition("=") for item in args.motion]
-    path, _ = read_table(args.path, "path")
+    path, _ = read_table(args.path, TableKind.PATH)
     mesh = loaded_object_mesh(description, spec.object).mesh
     curvature = read_curvature(args.surface, len(mesh.vertices))
     points = path[["eta_px", "eta_py", "eta_pz"]].to_numpy()
@@ -128,7 +130,7 @@ def cmd_evaluate(args: argparse.Namespace) -> None:
     truth = true_xi(mesh, curvature, points, style, description.sponge_half_width, projection)
     rows = []
     for method, _, file in methods:
-        motion, meta = read_table(file, "motion")
+        motion, meta = read_table(file, TableKind.MOTION)
         errors = motion_errors(motion[list(XI_COLUMNS)].to_numpy(), truth, points)
         rows.append(
             {
@@ -146,7 +148,7 @@ def cmd_evaluate(args: argparse.Namespace) -> None:
     files = [description_file(args.dataset), args.path_file, args.path, args.surface]
     motions = [file for _, _, file in methods]
     made = made_by("evaluate", [*files, *motions], {"projection": projection})
-    write_csv_table(table, args.out, "evaluation", made, "%.6g")
+    write_csv_table(table, args.out, TableKind.EVALUATION, made, "%.6g")
     log(table.to_string(index=False))
 
 

@@ -55,13 +55,14 @@ def cmd_record_dataset(args: argparse.Namespace) -> None:
     from prosip.io.recording import write_recording
     from prosip.io.tables import read_table
     from prosip.project.description import read_description
+    from prosip.tables.schemas import TableKind
     from prosip.viz.recording_dataset import DatasetRecording, dataset_blueprint, record_dataset
 
     start = time.perf_counter()
     description = read_description(args.dataset)
     mesh = object_mesh_of(args)
     curvature = read_curvature(args.curvature, len(mesh.vertices))
-    features, _ = read_table(args.features, "dataset", _FEATURES)
+    features, _ = read_table(args.features, TableKind.DATASET, _FEATURES)
     trials = [_trial(Path(folder), features, description) for folder in args.trials]
     dataset = DatasetRecording(description.name, mesh, curvature, trials, description.sponge_size)
     write_recording(
@@ -77,6 +78,7 @@ def cmd_record_dataset(args: argparse.Namespace) -> None:
 def _trial(folder: Path, features: pd.DataFrame, description: DatasetDescription) -> DemoTrial:
     """A trial's tables from its folder ``.../<series>/<trial>`` and the dataset."""
     from prosip.io.tables import read_table
+    from prosip.tables.schemas import TableKind
     from prosip.viz.recording_dataset import DemoTrial
 
     series, trial = folder.parent.name, folder.name
@@ -86,8 +88,8 @@ def _trial(folder: Path, features: pd.DataFrame, description: DatasetDescription
             f"the dataset has no interaction sample of series {series!r}, trial {trial!r}",
             path=folder,
         )
-    raw, _ = read_table(folder / "raw.parquet", "raw", _RAW)
-    segmented, _ = read_table(folder / "segmented.parquet", "segmented", _SEGMENTED)
+    raw, _ = read_table(folder / "raw.parquet", TableKind.RAW, _RAW)
+    segmented, _ = read_table(folder / "segmented.parquet", TableKind.SEGMENTED, _SEGMENTED)
     with naming_file(folder):
         T_object_tracking, _ = description.calibration(series)
     return DemoTrial(series, trial, raw, segmented, rows.reset_index(drop=True), T_object_tracking)
@@ -110,14 +112,15 @@ def cmd_record_path(args: argparse.Namespace) -> None:
     from prosip.io.recording import write_recording
     from prosip.io.tables import read_table
     from prosip.project.description import read_description
+    from prosip.tables.schemas import TableKind
     from prosip.viz.recording_motion import submodel_labels
     from prosip.viz.recording_path import PathRecording, path_blueprint, record_path
 
     start = time.perf_counter()
     description = read_description(args.dataset)
-    motion, meta = read_table(args.motion, "motion", _MOTION)
-    trajectory, _ = read_table(args.trajectory, "trajectory")
-    run, run_meta = read_table(args.simulation, "run", _RUN)
+    motion, meta = read_table(args.motion, TableKind.MOTION, _MOTION)
+    trajectory, _ = read_table(args.trajectory, TableKind.TRAJECTORY)
+    run, run_meta = read_table(args.simulation, TableKind.RUN, _RUN)
     path = str(motion["path"].iloc[0]) if "path" in motion else Path(args.motion).stem
     recording = PathRecording(
         dataset=description.name,
@@ -167,6 +170,7 @@ def cmd_report_page(args: argparse.Namespace) -> None:
     from prosip.io.atomic import write_atomic
     from prosip.io.csv_tables import read_csv_table
     from prosip.io.tables import read_table
+    from prosip.tables.schemas import TableKind
     from prosip.viz.report_page import (
         RecordingLink,
         ReportFigure,
@@ -181,7 +185,7 @@ def cmd_report_page(args: argparse.Namespace) -> None:
     if len(args.features) > 1:
         raise ConfigError(f"--features takes one dataset, got {len(args.features)}")
     if args.features:
-        features, _ = read_table(args.features[0], "dataset", ["series", "trial", "object"])
+        features, _ = read_table(args.features[0], TableKind.DATASET, ["series", "trial", "object"])
         summary = dataset_summary(features)
     tables = [
         ReportTable(

@@ -13,6 +13,8 @@ from prosip.tables.provenance import PROVENANCE_KEY
 if TYPE_CHECKING:
     import pandas as pd
 
+    from prosip.tables.schemas import TableKind
+
 __all__ = ["VERBS"]
 
 _RUN_KEYS = ("object", "path", "trajectory", "limit_ratios", PROVENANCE_KEY)
@@ -27,7 +29,7 @@ def _table_arguments(p: argparse.ArgumentParser) -> None:
 
 
 def _write_report(
-    table: pd.DataFrame, args: argparse.Namespace, kind: str, markdown: str | None = None
+    table: pd.DataFrame, args: argparse.Namespace, kind: TableKind, markdown: str | None = None
 ) -> None:
     """A report table of ``kind`` to ``args.out`` (CSV, its schema and provenance in its
     sidecar) and ``args.markdown`` (the table itself unless ``markdown`` is given, and a line
@@ -58,9 +60,10 @@ def cmd_report_generalization(args: argparse.Namespace) -> None:
     import pandas as pd
 
     from prosip.io.csv_tables import read_csv_table
+    from prosip.tables.schemas import TableKind
 
     columns = ["object", "path", "method", "extrapolated"]
-    tables = [read_csv_table(f, columns, "evaluation") for f in args.inputs]
+    tables = [read_csv_table(f, columns, TableKind.EVALUATION) for f in args.inputs]
     table = pd.concat(tables, ignore_index=True)
     inside, outside = table[~table["extrapolated"]], table[table["extrapolated"]]
     markdown = (
@@ -70,7 +73,7 @@ def cmd_report_generalization(args: argparse.Namespace) -> None:
         "can know the truth (reported apart):\n\n"
         + (_markdown(outside.drop(columns="extrapolated")) if len(outside) else "none")
     )
-    _write_report(table, args, "evaluation", markdown)
+    _write_report(table, args, TableKind.EVALUATION, markdown)
 
 
 def cmd_report_validation(args: argparse.Namespace) -> None:
@@ -79,6 +82,7 @@ def cmd_report_validation(args: argparse.Namespace) -> None:
     from prosip.io.jsonfile import read_json
     from prosip.sim.metrics import metrics_from_record
     from prosip.sim.report import validation_row
+    from prosip.tables.schemas import TableKind
 
     rows = []
     for file in args.inputs:
@@ -88,7 +92,7 @@ def cmd_report_validation(args: argparse.Namespace) -> None:
         run = {key: record.pop(key, None) for key in _RUN_KEYS}
         metrics = metrics_from_record(record, file)
         rows.append(validation_row(metrics, run["object"], run["path"], run["limit_ratios"]))
-    _write_report(pd.DataFrame(rows), args, "validation")
+    _write_report(pd.DataFrame(rows), args, TableKind.VALIDATION)
 
 
 def _figure_dataset_arguments(p: argparse.ArgumentParser) -> None:
@@ -99,10 +103,11 @@ def _figure_dataset_arguments(p: argparse.ArgumentParser) -> None:
 def cmd_figure_dataset(args: argparse.Namespace) -> None:
     from prosip.io.atomic import write_atomic
     from prosip.io.tables import read_table
+    from prosip.tables.schemas import TableKind
     from prosip.viz.dataset_figure import dataset_figure
 
     columns = ["series", "trial", "s", "d_z", "q_z", "kappa1", "kappa2", "eta_px", "eta_py"]
-    dataset, _ = read_table(args.features, "dataset", [*columns, "eta_pz"])
+    dataset, _ = read_table(args.features, TableKind.DATASET, [*columns, "eta_pz"])
     figure = dataset_figure(dataset)
     write_atomic(args.out, lambda tmp: figure.savefig(tmp, dpi=110))
 
@@ -117,12 +122,13 @@ def _figure_motions_arguments(p: argparse.ArgumentParser) -> None:
 def cmd_figure_motions(args: argparse.Namespace) -> None:
     from prosip.io.atomic import write_atomic
     from prosip.io.tables import read_table
+    from prosip.tables.schemas import TableKind
     from prosip.viz.motion_figures import weights_figure, xi_figure
 
     if len(args.labels) != len(args.motions):
         raise ConfigError(f"{len(args.motions)} motions but {len(args.labels)} labels")
     motions = {
-        label: read_table(f, "motion", ["w_0"])[0]
+        label: read_table(f, TableKind.MOTION, ["w_0"])[0]
         for label, f in zip(args.labels, args.motions, strict=True)
     }
     xi, weights = xi_figure(motions), weights_figure(motions)

@@ -61,11 +61,14 @@ def cmd_plan(args: argparse.Namespace) -> None:
     from prosip.robot.table import table_from_plan
     from prosip.tables.columns import pose_columns
     from prosip.tables.poses import poses_from_table
+    from prosip.tables.schemas import TableKind
 
     description = read_description(args.dataset)
     config = settings(args, "robot", PlanConfig)
     motion, meta = read_table(
-        args.motion, "motion", ["object", "eta_px", "eta_py", "eta_pz", *pose_columns("tool")]
+        args.motion,
+        TableKind.MOTION,
+        ["object", "eta_px", "eta_py", "eta_pz", *pose_columns("tool")],
     )
     obj = str(motion["object"].iloc[0])
     combined = load_model(args.models).submodels[0].summary if args.models else None
@@ -92,7 +95,7 @@ def cmd_plan(args: argparse.Namespace) -> None:
     }
     inputs = [description_file(args.dataset), args.motion, *(args.models or ())]
     made = made_by("plan", inputs, {"robot": config})
-    write_table(table, args.out, info, kind="trajectory", provenance=made)
+    write_table(table, args.out, info, kind=TableKind.TRAJECTORY, provenance=made)
     log(
         f"{args.motion}: {len(plan.waypoints)} poses, {plan.trajectory.duration:.2f} s at "
         f"<= {speed * 1e3:.1f} mm/s; peak / limit: "
@@ -123,10 +126,11 @@ def cmd_simulate(args: argparse.Namespace) -> None:
     from prosip.robot.trajectory import PATH
     from prosip.sim.metrics import record_from_metrics
     from prosip.sim.validation import ValidationConfig, run_table, validate_trajectory
+    from prosip.tables.schemas import TableKind
 
     description = read_description(args.dataset)
     config = settings(args, "simulation", ValidationConfig)
-    table, meta = read_table(args.trajectory, "trajectory")
+    table, meta = read_table(args.trajectory, TableKind.TRAJECTORY)
     on_path = table["segment"] == PATH
     if not on_path.any():
         raise InputFormatError(
@@ -165,7 +169,7 @@ def cmd_simulate(args: argparse.Namespace) -> None:
     made = made_by("simulate", inputs, {"simulation": config}, object=args.object)
     if args.run_out:
         run_of = {key: record[key] for key in ("object", "path", "trajectory")}
-        write_table(steps, args.run_out, {**run_of, **cleaned}, kind="run", provenance=made)
+        write_table(steps, args.run_out, {**run_of, **cleaned}, kind=TableKind.RUN, provenance=made)
     write_json(args.out, record, provenance=made)
     log(
         f"{args.trajectory}: {metrics.duration_s:.1f} s simulated at "

@@ -18,7 +18,7 @@ from pathlib import Path
 import pyarrow as pa
 
 from prosip.errors import SchemaError
-from prosip.tables.schemas import SCHEMAS, Column, TableSchema
+from prosip.tables.schemas import SCHEMAS, Column, TableKind, TableSchema, table_kind
 
 __all__ = [
     "SCHEMA_KEY",
@@ -43,7 +43,8 @@ class StoredSchema:
     """What a file's ``prosip.schema`` metadata says.
 
     Attributes:
-        kind: the table kind.
+        kind: the table kind's name as stored (one of :class:`TableKind`'s values in a file
+            this prosip can read).
         version: the schema version it was written with.
         partitioning: the columns its folders name (``series``, ``trial``), for a file of a
             partitioned dataset; empty for a whole table.
@@ -54,7 +55,7 @@ class StoredSchema:
     partitioning: tuple[str, ...] = ()
 
 
-def with_schema(arrow: pa.Table, kind: str, partitioning: Sequence[str] = ()) -> pa.Table:
+def with_schema(arrow: pa.Table, kind: TableKind, partitioning: Sequence[str] = ()) -> pa.Table:
     """``arrow`` with the schema of ``kind``: each declared column as its declared Arrow type
     (an integer or a narrower float widened, a large string as a string) with its unit and
     description, and the ``prosip.schema`` metadata. Undeclared columns are kept as they are."""
@@ -67,7 +68,7 @@ def with_schema(arrow: pa.Table, kind: str, partitioning: Sequence[str] = ()) ->
             field = pa.field(field.name, values.type, field.nullable, _field_metadata(declared))
         fields.append(field)
         columns.append(values)
-    record = {"kind": kind, "version": schema.version}
+    record: dict[str, object] = {"kind": str(kind), "version": schema.version}
     if partitioning:
         record["partitioning"] = list(partitioning)
     metadata = {**(arrow.schema.metadata or {}), SCHEMA_KEY: json.dumps(record).encode()}
@@ -109,7 +110,7 @@ def stored_schema(schema: pa.Schema, path: str | Path) -> StoredSchema | None:
         ) from error
 
 
-def check_arrow_schema(schema: pa.Schema, kind: str, path: str | Path) -> None:
+def check_arrow_schema(schema: pa.Schema, kind: TableKind, path: str | Path) -> None:
     """Refuse a file whose stored schema is not that of ``kind`` at this prosip's version.
 
     A file without a stored schema passes (see the module docstring).
@@ -128,7 +129,7 @@ def check_arrow_schema(schema: pa.Schema, kind: str, path: str | Path) -> None:
             _check_field(field, declared, expected, path)
 
 
-def expected_schema(stored: StoredSchema, kind: str, path: str | Path) -> TableSchema:
+def expected_schema(stored: StoredSchema, kind: TableKind, path: str | Path) -> TableSchema:
     """The schema a file of stored schema ``stored`` is read with where a ``kind`` table is
     asked for.
 
@@ -136,7 +137,8 @@ def expected_schema(stored: StoredSchema, kind: str, path: str | Path) -> TableS
         SchemaError: naming ``path``: a table of another kind, or of another schema version
             than this prosip's (saying what to do).
     """
-    expected = SCHEMAS.get(stored.kind)
+    known = table_kind(stored.kind)
+    expected = None if known is None else SCHEMAS[known]
     if expected is None or not expected.serves_as(kind):
         raise SchemaError(f"is a {stored.kind} table, not a {kind} table", path=path)
     if stored.version == expected.version:

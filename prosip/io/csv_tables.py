@@ -25,7 +25,7 @@ from prosip.io.arrow_schema import StoredSchema, expected_schema
 from prosip.io.atomic import write_atomic
 from prosip.io.sidecar import sidecar_path
 from prosip.tables.provenance import PROVENANCE_KEY, Provenance
-from prosip.tables.schemas import SCHEMAS, require_columns
+from prosip.tables.schemas import SCHEMAS, TableKind, require_columns
 
 __all__ = [
     "CSV_SCHEMA_KEY",
@@ -77,7 +77,7 @@ class CsvMetadata:
 def write_csv_table(
     table: pd.DataFrame,
     path: str | Path,
-    kind: str,
+    kind: TableKind,
     provenance: Provenance,
     float_format: str,
 ) -> None:
@@ -100,7 +100,7 @@ def write_csv_table(
         "url": Path(path).name,
         "dc:description": schema.description,
         "tableSchema": {"columns": columns},
-        CSV_SCHEMA_KEY: {"kind": kind, "version": schema.version},
+        CSV_SCHEMA_KEY: {"kind": str(kind), "version": schema.version},
         PROVENANCE_KEY: provenance.to_json(),
     }
     text = json.dumps(sidecar, indent=1, allow_nan=False)
@@ -140,7 +140,10 @@ def read_csv_metadata(path: str | Path) -> CsvMetadata | None:
 
 
 def read_csv_table(
-    path: str | Path, columns: Iterable[str] = (), kind: str | None = None, **options: Any
+    path: str | Path,
+    columns: Iterable[str] = (),
+    kind: TableKind | None = None,
+    **options: Any,
 ) -> pd.DataFrame:
     """Read a report table (CSV) with at least one row and the ``columns``; ``options`` go to
     :func:`pandas.read_csv`. Given its ``kind``, a sidecar must say that kind, this prosip's
@@ -169,7 +172,7 @@ def read_csv_table(
     return table
 
 
-def _check_metadata(path: Path, kind: str) -> None:
+def _check_metadata(path: Path, kind: TableKind) -> None:
     """Refuse a report table whose sidecar is another kind's, version's or unit's."""
     metadata = read_csv_metadata(path)
     if metadata is None:

@@ -20,6 +20,7 @@ import pandas as pd
 from prosip.io.atomic import atomic_folder
 from prosip.io.tables import write_table
 from prosip.tables.provenance import Provenance
+from prosip.tables.schemas import TableKind
 
 __all__ = ["PART_NAME", "partition_folder", "write_partitioned"]
 
@@ -37,7 +38,7 @@ def write_partitioned(
     table: pd.DataFrame,
     folder: str | Path,
     by: Sequence[str],
-    kind: str,
+    kind: TableKind,
     meta: Mapping[str, Any],
     provenance: Callable[[tuple[str, ...]], Provenance | None],
 ) -> list[Path]:

@@ -24,7 +24,7 @@ from prosip.errors import InputFormatError
 from prosip.io.arrow_schema import check_arrow_schema, with_schema
 from prosip.io.atomic import atomic_path
 from prosip.tables.provenance import PROVENANCE_KEY, Provenance, canonical_json
-from prosip.tables.schemas import SCHEMAS, require_columns
+from prosip.tables.schemas import SCHEMAS, TableKind, require_columns
 
 __all__ = ["META_KEY", "ROW_GROUP_ROWS", "read_table", "write_table"]
 
@@ -40,7 +40,7 @@ def write_table(
     path: str | Path,
     meta: Mapping[str, Any] | None = None,
     *,
-    kind: str | None = None,
+    kind: TableKind | None = None,
     provenance: Provenance | None = None,
     partitioning: Sequence[str] = (),
 ) -> None:
@@ -63,7 +63,7 @@ def write_table(
 
 
 def read_table(
-    path: str | Path, kind: str | None = None, columns: Iterable[str] | None = None
+    path: str | Path, kind: TableKind | None = None, columns: Iterable[str] | None = None
 ) -> tuple[pd.DataFrame, dict[str, Any]]:
     """Read a table and its metadata, checking it against the schema of its ``kind`` (see
     :data:`prosip.tables.schemas.SCHEMAS`): the schema stored in the file, if it has one (its

@@ -6,7 +6,7 @@ from __future__ import annotations
 
 from collections.abc import Iterator, Mapping, Sequence
 
-from prosip.tables.schemas import SCHEMAS, Column, TableSchema
+from prosip.tables.schemas import SCHEMAS, Column, TableKind, TableSchema
 
 __all__ = ["data_dictionary"]
 
@@ -39,7 +39,7 @@ stored schema (your own) is checked by its values: the columns, their types and 
 ranges below."""
 
 
-def data_dictionary(locations: Mapping[str, Sequence[str]]) -> str:
+def data_dictionary(locations: Mapping[TableKind, Sequence[str]]) -> str:
     """The data dictionary as Markdown; ``locations`` gives where the tables of each kind are
     (path patterns such as ``results/<ds>/dataset/features.parquet``)."""
     lines = [

@@ -19,6 +19,7 @@ import math
 import re
 from collections.abc import Iterable, Iterator
 from dataclasses import dataclass, field
+from enum import StrEnum
 from pathlib import Path
 from typing import Literal
 
@@ -28,7 +29,39 @@ import pandas as pd
 from prosip.errors import InputFormatError
 from prosip.tables.columns import POSE_SUFFIXES, XI_COLUMNS, joint_columns
 
-__all__ = ["ARROW_TYPES", "SCHEMAS", "Column", "TableSchema", "require_columns", "schema_of"]
+__all__ = [
+    "ARROW_TYPES",
+    "SCHEMAS",
+    "Column",
+    "TableKind",
+    "TableSchema",
+    "require_columns",
+    "schema_of",
+    "table_kind",
+]
+
+
+class TableKind(StrEnum):
+    """Every kind of table between the stages, and of report table. Its value is the name a
+    file stores (``prosip.schema``'s ``kind``) and messages show."""
+
+    RAW = "raw"
+    TRUTH = "truth"
+    FILTERED = "filtered"
+    TOOL = "tool"
+    SEGMENTED = "segmented"
+    PROJECTED = "projected"
+    FEATURES = "features"
+    DATASET = "dataset"
+    PATH = "path"
+    MOTION = "motion"
+    TRAJECTORY = "trajectory"
+    RUN = "run"
+    EVALUATION = "evaluation"
+    MODEL_EVALUATION = "model_evaluation"
+    MODEL_SUMMARY = "model_summary"
+    VALIDATION = "validation"
+
 
 Kind = Literal["float", "int", "bool", "str"]
 
@@ -97,15 +130,15 @@ class TableSchema:
             table: they are in its CSVW sidecar, :mod:`prosip.io.csv_tables`).
     """
 
-    kind: str
+    kind: TableKind
     version: int
     description: str
     columns: tuple[Column, ...]
     optional: frozenset[str] = field(default_factory=frozenset)
-    extends: str | None = None
+    extends: TableKind | None = None
     stored_as: Literal["parquet", "csv"] = "parquet"
 
-    def serves_as(self, kind: str) -> bool:
+    def serves_as(self, kind: TableKind) -> bool:
         """Whether a table of this kind may be read where a ``kind`` table is asked for."""
         return kind in (self.kind, self.extends)
 
@@ -356,7 +389,7 @@ _ERRORS = tuple(
 )
 _REPORT_TABLES = (
     TableSchema(
-        "evaluation",
+        TableKind.EVALUATION,
         2,
         "a generated motion's errors against the demo world's truth, a row per method and path "
         "(report/generalization.csv pools every path's)",
@@ -377,7 +410,7 @@ _REPORT_TABLES = (
         stored_as="csv",
     ),
     TableSchema(
-        "model_evaluation",
+        TableKind.MODEL_EVALUATION,
         2,
         "leave-one-trial-out scores, a row per method and held-out trial "
         "(model_evaluation/<series>.csv)",
@@ -386,7 +419,7 @@ _REPORT_TABLES = (
         stored_as="csv",
     ),
     TableSchema(
-        "model_summary",
+        TableKind.MODEL_SUMMARY,
         2,
         "leave-one-trial-out scores pooled per method and series (report/model_evaluation.csv)",
         (_METHOD, _SERIES, Column("n_trials", "int", "", "held-out trials", 0),
@@ -394,7 +427,7 @@ _REPORT_TABLES = (
         stored_as="csv",
     ),
     TableSchema(
-        "validation",
+        TableKind.VALIDATION,
         2,
         "what the simulation of each path's trajectory measured (report/validation.csv)",
         (
@@ -427,21 +460,21 @@ _REPORT_TABLES = (
 )  # fmt: skip
 
 
-def _schemas(schemas: Iterable[TableSchema]) -> dict[str, TableSchema]:
+def _schemas(schemas: Iterable[TableSchema]) -> dict[TableKind, TableSchema]:
     return {schema.kind: schema for schema in schemas}
 
 
 SCHEMAS = _schemas(
     (
         TableSchema(
-            "raw",
+            TableKind.RAW,
             2,
             "a tracked rigid body's poses as exported, one row per frame",
             (_TIME, *_pose("", "rigid body in the tracking frame", _TRACKING, nan=True),
              Column("valid", "bool", "", "False for an occluded frame")),
         ),
         TableSchema(
-            "truth",
+            TableKind.TRUTH,
             2,
             "the demo world's noise-free recording of a trial: the raw table's columns, the "
             "true interaction phase and what the simulated person aimed at",
@@ -451,22 +484,22 @@ SCHEMAS = _schemas(
              *_pose("tool", "TCP in the object frame O", _TRACKING),
              *(Column(f"path_p{a}", "float", "m", "the contact point the person follows, in O "
                       "(NaN in free motion)", -_OBJECT, _OBJECT, nan=True) for a in "xyz")),
-            extends="raw",
+            extends=TableKind.RAW,
         ),
         TableSchema(
-            "filtered",
+            TableKind.FILTERED,
             2,
             "the rigid body filtered and resampled",
             (_PART, _TIME, *_pose("", "rigid body in the tracking frame", _TRACKING)),
         ),
         TableSchema(
-            "tool",
+            TableKind.TOOL,
             2,
             "the TCP in the object frame",
             (_PART, _TIME, *_pose("tool", "TCP in the object frame O", _TRACKING)),
         ),
         TableSchema(
-            "segmented",
+            TableKind.SEGMENTED,
             2,
             "the TCP with the interaction phases",
             (
@@ -479,7 +512,7 @@ SCHEMAS = _schemas(
             ),
         ),
         TableSchema(
-            "projected",
+            TableKind.PROJECTED,
             2,
             "the interaction phases projected onto the surface",
             (
@@ -490,26 +523,26 @@ SCHEMAS = _schemas(
             ),
         ),
         TableSchema(
-            "features",
+            TableKind.FEATURES,
             2,
             "one trial's rows: one per interaction sample, xi, the features, the contact frame",
             _FEATURES_TABLE,
         ),
         TableSchema(
-            "dataset",
+            TableKind.DATASET,
             2,
             "every trial's features rows in one table (also partitioned by series and trial)",
             _FEATURES_TABLE,
-            extends="features",
+            extends=TableKind.FEATURES,
         ),
         TableSchema(
-            "path",
+            TableKind.PATH,
             2,
             "a new surface path: points every spacing, contact frames, features",
             _PATH,
         ),
         TableSchema(
-            "motion",
+            TableKind.MOTION,
             2,
             "a generated motion on a path: the path, xi, its variances, the sub-models, the tool",
             (
@@ -528,7 +561,7 @@ SCHEMAS = _schemas(
             optional=frozenset({"extrapolated"}),
         ),
         TableSchema(
-            "trajectory",
+            TableKind.TRAJECTORY,
             2,
             "a robot trajectory at the control rate",
             (
@@ -543,7 +576,7 @@ SCHEMAS = _schemas(
             ),
         ),
         TableSchema(
-            "run",
+            TableKind.RUN,
             2,
             "a simulated run of a trajectory, one row per simulation step",
             (
@@ -564,6 +597,11 @@ SCHEMAS = _schemas(
 """Every table kind between the stages, and the report tables."""
 
 
-def schema_of(kind: str) -> TableSchema:
+def schema_of(kind: TableKind) -> TableSchema:
     """The schema of a table kind."""
     return SCHEMAS[kind]
+
+
+def table_kind(name: str) -> TableKind | None:
+    """The table kind a file names by ``name``; None for a name no kind has."""
+    return next((kind for kind in TableKind if kind.value == name), None)
