@@ -168,7 +168,7 @@ def _scene_input(
         from prosip.project.description import read_description
 
         description = read_description(dataset)
-        table, _ = read_table(motion)
+        table = read_table(motion)
         obj = str(table["object"].iloc[0])
         T_robot_object = description.T_robot_object(obj)
         contact = table[["eta_px", "eta_py", "eta_pz"]].to_numpy()

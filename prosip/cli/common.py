@@ -20,6 +20,7 @@ if TYPE_CHECKING:
     from prosip.geometry.mesh import Mesh
     from prosip.project.description import DatasetDescription
     from prosip.project.objects import ObjectMesh
+    from prosip.tables.metadata import ObjectTrialMeta
     from prosip.tables.provenance import Provenance
 
 __all__ = [
@@ -156,17 +157,16 @@ def loaded_object_mesh(description: DatasetDescription, obj: str) -> ObjectMesh:
     return _LOADED[key]
 
 
-def check_same_mesh(meta: dict[str, Any], fingerprint: str, path: str | Path, obj: str) -> None:
+def check_same_mesh(meta: ObjectTrialMeta, fingerprint: str, path: str | Path, obj: str) -> None:
     """Refuse a table computed on another mesh than the one of ``--object``.
 
     Raises:
         InputFormatError: naming the table, both objects and both fingerprints.
     """
-    made_on = meta.get("mesh")
-    if made_on is not None and made_on != fingerprint:
+    if meta.mesh != fingerprint:
         raise InputFormatError(
-            f"was computed on the mesh of object {meta.get('object', '?')!r} (fingerprint "
-            f"{made_on}), not on that of {obj!r} (fingerprint {fingerprint}): give the object "
+            f"was computed on the mesh of object {meta.object!r} (fingerprint "
+            f"{meta.mesh}), not on that of {obj!r} (fingerprint {fingerprint}): give the object "
             "it was made with, or run the stages again for this one",
             path=path,
         )

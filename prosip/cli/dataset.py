@@ -4,11 +4,12 @@ dataset of features, and the demo world's check against its noise-free reference
 from __future__ import annotations
 
 import argparse
+import dataclasses
 import json
 import time
 from dataclasses import dataclass
 from pathlib import Path
-from typing import TYPE_CHECKING, Any
+from typing import TYPE_CHECKING, Generic, TypeVar
 
 from prosip.cli.common import (
     Verb,
@@ -33,6 +34,7 @@ if TYPE_CHECKING:
     from prosip.geometry.curvature import Curvature
     from prosip.geometry.mesh import Mesh
     from prosip.project.description import DatasetDescription
+    from prosip.tables.metadata import ObjectTrialMeta, TableMeta, TrialMeta
     from prosip.tables.provenance import Provenance
     from prosip.tables.schemas import TableKind
 
@@ -45,15 +47,15 @@ def _read_tracking_arguments(p: argparse.ArgumentParser) -> None:
     p.add_argument("--rigid-body", help="the body to read (needed when the file has several)")
 
 
-Meta = dict[str, Any]
+M = TypeVar("M", bound="TableMeta")
 
 
 @dataclass(frozen=True)
-class _Made:
+class _Made(Generic[M]):
     """A stage's table, the metadata it passes on, and its provenance."""
 
     table: pd.DataFrame
-    meta: Meta
+    meta: M
     provenance: Provenance
 
     def write(self, path: str | Path, kind: TableKind) -> None:
@@ -79,41 +81,42 @@ def _on_object(dataset: str, description: DatasetDescription, obj: str) -> _OnOb
     return _OnObject(obj, loaded.mesh, (description_file(dataset), loaded.path))
 
 
-def _raw(path: str | Path, rigid_body: str | None) -> _Made:
+def _raw(path: str | Path, rigid_body: str | None) -> _Made[TrialMeta]:
     """The raw pose table of a tracking export, its metadata and provenance."""
     from prosip.io.tracking import read_tracking
+    from prosip.tables.metadata import TrackedBody, TrialMeta
 
     raw = read_tracking(path, rigid_body)
-    meta = {"rate_hz": raw.attrs["rate_hz"], "rigid_body": raw.attrs["rigid_body"]}
+    origin = TrackedBody(raw.attrs["rigid_body"], str(path))
     log(
         f"{path}: {len(raw)} frames of {raw.attrs['rigid_body']!r} at "
         f"{raw.attrs['rate_hz']} Hz, {int((~raw['valid']).sum())} occluded"
     )
     made = made_by("read-tracking", [path], rigid_body=rigid_body)
-    return _Made(raw, {**meta, "source": str(path)}, made)
+    return _Made(raw, TrialMeta(raw.attrs["rate_hz"], origin), made)
 
 
-def _filtered(raw: pd.DataFrame, meta: Meta, config: FilterConfig, path: str | Path) -> _Made:
+def _filtered(
+    raw: pd.DataFrame, meta: TrialMeta, config: FilterConfig, path: str | Path
+) -> _Made[TrialMeta]:
     """The filtered table of the raw table read from ``path``."""
     from prosip.dataset.filtering import filter_trajectory
 
-    if "rate_hz" not in meta:
-        raise ConfigError("the table does not record its sampling rate (rate_hz)", path=path)
-    filtered = filter_trajectory(raw, float(meta["rate_hz"]), config)
+    filtered = filter_trajectory(raw, float(meta.rate_hz), config)
     parts = filtered["part"].nunique()
     log(f"{path}: {len(raw)} frames -> {len(filtered)} samples in {parts} part(s)")
     made = made_by("filter", [path], {"filter": config})
-    return _Made(filtered, {**meta, "rate_hz": config.target_rate_hz}, made)
+    return _Made(filtered, dataclasses.replace(meta, rate_hz=config.target_rate_hz), made)
 
 
 def _tool(
     filtered: pd.DataFrame,
-    meta: Meta,
+    meta: TrialMeta,
     description: DatasetDescription,
     dataset: str,
     series: str,
     path: str | Path,
-) -> _Made:
+) -> _Made[TrialMeta]:
     """The TCP in the object frame of the filtered table read from ``path``; ``dataset`` is
     the ``--dataset`` argument ``description`` was read from."""
     from prosip.dataset.transform import tool_in_object
@@ -125,23 +128,32 @@ def _tool(
 
 
 def _segmented(
-    tool: pd.DataFrame, meta: Meta, on: _OnObject, config: SegmentationConfig, path: str | Path
-) -> _Made:
+    tool: pd.DataFrame,
+    meta: TrialMeta,
+    on: _OnObject,
+    config: SegmentationConfig,
+    path: str | Path,
+) -> _Made[ObjectTrialMeta]:
     """The interaction phases of the TCP table read from ``path``."""
     from prosip.dataset.segmentation import segment
+    from prosip.tables.metadata import ObjectTrialMeta
 
-    segmented = segment(tool, on.mesh, float(meta["rate_hz"]), config)
+    segmented = segment(tool, on.mesh, float(meta.rate_hz), config)
     log(
         f"{path}: {int(segmented['contact'].sum())} of {len(segmented)} samples in "
         f"contact, {segmented['phase'].max() + 1} phase(s)"
     )
     made = made_by("segment", [path, *on.files], {"segmentation": config}, object=on.name)
-    return _Made(segmented, {**meta, "object": on.name, "mesh": on.mesh.fingerprint}, made)
+    return _Made(segmented, ObjectTrialMeta(meta, on.name, on.mesh.fingerprint), made)
 
 
 def _projected(
-    segmented: pd.DataFrame, meta: Meta, on: _OnObject, config: ProjectionConfig, path: str | Path
-) -> _Made:
+    segmented: pd.DataFrame,
+    meta: ObjectTrialMeta,
+    on: _OnObject,
+    config: ProjectionConfig,
+    path: str | Path,
+) -> _Made[ObjectTrialMeta]:
     """The segmented table read from ``path``, projected onto the surface."""
     from prosip.dataset.projection import project
 
@@ -154,12 +166,12 @@ def _projected(
 
 def _features(
     projected: pd.DataFrame,
-    meta: Meta,
+    meta: ObjectTrialMeta,
     on: _OnObject,
     surface: tuple[str | Path, Curvature],
     description: DatasetDescription,
     names: tuple[str, str, str | Path],
-) -> _Made:
+) -> _Made[ObjectTrialMeta]:
     """The trial's dataset rows; ``names`` are its series, its trial and the projected table's
     path; ``surface`` the curvature file and its curvature."""
     from prosip.dataset.features import dataset_rows, trial_features
@@ -188,11 +200,12 @@ def _stage_arguments(p: argparse.ArgumentParser, section: str, mesh: bool) -> No
 
 def cmd_filter(args: argparse.Namespace) -> None:
     from prosip.dataset.filtering import FilterConfig
-    from prosip.io.tables import read_table
+    from prosip.io.tables import read_table_with_meta
+    from prosip.tables.metadata import TrialMeta
     from prosip.tables.schemas import TableKind
 
     config = settings(args, "filter", FilterConfig)
-    raw, meta = read_table(args.input, TableKind.RAW)
+    raw, meta = read_table_with_meta(args.input, TableKind.RAW, TrialMeta.from_json)
     _filtered(raw, meta, config, args.input).write(args.out, TableKind.FILTERED)
 
 
@@ -204,13 +217,14 @@ def _transform_arguments(p: argparse.ArgumentParser) -> None:
 
 
 def cmd_transform(args: argparse.Namespace) -> None:
-    from prosip.io.tables import read_table
+    from prosip.io.tables import read_table_with_meta
     from prosip.project.description import read_description
+    from prosip.tables.metadata import TrialMeta
     from prosip.tables.schemas import TableKind
 
     description = read_description(args.dataset)
     description.calibration(args.series)  # a bad series before the table is read
-    filtered, meta = read_table(args.input, TableKind.FILTERED)
+    filtered, meta = read_table_with_meta(args.input, TableKind.FILTERED, TrialMeta.from_json)
     made = _tool(filtered, meta, description, args.dataset, args.series, args.input)
     made.write(args.out, TableKind.TOOL)
 
@@ -224,22 +238,26 @@ def _object_of(args: argparse.Namespace) -> _OnObject:
 
 def cmd_segment(args: argparse.Namespace) -> None:
     from prosip.dataset.segmentation import SegmentationConfig
-    from prosip.io.tables import read_table
+    from prosip.io.tables import read_table_with_meta
+    from prosip.tables.metadata import TrialMeta
     from prosip.tables.schemas import TableKind
 
     config = settings(args, "segmentation", SegmentationConfig)
-    tool, meta = read_table(args.input, TableKind.TOOL)
+    tool, meta = read_table_with_meta(args.input, TableKind.TOOL, TrialMeta.from_json)
     on = _object_of(args)
     _segmented(tool, meta, on, config, args.input).write(args.out, TableKind.SEGMENTED)
 
 
 def cmd_project(args: argparse.Namespace) -> None:
     from prosip.dataset.projection import ProjectionConfig
-    from prosip.io.tables import read_table
+    from prosip.io.tables import read_table_with_meta
+    from prosip.tables.metadata import ObjectTrialMeta
     from prosip.tables.schemas import TableKind
 
     config = settings(args, "projection", ProjectionConfig)
-    segmented, meta = read_table(args.input, TableKind.SEGMENTED)
+    segmented, meta = read_table_with_meta(
+        args.input, TableKind.SEGMENTED, ObjectTrialMeta.from_json
+    )
     on = _object_of(args)
     _projected(segmented, meta, on, config, args.input).write(args.out, TableKind.PROJECTED)
 
@@ -286,12 +304,15 @@ def _features_arguments(p: argparse.ArgumentParser) -> None:
 
 def cmd_features(args: argparse.Namespace) -> None:
     from prosip.io.curvature import read_curvature
-    from prosip.io.tables import read_table
+    from prosip.io.tables import read_table_with_meta
     from prosip.project.description import read_description
+    from prosip.tables.metadata import ObjectTrialMeta
     from prosip.tables.schemas import TableKind
 
     description = read_description(args.dataset)
-    projected, meta = read_table(args.input, TableKind.PROJECTED)
+    projected, meta = read_table_with_meta(
+        args.input, TableKind.PROJECTED, ObjectTrialMeta.from_json
+    )
     on = _on_object(args.dataset, description, args.object)
     check_same_mesh(meta, on.mesh.fingerprint, args.input, args.object)
     curvature = read_curvature(args.surface, len(on.mesh.vertices), on.mesh.fingerprint)
@@ -371,45 +392,46 @@ def cmd_demonstration(args: argparse.Namespace) -> None:
 
 def _raw_table(
     source: str | Path, rigid_body: str | None, out: Path | None
-) -> tuple[pd.DataFrame, Meta, str | Path]:
+) -> tuple[pd.DataFrame, TrialMeta, str | Path]:
     """The raw table of a trial, its metadata and its path: read from ``source`` when it is
     a raw table (.parquet) or no ``out`` is given, else read from the export and written as
     ``out/raw.parquet``."""
-    from prosip.io.tables import read_table
+    from prosip.io.tables import read_table_with_meta
+    from prosip.tables.metadata import TrialMeta
     from prosip.tables.schemas import TableKind
 
     if Path(source).suffix == ".parquet" or out is None:
-        return (*read_table(source, TableKind.RAW), source)
+        return (*read_table_with_meta(source, TableKind.RAW, TrialMeta.from_json), source)
     made = _raw(source, rigid_body)
     made.write(out / "raw.parquet", TableKind.RAW)
     return made.table, made.meta, out / "raw.parquet"
 
 
 def _demonstration_stages(
-    trial: _Trial, raw_table: tuple[pd.DataFrame, Meta, str | Path], out: Path
+    trial: _Trial, raw_table: tuple[pd.DataFrame, TrialMeta, str | Path], out: Path
 ) -> None:
     """The stage tables of one trial from its raw table (and its path), into ``out``."""
-
     from prosip.tables.schemas import TableKind
 
-    def table(stage: str) -> Path:
-        return out / f"{stage}.parquet"
+    def table(kind: TableKind) -> Path:
+        return out / f"{kind}.parquet"
 
     raw, meta, raw_path = raw_table
     filter_config, segmentation_config, projection_config = trial.configs
-    made = _filtered(raw, meta, filter_config, raw_path)
-    made.write(table("filtered"), TableKind.FILTERED)
-    made = _tool(
-        made.table, made.meta, trial.description, trial.dataset, trial.series, table("filtered")
-    )
-    made.write(table("tool"), TableKind.TOOL)
-    made = _segmented(made.table, made.meta, trial.on, segmentation_config, table("tool"))
-    made.write(table("segmented"), TableKind.SEGMENTED)
-    made = _projected(made.table, made.meta, trial.on, projection_config, table("segmented"))
-    made.write(table("projected"), TableKind.PROJECTED)
-    names = (trial.series, trial.trial, table("projected"))
-    made = _features(made.table, made.meta, trial.on, trial.surface, trial.description, names)
-    made.write(table("features"), TableKind.FEATURES)
+    posed = _filtered(raw, meta, filter_config, raw_path)
+    posed.write(table(TableKind.FILTERED), TableKind.FILTERED)
+    posed = _tool(
+        posed.table, posed.meta, trial.description, trial.dataset, trial.series,
+        table(TableKind.FILTERED),
+    )  # fmt: skip
+    posed.write(table(TableKind.TOOL), TableKind.TOOL)
+    on = _segmented(posed.table, posed.meta, trial.on, segmentation_config, table(TableKind.TOOL))
+    on.write(table(TableKind.SEGMENTED), TableKind.SEGMENTED)
+    on = _projected(on.table, on.meta, trial.on, projection_config, table(TableKind.SEGMENTED))
+    on.write(table(TableKind.PROJECTED), TableKind.PROJECTED)
+    names = (trial.series, trial.trial, table(TableKind.PROJECTED))
+    on = _features(on.table, on.meta, trial.on, trial.surface, trial.description, names)
+    on.write(table(TableKind.FEATURES), TableKind.FEATURES)
 
 
 def _dataset_arguments(p: argparse.ArgumentParser) -> None:
@@ -428,11 +450,12 @@ def cmd_dataset(args: argparse.Namespace) -> None:
 
     from prosip.io.partitions import write_partitioned
     from prosip.io.tables import read_table, write_table
+    from prosip.tables.metadata import DatasetMeta
     from prosip.tables.schemas import TableKind
 
     tables, seen = [], dict[tuple[str, str], str]()
     for path in args.inputs:
-        table, _ = read_table(path, TableKind.FEATURES)
+        table = read_table(path, TableKind.FEATURES)
         for series, trial in table[["series", "trial"]].drop_duplicates().itertuples(index=False):
             if (series, trial) in seen:
                 raise InputFormatError(
@@ -444,13 +467,13 @@ def cmd_dataset(args: argparse.Namespace) -> None:
         tables.append(table)
     dataset = pd.concat(tables, ignore_index=True)
     trials = int(dataset.groupby(["series", "trial"]).ngroups)
-    meta = {"trials": trials}
+    meta = DatasetMeta(trials)
     write_table(
         dataset, args.out, meta, kind=TableKind.DATASET, provenance=made_by("dataset", args.inputs)
     )
     if args.by_trial:
         files = write_partitioned(
-            dataset, args.by_trial, ("series", "trial"), TableKind.DATASET, {"trials": 1},
+            dataset, args.by_trial, ("series", "trial"), TableKind.DATASET, DatasetMeta(1),
             lambda key: made_by("dataset", [seen[(key[0], key[1])]]),
         )  # fmt: skip
         log(f"{args.by_trial}: {len(files)} partitions (series=.../trial=...)")
@@ -470,21 +493,24 @@ def cmd_check_reference(args: argparse.Namespace) -> None:
     from prosip.dataset.filtering import FilterConfig
     from prosip.dataset.reference import compare_with_reference, switching_errors
     from prosip.io.jsonfile import write_json
-    from prosip.io.tables import read_table
+    from prosip.io.tables import read_table, read_table_with_meta
     from prosip.project.description import read_description
+    from prosip.tables.metadata import ContactTimes, TrialMeta
     from prosip.tables.schemas import TableKind
 
     config = settings(args, "filter", FilterConfig)
     description = read_description(args.dataset)
     if description.truth is None:
         raise ConfigError("names no truth folder: only the demo world has one", path=args.dataset)
-    dataset, _ = read_table(args.features, TableKind.DATASET)
-    reference, _ = read_table(args.reference, TableKind.DATASET)
+    dataset = read_table(args.features, TableKind.DATASET)
+    reference = read_table(args.reference, TableKind.DATASET)
     truth = {}
     truth_files = sorted(description.truth.glob("*/*.parquet"))
     for path in truth_files:
-        _, meta = read_table(path)
-        truth[(path.parent.name, path.stem)] = (float(meta["t_touch"]), float(meta["t_leave"]))
+        _, meta = read_table_with_meta(path, TableKind.TRUTH, TrialMeta.from_json)
+        if not isinstance(meta.origin, ContactTimes):
+            raise InputFormatError("is not a demo truth table: it names a rigid body", path=path)
+        truth[(path.parent.name, path.stem)] = (meta.origin.t_touch, meta.origin.t_leave)
     report = {
         **compare_with_reference(dataset, reference),
         **switching_errors(dataset, truth, config.target_rate_hz),

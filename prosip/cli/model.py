@@ -52,7 +52,7 @@ def cmd_train(args: argparse.Namespace) -> None:
         config = dataclasses.replace(config, curvature=args.curvature)
     if args.time_indexed:
         config = promp_config(config)
-    frame, _ = read_table(args.features, TableKind.DATASET)
+    frame = read_table(args.features, TableKind.DATASET)
     with naming_file(args.features):
         index, subset = submodel_data(training_data(frame, config.feature_map), args.series)
         trials = frame if index == 0 else frame[frame["series"].astype(str) == args.series]
@@ -87,16 +87,17 @@ def cmd_condition(args: argparse.Namespace) -> None:
     import pandas as pd
 
     from prosip.cli.modelfiles import load_model
-    from prosip.io.tables import read_table, write_table
+    from prosip.io.tables import read_table_with_meta, write_table
     from prosip.model.aggregation import ConditioningConfig, generate
     from prosip.tables.columns import XI_COLUMNS
+    from prosip.tables.metadata import ConditionedMeta, PathMeta
     from prosip.tables.schemas import TableKind
     from prosip.tables.xi import motion_table
 
     conditioning = settings(args, "conditioning", ConditioningConfig)
     aggregation = args.aggregation or conditioning.aggregation
     model = load_model(args.models)
-    path, meta = read_table(args.path, TableKind.PATH)
+    path, meta = read_table_with_meta(args.path, TableKind.PATH, PathMeta.from_json)
     series = str(path["series"].iloc[0]) if "series" in path.columns and len(path) else None
     with naming_file(args.path):
         motion = generate(model, path, aggregation=aggregation, series=series)
@@ -111,16 +112,17 @@ def cmd_condition(args: argparse.Namespace) -> None:
     out = motion_table(path, motion.xi, motion.cov, extra)
     outside = float(motion.extrapolated.mean()) if len(path) else 0.0
     used = [sub.name for sub, use in zip(model.submodels, motion.used, strict=True) if use]
-    info = {
-        **meta,
-        "series": list(model.series),
-        "aggregation": aggregation,
-        "used": used,
-        "features": model.config.features,
-        "curvature": model.config.curvature,
-        "in_range_fraction": [float(f) for f in motion.in_range.mean(axis=0)],
-        "extrapolated_fraction": outside,
-    }
+    info = ConditionedMeta(
+        path_file=meta.path_file,
+        series=model.series,
+        snap_distances=meta.snap_distances,
+        aggregation=aggregation,
+        used=tuple(used),
+        features=model.config.features,
+        curvature=model.config.curvature,
+        in_range_fraction=tuple(float(f) for f in motion.in_range.mean(axis=0)),
+        extrapolated_fraction=outside,
+    )
     made = made_by(
         "condition", [*args.models, args.path], {"conditioning": conditioning},
         aggregation=aggregation,
@@ -146,18 +148,19 @@ def _predict_kernel_arguments(p: argparse.ArgumentParser) -> None:
 
 
 def cmd_predict_kernel(args: argparse.Namespace) -> None:
-    from prosip.io.tables import read_table, write_table
+    from prosip.io.tables import read_table, read_table_with_meta, write_table
     from prosip.model.baselines import fit_kernel_regression, predict_kernel_regression
     from prosip.model.config import ModelConfig
     from prosip.model.evaluation import EvaluationConfig
+    from prosip.tables.metadata import PathMeta
     from prosip.tables.schemas import TableKind
     from prosip.tables.xi import motion_table
 
     config = settings(args, "model", ModelConfig)
     evaluation = settings(args, "evaluation", EvaluationConfig)
     kernel = evaluation.kernel
-    features, _ = read_table(args.features, TableKind.DATASET)
-    path, meta = read_table(args.path, TableKind.PATH)
+    features = read_table(args.features, TableKind.DATASET)
+    path, meta = read_table_with_meta(args.path, TableKind.PATH, PathMeta.from_json)
     model = fit_kernel_regression(features, config.feature_map, kernel)
     prediction = predict_kernel_regression(model, path)
     made = made_by(
@@ -174,13 +177,14 @@ def _predict_constant_arguments(p: argparse.ArgumentParser) -> None:
 
 
 def cmd_predict_constant(args: argparse.Namespace) -> None:
-    from prosip.io.tables import read_table, write_table
+    from prosip.io.tables import read_table, read_table_with_meta, write_table
     from prosip.model.baselines import fit_constant, predict_constant
+    from prosip.tables.metadata import PathMeta
     from prosip.tables.schemas import TableKind
     from prosip.tables.xi import motion_table
 
-    path, meta = read_table(args.path, TableKind.PATH)
-    features, _ = read_table(args.features, TableKind.DATASET)
+    path, meta = read_table_with_meta(args.path, TableKind.PATH, PathMeta.from_json)
+    features = read_table(args.features, TableKind.DATASET)
     with naming_file(args.features):
         model = fit_constant(features, str(path["series"].iloc[0]))
     prediction = predict_constant(model, len(path))
@@ -209,7 +213,7 @@ def cmd_evaluate_model(args: argparse.Namespace) -> None:
 
     config = settings(args, "model", ModelConfig)
     evaluation = settings(args, "evaluation", EvaluationConfig)
-    frame, _ = read_table(args.features, TableKind.DATASET)
+    frame = read_table(args.features, TableKind.DATASET)
     table = leave_one_trial_out(frame, config, evaluation, series=args.series, progress=True)
     made = made_by(
         "evaluate-model",

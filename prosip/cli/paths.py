@@ -39,6 +39,7 @@ def cmd_annotate(args: argparse.Namespace) -> None:
     from prosip.project.description import read_description
     from prosip.project.pathfile import read_path_spec
     from prosip.project.polylines import path_points
+    from prosip.tables.metadata import PathMeta
     from prosip.tables.schemas import TableKind
 
     paths = settings(args, "paths", PathsConfig)
@@ -68,8 +69,8 @@ def cmd_annotate(args: argparse.Namespace) -> None:
     table.insert(0, "path", spec.name)
     table.insert(0, "object", spec.object)
     table["series"] = spec.series
-    snaps = [float(d) for d in polyline.snaps]
-    meta = {"path_file": str(spec.file), "series": spec.series, "snap_distances": snaps}
+    snaps = tuple(float(d) for d in polyline.snaps)
+    meta = PathMeta(str(spec.file), spec.series, snaps)
     sections = {"paths": paths, "projection": projection}
     inputs = [description_file(args.dataset), args.path_file, loaded.path]
     made = made_by(
@@ -103,12 +104,13 @@ def cmd_evaluate(args: argparse.Namespace) -> None:
     from prosip.dataset.projection import ProjectionConfig
     from prosip.io.csv_tables import write_csv_table
     from prosip.io.curvature import read_curvature
-    from prosip.io.tables import read_table
+    from prosip.io.tables import read_table, read_table_with_meta
     from prosip.project.description import read_description
     from prosip.project.pathfile import read_path_spec
     from prosip.synth.policy import SERIES
     from prosip.synth.truth import extrapolation_flags, motion_errors, true_xi
     from prosip.tables.columns import XI_COLUMNS
+    from prosip.tables.metadata import ConditionedMeta, motion_meta_from_json
     from prosip.tables.schemas import TableKind
 
     projection = settings(args, "projection", ProjectionConfig)
@@ -122,7 +124,7 @@ def cmd_evaluate(args: argparse.Namespace) -> None:
             path=spec.file,
         )
     methods = [item.partition("=") for item in args.motion]
-    path, _ = read_table(args.path, TableKind.PATH)
+    path = read_table(args.path, TableKind.PATH)
     mesh = loaded_object_mesh(description, spec.object).mesh
     curvature = read_curvature(args.surface, len(mesh.vertices))
     points = path[["eta_px", "eta_py", "eta_pz"]].to_numpy()
@@ -130,7 +132,8 @@ def cmd_evaluate(args: argparse.Namespace) -> None:
     truth = true_xi(mesh, curvature, points, style, description.sponge_half_width, projection)
     rows = []
     for method, _, file in methods:
-        motion, meta = read_table(file, TableKind.MOTION)
+        motion, meta = read_table_with_meta(file, TableKind.MOTION, motion_meta_from_json)
+        conditioned = meta if isinstance(meta, ConditionedMeta) else None  # a baseline's: none
         errors = motion_errors(motion[list(XI_COLUMNS)].to_numpy(), truth, points)
         rows.append(
             {
@@ -138,8 +141,8 @@ def cmd_evaluate(args: argparse.Namespace) -> None:
                 "path": spec.name,
                 "method": method,
                 "heldout": spec.object != description.training_object,
-                "curvature": meta.get("curvature"),
-                "aggregation": meta.get("aggregation"),
+                "curvature": None if conditioned is None else conditioned.curvature,
+                "aggregation": None if conditioned is None else conditioned.aggregation,
                 "out_of_range": motion["extrapolated"].mean() if "extrapolated" in motion else None,
             }
             | errors

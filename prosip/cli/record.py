@@ -62,7 +62,7 @@ def cmd_record_dataset(args: argparse.Namespace) -> None:
     description = read_description(args.dataset)
     mesh = object_mesh_of(args)
     curvature = read_curvature(args.curvature, len(mesh.vertices))
-    features, _ = read_table(args.features, TableKind.DATASET, _FEATURES)
+    features = read_table(args.features, TableKind.DATASET, _FEATURES)
     trials = [_trial(Path(folder), features, description) for folder in args.trials]
     dataset = DatasetRecording(description.name, mesh, curvature, trials, description.sponge_size)
     write_recording(
@@ -88,8 +88,8 @@ def _trial(folder: Path, features: pd.DataFrame, description: DatasetDescription
             f"the dataset has no interaction sample of series {series!r}, trial {trial!r}",
             path=folder,
         )
-    raw, _ = read_table(folder / "raw.parquet", TableKind.RAW, _RAW)
-    segmented, _ = read_table(folder / "segmented.parquet", TableKind.SEGMENTED, _SEGMENTED)
+    raw = read_table(folder / "raw.parquet", TableKind.RAW, _RAW)
+    segmented = read_table(folder / "segmented.parquet", TableKind.SEGMENTED, _SEGMENTED)
     with naming_file(folder):
         T_object_tracking, _ = description.calibration(series)
     return DemoTrial(series, trial, raw, segmented, rows.reset_index(drop=True), T_object_tracking)
@@ -110,17 +110,20 @@ def cmd_record_path(args: argparse.Namespace) -> None:
 
     from prosip.cli.robot import _platform
     from prosip.io.recording import write_recording
-    from prosip.io.tables import read_table
+    from prosip.io.tables import read_table, read_table_with_meta
     from prosip.project.description import read_description
+    from prosip.tables.metadata import ConditionedMeta, RunMeta
     from prosip.tables.schemas import TableKind
     from prosip.viz.recording_motion import submodel_labels
     from prosip.viz.recording_path import PathRecording, path_blueprint, record_path
 
     start = time.perf_counter()
     description = read_description(args.dataset)
-    motion, meta = read_table(args.motion, TableKind.MOTION, _MOTION)
-    trajectory, _ = read_table(args.trajectory, TableKind.TRAJECTORY)
-    run, run_meta = read_table(args.simulation, TableKind.RUN, _RUN)
+    motion, meta = read_table_with_meta(
+        args.motion, TableKind.MOTION, ConditionedMeta.from_json, _MOTION
+    )
+    trajectory = read_table(args.trajectory, TableKind.TRAJECTORY)
+    run, run_meta = read_table_with_meta(args.simulation, TableKind.RUN, RunMeta.from_json, _RUN)
     path = str(motion["path"].iloc[0]) if "path" in motion else Path(args.motion).stem
     recording = PathRecording(
         dataset=description.name,
@@ -129,11 +132,11 @@ def cmd_record_path(args: argparse.Namespace) -> None:
         mesh=object_mesh_of(args),
         T_robot_object=description.T_robot_object(args.object),
         motion=motion,
-        labels=submodel_labels(motion, meta.get("series", [])),
+        labels=submodel_labels(motion, meta.series),
         trajectory=trajectory,
         platform=_platform(description),
         run=run,
-        cleaned=(run_meta.get("cleaned_face_ids", []), run_meta.get("cleaned_steps", [])),
+        cleaned=(run_meta.cleaned_face_ids, run_meta.cleaned_steps),
         sponge_size=description.sponge_size,
     )
     write_recording(
@@ -185,7 +188,7 @@ def cmd_report_page(args: argparse.Namespace) -> None:
     if len(args.features) > 1:
         raise ConfigError(f"--features takes one dataset, got {len(args.features)}")
     if args.features:
-        features, _ = read_table(args.features[0], TableKind.DATASET, ["series", "trial", "object"])
+        features = read_table(args.features[0], TableKind.DATASET, ["series", "trial", "object"])
         summary = dataset_summary(features)
     tables = [
         ReportTable(

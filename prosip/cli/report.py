@@ -107,7 +107,7 @@ def cmd_figure_dataset(args: argparse.Namespace) -> None:
     from prosip.viz.dataset_figure import dataset_figure
 
     columns = ["series", "trial", "s", "d_z", "q_z", "kappa1", "kappa2", "eta_px", "eta_py"]
-    dataset, _ = read_table(args.features, TableKind.DATASET, [*columns, "eta_pz"])
+    dataset = read_table(args.features, TableKind.DATASET, [*columns, "eta_pz"])
     figure = dataset_figure(dataset)
     write_atomic(args.out, lambda tmp: figure.savefig(tmp, dpi=110))
 
@@ -128,7 +128,7 @@ def cmd_figure_motions(args: argparse.Namespace) -> None:
     if len(args.labels) != len(args.motions):
         raise ConfigError(f"{len(args.motions)} motions but {len(args.labels)} labels")
     motions = {
-        label: read_table(f, TableKind.MOTION, ["w_0"])[0]
+        label: read_table(f, TableKind.MOTION, ["w_0"])
         for label, f in zip(args.labels, args.motions, strict=True)
     }
     xi, weights = xi_figure(motions), weights_figure(motions)

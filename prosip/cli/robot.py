@@ -55,19 +55,21 @@ def cmd_plan(args: argparse.Namespace) -> None:
 
     from prosip.cli.modelfiles import load_model
     from prosip.dataset.speed import tcp_speed_limit
-    from prosip.io.tables import read_table, write_table
+    from prosip.io.tables import read_table_with_meta, write_table
     from prosip.project.description import read_description
     from prosip.robot.planning import PlanConfig, plan_limit_ratios, plan_motion
     from prosip.robot.table import table_from_plan
     from prosip.tables.columns import pose_columns
+    from prosip.tables.metadata import TrajectoryMeta, motion_meta_from_json
     from prosip.tables.poses import poses_from_table
     from prosip.tables.schemas import TableKind
 
     description = read_description(args.dataset)
     config = settings(args, "robot", PlanConfig)
-    motion, meta = read_table(
+    motion, meta = read_table_with_meta(
         args.motion,
         TableKind.MOTION,
+        motion_meta_from_json,
         ["object", "eta_px", "eta_py", "eta_pz", *pose_columns("tool")],
     )
     obj = str(motion["object"].iloc[0])
@@ -85,14 +87,7 @@ def cmd_plan(args: argparse.Namespace) -> None:
         plan = plan_motion(platform, T_robot_tcp, config, progress)
     ratios = plan_limit_ratios(platform, plan.trajectory, speed)
     table = table_from_plan(plan, motion[["eta_px", "eta_py", "eta_pz"]].to_numpy())
-    info = {
-        **meta,
-        "object": obj,
-        "motion": str(args.motion),
-        "tcp_speed": speed,
-        "rate_hz": config.rate_hz,
-        "limit_ratios": ratios,
-    }
+    info = TrajectoryMeta(meta, obj, str(args.motion), speed, config.rate_hz, ratios)
     inputs = [description_file(args.dataset), args.motion, *(args.models or ())]
     made = made_by("plan", inputs, {"robot": config})
     write_table(table, args.out, info, kind=TableKind.TRAJECTORY, provenance=made)
@@ -120,17 +115,20 @@ def cmd_simulate(args: argparse.Namespace) -> None:
     from pathlib import Path
 
     from prosip.io.jsonfile import write_json
-    from prosip.io.tables import read_table, write_table
+    from prosip.io.tables import read_table_with_meta, write_table
     from prosip.project.description import read_description
     from prosip.robot.table import trajectory_from_table
     from prosip.robot.trajectory import PATH
     from prosip.sim.metrics import record_from_metrics
     from prosip.sim.validation import ValidationConfig, run_table, validate_trajectory
+    from prosip.tables.metadata import RunMeta, TrajectoryMeta
     from prosip.tables.schemas import TableKind
 
     description = read_description(args.dataset)
     config = settings(args, "simulation", ValidationConfig)
-    table, meta = read_table(args.trajectory, TableKind.TRAJECTORY)
+    table, meta = read_table_with_meta(
+        args.trajectory, TableKind.TRAJECTORY, TrajectoryMeta.from_json
+    )
     on_path = table["segment"] == PATH
     if not on_path.any():
         raise InputFormatError(
@@ -146,7 +144,7 @@ def cmd_simulate(args: argparse.Namespace) -> None:
     mesh_file = description.objects[args.object]
     with progress_bar("simulation", "sample", len(table)) as bar:
         # the simulation steps at its own rate: show its progress in trajectory samples
-        scale = float(config.scene.timestep * meta.get("rate_hz", 500.0))
+        scale = float(config.scene.timestep * meta.rate_hz)
 
         def progress(steps: int) -> None:
             bar.update(steps * scale)
@@ -160,7 +158,7 @@ def cmd_simulate(args: argparse.Namespace) -> None:
         "object": args.object,
         "path": Path(args.trajectory).stem,
         "trajectory": str(args.trajectory),
-        "limit_ratios": meta.get("limit_ratios"),
+        "limit_ratios": dict(meta.limit_ratios),
         **record_from_metrics(metrics),
     }
     # Both outputs are made before either is written: a fault leaves neither behind.
@@ -168,8 +166,11 @@ def cmd_simulate(args: argparse.Namespace) -> None:
     inputs = [description_file(args.dataset), args.trajectory, mesh_file]
     made = made_by("simulate", inputs, {"simulation": config}, object=args.object)
     if args.run_out:
-        run_of = {key: record[key] for key in ("object", "path", "trajectory")}
-        write_table(steps, args.run_out, {**run_of, **cleaned}, kind=TableKind.RUN, provenance=made)
+        run_meta = RunMeta(
+            record["object"], record["path"], record["trajectory"],
+            tuple(cleaned["cleaned_face_ids"]), tuple(cleaned["cleaned_steps"]),
+        )  # fmt: skip
+        write_table(steps, args.run_out, run_meta, kind=TableKind.RUN, provenance=made)
     write_json(args.out, record, provenance=made)
     log(
         f"{args.trajectory}: {metrics.duration_s:.1f} s simulated at "

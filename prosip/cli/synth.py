@@ -52,6 +52,7 @@ def cmd_synth(args: argparse.Namespace) -> None:
     from prosip.project.folders import DataFolder
     from prosip.synth.markers import motive_markers
     from prosip.synth.world import SynthConfig, build_world, describe
+    from prosip.tables.metadata import ContactTimes, TrialMeta
     from prosip.tables.schemas import TableKind
 
     config = settings(args, "synth", SynthConfig)
@@ -81,7 +82,7 @@ def cmd_synth(args: argparse.Namespace) -> None:
                 markers=motive_markers(demo.recorded, world.lab.marker_offsets, rng),
             )
             write_motive_csv(data.tracking_export(demo.series, demo.trial), text)
-            meta = {"rate_hz": config.rate_hz, "t_touch": demo.t_touch, "t_leave": demo.t_leave}
+            meta = TrialMeta(config.rate_hz, ContactTimes(demo.t_touch, demo.t_leave))
             path = data.truth(demo.series, demo.trial)
             write_table(demo.truth, path, meta, kind=TableKind.TRUTH, provenance=made)
         data.description.write_text(

@@ -12,13 +12,13 @@ from __future__ import annotations
 
 from collections.abc import Callable, Mapping, Sequence
 from pathlib import Path
-from typing import Any
 from urllib.parse import quote
 
 import pandas as pd
 
 from prosip.io.atomic import atomic_folder
 from prosip.io.tables import write_table
+from prosip.tables.metadata import TableMeta
 from prosip.tables.provenance import Provenance
 from prosip.tables.schemas import TableKind
 
@@ -39,7 +39,7 @@ def write_partitioned(
     folder: str | Path,
     by: Sequence[str],
     kind: TableKind,
-    meta: Mapping[str, Any],
+    meta: TableMeta,
     provenance: Callable[[tuple[str, ...]], Provenance | None],
 ) -> list[Path]:
     """Write ``table`` partitioned by the columns ``by`` (in order of first appearance of each

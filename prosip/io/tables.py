@@ -12,9 +12,9 @@ others'.
 from __future__ import annotations
 
 import json
-from collections.abc import Iterable, Mapping, Sequence
+from collections.abc import Callable, Iterable, Sequence
 from pathlib import Path
-from typing import Any
+from typing import Any, TypeVar
 
 import pandas as pd
 import pyarrow as pa
@@ -23,10 +23,11 @@ import pyarrow.parquet as pq
 from prosip.errors import InputFormatError
 from prosip.io.arrow_schema import check_arrow_schema, with_schema
 from prosip.io.atomic import atomic_path
+from prosip.tables.metadata import TableMeta
 from prosip.tables.provenance import PROVENANCE_KEY, Provenance, canonical_json
 from prosip.tables.schemas import SCHEMAS, TableKind, require_columns
 
-__all__ = ["META_KEY", "ROW_GROUP_ROWS", "read_table", "write_table"]
+__all__ = ["META_KEY", "ROW_GROUP_ROWS", "read_table", "read_table_with_meta", "write_table"]
 
 META_KEY = b"prosip"
 """The key of a Parquet file's schema metadata that holds the stage's metadata record."""
@@ -34,17 +35,20 @@ META_KEY = b"prosip"
 ROW_GROUP_ROWS = 1 << 16
 """Rows per row group: a few MB of a features table, many trials' worth."""
 
+M = TypeVar("M")
+
 
 def write_table(
     table: pd.DataFrame,
     path: str | Path,
-    meta: Mapping[str, Any] | None = None,
+    meta: TableMeta | None = None,
     *,
     kind: TableKind | None = None,
     provenance: Provenance | None = None,
     partitioning: Sequence[str] = (),
 ) -> None:
-    """Write a table to Parquet with ``meta`` (JSON-serialisable) in its schema metadata.
+    """Write a table to Parquet with ``meta`` in its schema metadata (:mod:`prosip.tables.metadata`;
+    none: an empty object).
 
     Args:
         kind: the table kind: its schema goes into the file (None: a table without one).
@@ -55,7 +59,8 @@ def write_table(
     arrow = pa.Table.from_pandas(table, preserve_index=False)
     if kind is not None:
         arrow = with_schema(arrow, kind, partitioning)
-    merged = {**(arrow.schema.metadata or {}), META_KEY: json.dumps(dict(meta or {})).encode()}
+    record = {} if meta is None else meta.to_json()
+    merged = {**(arrow.schema.metadata or {}), META_KEY: json.dumps(record).encode()}
     if provenance is not None:
         merged[PROVENANCE_KEY.encode()] = canonical_json(provenance.to_json()).encode()
     with atomic_path(path) as tmp:
@@ -64,8 +69,8 @@ def write_table(
 
 def read_table(
     path: str | Path, kind: TableKind | None = None, columns: Iterable[str] | None = None
-) -> tuple[pd.DataFrame, dict[str, Any]]:
-    """Read a table and its metadata, checking it against the schema of its ``kind`` (see
+) -> pd.DataFrame:
+    """Read a table, checking it against the schema of its ``kind`` (see
     :data:`prosip.tables.schemas.SCHEMAS`): the schema stored in the file, if it has one (its
     kind, version, Arrow types and units), and the values.
 
@@ -76,11 +81,35 @@ def read_table(
     Raises:
         InputFormatError: the file is missing or a folder, not Parquet, has no rows, does not
             fit the kind's schema (a missing column, a wrong type, a non-finite or implausible
-            value), or lacks a required column; SchemaError (an InputFormatError): its stored
-            schema is another kind's or version's, or a column's type or unit is not the
-            declared one.
+            value), lacks a required column, or its metadata record is not a JSON object;
+            SchemaError (an InputFormatError): its stored schema is another kind's or
+            version's, or a column's type or unit is not the declared one.
+    """
+    return _read(Path(path), kind, columns)[0]
+
+
+def read_table_with_meta(
+    path: str | Path,
+    kind: TableKind | None,
+    meta: Callable[[Any, Path], M],
+    columns: Iterable[str] | None = None,
+) -> tuple[pd.DataFrame, M]:
+    """:func:`read_table`, and the table's metadata record read by ``meta`` (a ``from_json``
+    of :mod:`prosip.tables.metadata`: the stored JSON object and the path).
+
+    Raises:
+        InputFormatError: as :func:`read_table`; naming the file and the key: the metadata
+            lacks a key ``meta`` needs, or holds a value of another type.
     """
     path = Path(path)
+    table, stored = _read(path, kind, columns)
+    return table, meta(stored, path)
+
+
+def _read(
+    path: Path, kind: TableKind | None, columns: Iterable[str] | None
+) -> tuple[pd.DataFrame, dict[str, Any]]:
+    """The checked table and its metadata record as stored."""
     if not path.exists():
         raise InputFormatError("file not found", path=path)
     if not path.is_file():

@@ -5,10 +5,13 @@ from __future__ import annotations
 
 from pathlib import Path
 
+import pandas as pd
 import pytest
 
-from prosip.io.tables import read_table, write_table
+from prosip.io.tables import read_table, read_table_with_meta, write_table
 from prosip.robot.trajectory import PATH
+from prosip.tables.metadata import TrajectoryMeta
+from prosip.tables.schemas import TableKind
 from tests.bad_inputs.conftest import assert_refused, run
 from tests.chain import Chain
 
@@ -19,6 +22,10 @@ def _simulate(chain: Chain, trajectory: Path, out: Path, *settings: str) -> list
     return [*argv, "--run-out", str(out / "run.parquet"), *settings]
 
 
+def _trajectory(chain: Chain) -> tuple[pd.DataFrame, TrajectoryMeta]:
+    return read_table_with_meta(chain.trajectory, TableKind.TRAJECTORY, TrajectoryMeta.from_json)
+
+
 def _outputs(out: Path) -> list[Path]:
     return [out / "sim.json", out / "run.parquet"]
 
@@ -27,7 +34,7 @@ def _outputs(out: Path) -> list[Path]:
 def test_a_trajectory_of_a_few_samples_is_refused_without_output(
     chain: Chain, tmp_path: Path, capsys: pytest.CaptureFixture[str], rows: int
 ) -> None:
-    table, meta = read_table(chain.trajectory, "trajectory")
+    table, meta = _trajectory(chain)
     short = tmp_path / "short.parquet"
     write_table(table.iloc[:rows], short, meta)
     result = run(_simulate(chain, short, tmp_path), capsys)
@@ -39,7 +46,7 @@ def test_a_trajectory_of_a_few_samples_is_refused_without_output(
 def test_a_trajectory_that_never_reaches_the_path_is_refused(
     chain: Chain, tmp_path: Path, capsys: pytest.CaptureFixture[str]
 ) -> None:
-    table, meta = read_table(chain.trajectory, "trajectory")
+    table, meta = _trajectory(chain)
     approach = tmp_path / "approach.parquet"
     write_table(table[table["segment"] < PATH], approach, meta)
     result = run(_simulate(chain, approach, tmp_path), capsys)
@@ -49,12 +56,12 @@ def test_a_trajectory_that_never_reaches_the_path_is_refused(
 def test_three_samples_on_the_path_are_simulated_with_both_outputs(
     chain: Chain, tmp_path: Path, capsys: pytest.CaptureFixture[str]
 ) -> None:
-    table, meta = read_table(chain.trajectory, "trajectory")
+    table, meta = _trajectory(chain)
     few = tmp_path / "few.parquet"
     write_table(table[table["segment"] == PATH].iloc[:3].reset_index(drop=True), few, meta)
     result = run(_simulate(chain, few, tmp_path), capsys)
     assert result.code == 0, result.lines
-    steps, _ = read_table(tmp_path / "run.parquet")
+    steps = read_table(tmp_path / "run.parquet")
     assert len(steps) >= 1 and (tmp_path / "sim.json").is_file()
 
 

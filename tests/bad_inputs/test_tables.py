@@ -12,9 +12,11 @@ import pandas as pd
 import pytest
 
 from prosip.io.sidecar import sidecar_path
-from prosip.io.tables import read_table, write_table
+from prosip.io.tables import read_table_with_meta, write_table
+from prosip.tables.schemas import TableKind
 from tests.bad_inputs.conftest import assert_refused, run
 from tests.chain import FAST_TRAINING, SERIES, TRIALS, Chain
+from tests.stored_meta import StoredMeta
 
 Mutation = Callable[[pd.DataFrame], pd.DataFrame]
 
@@ -42,13 +44,13 @@ def _zero_quaternion(prefix: str, row: int = 3) -> Mutation:
     return mutate
 
 
-def _write(table: pd.DataFrame, meta: dict[str, object], path: Path) -> Path:
+def _write(table: pd.DataFrame, meta: StoredMeta, path: Path) -> Path:
     write_table(table, path, meta)
     return path
 
 
-def _broken(source: Path, kind: str, folder: Path, mutate: Mutation) -> Path:
-    table, meta = read_table(source, kind)
+def _broken(source: Path, kind: TableKind, folder: Path, mutate: Mutation) -> Path:
+    table, meta = read_table_with_meta(source, kind, StoredMeta.from_json)
     return _write(mutate(table), meta, folder / source.name)
 
 
@@ -72,7 +74,7 @@ FEATURES: list[tuple[str, Mutation, str]] = [
 def test_a_broken_features_table_is_refused_by_train(
     chain: Chain, tmp_path: Path, capsys: pytest.CaptureFixture[str], mutate: Mutation, fault: str
 ) -> None:
-    broken = _broken(chain.features, "features", tmp_path, mutate)
+    broken = _broken(chain.features, TableKind.FEATURES, tmp_path, mutate)
     out = tmp_path / "all.npz"
     argv = ["train", "--features", str(broken), "--series", "all", "--out", str(out)]
     argv += ["--settings", FAST_TRAINING]
@@ -93,7 +95,7 @@ PATH: list[tuple[str, Mutation, str]] = [
 def test_a_broken_path_table_is_refused_by_condition(
     chain: Chain, tmp_path: Path, capsys: pytest.CaptureFixture[str], mutate: Mutation, fault: str
 ) -> None:
-    broken = _broken(chain.path, "path", tmp_path, mutate)
+    broken = _broken(chain.path, TableKind.PATH, tmp_path, mutate)
     out = tmp_path / "motion.parquet"
     argv = ["condition", "--models", *map(str, chain.models), "--path", str(broken)]
     argv += ["--out", str(out)]
@@ -113,7 +115,7 @@ MOTION: list[tuple[str, Mutation, str]] = [
 def test_a_broken_motion_table_is_refused_by_plan(
     chain: Chain, tmp_path: Path, capsys: pytest.CaptureFixture[str], mutate: Mutation, fault: str
 ) -> None:
-    broken = _broken(chain.motion, "motion", tmp_path, mutate)
+    broken = _broken(chain.motion, TableKind.MOTION, tmp_path, mutate)
     out = tmp_path / "trajectory.parquet"
     argv = ["plan", "--dataset", str(chain.description), "--motion", str(broken)]
     argv += ["--out", str(out), "--settings", '{"robot": {"tcp_speed": 0.05}}']
@@ -140,7 +142,7 @@ TRAJECTORY: list[tuple[str, Mutation, str]] = [
 def test_a_broken_trajectory_is_refused_by_simulate(
     chain: Chain, tmp_path: Path, capsys: pytest.CaptureFixture[str], mutate: Mutation, fault: str
 ) -> None:
-    broken = _broken(chain.trajectory, "trajectory", tmp_path, mutate)
+    broken = _broken(chain.trajectory, TableKind.TRAJECTORY, tmp_path, mutate)
     out, run_out = tmp_path / "sim.json", tmp_path / "run.parquet"
     argv = ["simulate", "--dataset", str(chain.description), "--object", "sink_a"]
     argv += ["--trajectory", str(broken), "--out", str(out), "--run-out", str(run_out)]
@@ -206,8 +208,48 @@ def test_a_trial_without_curvatures_is_refused_by_dataset(
     chain: Chain, tmp_path: Path, capsys: pytest.CaptureFixture[str]
 ) -> None:
     broken = _broken(
-        chain.stage("features"), "features", tmp_path, lambda t: t.drop(columns="kappa1")
+        chain.stage("features"), TableKind.FEATURES, tmp_path, lambda t: t.drop(columns="kappa1")
     )
     out = tmp_path / "dataset.parquet"
     argv = ["dataset", str(broken), str(chain.stage("features", TRIALS[1])), "--out", str(out)]
     assert_refused(run(argv, capsys), "dataset", broken, r"missing column\(s\) kappa1", [out])
+
+
+def _with_meta(source: Path, kind: TableKind, folder: Path, **changes: object) -> Path:
+    """A copy of ``source`` in ``folder`` whose metadata has ``changes`` (None: key removed)."""
+    table, meta = read_table_with_meta(source, kind, StoredMeta.from_json)
+    return _write(table, meta.edited(**changes), folder / source.name)
+
+
+def test_a_projected_trial_that_does_not_name_its_mesh_is_refused_by_features(
+    chain: Chain, tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    projected = _with_meta(chain.stage("projected"), TableKind.PROJECTED, tmp_path, mesh=None)
+    out = tmp_path / "features.parquet"
+    argv = ["features", str(projected), "--dataset", str(chain.description), "--object", "sink_a"]
+    argv += ["--surface", str(chain.surface), "--series", SERIES, "--trial", TRIALS[0]]
+    argv += ["--out", str(out)]
+    fault = r": its prosip metadata lacks the key 'mesh'$"
+    assert_refused(run(argv, capsys), "features", projected, fault, [out])
+
+
+def test_a_trajectory_whose_rate_is_text_is_refused_by_simulate_naming_the_key(
+    chain: Chain, tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    broken = _with_meta(chain.trajectory, TableKind.TRAJECTORY, tmp_path, rate_hz="500 Hz")
+    out, run_out = tmp_path / "sim.json", tmp_path / "run.parquet"
+    argv = ["simulate", "--dataset", str(chain.description), "--object", "sink_a"]
+    argv += ["--trajectory", str(broken), "--out", str(out), "--run-out", str(run_out)]
+    fault = r": its prosip metadata 'rate_hz' is '500 Hz'; it must be a number$"
+    assert_refused(run(argv, capsys), "simulate", broken, fault, [out, run_out])
+
+
+def test_a_motion_without_its_path_file_is_refused_by_plan_naming_the_key(
+    chain: Chain, tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    broken = _with_meta(chain.motion, TableKind.MOTION, tmp_path, path_file=None)
+    out = tmp_path / "trajectory.parquet"
+    argv = ["plan", "--dataset", str(chain.description), "--motion", str(broken)]
+    argv += ["--out", str(out), "--settings", '{"robot": {"tcp_speed": 0.05}}']
+    fault = r": its prosip metadata lacks the key 'path_file'$"
+    assert_refused(run(argv, capsys), "plan", broken, fault, [out])

@@ -9,6 +9,7 @@ import numpy as np
 import pytest
 
 from prosip.io.tables import read_table
+from prosip.tables.schemas import TableKind
 from tests.bad_inputs.conftest import assert_refused, run
 from tests.chain import Chain, ok
 
@@ -133,7 +134,7 @@ def test_a_paused_take_is_split_at_the_jump_in_time_not_bridged(
     take.write_text("\r\n".join(paused), encoding="utf-8", newline="")
     ok("read-tracking", str(take), "--out", str(tmp_path / "raw.parquet"))
     ok("filter", str(tmp_path / "raw.parquet"), "--out", str(tmp_path / "filtered.parquet"))
-    filtered, _ = read_table(tmp_path / "filtered.parquet", "filtered")
+    filtered = read_table(tmp_path / "filtered.parquet", TableKind.FILTERED)
     t, part = filtered["t"].to_numpy(), filtered["part"].to_numpy()
     assert np.unique(part).tolist() == [0, 1]
     # no sample inside the pause: the step within each part is the filter's period

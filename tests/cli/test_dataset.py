@@ -11,8 +11,14 @@ import pytest
 import yaml
 
 from prosip.cli import main
-from prosip.io.tables import read_table, write_table
+from prosip.io.tables import read_table_with_meta, write_table
 from prosip.io.tracking.motive import format_motive_csv
+from prosip.tables.metadata import TrackedBody, TrialMeta
+from prosip.tables.schemas import TableKind
+from tests.stored_meta import StoredMeta
+
+EXPORTED = TrialMeta(100.0, TrackedBody("sponge", "take.csv"))
+"""The metadata of a pose table read from an export at 100 Hz."""
 
 
 def _export(tmp_path: Path, n: int = 50) -> tuple[Path, list[str]]:
@@ -51,9 +57,9 @@ def test_read_tracking_writes_a_pose_table_with_the_rate(
     path, _ = _export(tmp_path)
     out = tmp_path / "raw.parquet"
     code, _ = _run(["read-tracking", str(path), "--out", str(out)], capsys)
-    table, meta = read_table(out)
+    table, meta = read_table_with_meta(out, TableKind.RAW, TrialMeta.from_json)
     assert code == 0
-    assert meta["rate_hz"] == 100.0
+    assert meta == TrialMeta(100.0, TrackedBody("sponge", str(path)))
     assert len(table) == 50 and table["valid"].all()
 
 
@@ -104,11 +110,35 @@ def test_read_tracking_refuses_an_unknown_rigid_body_listing_the_known_ones(
     assert code == 1 and "mop" in err and "sponge" in err
 
 
+@pytest.mark.parametrize(
+    ("changes", "fault"),
+    [
+        ({"rate_hz": None}, "its prosip metadata lacks the key 'rate_hz'"),
+        ({"rate_hz": "fast"}, "its prosip metadata 'rate_hz' is 'fast'; it must be a number"),
+        ({"rate_hz": True}, "its prosip metadata 'rate_hz' is True; it must be a number"),
+        ({"source": None}, "its prosip metadata lacks the key 'source'"),
+    ],
+    ids=["no_rate", "rate_as_text", "rate_as_flag", "export_without_source"],
+)
+def test_filter_refuses_a_raw_table_whose_metadata_lacks_or_mistypes_a_key(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str], changes: dict[str, object], fault: str
+) -> None:
+    path, _ = _export(tmp_path)
+    raw = tmp_path / "raw.parquet"
+    assert _run(["read-tracking", str(path), "--out", str(raw)], capsys)[0] == 0
+    table, meta = read_table_with_meta(raw, TableKind.RAW, StoredMeta.from_json)
+    write_table(table, raw, meta.edited(**changes), kind=TableKind.RAW)
+    out = tmp_path / "filtered.parquet"
+    code, err = _run(["filter", str(raw), "--out", str(out)], capsys)
+    assert code == 1 and err.strip() == f"prosip filter: error: {raw}: {fault}"
+    assert not out.exists()
+
+
 def test_filter_refuses_a_table_with_missing_columns(
     tmp_path: Path, capsys: pytest.CaptureFixture[str]
 ) -> None:
     table = tmp_path / "raw.parquet"
-    write_table(pd.DataFrame({"t": [0.0, 0.01], "px": [0.0, 0.0]}), table, {"rate_hz": 100.0})
+    write_table(pd.DataFrame({"t": [0.0, 0.01], "px": [0.0, 0.0]}), table, EXPORTED)
     out = tmp_path / "filtered.parquet"
     code, err = _run(["filter", str(table), "--out", str(out)], capsys)
     assert code == 1 and str(table) in err and "py" in err
@@ -145,7 +175,7 @@ def test_stages_refuse_a_broken_mesh_naming_it(
     write_table(
         pd.DataFrame({"part": [0], "t": [0.0], "tool_qw": [1.0], **columns}),
         table,
-        {"rate_hz": 100.0},
+        EXPORTED,
     )
     (tmp_path / "dataset.yaml").write_text(
         yaml.safe_dump(
@@ -185,7 +215,7 @@ def test_bad_settings_are_refused_in_one_line_naming_the_key(
     settings: str, message: str, tmp_path: Path, capsys: pytest.CaptureFixture[str]
 ) -> None:
     table = tmp_path / "raw.parquet"
-    write_table(pd.DataFrame({"t": [0.0]}), table, {"rate_hz": 100.0})
+    write_table(pd.DataFrame({"t": [0.0]}), table, EXPORTED)
     out = tmp_path / "f.parquet"
     code, err = _run(["filter", str(table), "--out", str(out), "--settings", settings], capsys)
     assert code == 1 and message in err and len(err.strip().splitlines()) == 1

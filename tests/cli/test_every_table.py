@@ -15,7 +15,7 @@ from prosip.io.fileinfo import describe_file
 from prosip.io.provenance import recorded_path
 from prosip.model.evaluation import per_series
 from prosip.tables.provenance import FileRecord
-from prosip.tables.schemas import SCHEMAS
+from prosip.tables.schemas import SCHEMAS, TableKind
 from tests.chain import Chain, ok
 
 
@@ -51,7 +51,7 @@ def test_the_chain_writes_a_parquet_table_of_every_kind(chain: Chain) -> None:
 
 def test_a_report_tables_columns_are_those_its_schema_declares(chain: Chain) -> None:
     columns = pd.read_csv(chain.evaluation).columns
-    assert [str(c) for c in columns] == [c.name for c in SCHEMAS["evaluation"].columns]
+    assert [str(c) for c in columns] == [c.name for c in SCHEMAS[TableKind.EVALUATION].columns]
 
 
 @pytest.mark.parametrize("which", ["tables", "models"])
@@ -96,8 +96,11 @@ def test_the_report_table_and_the_validation_record_carry_their_provenance(
     chain: Chain,
 ) -> None:
     table, record = describe_file(chain.evaluation), describe_file(chain.simulation)
-    assert (table.what, table.version) == ("evaluation table", SCHEMAS["evaluation"].version)
-    assert [f.name for f in table.fields] == [c.name for c in SCHEMAS["evaluation"].columns]
+    assert (table.what, table.version) == (
+        "evaluation table",
+        SCHEMAS[TableKind.EVALUATION].version,
+    )
+    assert [f.name for f in table.fields] == [c.name for c in SCHEMAS[TableKind.EVALUATION].columns]
     assert all(f.description for f in table.fields)
     for made in (table.provenance, record.provenance):
         assert made is not None and len(made.settings_sha256) == 64
@@ -113,7 +116,7 @@ def test_the_validation_report_has_the_columns_its_schema_declares(
 ) -> None:
     out, markdown = tmp_path / "validation.csv", tmp_path / "validation.md"
     ok("report-validation", str(chain.simulation), "--out", str(out), "--markdown", str(markdown))
-    declared = [c.name for c in SCHEMAS["validation"].columns]
+    declared = [c.name for c in SCHEMAS[TableKind.VALIDATION].columns]
     assert [str(c) for c in pd.read_csv(out).columns] == declared
     made = describe_file(out).provenance
     assert made is not None and [f.path for f in made.inputs] == [recorded_path(chain.simulation)]
@@ -124,7 +127,7 @@ def test_the_validation_report_has_the_columns_its_schema_declares(
 
 
 def test_the_model_evaluation_summary_has_the_columns_its_schema_declares() -> None:
-    names = [c.name for c in SCHEMAS["model_evaluation"].columns]
+    names = [c.name for c in SCHEMAS[TableKind.MODEL_EVALUATION].columns]
     rows = pd.DataFrame([["prosip", "ltr", "t1", 10, -1.0, 0.1, 0.1, 0.1]], columns=names)
-    summary = [c.name for c in SCHEMAS["model_summary"].columns]
+    summary = [c.name for c in SCHEMAS[TableKind.MODEL_SUMMARY].columns]
     assert [str(c) for c in per_series(rows).columns] == summary

@@ -10,11 +10,14 @@ import pytest
 
 from prosip.cli import main
 from prosip.io.sidecar import sidecar_path
-from prosip.io.tables import read_table, write_table
+from prosip.io.tables import read_table, read_table_with_meta, write_table
 from prosip.tables.columns import pose_columns
+from prosip.tables.metadata import ConditionedMeta, PathMeta, motion_meta_from_json
+from prosip.tables.schemas import TableKind
 from tests.model.synthetic_demos import path_table, synthetic_frame
 
 FAST = '{"model": {"curvature": "object", "mle_max_iter": 30, "map_max_iter": 5}}'
+PATH_META = PathMeta("paths/edge/edge.yaml", "S1", ())
 
 
 @pytest.fixture(scope="module")
@@ -56,7 +59,7 @@ def _path(folder: Path) -> Path:
     table[pose_columns("eta")] = identity
     table["series"] = "S1"
     path = folder / "path.parquet"
-    write_table(table, path)
+    write_table(table, path, PATH_META)
     return path
 
 
@@ -83,9 +86,8 @@ def test_condition_writes_the_aggregated_motion_with_weights_and_tool_poses(
         )
         == 0
     )
-    motion, _ = read_table(
-        out, "motion", ["d_x", "q_z", "var_d_z", "w_0", "w_2", "mean_1_d_z", *pose_columns("tool")]
-    )
+    columns = ["d_x", "q_z", "var_d_z", "w_0", "w_2", "mean_1_d_z", *pose_columns("tool")]
+    motion = read_table(out, TableKind.MOTION, columns)
     weights = motion[["w_0", "w_1", "w_2"]].to_numpy()
     np.testing.assert_allclose(weights.sum(axis=1), 1.0)
     # With C at the identity orientation, T in O is the path point plus xi's position.
@@ -179,20 +181,27 @@ def test_condition_weighs_the_declared_series_against_the_combined_model(
 ) -> None:
     out = tmp_path / "motion.parquet"
     assert _condition(models, _path(tmp_path), out) == 0  # conditioning.aggregation: intent
-    motion, meta = read_table(out, "motion", ["w_0", "w_1", "w_2", "in_range_0", "extrapolated"])
-    assert meta["aggregation"] == "intent" and meta["used"] == ["all", "S1"]
+    columns = ["w_0", "w_1", "w_2", "in_range_0", "extrapolated"]
+    motion, meta = read_table_with_meta(out, TableKind.MOTION, ConditionedMeta.from_json, columns)
+    assert meta.aggregation == "intent" and meta.used == ("all", "S1")
+    assert (meta.path_file, meta.series, meta.snap_distances) == (
+        PATH_META.path_file,
+        ("S1", "S2"),
+        (),
+    )
     assert (motion["w_2"] == 0.0).all()
     np.testing.assert_allclose(motion["w_0"] + motion["w_1"], 1.0)
     assert _condition(models, _path(tmp_path), out, "--aggregation", "paper") == 0
-    assert read_table(out)[1]["used"] == ["all", "S1", "S2"]
+    _, meta = read_table_with_meta(out, TableKind.MOTION, ConditionedMeta.from_json)
+    assert meta.used == ("all", "S1", "S2")
 
 
 def test_condition_refuses_a_path_meant_for_a_series_the_models_lack(
     models: list[Path], tmp_path: Path, capsys: pytest.CaptureFixture[str]
 ) -> None:
     path = _path(tmp_path)
-    table, _ = read_table(path)
-    write_table(table.assign(series="no_such_style"), path)
+    table = read_table(path)
+    write_table(table.assign(series="no_such_style"), path, PATH_META)
     out = tmp_path / "motion.parquet"
     assert _condition(models, path, out) == 1
     err = capsys.readouterr().err
@@ -204,13 +213,15 @@ def test_condition_warns_when_most_of_the_path_lies_outside_every_range(
     models: list[Path], tmp_path: Path, capsys: pytest.CaptureFixture[str]
 ) -> None:
     path = _path(tmp_path)
-    table, _ = read_table(path)
-    write_table(table.assign(kappa1=5.0, kappa2=5.0), path)
+    table = read_table(path)
+    write_table(table.assign(kappa1=5.0, kappa2=5.0), path, PATH_META)
     out = tmp_path / "motion.parquet"
     assert _condition(models, path, out) == 0
     assert "warning: 100% of the path lies outside the training range" in capsys.readouterr().err
-    motion, meta = read_table(out, "motion", ["extrapolated"])
-    assert motion["extrapolated"].all() and meta["extrapolated_fraction"] == 1.0
+    motion, meta = read_table_with_meta(
+        out, TableKind.MOTION, ConditionedMeta.from_json, ["extrapolated"]
+    )
+    assert motion["extrapolated"].all() and meta.extrapolated_fraction == 1.0
 
 
 def test_predict_constant_gives_the_series_mean_everywhere(tmp_path: Path, features: Path) -> None:
@@ -227,6 +238,9 @@ def test_predict_constant_gives_the_series_mean_everywhere(tmp_path: Path, featu
         ]
     )
     assert code == 0
-    motion, _ = read_table(out, "motion", ["d_x", "q_z", "tool_px"])
-    frame, _ = read_table(features)
+    motion, meta = read_table_with_meta(
+        out, TableKind.MOTION, motion_meta_from_json, ["d_x", "q_z", "tool_px"]
+    )
+    frame = read_table(features)
     np.testing.assert_allclose(motion["d_z"], frame.loc[frame["series"] == "S1", "d_z"].mean())
+    assert meta == PATH_META  # a baseline's motion carries its path's metadata

@@ -15,11 +15,13 @@ from prosip.dataset.projection import ProjectionConfig
 from prosip.geometry.curvature import principal_curvatures
 from prosip.geometry.geodesic import geodesic_through
 from prosip.io.mesh import write_mesh
-from prosip.io.tables import read_table
+from prosip.io.tables import read_table, read_table_with_meta
 from prosip.project import objects
 from prosip.project.description import DatasetDescription
 from prosip.project.objects import load_mesh
 from prosip.project.pathfile import format_path_spec
+from prosip.tables.metadata import PathMeta
+from prosip.tables.schemas import TableKind
 from tests.dataset.shapes import cylinder
 
 POSE = {"position": [0.0, 0.0, 0.0], "quaternion_wxyz": [1.0, 0.0, 0.0, 0.0]}
@@ -83,8 +85,9 @@ def test_annotate_writes_a_path_through_the_picked_vertices(
     out = tmp_path / "along.parquet"
     code, err = _annotate(dataset, file, out, capsys)
     assert code == 0, err
-    table, meta = read_table(out, "path", ["s", "kappa1", "eta_px", "face"])
-    assert meta["series"] == "ltr" and set(table["object"]) == {"tube"}
+    columns = ["s", "kappa1", "eta_px", "face"]
+    table, meta = read_table_with_meta(out, TableKind.PATH, PathMeta.from_json, columns)
+    assert meta == PathMeta(str(file), "ltr", ()) and set(table["object"]) == {"tube"}
     assert np.all(np.diff(table["s"]) > 0)
 
 
@@ -122,7 +125,7 @@ def test_a_configured_tangent_window_reaches_the_path_features(
         args = ["--dataset", str(dataset), "--path-file", str(file), "--out", str(out)]
         code = main(["annotate", *args, "--settings", settings])
         assert code == 0, capsys.readouterr().err
-        tables[window] = read_table(out)[0]
+        tables[window] = read_table(out)
         # exactly the features that the projection stage's window gives
         mesh = load_mesh(dataset / "objects/tube.ply").mesh
         points = geodesic_through(mesh, picks)
@@ -143,8 +146,8 @@ def test_a_transferred_path_follows_its_source_onto_the_moved_object(
         == 0
     )
     assert _annotate(dataset, moved, tmp_path / "b.parquet", capsys)[0] == 0
-    a, _ = read_table(tmp_path / "a.parquet")
-    b, _ = read_table(tmp_path / "b.parquet")
+    a = read_table(tmp_path / "a.parquet")
+    b = read_table(tmp_path / "b.parquet")
     rotated = (
         a[["eta_px", "eta_py", "eta_pz"]].to_numpy()
         @ np.array([[0.0, -1.0, 0.0], [1.0, 0.0, 0.0], [0.0, 0.0, 1.0]]).T
@@ -195,9 +198,10 @@ def test_a_path_by_points_is_snapped_to_the_nearest_vertices(
     out = tmp_path / "top.parquet"
     code, err = _annotate(dataset, file, out, capsys)
     assert code == 0, err
-    table, meta = read_table(out, "path", ["eta_px", "eta_pz"])
+    columns = ["eta_px", "eta_pz"]
+    table, meta = read_table_with_meta(out, TableKind.PATH, PathMeta.from_json, columns)
     assert "3 picked points snapped to the nearest vertices" in err
-    assert max(meta["snap_distances"]) < 0.003
+    assert len(meta.snap_distances) == 3 and max(meta.snap_distances) < 0.003
     np.testing.assert_allclose(table["eta_pz"], 0.02, atol=2e-4)
     assert table["eta_px"].iloc[0] < -0.04 and table["eta_px"].iloc[-1] > 0.04
 

@@ -17,11 +17,13 @@ from prosip.cli import main
 from prosip.geometry.curvature import Curvature
 from prosip.io.curvature import write_curvature
 from prosip.io.mesh import write_mesh
-from prosip.io.tables import read_table, write_table
+from prosip.io.tables import read_table, read_table_with_meta, write_table
 from prosip.project.description import dict_from_pose
 from prosip.project.folders import ResultsFolder
 from prosip.tables.columns import XI_COLUMNS
+from prosip.tables.metadata import ConditionedMeta, RunMeta
 from prosip.tables.poses import table_from_poses
+from prosip.tables.schemas import TableKind
 from tests.dataset.shapes import plane_grid
 from tests.viz.chromium import chromium_or_skip, load_page
 from tests.viz.examples import demo_trial, read_recording, verify
@@ -86,7 +88,7 @@ def test_record_dataset_writes_every_trial_s_contact_points(lab: Path) -> None:
     assert verify(Path(out)).returncode == 0
     contents = read_recording(Path(out))
     assert contents.recording_ids == ["lab/dataset"] and contents.blueprints == 1
-    features, _ = read_table("results/lab/dataset/features.parquet")
+    features = read_table("results/lab/dataset/features.parquet")
     for (series, trial), rows in features.groupby(["series", "trial"]):
         assert contents.rows[f"/world/demos/{series}/{trial}/contact_points"] == len(rows)
 
@@ -124,7 +126,12 @@ def _stroke_motion(path: Path) -> Path:
         table[column] = 0.004 if column == "d_z" else 0.0
         table[f"var_{column}"] = 1e-8
     table["w_0"], table["w_1"] = 0.7, 0.3
-    write_table(table, path, {"series": ["ltr"]})
+    meta = ConditionedMeta(
+        path_file="paths/plate/stroke.yaml", series=("ltr",), snap_distances=(),
+        aggregation="intent", used=("all", "ltr"), features="mean", curvature="tool",
+        in_range_fraction=(1.0, 1.0), extrapolated_fraction=0.0,
+    )  # fmt: skip
+    write_table(table, path, meta)
     return path
 
 
@@ -136,17 +143,20 @@ def test_plan_simulate_and_record_path_play_back_the_stroke(lab: Path) -> None:
     assert main([*plan, "--settings", speed]) == 0
     simulate = ["simulate", *common, "--object", "plate", "--trajectory", "trajectory.parquet"]
     assert main([*simulate, "--out", "stroke.json", "--run-out", "stroke.run.parquet"]) == 0
-    run, cleaned = read_table("stroke.run.parquet")
+    run, cleaned = read_table_with_meta("stroke.run.parquet", TableKind.RUN, RunMeta.from_json)
     metrics = json.loads(Path("stroke.json").read_text())
     assert len(run) == metrics["steps"]
-    assert sorted(cleaned["cleaned_face_ids"]) == metrics["cleaned_face_ids"] != []
+    assert (cleaned.object, cleaned.path, cleaned.trajectory) == (
+        "plate", "trajectory", "trajectory.parquet"
+    )  # fmt: skip
+    assert sorted(cleaned.cleaned_face_ids) == metrics["cleaned_face_ids"] != []
     out = Path("results/lab/recordings/plate/stroke.rrd")
     record = ["record-path", *common, "--object", "plate", "--motion", str(motion)]
     record += ["--trajectory", "trajectory.parquet", "--simulation", "stroke.run.parquet"]
     assert main([*record, "--out", str(out)]) == 0
     assert verify(out).returncode == 0
     contents = read_recording(out)
-    trajectory, _ = read_table("trajectory.parquet")
+    trajectory = read_table("trajectory.parquet")
     assert contents.recording_ids == ["lab/plate/stroke"]
     assert {n for e, n in contents.rows.items() if "/joints/" in e} == {len(trajectory)}
     assert contents.rows["/world/object/tool"] == 41

@@ -13,11 +13,13 @@ import yaml
 
 from prosip.cli import main
 from prosip.io.mesh import write_mesh
-from prosip.io.tables import read_table, write_table
+from prosip.io.tables import read_table_with_meta, write_table
 from prosip.project.description import dict_from_pose
 from prosip.project.pathfile import format_path_spec
 from prosip.robot.trajectory import PATH
+from prosip.tables.metadata import PathMeta, TrajectoryMeta
 from prosip.tables.poses import table_from_poses
+from prosip.tables.schemas import TableKind
 from tests.dataset.shapes import plane_grid
 
 POSE = {"position": [0.0, 0.0, 0.0], "quaternion_wxyz": [1.0, 0.0, 0.0, 0.0]}
@@ -46,6 +48,10 @@ def dataset(tmp_path: Path) -> Path:
     return tmp_path
 
 
+PATH_META = PathMeta("paths/plate/stroke.yaml", "ltr", ())
+"""The metadata of the test motions: those of a path, as a baseline's motion has."""
+
+
 def _motion(tmp_path: Path, obj: str = "plate", reach: float = 0.0) -> Path:
     """A 40 mm stroke along y, tool pointing down at z = 0.1 m, 4 mm into the plate above."""
     n = 41
@@ -57,7 +63,7 @@ def _motion(tmp_path: Path, obj: str = "plate", reach: float = 0.0) -> Path:
     contact = pd.DataFrame(T[:, :3, 3] + [0.0, 0.0, 0.004], columns=["eta_px", "eta_py", "eta_pz"])
     table = pd.concat([contact, table_from_poses(T, "tool")], axis=1).assign(object=obj)
     out = tmp_path / f"{obj}_motion.parquet"
-    write_table(table, out, {"path_file": "paths/plate/stroke.yaml"})
+    write_table(table, out, PATH_META)
     return out
 
 
@@ -72,13 +78,14 @@ def _plan(dataset: Path, motion: Path, out: Path, *extra: str) -> int:
 def test_plan_writes_a_trajectory_at_the_configured_speed(dataset: Path) -> None:
     out = dataset / "trajectory.parquet"
     assert _plan(dataset, _motion(dataset), out, "--settings", SPEED) == 0
-    table, meta = read_table(out, "trajectory")
+    table, meta = read_table_with_meta(out, TableKind.TRAJECTORY, TrajectoryMeta.from_json)
     on_path = table["segment"] == PATH
     # 40 mm at 20 mm/s: 2 s, a little more to speed up and slow down
     assert 2.0 < np.ptp(table.loc[on_path, "t"]) < 2.4
     np.testing.assert_allclose(table.loc[on_path, "tcp_px"], 0.55, atol=1e-4)
-    assert meta["object"] == "plate" and meta["tcp_speed"] == 0.02
-    assert max(meta["limit_ratios"].values()) <= 1.0
+    assert meta.object == "plate" and meta.tcp_speed == 0.02 and meta.rate_hz == 500.0
+    assert meta.motion == PATH_META  # the motion's metadata, carried on
+    assert max(meta.limit_ratios.values()) <= 1.0
 
 
 def test_plan_without_a_speed_or_features_is_refused(

@@ -16,13 +16,13 @@ from prosip.cli import main
 from prosip.errors import InputFormatError, SchemaError
 from prosip.io.arrow_schema import SCHEMA_KEY
 from prosip.io.tables import read_table, write_table
-from prosip.tables.schemas import SCHEMAS
+from prosip.tables.schemas import SCHEMAS, TableKind
 from tests.model.synthetic_demos import synthetic_frame
 
-VERSION = SCHEMAS["features"].version
+VERSION = SCHEMAS[TableKind.FEATURES].version
 
 
-def _features(path: Path, kind: str = "features") -> Path:
+def _features(path: Path, kind: TableKind = TableKind.FEATURES) -> Path:
     write_table(synthetic_frame(seed=4, trials_per_series=(1,), n_points=20), path, kind=kind)
     return path
 
@@ -42,7 +42,7 @@ def _rewritten(path: Path, field: str | None = None, **record: object) -> Path:
     return path
 
 
-def _refused(path: Path, kind: str) -> str:
+def _refused(path: Path, kind: TableKind) -> str:
     with pytest.raises(SchemaError) as refused:
         read_table(path, kind)
     message = str(refused.value)
@@ -65,19 +65,19 @@ def test_each_declared_column_is_stored_with_its_type_unit_and_description(
 
 def test_a_table_of_the_previous_schema_version_is_refused_in_one_line(tmp_path: Path) -> None:
     old = _rewritten(_features(tmp_path / "old.parquet"), version=VERSION - 1)
-    message = _refused(old, "features")
+    message = _refused(old, TableKind.FEATURES)
     assert f"schema version {VERSION - 1} of the features table" in message
     assert f"reads version {VERSION}" in message and "run its stage again" in message
 
 
 def test_a_table_of_a_newer_schema_version_asks_for_a_newer_prosip(tmp_path: Path) -> None:
     new = _rewritten(_features(tmp_path / "new.parquet"), version=VERSION + 1)
-    assert "upgrade prosip" in _refused(new, "features")
+    assert "upgrade prosip" in _refused(new, TableKind.FEATURES)
 
 
 def test_a_column_whose_unit_metadata_is_wrong_is_refused_naming_it(tmp_path: Path) -> None:
     millimetres = _rewritten(_features(tmp_path / "mm.parquet"), field="d_z")
-    message = _refused(millimetres, "features")
+    message = _refused(millimetres, TableKind.FEATURES)
     assert "column 'd_z' of the features table" in message
     assert "unit 'mm' in its field metadata; its unit is 'm'" in message
 
@@ -89,48 +89,48 @@ def test_a_column_stored_as_another_arrow_type_is_refused_naming_it(tmp_path: Pa
     narrow = table.schema.set(index, table.schema.field(index).with_type(pa.float32()))
     pq.write_table(table.cast(narrow), path)
     assert "column 'kappa1' of the features table (schema version 2) is stored as float" in (
-        _refused(path, "features")
+        _refused(path, TableKind.FEATURES)
     )
 
 
 def test_a_table_of_another_kind_is_refused(tmp_path: Path) -> None:
     path = _features(tmp_path / "features.parquet")
-    assert _refused(path, "path") == f"{path}: is a features table, not a path table"
+    assert _refused(path, TableKind.PATH) == f"{path}: is a features table, not a path table"
 
 
 def test_the_dataset_is_read_where_a_features_table_is_asked_for_not_the_reverse(
     tmp_path: Path,
 ) -> None:
-    dataset = _features(tmp_path / "dataset.parquet", kind="dataset")
-    assert len(read_table(dataset, "features")[0]) == 20
+    dataset = _features(tmp_path / "dataset.parquet", kind=TableKind.DATASET)
+    assert len(read_table(dataset, TableKind.FEATURES)) == 20
     trial = _features(tmp_path / "trial.parquet")
-    assert "is a features table, not a dataset table" in _refused(trial, "dataset")
+    assert "is a features table, not a dataset table" in _refused(trial, TableKind.DATASET)
 
 
 def test_a_missing_column_is_named_with_the_file(tmp_path: Path) -> None:
     path = tmp_path / "features.parquet"
     table = synthetic_frame(seed=4, trials_per_series=(1,), n_points=20).drop(columns="phi")
-    write_table(table, path, kind="features")
+    write_table(table, path, kind=TableKind.FEATURES)
     with pytest.raises(InputFormatError, match=rf"^{path}: is not a features table: missing co"):
-        read_table(path, "features")
+        read_table(path, TableKind.FEATURES)
 
 
 def test_a_users_own_table_without_prosip_metadata_is_read_by_its_values(tmp_path: Path) -> None:
     own = tmp_path / "mine.parquet"
     table = synthetic_frame(seed=4, trials_per_series=(1,), n_points=20)
     table.to_parquet(own)
-    read, meta = read_table(own, "features")
+    read = read_table(own, TableKind.FEATURES)
     pd.testing.assert_frame_equal(read, table, check_dtype=False)
-    assert meta == {}
     table.assign(d_z=table["d_z"] * 1000).to_parquet(own)  # millimetres: its values tell
     with pytest.raises(InputFormatError, match=r"column 'd_z' .* outside \[-0.1, 0.1\] m"):
-        read_table(own, "features")
+        read_table(own, TableKind.FEATURES)
 
 
 def test_train_refuses_a_dataset_of_the_previous_schema_version_in_one_line(
     tmp_path: Path, capsys: pytest.CaptureFixture[str]
 ) -> None:
-    old = _rewritten(_features(tmp_path / "old.parquet", kind="dataset"), version=VERSION - 1)
+    dataset = _features(tmp_path / "old.parquet", kind=TableKind.DATASET)
+    old = _rewritten(dataset, version=VERSION - 1)
     out = tmp_path / "all.npz"
     assert main(["train", "--features", str(old), "--series", "all", "--out", str(out)]) == 1
     err = capsys.readouterr().err

@@ -13,7 +13,7 @@ from prosip.errors import InputFormatError, SchemaError
 from prosip.io.csv_tables import read_csv_metadata, read_csv_table, write_csv_table
 from prosip.io.provenance import make_provenance, read_provenance
 from prosip.io.sidecar import sidecar_path
-from prosip.tables.schemas import SCHEMAS
+from prosip.tables.schemas import SCHEMAS, TableKind
 
 SUMMARY = pd.DataFrame(
     {
@@ -33,7 +33,7 @@ def _written(tmp_path: Path) -> Path:
     (tmp_path / "rows.csv").write_text("method\nprosip\n")
     path = tmp_path / "model_evaluation.csv"
     made = make_provenance("report-model-evaluation", None, [tmp_path / "rows.csv"])
-    write_csv_table(SUMMARY, path, "model_summary", made, "%.6g")
+    write_csv_table(SUMMARY, path, TableKind.MODEL_SUMMARY, made, "%.6g")
     return path
 
 
@@ -51,7 +51,7 @@ def test_the_sidecar_declares_every_columns_datatype_unit_and_description(
     metadata = read_csv_metadata(path)
     assert metadata is not None
     assert (metadata.schema.kind, metadata.schema.version) == ("model_summary", 2)
-    schema = SCHEMAS["model_summary"]
+    schema = SCHEMAS[TableKind.MODEL_SUMMARY]
     assert [c.name for c in metadata.columns] == list(SUMMARY.columns)
     for column in metadata.columns:
         declared = schema.column(column.name)
@@ -83,7 +83,7 @@ def test_a_report_table_reads_back_as_written(tmp_path: Path) -> None:
 def test_a_report_table_of_another_kind_is_refused_naming_the_file(tmp_path: Path) -> None:
     path = _written(tmp_path)
     with pytest.raises(SchemaError) as error:
-        read_csv_table(path, kind="validation")
+        read_csv_table(path, kind=TableKind.VALIDATION)
     assert str(error.value) == f"{path}: is a model_summary table, not a validation table"
 
 
@@ -91,7 +91,7 @@ def test_a_report_table_of_an_older_schema_version_is_refused(tmp_path: Path) ->
     path = _written(tmp_path)
     _edit_sidecar(path, {"prosip.schema": {"kind": "model_summary", "version": 1}})
     with pytest.raises(SchemaError, match="schema version 1 of the model_summary table; this "):
-        read_csv_table(path, kind="model_summary")
+        read_csv_table(path, kind=TableKind.MODEL_SUMMARY)
 
 
 def test_a_report_column_in_another_unit_is_refused_naming_the_column(tmp_path: Path) -> None:
@@ -102,7 +102,7 @@ def test_a_report_column_in_another_unit_is_refused_naming_the_column(tmp_path: 
             column["schema:unitText"] = "mm"
     sidecar_path(path).write_text(json.dumps(sidecar))
     with pytest.raises(SchemaError) as error:
-        read_csv_table(path, kind="model_summary")
+        read_csv_table(path, kind=TableKind.MODEL_SUMMARY)
     message = str(error.value)
     assert message.startswith(f"{path}: column 'rmse_d' of the model_summary table")
     assert "has unit 'mm'" in message and "its unit is 'm'" in message
@@ -112,7 +112,7 @@ def test_a_malformed_sidecar_is_a_schema_error_naming_the_sidecar(tmp_path: Path
     path = _written(tmp_path)
     sidecar_path(path).write_text('{"tableSchema": 3}')
     with pytest.raises(SchemaError) as error:
-        read_csv_table(path, kind="model_summary")
+        read_csv_table(path, kind=TableKind.MODEL_SUMMARY)
     assert str(error.value).startswith(f"{sidecar_path(path)}: not a prosip report table's")
 
 
@@ -120,7 +120,7 @@ def test_a_csv_without_sidecar_is_read_as_it_is(tmp_path: Path) -> None:
     path = tmp_path / "mine.csv"
     SUMMARY.to_csv(path, index=False)
     assert read_csv_metadata(path) is None and read_provenance(path) is None
-    table = read_csv_table(path, ["method"], "model_summary")
+    table = read_csv_table(path, ["method"], TableKind.MODEL_SUMMARY)
     assert list(table["method"]) == ["prosip", "promp"]
 
 

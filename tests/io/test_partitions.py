@@ -17,7 +17,9 @@ import pytest
 from prosip.io.arrow_schema import SCHEMA_KEY
 from prosip.io.partitions import partition_folder
 from prosip.io.provenance import make_provenance, read_provenance
-from prosip.io.tables import read_table, write_table
+from prosip.io.tables import read_table_with_meta, write_table
+from prosip.tables.metadata import DatasetMeta
+from prosip.tables.schemas import TableKind
 from tests.chain import ok
 from tests.model.synthetic_demos import synthetic_frame
 
@@ -32,7 +34,7 @@ def dataset(tmp_path_factory: pytest.TempPathFactory) -> Path:
     for (series, trial), rows in frame.groupby(["series", "trial"], sort=False):
         path = folder / "trials" / f"{series}_{trial}.parquet"
         made = make_provenance("features", None, [], {"series": series, "trial": trial})
-        write_table(rows.reset_index(drop=True), path, kind="features", provenance=made)
+        write_table(rows.reset_index(drop=True), path, kind=TableKind.FEATURES, provenance=made)
         trials.append(str(path))
     ok("dataset", *trials, "--out", str(folder / "features.parquet"),
        "--by-trial", str(folder / "by_trial"))  # fmt: skip
@@ -97,8 +99,9 @@ def test_each_partition_keeps_the_schema_and_its_own_trials_provenance(dataset: 
 
 
 def test_the_single_file_is_a_dataset_table_of_every_trial(dataset: Path) -> None:
-    table, meta = read_table(dataset / "features.parquet", "dataset")
-    assert meta == {"trials": 7} and len(table) == 7 * 40
+    path = dataset / "features.parquet"
+    table, meta = read_table_with_meta(path, TableKind.DATASET, DatasetMeta.from_json)
+    assert meta == DatasetMeta(7) and len(table) == 7 * 40
 
 
 def test_a_rewritten_partitioned_dataset_keeps_no_stale_trial(

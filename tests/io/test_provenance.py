@@ -22,14 +22,16 @@ from prosip.io.jsonfile import write_json
 from prosip.io.provenance import file_record, make_provenance, read_provenance, recorded_path
 from prosip.io.sidecar import sidecar_path
 from prosip.io.tables import write_table
+from prosip.tables.metadata import TrackedBody, TrialMeta
 from prosip.tables.provenance import PROVENANCE_KEY, FileRecord
+from prosip.tables.schemas import TableKind
 
 TABLE = pd.DataFrame({"t": [0.0, 0.5], "x": [1.0, 2.0]})
 
 
 def _stage(inputs: list[str], out: str, settings: dict[str, object] | None = None) -> None:
     made = make_provenance("stage", settings, inputs, {"series": "ltr"})
-    write_table(TABLE, out, {"rate_hz": 100.0}, provenance=made)
+    write_table(TABLE, out, TrialMeta(100.0, TrackedBody("body", "export.csv")), provenance=made)
 
 
 def _chain_in(folder: Path, monkeypatch: pytest.MonkeyPatch) -> bytes:
@@ -122,7 +124,7 @@ def test_every_format_stores_the_provenance_under_the_one_key_and_reads_it_back(
     write_table(TABLE, "table.parquet", provenance=made)
     write_json("record.json", {"duration_s": 1.0}, provenance=made)
     summary = pd.DataFrame({"method": ["prosip"], "series": ["ltr"], "n_trials": [3]})
-    write_csv_table(summary, "summary.csv", "model_summary", made, "%.6g")
+    write_csv_table(summary, "summary.csv", TableKind.MODEL_SUMMARY, made, "%.6g")
     flat = np.zeros(3)
     curvature = Curvature(flat, flat, np.eye(3), np.eye(3))
     write_curvature("surface.npz", curvature, provenance=made)
