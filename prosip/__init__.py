@@ -2,7 +2,7 @@
 
 Learning surface-interaction skills (edge cleaning with a sponge) from tracked human
 demonstrations, after the ProSIP paper. Each package is a layer and imports only the ones below
-it (``make lint`` checks it): ``errors``, ``settings`` < ``geometry`` < ``tables`` (column schemas)
+it (``make lint`` checks it): ``errors``, ``settings`` < ``geometry`` < ``tables`` (contracts)
 < ``io`` (file formats) < ``project`` (the dataset folder) < ``robot`` < ``dataset`` (Section IV),
 ``model`` (Section V), ``sim`` < ``synth`` (the demo world), ``viz`` < ``cli``.
 """

@@ -1,2 +1,4 @@
-"""Table schemas shared by every layer: column names, poses <-> pose columns, xi <-> transforms,
-the motion table. Pure functions on arrays and dataframes; nothing here reads a file."""
+"""The contracts between the stages, shared by every layer: column names and schemas (with the
+table kinds), poses <-> pose columns, xi <-> transforms, the motion table, the metadata a stage
+records for the next, and the provenance record. Pure functions and frozen dataclasses; nothing
+here reads a file."""
