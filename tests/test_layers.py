@@ -42,18 +42,21 @@ def test_the_package_keeps_its_layer_contract(copy: Path) -> None:
     assert result.returncode == 0, result.stdout
 
 
+def _lint_with_import(copy: Path, module: str, imported: str) -> subprocess.CompletedProcess[str]:
+    """lint-imports on the copy with ``import <imported>`` added to the file ``module``."""
+    path = copy / module
+    path.write_text(path.read_text() + f"\nimport {imported}  # noqa: E402\n")
+    return _lint(copy)
+
+
 def test_io_importing_the_model_breaks_the_layer_contract(copy: Path) -> None:
-    module = copy / "prosip/io/atomic.py"
-    module.write_text(module.read_text() + "\nimport prosip.model  # noqa: E402\n")
-    result = _lint(copy)
+    result = _lint_with_import(copy, "prosip/io/atomic.py", "prosip.model")
     assert result.returncode != 0
     assert "prosip.io is not allowed to import prosip.model" in result.stdout
 
 
 def test_two_io_modules_importing_each_other_break_the_acyclic_contract(copy: Path) -> None:
-    module = copy / "prosip/io/atomic.py"
-    module.write_text(module.read_text() + "\nimport prosip.io.jsonfile  # noqa: E402\n")
-    result = _lint(copy)
+    result = _lint_with_import(copy, "prosip/io/atomic.py", "prosip.io.jsonfile")
     assert result.returncode != 0
     assert "No cycles are allowed in prosip.io." in result.stdout
     assert ".atomic -> .jsonfile" in result.stdout or ".jsonfile -> .atomic" in result.stdout

@@ -23,6 +23,7 @@ run                           :class:`RunMeta`: which run, and the faces it clea
 
 from __future__ import annotations
 
+import dataclasses
 from collections.abc import Mapping
 from dataclasses import dataclass
 from pathlib import Path
@@ -66,13 +67,6 @@ class TrackedBody:
     rigid_body: str
     source: str
 
-    def to_json(self) -> dict[str, Any]:
-        return {"rigid_body": self.rigid_body, "source": self.source}
-
-    @classmethod
-    def from_fields(cls, fields: JsonFields) -> TrackedBody:
-        return cls(fields.text("rigid_body"), fields.text("source"))
-
 
 @dataclass(frozen=True)
 class ContactTimes:
@@ -82,12 +76,12 @@ class ContactTimes:
     t_touch: float
     t_leave: float
 
-    def to_json(self) -> dict[str, Any]:
-        return {"t_touch": self.t_touch, "t_leave": self.t_leave}
 
-    @classmethod
-    def from_fields(cls, fields: JsonFields) -> ContactTimes:
-        return cls(fields.number("t_touch"), fields.number("t_leave"))
+def _origin(fields: JsonFields) -> TrackedBody | ContactTimes:
+    """The origin a trial's metadata names: an export's names its ``rigid_body``."""
+    if fields.has("rigid_body"):
+        return TrackedBody(fields.text("rigid_body"), fields.text("source"))
+    return ContactTimes(fields.number("t_touch"), fields.number("t_leave"))
 
 
 @dataclass(frozen=True)
@@ -103,14 +97,13 @@ class TrialMeta:
     origin: TrackedBody | ContactTimes
 
     def to_json(self) -> dict[str, Any]:
-        return {"rate_hz": self.rate_hz, **self.origin.to_json()}
+        return {"rate_hz": self.rate_hz, **dataclasses.asdict(self.origin)}
 
     @classmethod
     def from_json(cls, value: Any, path: str | Path) -> TrialMeta:
-        """The metadata stored in the table ``path`` (an export's names ``rigid_body``)."""
+        """The metadata stored in the table ``path``."""
         fields = JsonFields.of(value, path)
-        origin = TrackedBody if fields.has("rigid_body") else ContactTimes
-        return cls(fields.number("rate_hz"), origin.from_fields(fields))
+        return cls(fields.number("rate_hz"), _origin(fields))
 
 
 @dataclass(frozen=True)

@@ -116,10 +116,16 @@ def test_a_broken_motion_table_is_refused_by_plan(
     chain: Chain, tmp_path: Path, capsys: pytest.CaptureFixture[str], mutate: Mutation, fault: str
 ) -> None:
     broken = _broken(chain.motion, TableKind.MOTION, tmp_path, mutate)
-    out = tmp_path / "trajectory.parquet"
-    argv = ["plan", "--dataset", str(chain.description), "--motion", str(broken)]
+    _assert_plan_refuses(chain, broken, capsys, fault)
+
+
+def _assert_plan_refuses(
+    chain: Chain, motion: Path, capsys: pytest.CaptureFixture[str], fault: str
+) -> None:
+    out = motion.parent / "trajectory.parquet"
+    argv = ["plan", "--dataset", str(chain.description), "--motion", str(motion)]
     argv += ["--out", str(out), "--settings", '{"robot": {"tcp_speed": 0.05}}']
-    assert_refused(run(argv, capsys), "plan", broken, fault, [out])
+    assert_refused(run(argv, capsys), "plan", motion, fault, [out])
 
 
 def _backwards_time(table: pd.DataFrame) -> pd.DataFrame:
@@ -143,10 +149,16 @@ def test_a_broken_trajectory_is_refused_by_simulate(
     chain: Chain, tmp_path: Path, capsys: pytest.CaptureFixture[str], mutate: Mutation, fault: str
 ) -> None:
     broken = _broken(chain.trajectory, TableKind.TRAJECTORY, tmp_path, mutate)
-    out, run_out = tmp_path / "sim.json", tmp_path / "run.parquet"
+    _assert_simulate_refuses(chain, broken, capsys, fault)
+
+
+def _assert_simulate_refuses(
+    chain: Chain, trajectory: Path, capsys: pytest.CaptureFixture[str], fault: str
+) -> None:
+    out, run_out = trajectory.parent / "sim.json", trajectory.parent / "run.parquet"
     argv = ["simulate", "--dataset", str(chain.description), "--object", "sink_a"]
-    argv += ["--trajectory", str(broken), "--out", str(out), "--run-out", str(run_out)]
-    assert_refused(run(argv, capsys), "simulate", broken, fault, [out, run_out])
+    argv += ["--trajectory", str(trajectory), "--out", str(out), "--run-out", str(run_out)]
+    assert_refused(run(argv, capsys), "simulate", trajectory, fault, [out, run_out])
 
 
 def test_the_same_trial_twice_is_refused_by_dataset(
@@ -162,12 +174,22 @@ def test_the_same_trial_twice_is_refused_by_dataset(
 def test_a_projected_trial_is_refused_with_another_objects_mesh(
     chain: Chain, tmp_path: Path, capsys: pytest.CaptureFixture[str]
 ) -> None:
-    projected = chain.stage("projected")
-    out = tmp_path / "features.parquet"
-    argv = ["features", str(projected), "--dataset", str(chain.description), "--object", "sink_b"]
+    fault = r"was computed on the mesh of object 'sink_a' .* not on that of 'sink_b'"
+    _assert_features_refuse(chain, chain.stage("projected"), "sink_b", tmp_path, capsys, fault)
+
+
+def _assert_features_refuse(
+    chain: Chain,
+    projected: Path,
+    obj: str,
+    folder: Path,
+    capsys: pytest.CaptureFixture[str],
+    fault: str,
+) -> None:
+    out = folder / "features.parquet"
+    argv = ["features", str(projected), "--dataset", str(chain.description), "--object", obj]
     argv += ["--surface", str(chain.surface), "--series", SERIES, "--trial", TRIALS[0]]
     argv += ["--out", str(out)]
-    fault = r"was computed on the mesh of object 'sink_a' .* not on that of 'sink_b'"
     assert_refused(run(argv, capsys), "features", projected, fault, [out])
 
 
@@ -225,31 +247,21 @@ def test_a_projected_trial_that_does_not_name_its_mesh_is_refused_by_features(
     chain: Chain, tmp_path: Path, capsys: pytest.CaptureFixture[str]
 ) -> None:
     projected = _with_meta(chain.stage("projected"), TableKind.PROJECTED, tmp_path, mesh=None)
-    out = tmp_path / "features.parquet"
-    argv = ["features", str(projected), "--dataset", str(chain.description), "--object", "sink_a"]
-    argv += ["--surface", str(chain.surface), "--series", SERIES, "--trial", TRIALS[0]]
-    argv += ["--out", str(out)]
     fault = r": its prosip metadata lacks the key 'mesh'$"
-    assert_refused(run(argv, capsys), "features", projected, fault, [out])
+    _assert_features_refuse(chain, projected, "sink_a", tmp_path, capsys, fault)
 
 
 def test_a_trajectory_whose_rate_is_text_is_refused_by_simulate_naming_the_key(
     chain: Chain, tmp_path: Path, capsys: pytest.CaptureFixture[str]
 ) -> None:
     broken = _with_meta(chain.trajectory, TableKind.TRAJECTORY, tmp_path, rate_hz="500 Hz")
-    out, run_out = tmp_path / "sim.json", tmp_path / "run.parquet"
-    argv = ["simulate", "--dataset", str(chain.description), "--object", "sink_a"]
-    argv += ["--trajectory", str(broken), "--out", str(out), "--run-out", str(run_out)]
     fault = r": its prosip metadata 'rate_hz' is '500 Hz'; it must be a number$"
-    assert_refused(run(argv, capsys), "simulate", broken, fault, [out, run_out])
+    _assert_simulate_refuses(chain, broken, capsys, fault)
 
 
 def test_a_motion_without_its_path_file_is_refused_by_plan_naming_the_key(
     chain: Chain, tmp_path: Path, capsys: pytest.CaptureFixture[str]
 ) -> None:
     broken = _with_meta(chain.motion, TableKind.MOTION, tmp_path, path_file=None)
-    out = tmp_path / "trajectory.parquet"
-    argv = ["plan", "--dataset", str(chain.description), "--motion", str(broken)]
-    argv += ["--out", str(out), "--settings", '{"robot": {"tcp_speed": 0.05}}']
     fault = r": its prosip metadata lacks the key 'path_file'$"
-    assert_refused(run(argv, capsys), "plan", broken, fault, [out])
+    _assert_plan_refuses(chain, broken, capsys, fault)
