@@ -137,15 +137,31 @@ def result_files(results: Path) -> Iterator[Path]:
             yield relative
 
 
+_SIDECAR = ".npz-metadata.json"
+
+
+def _key(relative: Path) -> Path:
+    """The name a file is paired by: a model's sidecar by the name it had before every sidecar
+    was named ``<file name>-metadata.json`` (``m.npz-metadata.json`` was ``m.json``), so that a
+    run of either side of that change compares with one of the other."""
+    if relative.name.endswith(_SIDECAR):
+        return relative.with_name(relative.name.removesuffix(_SIDECAR) + ".json")
+    return relative
+
+
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("before", type=Path, help="one run's results folder (results/demo)")
     parser.add_argument("after", type=Path, help="the other run's results folder")
     args = parser.parse_args()
-    before, after = set(result_files(args.before)), set(result_files(args.after))
+    named_before = {_key(r): r for r in result_files(args.before)}
+    named_after = {_key(r): r for r in result_files(args.after)}
+    before, after = set(named_before), set(named_after)
     rows, identical = [], 0
     for relative in sorted(before & after):
-        difference = compare_file(args.before / relative, args.after / relative)
+        difference = compare_file(
+            args.before / named_before[relative], args.after / named_after[relative]
+        )
         if not difference.where:
             identical += 1
             continue
