@@ -15,7 +15,7 @@ Run after ``make run`` (it needs ``results/demo``); it skips with a message when
 folder is absent::
 
     .venv/bin/python benchmarks/bench_real_geometry.py [--results results/demo]
-        [--realdata ../shared/realdata] [--no-simulation]
+        [--realdata ../shared/realdata] [--no-simulation] [--objects washbasin ycb_bowl ...]
 """
 
 from __future__ import annotations
@@ -152,7 +152,7 @@ def run(args: argparse.Namespace) -> list[list[str]]:
     )
     window = ProjectionConfig().tangent_window
     rows = []
-    for obj in OBJECTS:
+    for obj in (o for o in OBJECTS if o.name in args.objects):
         start = time.perf_counter()
         mesh = load_mesh(Path(args.realdata) / "meshes" / obj.file, obj.scale).mesh
         curvature = principal_curvatures(mesh)
@@ -203,6 +203,10 @@ def main(argv: list[str] | None = None) -> None:
     parser.add_argument("--results", default="results/demo", help="the demo world's results")
     parser.add_argument("--realdata", default="../shared/realdata", help="the real data folder")
     parser.add_argument("--no-simulation", dest="simulation", action="store_false")
+    names = [obj.name for obj in OBJECTS]
+    parser.add_argument(
+        "--objects", nargs="+", choices=names, default=names, help="these objects only (all)"
+    )
     args = parser.parse_args(argv)
     if not (Path(args.realdata) / "meshes").is_dir():
         print(f"skipped: the real data folder {args.realdata}/meshes is absent")

@@ -14,12 +14,13 @@ The path of 1. and 2.: a 0.5 m stroke in front of the robot at 0.5 mm spacing, t
 pointing down, tilting by up to 20 deg and turning by up to 30 deg about its axis as it goes.
 The motion of 3.: ``--motion`` (a motion table, default the demo world's training edge,
 ``results/demo/motions/sink_a/front_edge_ltr.parquet``) on its object in ``--dataset`` when
-both exist, else the same stroke pressed 4 mm into a flat plate.
+both exist, else the middle ``--plate-points`` (301: 150 mm) of the same stroke pressed 4 mm
+into a flat plate.
 
 Nothing is asserted: the script only prints. Run from the repository root::
 
     .venv/bin/python benchmarks/bench_robot.py [--points 1000] [--cold-stride 20]
-        [--repeats 3] [--dataset data/demo] [--motion FILE]
+        [--repeats 3] [--dataset data/demo] [--motion FILE] [--plate-points 301]
 """
 
 from __future__ import annotations
@@ -141,9 +142,9 @@ def toppra_rows(platform: Platform, q: FloatArray, repeats: int) -> list[list[st
     return rows
 
 
-def simulation_row(platform: Platform, dataset: Path, motion: Path) -> list[str]:
+def simulation_row(platform: Platform, dataset: Path, motion: Path, plate_points: int) -> list[str]:
     """Plan and simulate the demo motion (or the plate stroke); its real-time factor."""
-    mesh, T_robot_object, T_robot_tcp, contact, label = _scene_input(dataset, motion)
+    mesh, T_robot_object, T_robot_tcp, contact, label = _scene_input(dataset, motion, plate_points)
     plan = plan_motion(platform, T_robot_tcp, PlanConfig(tcp_speed=TCP_SPEED))
     trajectory = plan.trajectory
     index = np.arange(len(contact), dtype=float)
@@ -159,23 +160,24 @@ def simulation_row(platform: Platform, dataset: Path, motion: Path) -> list[str]
 
 
 def _scene_input(
-    dataset: Path, motion: Path
+    dataset: Path, motion: Path, plate_points: int
 ) -> tuple[Mesh, FloatArray, FloatArray, FloatArray, str]:
-    """Mesh in O, T_robot_object, TCP poses in R, contact points in O, and a label."""
+    """Mesh in O, T_robot_object, TCP poses in R, contact points in O, and a label; the plate
+    stroke is the middle ``plate_points`` (0.5 mm apart) of the 1,000-point stroke."""
     if (dataset / "dataset.yaml").is_file() and motion.is_file():
         from prosip.io.mesh import read_mesh
         from prosip.io.tables import read_table
         from prosip.project.description import read_description
 
         description = read_description(dataset)
-        table, _ = read_table(motion)
+        table = read_table(motion)
         obj = str(table["object"].iloc[0])
         T_robot_object = description.T_robot_object(obj)
         contact = table[["eta_px", "eta_py", "eta_pz"]].to_numpy()
         T = T_robot_object @ poses_from_table(table, "tool")
         return Mesh(*read_mesh(description.mesh_path(obj))), T_robot_object, T, contact, obj
-    n = 301  # a 150 mm stroke
-    T = stroke(1000)[350 : 350 + n]
+    start = 500 - (plate_points - 1) // 2  # 301 points: a 150 mm stroke, 350..650
+    T = stroke(1000)[start : start + plate_points]
     vertices, faces = _plate(x=(0.38, 0.62), y=(-0.3, 0.3), z=0.104, cell=0.0025)
     T[:, :3, :3] = np.diag([-1.0, 1.0, -1.0])
     T[:, 2, 3] = 0.1
@@ -214,13 +216,19 @@ def main() -> None:
     parser.add_argument(
         "--motion", type=Path, default=Path("results/demo/motions/sink_a/front_edge_ltr.parquet")
     )
+    parser.add_argument(
+        "--plate-points",
+        type=int,
+        default=301,
+        help="points of the plate stroke (0.5 mm apart, at most 1000) when there is no motion",
+    )
     args = parser.parse_args()
     platform = build_platform()
     T = stroke(args.points)
     q = solve_path(_ik_problem(platform), T, platform.neutral)
     rows = ik_rows(platform, T, args.cold_stride, args.repeats)
     rows += toppra_rows(platform, q, args.repeats)
-    rows.append(simulation_row(platform, args.dataset, args.motion))
+    rows.append(simulation_row(platform, args.dataset, args.motion, args.plate_points))
     header = ["task", "variant", "n", "seconds", "per point [ms] / result", "target", "ratio"]
     print_table(header, rows, right={2, 3, 4})
     threads = os.environ["OMP_NUM_THREADS"]

@@ -24,8 +24,8 @@ from prosip.errors import ConfigError
 if TYPE_CHECKING:
     import pandas as pd
 
-    from prosip.io.provenance import Provenance
     from prosip.model.methods import Method, MethodSettings
+    from prosip.tables.provenance import Provenance
 
 __all__ = ["VERBS"]
 
@@ -33,7 +33,9 @@ __all__ = ["VERBS"]
 def _train_arguments(p: argparse.ArgumentParser) -> None:
     p.add_argument("--features", required=True, help="the dataset (.parquet)")
     p.add_argument("--series", required=True, help="a series, or 'all' for the combined k = 0")
-    p.add_argument("--out", required=True, help="model file (.npz; a .json sidecar is written)")
+    p.add_argument(
+        "--out", required=True, help="model file (.npz; its -metadata.json sidecar is written)"
+    )
     p.add_argument(
         "--time-indexed",
         action="store_true",
@@ -55,13 +57,14 @@ def cmd_train(args: argparse.Namespace) -> None:
     from prosip.model.data import training_data
     from prosip.model.prosip import submodel_data, train_submodel
     from prosip.model.record import save_submodel
+    from prosip.tables.schemas import TableKind
 
     config = settings(args, "model", ModelConfig)
     if args.curvature is not None:
         config = dataclasses.replace(config, curvature=args.curvature)
     if args.time_indexed:
         config = promp_config(config)
-    frame, _ = read_table(args.features, "dataset")
+    frame = read_table(args.features, TableKind.DATASET)
     with naming_file(args.features):
         index, subset = submodel_data(training_data(frame, config.feature_map), args.series)
         trials = frame if index == 0 else frame[frame["series"].astype(str) == args.series]
@@ -123,19 +126,21 @@ def _method_lines() -> list[str]:
 
 
 def cmd_generate(args: argparse.Namespace) -> None:
-    from prosip.io.tables import read_table, write_table
+    from prosip.io.tables import read_table, read_table_with_meta, write_table
     from prosip.model.methods import method_named
+    from prosip.tables.metadata import ConditionedMeta, PathMeta
+    from prosip.tables.schemas import TableKind
     from prosip.tables.xi import motion_table
 
     method = method_named(args.method)
     from_models = _from_models(args, method)
     method_settings = _method_settings(args, method)
-    path, meta = read_table(args.path, "path")
+    path, meta = read_table_with_meta(args.path, TableKind.PATH, PathMeta.from_json)
     if from_models:
         generator = method.load(args.models, method_settings)
         inputs = [*args.models, args.path]
     else:
-        features, _ = read_table(args.features, "dataset")
+        features = read_table(args.features, TableKind.DATASET)
         with naming_file(args.features):
             generator = method.fit(features, method_settings)
         inputs = [args.features, args.path]
@@ -143,7 +148,8 @@ def cmd_generate(args: argparse.Namespace) -> None:
         motion = generator.generate(path)
     table = motion_table(path, motion.xi, motion.cov, motion.columns)
     made = made_by("generate", inputs, method_settings.of(method.sections), method=method.name)
-    write_table(table, args.out, {**meta, **motion.info}, kind="motion", provenance=made)
+    info = meta if motion.conditioning is None else ConditionedMeta.on(meta, motion.conditioning)
+    write_table(table, args.out, info, kind=TableKind.MOTION, provenance=made)
     log(f"{args.path}: {method.name} motion on {len(path)} points from {motion.described}")
     for warning in motion.warnings:
         log(f"warning: {warning}")
@@ -198,10 +204,11 @@ def cmd_evaluate_model(args: argparse.Namespace) -> None:
     from prosip.model.config import ModelConfig
     from prosip.model.evaluation import EvaluationConfig
     from prosip.model.held_out import leave_one_trial_out
+    from prosip.tables.schemas import TableKind
 
     config = settings(args, "model", ModelConfig)
     evaluation = settings(args, "evaluation", EvaluationConfig)
-    frame, _ = read_table(args.features, "dataset")
+    frame = read_table(args.features, TableKind.DATASET)
     table = leave_one_trial_out(frame, config, evaluation, series=args.series, progress=True)
     made = made_by(
         "evaluate-model",
@@ -212,7 +219,7 @@ def cmd_evaluate_model(args: argparse.Namespace) -> None:
     if args.series is None:
         _write_summary(table, args.out, made)
     else:
-        write_csv_table(table, args.out, "model_evaluation", made, "%.17g")
+        write_csv_table(table, args.out, TableKind.MODEL_EVALUATION, made, "%.17g")
 
 
 def _report_model_evaluation_arguments(p: argparse.ArgumentParser) -> None:
@@ -224,10 +231,13 @@ def cmd_report_model_evaluation(args: argparse.Namespace) -> None:
     import pandas as pd
 
     from prosip.io.csv_tables import read_csv_table
+    from prosip.tables.schemas import TableKind
 
     columns = ["method", "series", "trial", "n_points", "log_lik", "rmse_xi", "rmse_d", "rmse_q"]
     tables = [
-        read_csv_table(path, columns, "model_evaluation", dtype={"series": str, "trial": str})
+        read_csv_table(
+            path, columns, TableKind.MODEL_EVALUATION, dtype={"series": str, "trial": str}
+        )
         for path in args.inputs
     ]
     made = made_by(args.verb, args.inputs)
@@ -238,9 +248,10 @@ def _write_summary(table: pd.DataFrame, path: str, made: Provenance) -> None:
     """The per-series summary of leave-one-trial-out rows, to the log and to ``path``."""
     from prosip.io.csv_tables import write_csv_table
     from prosip.model.evaluation import per_series
+    from prosip.tables.schemas import TableKind
 
     summary = per_series(table)
-    write_csv_table(summary, path, "model_summary", made, "%.6g")
+    write_csv_table(summary, path, TableKind.MODEL_SUMMARY, made, "%.6g")
     log(summary.to_string(index=False))
 
 

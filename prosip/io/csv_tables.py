@@ -16,41 +16,37 @@ import json
 from collections.abc import Iterable
 from dataclasses import dataclass
 from pathlib import Path
-from typing import TYPE_CHECKING, Any
+from typing import Any
 
 import pandas as pd
 
 from prosip.errors import InputFormatError, SchemaError
 from prosip.io.arrow_schema import StoredSchema, expected_schema
 from prosip.io.atomic import write_atomic
-from prosip.tables.schemas import SCHEMAS, require_columns
-
-if TYPE_CHECKING:
-    from prosip.io.provenance import Provenance
+from prosip.io.sidecar import sidecar_path
+from prosip.tables.provenance import PROVENANCE_KEY, Provenance
+from prosip.tables.schemas import SCHEMAS, TableKind, require_columns
 
 __all__ = [
-    "CSV_PROVENANCE_KEY",
     "CSV_SCHEMA_KEY",
     "CsvColumn",
     "CsvMetadata",
-    "csv_metadata_path",
     "read_csv_metadata",
     "read_csv_table",
     "write_csv_table",
 ]
 
 CSV_SCHEMA_KEY = "prosip.schema"
-CSV_PROVENANCE_KEY = "prosip.provenance"
-"""The keys of a sidecar that hold the table kind and version, and the provenance."""
+"""The key of a sidecar that holds the table kind and version (its provenance is under
+:data:`~prosip.tables.provenance.PROVENANCE_KEY`)."""
 
 _CSVW_TYPES = {"float": "double", "int": "integer", "bool": "boolean", "str": "string"}
 """CSVW's datatype of a column of each declared kind."""
 
 
-def csv_metadata_path(path: str | Path) -> Path:
-    """The sidecar of the CSV table ``path`` (``x.csv`` -> ``x.csv-metadata.json``)."""
-    path = Path(path)
-    return path.with_name(f"{path.name}-metadata.json")
+csv_metadata_path = sidecar_path
+"""The name ``workflow/rules/common.smk`` imports; delete it once the rules import
+:func:`prosip.io.sidecar.sidecar_path`."""
 
 
 @dataclass(frozen=True)
@@ -81,7 +77,7 @@ class CsvMetadata:
 def write_csv_table(
     table: pd.DataFrame,
     path: str | Path,
-    kind: str,
+    kind: TableKind,
     provenance: Provenance,
     float_format: str,
 ) -> None:
@@ -104,12 +100,12 @@ def write_csv_table(
         "url": Path(path).name,
         "dc:description": schema.description,
         "tableSchema": {"columns": columns},
-        CSV_SCHEMA_KEY: {"kind": kind, "version": schema.version},
-        CSV_PROVENANCE_KEY: provenance.to_json(),
+        CSV_SCHEMA_KEY: {"kind": str(kind), "version": schema.version},
+        PROVENANCE_KEY: provenance.to_json(),
     }
     text = json.dumps(sidecar, indent=1, allow_nan=False)
     write_atomic(path, lambda tmp: table.to_csv(tmp, index=False, float_format=float_format))
-    write_atomic(csv_metadata_path(path), lambda tmp: tmp.write_text(text + "\n", "utf-8"))
+    write_atomic(sidecar_path(path), lambda tmp: tmp.write_text(text + "\n", "utf-8"))
 
 
 def read_csv_metadata(path: str | Path) -> CsvMetadata | None:
@@ -119,7 +115,7 @@ def read_csv_metadata(path: str | Path) -> CsvMetadata | None:
         SchemaError: naming the sidecar: not JSON, or without a well-formed table kind and
             version or column list.
     """
-    sidecar = csv_metadata_path(path)
+    sidecar = sidecar_path(path)
     if not sidecar.is_file():
         return None
     try:
@@ -135,7 +131,7 @@ def read_csv_metadata(path: str | Path) -> CsvMetadata | None:
             )
             for c in value["tableSchema"]["columns"]
         )
-        provenance = value.get(CSV_PROVENANCE_KEY)
+        provenance = value.get(PROVENANCE_KEY)
     except (UnicodeDecodeError, ValueError, KeyError, TypeError, AttributeError) as error:
         raise SchemaError(
             f"not a prosip report table's metadata ({type(error).__name__}: {error})", path=sidecar
@@ -144,7 +140,10 @@ def read_csv_metadata(path: str | Path) -> CsvMetadata | None:
 
 
 def read_csv_table(
-    path: str | Path, columns: Iterable[str] = (), kind: str | None = None, **options: Any
+    path: str | Path,
+    columns: Iterable[str] = (),
+    kind: TableKind | None = None,
+    **options: Any,
 ) -> pd.DataFrame:
     """Read a report table (CSV) with at least one row and the ``columns``; ``options`` go to
     :func:`pandas.read_csv`. Given its ``kind``, a sidecar must say that kind, this prosip's
@@ -173,7 +172,7 @@ def read_csv_table(
     return table
 
 
-def _check_metadata(path: Path, kind: str) -> None:
+def _check_metadata(path: Path, kind: TableKind) -> None:
     """Refuse a report table whose sidecar is another kind's, version's or unit's."""
     metadata = read_csv_metadata(path)
     if metadata is None:
@@ -184,7 +183,7 @@ def _check_metadata(path: Path, kind: str) -> None:
         if declared is not None and column.unit != declared.unit:
             raise SchemaError(
                 f"column {column.name!r} of the {schema.kind} table (schema version "
-                f"{schema.version}) has unit {column.unit!r} in {csv_metadata_path(path).name}; "
+                f"{schema.version}) has unit {column.unit!r} in {sidecar_path(path).name}; "
                 f"its unit is {declared.unit!r} ({declared.description})",
                 path=path,
             )

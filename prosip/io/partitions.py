@@ -12,14 +12,15 @@ from __future__ import annotations
 
 from collections.abc import Callable, Mapping, Sequence
 from pathlib import Path
-from typing import Any
 from urllib.parse import quote
 
 import pandas as pd
 
 from prosip.io.atomic import atomic_folder
-from prosip.io.provenance import Provenance
 from prosip.io.tables import write_table
+from prosip.tables.metadata import TableMeta
+from prosip.tables.provenance import Provenance
+from prosip.tables.schemas import TableKind
 
 __all__ = ["PART_NAME", "partition_folder", "write_partitioned"]
 
@@ -37,8 +38,8 @@ def write_partitioned(
     table: pd.DataFrame,
     folder: str | Path,
     by: Sequence[str],
-    kind: str,
-    meta: Mapping[str, Any],
+    kind: TableKind,
+    meta: TableMeta,
     provenance: Callable[[tuple[str, ...]], Provenance | None],
 ) -> list[Path]:
     """Write ``table`` partitioned by the columns ``by`` (in order of first appearance of each

@@ -18,13 +18,14 @@ import numpy as np
 from numpy.typing import NDArray
 
 from prosip.errors import ConfigError, ModelError
-from prosip.io.provenance import SIDECAR_KEY, Provenance
-from prosip.io.record import RecordFormat, read_record, sidecar_path, write_record
+from prosip.io.record import RecordFormat, read_record, write_record
+from prosip.io.sidecar import sidecar_path
 from prosip.model.basis import RBFBasis
 from prosip.model.config import N_Y, ModelConfig
 from prosip.model.em import FitHistory, Params
 from prosip.model.prosip import ProSIPModel, SubModel, TrainingSummary
 from prosip.settings import dict_from_settings, settings_from_dict
+from prosip.tables.provenance import PROVENANCE_KEY, Provenance
 
 __all__ = [
     "ARRAY_NAMES",
@@ -56,7 +57,7 @@ def save_submodel(sub: SubModel, path: str | Path, provenance: Provenance | None
     """
     arrays, meta = record_from_submodel(sub)
     if provenance is not None:
-        meta = {**meta, SIDECAR_KEY: provenance.to_json()}
+        meta = {**meta, PROVENANCE_KEY: provenance.to_json()}
     return write_record(path, SUBMODEL_FORMAT, arrays, meta)
 
 

@@ -6,7 +6,7 @@ from __future__ import annotations
 
 from collections.abc import Iterator, Mapping, Sequence
 
-from prosip.tables.schemas import SCHEMAS, Column, TableSchema
+from prosip.tables.schemas import SCHEMAS, Column, TableKind, TableSchema
 
 __all__ = ["data_dictionary"]
 
@@ -28,8 +28,9 @@ it, where the W3C's CSV on the Web recommendation looks for them: `validation.cs
 `validation.csv-metadata.json`, whose `tableSchema` lists each column's `datatype`,
 `dc:description` and unit (`schema:unitText`), and whose `prosip.schema` and
 `prosip.provenance` are those of a Parquet table. Its Markdown twin ends with a line naming what
-made it. A JSON record (a simulation's metrics, the reference check) holds its provenance
-under the key `provenance`.
+made it. A JSON record (a simulation's metrics, the reference check) and a model file's
+sidecar hold their provenance under the same key `prosip.provenance`, and a curvature file
+(`.npz`) in its array of that name.
 
 `prosip info FILE` prints all of it, for a table, a report table, a record or a model file. A
 stage refuses an input table whose stored schema is another kind's or another version's, or
@@ -38,7 +39,7 @@ stored schema (your own) is checked by its values: the columns, their types and 
 ranges below."""
 
 
-def data_dictionary(locations: Mapping[str, Sequence[str]]) -> str:
+def data_dictionary(locations: Mapping[TableKind, Sequence[str]]) -> str:
     """The data dictionary as Markdown; ``locations`` gives where the tables of each kind are
     (path patterns such as ``results/<ds>/dataset/features.parquet``)."""
     lines = [

@@ -39,7 +39,8 @@ def _replace(old: str, new: str) -> Edit:
 VARIANTS: list[tuple[str, Edit, str]] = [
     ("nan_cutoff", _replace("cutoff_hz: 12.0", "cutoff_hz: .nan"),
      r"at filter/cutoff_hz: nan is not a finite number"),
-    ("cut_in_half", lambda text: text[: len(text) // 2], r"lacks .* of config\.yaml"),
+    ("cut_in_half", lambda text: "".join(text.splitlines(keepends=True)[: text.count("\n") // 2]),
+     r"lacks .* of config\.yaml"),
     ("unknown_key", _replace("  order: 3\n", "  order: 3\n  colour: red\n"),
      r"filter\.colour is not a setting; valid: max_gap_s, cutoff_hz"),
     ("unknown_section", lambda text: text + "\nmopping: {speed: 1}\n",

@@ -16,7 +16,8 @@ from typing import Any
 import numpy as np
 import pytest
 
-from prosip.io.record import read_record, sidecar_path, write_record
+from prosip.io.record import read_record, write_record
+from prosip.io.sidecar import sidecar_path
 from prosip.model.record import SUBMODEL_FORMAT
 from tests.bad_inputs.conftest import assert_refused, run
 from tests.chain import Chain, ok

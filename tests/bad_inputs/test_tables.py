@@ -11,9 +11,12 @@ import numpy as np
 import pandas as pd
 import pytest
 
-from prosip.io.tables import read_table, write_table
+from prosip.io.sidecar import sidecar_path
+from prosip.io.tables import read_table_with_meta, write_table
+from prosip.tables.schemas import TableKind
 from tests.bad_inputs.conftest import assert_refused, run
 from tests.chain import FAST_TRAINING, SERIES, TRIALS, Chain
+from tests.stored_meta import StoredMeta
 
 Mutation = Callable[[pd.DataFrame], pd.DataFrame]
 
@@ -41,13 +44,13 @@ def _zero_quaternion(prefix: str, row: int = 3) -> Mutation:
     return mutate
 
 
-def _write(table: pd.DataFrame, meta: dict[str, object], path: Path) -> Path:
+def _write(table: pd.DataFrame, meta: StoredMeta, path: Path) -> Path:
     write_table(table, path, meta)
     return path
 
 
-def _broken(source: Path, kind: str, folder: Path, mutate: Mutation) -> Path:
-    table, meta = read_table(source, kind)
+def _broken(source: Path, kind: TableKind, folder: Path, mutate: Mutation) -> Path:
+    table, meta = read_table_with_meta(source, kind, StoredMeta.from_json)
     return _write(mutate(table), meta, folder / source.name)
 
 
@@ -71,11 +74,11 @@ FEATURES: list[tuple[str, Mutation, str]] = [
 def test_a_broken_features_table_is_refused_by_train(
     chain: Chain, tmp_path: Path, capsys: pytest.CaptureFixture[str], mutate: Mutation, fault: str
 ) -> None:
-    broken = _broken(chain.features, "features", tmp_path, mutate)
+    broken = _broken(chain.features, TableKind.FEATURES, tmp_path, mutate)
     out = tmp_path / "all.npz"
     argv = ["train", "--features", str(broken), "--series", "all", "--out", str(out)]
     argv += ["--settings", FAST_TRAINING]
-    assert_refused(run(argv, capsys), "train", broken, fault, [out, out.with_suffix(".json")])
+    assert_refused(run(argv, capsys), "train", broken, fault, [out, sidecar_path(out)])
 
 
 PATH: list[tuple[str, Mutation, str]] = [
@@ -92,7 +95,7 @@ PATH: list[tuple[str, Mutation, str]] = [
 def test_a_broken_path_table_is_refused_by_generate(
     chain: Chain, tmp_path: Path, capsys: pytest.CaptureFixture[str], mutate: Mutation, fault: str
 ) -> None:
-    broken = _broken(chain.path, "path", tmp_path, mutate)
+    broken = _broken(chain.path, TableKind.PATH, tmp_path, mutate)
     out = tmp_path / "motion.parquet"
     argv = ["generate", "--method", "prosip", "--models", *map(str, chain.models)]
     argv += ["--path", str(broken), "--out", str(out)]
@@ -112,11 +115,17 @@ MOTION: list[tuple[str, Mutation, str]] = [
 def test_a_broken_motion_table_is_refused_by_plan(
     chain: Chain, tmp_path: Path, capsys: pytest.CaptureFixture[str], mutate: Mutation, fault: str
 ) -> None:
-    broken = _broken(chain.motion, "motion", tmp_path, mutate)
-    out = tmp_path / "trajectory.parquet"
-    argv = ["plan", "--dataset", str(chain.description), "--motion", str(broken)]
+    broken = _broken(chain.motion, TableKind.MOTION, tmp_path, mutate)
+    _assert_plan_refuses(chain, broken, capsys, fault)
+
+
+def _assert_plan_refuses(
+    chain: Chain, motion: Path, capsys: pytest.CaptureFixture[str], fault: str
+) -> None:
+    out = motion.parent / "trajectory.parquet"
+    argv = ["plan", "--dataset", str(chain.description), "--motion", str(motion)]
     argv += ["--out", str(out), "--settings", '{"robot": {"tcp_speed": 0.05}}']
-    assert_refused(run(argv, capsys), "plan", broken, fault, [out])
+    assert_refused(run(argv, capsys), "plan", motion, fault, [out])
 
 
 def _backwards_time(table: pd.DataFrame) -> pd.DataFrame:
@@ -139,11 +148,17 @@ TRAJECTORY: list[tuple[str, Mutation, str]] = [
 def test_a_broken_trajectory_is_refused_by_simulate(
     chain: Chain, tmp_path: Path, capsys: pytest.CaptureFixture[str], mutate: Mutation, fault: str
 ) -> None:
-    broken = _broken(chain.trajectory, "trajectory", tmp_path, mutate)
-    out, run_out = tmp_path / "sim.json", tmp_path / "run.parquet"
+    broken = _broken(chain.trajectory, TableKind.TRAJECTORY, tmp_path, mutate)
+    _assert_simulate_refuses(chain, broken, capsys, fault)
+
+
+def _assert_simulate_refuses(
+    chain: Chain, trajectory: Path, capsys: pytest.CaptureFixture[str], fault: str
+) -> None:
+    out, run_out = trajectory.parent / "sim.json", trajectory.parent / "run.parquet"
     argv = ["simulate", "--dataset", str(chain.description), "--object", "sink_a"]
-    argv += ["--trajectory", str(broken), "--out", str(out), "--run-out", str(run_out)]
-    assert_refused(run(argv, capsys), "simulate", broken, fault, [out, run_out])
+    argv += ["--trajectory", str(trajectory), "--out", str(out), "--run-out", str(run_out)]
+    assert_refused(run(argv, capsys), "simulate", trajectory, fault, [out, run_out])
 
 
 def test_the_same_trial_twice_is_refused_by_dataset(
@@ -159,12 +174,22 @@ def test_the_same_trial_twice_is_refused_by_dataset(
 def test_a_projected_trial_is_refused_with_another_objects_mesh(
     chain: Chain, tmp_path: Path, capsys: pytest.CaptureFixture[str]
 ) -> None:
-    projected = chain.stage("projected")
-    out = tmp_path / "features.parquet"
-    argv = ["features", str(projected), "--dataset", str(chain.description), "--object", "sink_b"]
+    fault = r"was computed on the mesh of object 'sink_a' .* not on that of 'sink_b'"
+    _assert_features_refuse(chain, chain.stage("projected"), "sink_b", tmp_path, capsys, fault)
+
+
+def _assert_features_refuse(
+    chain: Chain,
+    projected: Path,
+    obj: str,
+    folder: Path,
+    capsys: pytest.CaptureFixture[str],
+    fault: str,
+) -> None:
+    out = folder / "features.parquet"
+    argv = ["features", str(projected), "--dataset", str(chain.description), "--object", obj]
     argv += ["--surface", str(chain.surface), "--series", SERIES, "--trial", TRIALS[0]]
     argv += ["--out", str(out)]
-    fault = r"was computed on the mesh of object 'sink_a' .* not on that of 'sink_b'"
     assert_refused(run(argv, capsys), "features", projected, fault, [out])
 
 
@@ -205,8 +230,38 @@ def test_a_trial_without_curvatures_is_refused_by_dataset(
     chain: Chain, tmp_path: Path, capsys: pytest.CaptureFixture[str]
 ) -> None:
     broken = _broken(
-        chain.stage("features"), "features", tmp_path, lambda t: t.drop(columns="kappa1")
+        chain.stage("features"), TableKind.FEATURES, tmp_path, lambda t: t.drop(columns="kappa1")
     )
     out = tmp_path / "dataset.parquet"
     argv = ["dataset", str(broken), str(chain.stage("features", TRIALS[1])), "--out", str(out)]
     assert_refused(run(argv, capsys), "dataset", broken, r"missing column\(s\) kappa1", [out])
+
+
+def _with_meta(source: Path, kind: TableKind, folder: Path, **changes: object) -> Path:
+    """A copy of ``source`` in ``folder`` whose metadata has ``changes`` (None: key removed)."""
+    table, meta = read_table_with_meta(source, kind, StoredMeta.from_json)
+    return _write(table, meta.edited(**changes), folder / source.name)
+
+
+def test_a_projected_trial_that_does_not_name_its_mesh_is_refused_by_features(
+    chain: Chain, tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    projected = _with_meta(chain.stage("projected"), TableKind.PROJECTED, tmp_path, mesh=None)
+    fault = r": its prosip metadata lacks the key 'mesh'$"
+    _assert_features_refuse(chain, projected, "sink_a", tmp_path, capsys, fault)
+
+
+def test_a_trajectory_whose_rate_is_text_is_refused_by_simulate_naming_the_key(
+    chain: Chain, tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    broken = _with_meta(chain.trajectory, TableKind.TRAJECTORY, tmp_path, rate_hz="500 Hz")
+    fault = r": its prosip metadata 'rate_hz' is '500 Hz'; it must be a number$"
+    _assert_simulate_refuses(chain, broken, capsys, fault)
+
+
+def test_a_motion_without_its_path_file_is_refused_by_plan_naming_the_key(
+    chain: Chain, tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    broken = _with_meta(chain.motion, TableKind.MOTION, tmp_path, path_file=None)
+    fault = r": its prosip metadata lacks the key 'path_file'$"
+    _assert_plan_refuses(chain, broken, capsys, fault)

@@ -15,7 +15,8 @@ import pandas as pd
 import pytest
 
 from prosip.cli import main
-from prosip.io.tables import read_table, write_table
+from prosip.io.sidecar import sidecar_path
+from prosip.io.tables import read_table, read_table_with_meta, write_table
 from prosip.model.config import FeatureMap
 from prosip.model.data import N_XI, TrainingData, path_features, path_observation, training_data
 from prosip.model.methods import (
@@ -30,9 +31,12 @@ from prosip.model.methods import (
 )
 from prosip.model.prosip import SubModel
 from prosip.tables.columns import XI_COLUMNS, pose_columns
+from prosip.tables.metadata import ConditionedMeta, PathMeta, motion_meta_from_json
+from prosip.tables.schemas import TableKind
 from tests.model.synthetic_demos import path_table, synthetic_frame
 
 FAST = '{"model": {"curvature": "object", "mle_max_iter": 30, "map_max_iter": 5}}'
+PATH_META = PathMeta("paths/edge/edge.yaml", "S1", ())
 
 
 @pytest.fixture(scope="module")
@@ -76,13 +80,13 @@ def _path(folder: Path) -> Path:
     table[pose_columns("eta")] = identity
     table["series"] = "S1"
     path = folder / "path.parquet"
-    write_table(table, path)
+    write_table(table, path, PATH_META)
     return path
 
 
 def test_trained_sub_models_are_written_with_their_sidecars(models: list[Path]) -> None:
     for model in models:
-        assert model.is_file() and model.with_suffix(".json").is_file()
+        assert model.is_file() and sidecar_path(model).is_file()
 
 
 def test_generate_writes_the_aggregated_prosip_motion_with_weights_and_tool_poses(
@@ -90,9 +94,8 @@ def test_generate_writes_the_aggregated_prosip_motion_with_weights_and_tool_pose
 ) -> None:
     out = tmp_path / "motion.parquet"
     assert _generate("prosip", models, _path(tmp_path), out) == 0
-    motion, _ = read_table(
-        out, "motion", ["d_x", "q_z", "var_d_z", "w_0", "w_2", "mean_1_d_z", *pose_columns("tool")]
-    )
+    columns = ["d_x", "q_z", "var_d_z", "w_0", "w_2", "mean_1_d_z", *pose_columns("tool")]
+    motion = read_table(out, TableKind.MOTION, columns)
     weights = motion[["w_0", "w_1", "w_2"]].to_numpy()
     np.testing.assert_allclose(weights.sum(axis=1), 1.0)
     # With C at the identity orientation, T in O is the path point plus xi's position.
@@ -110,7 +113,7 @@ def test_train_refuses_a_table_missing_columns_and_writes_no_model(
     train = ["train", "--features", str(table), "--series", "all", "--settings", FAST]
     assert main([*train, "--out", str(out)]) == 1
     assert "kappa2" in capsys.readouterr().err
-    assert not out.exists() and not out.with_suffix(".json").exists()
+    assert not out.exists() and not sidecar_path(out).exists()
 
 
 def test_train_refuses_a_series_with_one_trial(
@@ -132,7 +135,7 @@ def test_generate_refuses_a_truncated_model_file_naming_it(
 ) -> None:
     broken = tmp_path / "S1.npz"
     broken.write_bytes(models[1].read_bytes()[:100])
-    broken.with_suffix(".json").write_bytes(models[1].with_suffix(".json").read_bytes())
+    sidecar_path(broken).write_bytes(sidecar_path(models[1]).read_bytes())
     out = tmp_path / "motion.parquet"
     code = _generate("prosip", [models[0], broken, models[2]], _path(tmp_path), out)
     assert code == 1 and str(broken) in capsys.readouterr().err
@@ -190,21 +193,28 @@ def test_generate_weighs_the_declared_series_against_the_combined_model(
 ) -> None:
     out = tmp_path / "motion.parquet"
     assert _generate("prosip", models, _path(tmp_path), out) == 0  # aggregation: intent
-    motion, meta = read_table(out, "motion", ["w_0", "w_1", "w_2", "in_range_0", "extrapolated"])
-    assert meta["aggregation"] == "intent" and meta["used"] == ["all", "S1"]
+    columns = ["w_0", "w_1", "w_2", "in_range_0", "extrapolated"]
+    motion, meta = read_table_with_meta(out, TableKind.MOTION, ConditionedMeta.from_json, columns)
+    assert meta.conditioning.aggregation == "intent" and meta.conditioning.used == ("all", "S1")
+    assert (meta.path_file, meta.conditioning.series, meta.snap_distances) == (
+        PATH_META.path_file,
+        ("S1", "S2"),
+        (),
+    )
     assert (motion["w_2"] == 0.0).all()
     np.testing.assert_allclose(motion["w_0"] + motion["w_1"], 1.0)
     paper = '{"conditioning": {"aggregation": "paper"}}'
     assert _generate("prosip", models, _path(tmp_path), out, "--settings", paper) == 0
-    assert read_table(out)[1]["used"] == ["all", "S1", "S2"]
+    _, meta = read_table_with_meta(out, TableKind.MOTION, ConditionedMeta.from_json)
+    assert meta.conditioning.used == ("all", "S1", "S2")
 
 
 def test_generate_refuses_a_path_meant_for_a_series_the_models_lack(
     models: list[Path], tmp_path: Path, capsys: pytest.CaptureFixture[str]
 ) -> None:
     path = _path(tmp_path)
-    table, _ = read_table(path)
-    write_table(table.assign(series="no_such_style"), path)
+    table = read_table(path)
+    write_table(table.assign(series="no_such_style"), path, PATH_META)
     out = tmp_path / "motion.parquet"
     assert _generate("prosip", models, path, out) == 1
     err = capsys.readouterr().err
@@ -216,13 +226,15 @@ def test_generate_warns_when_most_of_the_path_lies_outside_every_range(
     models: list[Path], tmp_path: Path, capsys: pytest.CaptureFixture[str]
 ) -> None:
     path = _path(tmp_path)
-    table, _ = read_table(path)
-    write_table(table.assign(kappa1=5.0, kappa2=5.0), path)
+    table = read_table(path)
+    write_table(table.assign(kappa1=5.0, kappa2=5.0), path, PATH_META)
     out = tmp_path / "motion.parquet"
     assert _generate("prosip", models, path, out) == 0
     assert "warning: 100% of the path lies outside the training range" in capsys.readouterr().err
-    motion, meta = read_table(out, "motion", ["extrapolated"])
-    assert motion["extrapolated"].all() and meta["extrapolated_fraction"] == 1.0
+    motion, meta = read_table_with_meta(
+        out, TableKind.MOTION, ConditionedMeta.from_json, ["extrapolated"]
+    )
+    assert motion["extrapolated"].all() and meta.conditioning.extrapolated_fraction == 1.0
 
 
 def test_the_constant_method_gives_the_series_mean_everywhere(
@@ -230,9 +242,12 @@ def test_the_constant_method_gives_the_series_mean_everywhere(
 ) -> None:
     out = tmp_path / "constant.parquet"
     assert _fitted("constant", features, _path(tmp_path), out) == 0
-    motion, _ = read_table(out, "motion", ["d_x", "q_z", "tool_px"])
-    frame, _ = read_table(features)
+    motion, meta = read_table_with_meta(
+        out, TableKind.MOTION, motion_meta_from_json, ["d_x", "q_z", "tool_px"]
+    )
+    frame = read_table(features)
     np.testing.assert_allclose(motion["d_z"], frame.loc[frame["series"] == "S1", "d_z"].mean())
+    assert meta == PATH_META  # a baseline's motion carries its path's metadata
 
 
 # d_z, q_z and var_d_z at path points 0, 20 and 39 (and the weights for ProSIP) as 57650ce's
@@ -274,7 +289,7 @@ def test_generate_writes_the_numbers_the_replaced_verbs_wrote(
         assert _generate(method, models, _path(tmp_path), out) == 0
     else:
         assert _fitted(method, features, _path(tmp_path), out, *_settings(method)) == 0
-    motion, _ = read_table(out)
+    motion = read_table(out)
     for column, expected in OLD_VERBS[method].items():
         np.testing.assert_allclose(motion[column].to_numpy()[[0, 20, 39]], expected, rtol=1e-9)
 
@@ -388,15 +403,18 @@ def test_every_registered_method_round_trips_through_generate(
     if isinstance(method.trained_from, SubModelFiles):
         files = folders[method.trained_from.folder("object")]
         assert _generate(name, files, path, out) == 0
-        expected = method.load(files, MethodSettings()).generate(read_table(path)[0])
+        expected = method.load(files, MethodSettings()).generate(read_table(path))
     else:
         assert _fitted(name, features, path, out, *_settings(name)) == 0
-        generator = method.fit(read_table(features)[0], settings)
-        expected = generator.generate(read_table(path)[0])
-    motion, meta = read_table(out, "motion")
+        generator = method.fit(read_table(features), settings)
+        expected = generator.generate(read_table(path))
+    motion, meta = read_table_with_meta(out, TableKind.MOTION, motion_meta_from_json)
     np.testing.assert_array_equal(motion[list(XI_COLUMNS)].to_numpy(), expected.xi)
     np.testing.assert_array_equal(motion["var_q_z"], expected.cov[:, 5, 5])
-    assert {key: meta[key] for key in expected.info} == expected.info
+    if expected.conditioning is None:
+        assert meta == PATH_META
+    else:
+        assert meta == ConditionedMeta.on(PATH_META, expected.conditioning)
 
 
 @dataclass(frozen=True)
@@ -436,8 +454,8 @@ def test_a_method_added_to_the_registry_is_generated_by_its_name(
     monkeypatch.setattr(registry, "METHODS", {**registry.METHODS, "nearest": Nearest()})
     out = tmp_path / "edge.nearest.parquet"
     assert _fitted("nearest", features, _path(tmp_path), out, "--settings", FAST) == 0
-    motion, _ = read_table(out, "motion")
-    frame, _ = read_table(features)
+    motion = read_table(out, TableKind.MOTION)
+    frame = read_table(features)
     # every generated pose is one of the demonstrated ones
     demonstrated = {tuple(row) for row in frame[list(XI_COLUMNS)].to_numpy()}
     assert {tuple(row) for row in motion[list(XI_COLUMNS)].to_numpy()} <= demonstrated

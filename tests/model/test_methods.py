@@ -96,7 +96,8 @@ def test_a_variant_fits_its_own_curvature_scale_and_aggregation(frame: pd.DataFr
     tool = dataclasses.replace(FAST, curvature="tool")
     expected = generate(train(frame, tool), path, aggregation="paper", series="S1")
     np.testing.assert_array_equal(motion.xi, expected.xi)
-    assert (motion.info["curvature"], motion.info["aggregation"]) == ("tool", "paper")
+    assert motion.conditioning is not None
+    assert (motion.conditioning.curvature, motion.conditioning.aggregation) == ("tool", "paper")
 
 
 def test_the_promp_fitted_on_a_table_is_the_time_indexed_training(frame: pd.DataFrame) -> None:
@@ -105,7 +106,7 @@ def test_the_promp_fitted_on_a_table_is_the_time_indexed_training(frame: pd.Data
     motion = METHODS["promp_time"].fit(frame, settings).generate(path, observation_noise=True)
     expected = generate(fit_promp(frame, FAST), path, observation_noise=True, series="S1")
     np.testing.assert_array_equal(motion.cov, expected.cov)
-    assert motion.info["features"] == "phase"
+    assert motion.conditioning is not None and motion.conditioning.features == "phase"
 
 
 def test_prosip_and_the_promp_refuse_each_others_sub_models_naming_the_files(

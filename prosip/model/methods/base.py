@@ -28,6 +28,7 @@ from prosip.model.config import CurvatureScale, ModelConfig
 from prosip.model.evaluation import EvaluationConfig
 from prosip.model.prosip import SubModel
 from prosip.settings import settings_from_dict
+from prosip.tables.metadata import Conditioning
 
 __all__ = [
     "FeaturesTable",
@@ -123,7 +124,8 @@ class GeneratedMotion:
         cov: (N_p, 6, 6) covariance of xi.
         columns: further column blocks of the motion table, (N_p, ...) each (ProSIP's weights,
             per-sub-model means and range flags); empty for a method with none.
-        info: further metadata of the motion table (ProSIP's series, aggregation, ranges).
+        conditioning: how ProSIP's sub-models were conditioned (its table's metadata adds
+            it to the path's); None for a method without sub-models.
         described: what made it, for the log ("sub-models all, S1 (intent aggregation)").
         warnings: what a user should know of it (most of the path extrapolated), one line each.
     """
@@ -132,7 +134,7 @@ class GeneratedMotion:
     cov: FloatArray
     described: str
     columns: tuple[pd.DataFrame, ...] = ()
-    info: Mapping[str, Any] = field(default_factory=dict)
+    conditioning: Conditioning | None = None
     warnings: tuple[str, ...] = ()
 
 

@@ -13,7 +13,6 @@ import dataclasses
 from collections.abc import Sequence
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Any
 
 import pandas as pd
 
@@ -31,6 +30,7 @@ from prosip.model.methods.base import (
 from prosip.model.prosip import ProSIPModel, SubModel, train
 from prosip.model.record import files_named, load_model
 from prosip.tables.columns import XI_COLUMNS
+from prosip.tables.metadata import Conditioning
 
 __all__ = ["ConditionedModel", "Prosip", "ProsipVariant"]
 
@@ -67,21 +67,21 @@ class ConditionedModel:
             cov=motion.cov,
             described=f"sub-models {', '.join(used)} ({self.aggregation} aggregation)",
             columns=_columns(motion),
-            info=self._info(motion, used, outside),
+            conditioning=self._conditioning(motion, used, outside),
             warnings=(_extrapolation_warning(outside, used),) if warned else (),
         )
 
-    def _info(self, motion: Motion, used: list[str], outside: float) -> dict[str, Any]:
-        """The motion table's metadata: the series, how they were aggregated, the ranges."""
-        return {
-            "series": list(self.model.series),
-            "aggregation": self.aggregation,
-            "used": used,
-            "features": self.model.config.features,
-            "curvature": self.model.config.curvature,
-            "in_range_fraction": [float(f) for f in motion.in_range.mean(axis=0)],
-            "extrapolated_fraction": outside,
-        }
+    def _conditioning(self, motion: Motion, used: list[str], outside: float) -> Conditioning:
+        """The series, how they were aggregated, the ranges."""
+        return Conditioning(
+            series=self.model.series,
+            aggregation=self.aggregation,
+            used=tuple(used),
+            features=self.model.config.features,
+            curvature=self.model.config.curvature,
+            in_range_fraction=tuple(float(f) for f in motion.in_range.mean(axis=0)),
+            extrapolated_fraction=outside,
+        )
 
 
 class Prosip(Method):
