@@ -16,13 +16,16 @@ $(STAMP): pyproject.toml
 run: $(STAMP)
 	PATH="$(BIN):$$PATH" $(BIN)/snakemake --cores all
 
+# one pytest worker a core; tests/conftest.py groups them a module at a time
+PYTEST := $(BIN)/pytest -n auto --dist loadgroup
+
 ## the test suite, the slow end-to-end workflow test included
 test: $(STAMP)
-	PATH="$(BIN):$$PATH" $(BIN)/pytest
+	PATH="$(BIN):$$PATH" $(PYTEST)
 
 ## the test suite without the slow end-to-end tests
 test-fast: $(STAMP)
-	PATH="$(BIN):$$PATH" $(BIN)/pytest -m "not slow"
+	PATH="$(BIN):$$PATH" $(PYTEST) -m "not slow"
 
 lint: $(STAMP)
 	$(BIN)/ruff check prosip tests benchmarks tools

@@ -20,6 +20,19 @@ from tests.chain import Chain, build_chain
 from tests.workflow_runs import small_demo_run
 
 PROJECT_ROOT = Path(__file__).resolve().parents[1]
+RUN_GROUP = "demo_run"
+"""The xdist group of the tests on the workflow's finished run: one worker builds it once."""
+
+
+@pytest.hookimpl(tryfirst=True)
+def pytest_collection_modifyitems(items: list[pytest.Item]) -> None:
+    """Spread the suite over workers (``make test``: ``-n 2 --dist loadgroup``) a module at a
+    time, so that a module's fixtures are built once, and the tests on ``demo_run`` together,
+    first: the longest of the groups starts while the other worker runs the rest."""
+    for item in items:
+        group = RUN_GROUP if "demo_run" in getattr(item, "fixturenames", ()) else None
+        item.add_marker(pytest.mark.xdist_group(group or item.nodeid.split("::")[0]))
+    items.sort(key=lambda item: RUN_GROUP not in getattr(item, "fixturenames", ()))
 
 
 @pytest.fixture(scope="session")

@@ -69,14 +69,12 @@ def test_compare_results_tells_identical_runs_from_differing_ones(tmp_path: Path
 
 
 @pytest.mark.slow
-@pytest.mark.xdist_group("demo_run")
 def test_bench_recordings_reads_a_finished_run(demo_run: Path) -> None:
     out = _bench("bench_recordings.py", cwd=demo_run)
     assert "record-path" in out and "recordings" in out
 
 
 @pytest.mark.slow
-@pytest.mark.xdist_group("demo_run")
 def test_benchmarks_workflow_reads_a_finished_run_and_writes_the_profiles_needs(
     demo_run: Path,
 ) -> None:
@@ -87,7 +85,6 @@ def test_benchmarks_workflow_reads_a_finished_run_and_writes_the_profiles_needs(
 
 
 @pytest.mark.slow
-@pytest.mark.xdist_group("demo_run")
 def test_bench_real_geometry_runs_on_one_real_mesh(demo_run: Path, realdata: Path) -> None:
     out = _bench(
         "bench_real_geometry.py", "--results", demo_run / "results/demo", "--realdata",
