@@ -6,7 +6,7 @@ from __future__ import annotations
 from pathlib import Path
 
 from prosip.io.partitions import PART_NAME
-from prosip.project.folders import DataFolder, ResultsFolder
+from prosip.project.folders import TRIAL_STAGES, DataFolder, ResultsFolder
 from prosip.tables.dictionary import data_dictionary
 from prosip.tables.schemas import TableKind
 
@@ -18,15 +18,10 @@ OUT = Path(__file__).with_name("data_dictionary.md")
 def _locations() -> dict[TableKind, list[str]]:
     """Where the tables of each kind are, as path patterns (from the folder layout)."""
     data, results = DataFolder(Path("data/<ds>")), ResultsFolder(Path("results/<ds>"))
-    stages = (
-        TableKind.RAW,
-        TableKind.FILTERED,
-        TableKind.TOOL,
-        TableKind.SEGMENTED,
-        TableKind.PROJECTED,
-        TableKind.FEATURES,
-    )
-    files = {stage: [results.trial("demos", "<series>", "<trial>", stage)] for stage in stages}
+    files = {
+        TableKind(stage): [results.trial("demos", "<series>", "<trial>", stage)]
+        for stage in TRIAL_STAGES
+    }
     files[TableKind.TRUTH] = [data.truth("<series>", "<trial>")]
     partition = results.by_trial() / "series=<series>" / "trial=<trial>" / PART_NAME
     files |= {

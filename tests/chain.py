@@ -18,6 +18,7 @@ import numpy as np
 
 from prosip.cli import main
 from prosip.io.mesh import write_mesh
+from prosip.project.folders import TRIAL_STAGES
 from prosip.project.pathfile import format_path_spec
 from prosip.synth.sink import make_sink, sink_profile, sink_surface_point
 from prosip.synth.world import SINKS
@@ -136,8 +137,7 @@ def _build_chain(root: Path) -> Chain:
     ok("surface", *on_sink, "--out", str(made.surface))
     for trial in TRIALS:
         raw, filtered, tool, segmented, projected, features = (
-            str(made.stage(name, trial))
-            for name in ("raw", "filtered", "tool", "segmented", "projected", "features")
+            str(made.stage(name, trial)) for name in TRIAL_STAGES
         )
         ok("read-tracking", str(made.export(trial)), "--out", raw)
         ok("filter", raw, "--out", filtered)

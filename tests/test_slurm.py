@@ -276,15 +276,16 @@ def _job_stats(output: str) -> Counter[str]:
 
 
 def _result_files(project: Path) -> dict[str, str]:
-    """SHA-256 of every file of the demo world and its results but the logs and benchmarks;
-    a validation file without its timings."""
+    """SHA-256 of every file of the demo world and its results but the logs and benchmarks; a
+    validation file without its timings, a Rerun recording by its name only (Rerun's batcher
+    cuts a stream into chunks by the time between messages, so its bytes vary)."""
     digests = {}
     for folder in ("data/demo", "results/demo"):
         for path in sorted((project / folder).rglob("*")):
             name = str(path.relative_to(project))
             if not path.is_file() or re.search(r"/(logs|benchmarks)/", name):
                 continue
-            content = path.read_bytes()
+            content = b"" if path.suffix == ".rrd" else path.read_bytes()
             if re.search(r"/validation/.*\.json$", name):
                 metrics = {k: v for k, v in json.loads(content).items() if k not in TIMING_KEYS}
                 content = json.dumps(metrics, sort_keys=True).encode()

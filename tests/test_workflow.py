@@ -257,15 +257,14 @@ def test_another_seed_makes_another_demo_world(
     demo_run: Path, tmp_path_factory: pytest.TempPathFactory
 ) -> None:
     project = project_copy(tmp_path_factory.mktemp("seed"), {"trials": [2, 2, 2, 2], "seed": 8})
-    raw = "results/demo/demos/front_edge_ltr/trial_00/raw.parquet"
-    result = snakemake(project, str(project / SMALL), "--cores", "2", targets=(raw,))
+    export = "data/demo/demos/front_edge_ltr/trial_00.csv"
+    truth = "data/demo/truth/front_edge_ltr/trial_00.parquet"
+    result = snakemake(project, str(project / SMALL), "--cores", "2", targets=(export, truth))
     assert result.returncode == 0, result.stderr[-3000:]
-    ours = pd.read_parquet(project / raw)
-    seed_7 = pd.read_parquet(demo_run / raw)
-    assert (
-        hashlib.sha256((project / raw).read_bytes()).digest()
-        != hashlib.sha256((demo_run / raw).read_bytes()).digest()
-    )
+    assert "synth " in result.stderr and "demonstrations" not in result.stderr  # the world only
+    ours = pd.read_parquet(project / truth)
+    seed_7 = pd.read_parquet(demo_run / truth)
+    assert (project / export).read_bytes() != (demo_run / export).read_bytes()
     # another demonstration, not another rounding: the trials differ by millimetres
     n = min(len(ours), len(seed_7))
     gap = np.abs(

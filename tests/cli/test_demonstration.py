@@ -20,9 +20,9 @@ import pytest
 from prosip.cli import common, main
 from prosip.project import objects
 from prosip.project.description import DatasetDescription, read_description
+from prosip.project.folders import TRIAL_STAGES
 from tests.chain import SERIES, TRIALS, Chain, ok
 
-STAGES = ("raw", "filtered", "tool", "segmented", "projected", "features")
 EXPORT = f"demo/demos/{SERIES}/{TRIALS[0]}.csv"
 DATASET = "demo/dataset.yaml"
 SURFACE = "sink_a.npz"
@@ -51,7 +51,9 @@ def _demonstration(source: str, series: str, out: str) -> list[str]:
 def stage_verbs(chain: Chain, tmp_path_factory: pytest.TempPathFactory) -> Path:
     """A folder where the stage verbs made the first trial's tables, in ``trial/``."""
     folder = _folder(chain, tmp_path_factory.mktemp("stages") / "run")
-    raw, filtered, tool, segmented, projected, features = (f"trial/{s}.parquet" for s in STAGES)
+    raw, filtered, tool, segmented, projected, features = (
+        f"trial/{s}.parquet" for s in TRIAL_STAGES
+    )
     on_sink = ["--dataset", DATASET, "--object", "sink_a"]
     with contextlib.chdir(folder):
         ok("read-tracking", EXPORT, "--out", raw)
@@ -69,7 +71,7 @@ def test_one_process_writes_the_tables_of_the_stage_verbs_byte_for_byte(
 ) -> None:
     monkeypatch.chdir(_folder(chain, tmp_path / "run"))
     assert main(_demonstration(EXPORT, SERIES, "trial")) == 0
-    for stage in STAGES:
+    for stage in TRIAL_STAGES:
         ours, theirs = Path("trial", f"{stage}.parquet"), stage_verbs / "trial" / f"{stage}.parquet"
         assert _digest(ours) == _digest(theirs), stage
 
@@ -98,7 +100,7 @@ def test_a_batch_of_trials_loads_the_mesh_once_and_writes_the_bytes_of_each_run_
             assert main(argv) == 0
         assert len(loads) == len(runs), name
         digests.append(
-            {(o, s): _digest(Path(o, f"{s}.parquet")) for o in ("one", "two") for s in STAGES}
+            {(o, s): _digest(Path(o, f"{s}.parquet")) for o in ("one", "two") for s in TRIAL_STAGES}
         )
     assert digests[0] == digests[1]
 
@@ -150,7 +152,7 @@ def test_the_reference_in_the_same_process_is_the_reference_of_a_process_of_its_
         truth.parent.mkdir()
         truth.write_bytes((stage_verbs / "trial/raw.parquet").read_bytes())
         assert main(argv) == 0
-        digests.append([_digest(Path("reference", f"{s}.parquet")) for s in STAGES[1:]])
+        digests.append([_digest(Path("reference", f"{s}.parquet")) for s in TRIAL_STAGES[1:]])
     assert digests[0] == digests[1]
     assert Path(tmp_path, "both/trial/features.parquet").is_file()
 
