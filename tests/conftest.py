@@ -2,7 +2,12 @@
 
 from __future__ import annotations
 
+import fcntl
+import os
+import pickle
+from collections.abc import Callable
 from pathlib import Path
+from typing import TypeVar
 
 import pandas as pd
 import pytest
@@ -20,6 +25,7 @@ from tests.chain import Chain, build_chain
 from tests.workflow_runs import small_demo_run
 
 PROJECT_ROOT = Path(__file__).resolve().parents[1]
+T = TypeVar("T")
 RUN_GROUP = "demo_run"
 """The xdist group of the tests on the workflow's finished run: one worker builds it once."""
 
@@ -33,6 +39,26 @@ def pytest_collection_modifyitems(items: list[pytest.Item]) -> None:
         group = RUN_GROUP if "demo_run" in getattr(item, "fixturenames", ()) else None
         item.add_marker(pytest.mark.xdist_group(group or item.nodeid.split("::")[0]))
     items.sort(key=lambda item: RUN_GROUP not in getattr(item, "fixturenames", ()))
+
+
+def built_once(factory: pytest.TempPathFactory, name: str, build: Callable[[Path], T]) -> T:
+    """``build(folder)`` once for the whole session, by whichever pytest worker asks first
+    (``make test`` runs one a core, each its own process): the others wait for it, then read
+    its pickled result; ``folder`` is the session's ``<name>/``, shared by the workers."""
+    base = factory.getbasetemp()
+    root = base.parent if "PYTEST_XDIST_WORKER" in os.environ else base
+    made = root / f"{name}.pickle"
+    with (root / f"{name}.lock").open("w") as lock:
+        fcntl.flock(lock, fcntl.LOCK_EX)
+        if made.exists():
+            result: T = pickle.loads(made.read_bytes())
+            return result
+        folder = root / name
+        folder.mkdir()
+        result = build(folder)
+        made.with_suffix(".partial").write_bytes(pickle.dumps(result))
+        made.with_suffix(".partial").replace(made)
+        return result
 
 
 @pytest.fixture(scope="session")
@@ -55,9 +81,11 @@ def demo_run(tmp_path_factory: pytest.TempPathFactory) -> Path:
 
 
 @pytest.fixture(scope="session")
-def small_world() -> World:
+def small_world(tmp_path_factory: pytest.TempPathFactory) -> World:
     """The demo world with one trial per series (seeded), built once per test session."""
-    return build_world(DemoConfig(trials=(1, 1, 1, 1)), seed=3)
+    return built_once(
+        tmp_path_factory, "small_world", lambda _: build_world(DemoConfig(trials=(1, 1, 1, 1)), 3)
+    )
 
 
 def dataset_of(world: World, raw: dict[tuple[str, str], pd.DataFrame]) -> pd.DataFrame:
@@ -81,12 +109,14 @@ def dataset_of(world: World, raw: dict[tuple[str, str], pd.DataFrame]) -> pd.Dat
 
 
 @pytest.fixture(scope="session")
-def small_reference(small_world: World) -> pd.DataFrame:
-    """The features table of the small world's noise-free recordings."""
-    return dataset_of(small_world, {(d.series, d.trial): d.truth for d in small_world.demos})
+def small_reference(small_world: World, tmp_path_factory: pytest.TempPathFactory) -> pd.DataFrame:
+    """The features table of the small world's noise-free recordings, made once per session."""
+    truth = {(d.series, d.trial): d.truth for d in small_world.demos}
+    return built_once(tmp_path_factory, "small_reference", lambda _: dataset_of(small_world, truth))
 
 
 @pytest.fixture(scope="session")
 def chain(tmp_path_factory: pytest.TempPathFactory) -> Chain:
-    """A small valid chain of every verb's inputs and outputs (tests/chain.py)."""
-    return build_chain(tmp_path_factory.mktemp("chain"))
+    """A small valid chain of every verb's inputs and outputs (tests/chain.py), built once per
+    session."""
+    return built_once(tmp_path_factory, "chain", build_chain)
