@@ -26,19 +26,17 @@ from tests.workflow_runs import small_demo_run
 
 PROJECT_ROOT = Path(__file__).resolve().parents[1]
 T = TypeVar("T")
-RUN_GROUP = "demo_run"
-"""The xdist group of the tests on the workflow's finished run: one worker builds it once."""
 
 
 @pytest.hookimpl(tryfirst=True)
 def pytest_collection_modifyitems(items: list[pytest.Item]) -> None:
-    """Spread the suite over workers (``make test``: ``-n 2 --dist loadgroup``) a module at a
-    time, so that a module's fixtures are built once, and the tests on ``demo_run`` together,
-    first: the longest of the groups starts while the other worker runs the rest."""
+    """Spread the suite over workers (``make test``: ``-n auto --dist loadgroup``) a module at
+    a time, so that a module's fixtures are built once, the modules with slow tests first: the
+    Slurm run and the small demo world's run (``demo_run``) start together, one a worker."""
+    slow = {item.path for item in items if item.get_closest_marker("slow")}
     for item in items:
-        group = RUN_GROUP if "demo_run" in getattr(item, "fixturenames", ()) else None
-        item.add_marker(pytest.mark.xdist_group(group or item.nodeid.split("::")[0]))
-    items.sort(key=lambda item: RUN_GROUP not in getattr(item, "fixturenames", ()))
+        item.add_marker(pytest.mark.xdist_group(item.nodeid.split("::")[0]))
+    items.sort(key=lambda item: item.path not in slow)
 
 
 def built_once(factory: pytest.TempPathFactory, name: str, build: Callable[[Path], T]) -> T:
@@ -76,8 +74,8 @@ def realdata() -> Path:
 @pytest.fixture(scope="session")
 def demo_run(tmp_path_factory: pytest.TempPathFactory) -> Path:
     """A project copy in which the small demo world went through the workflow on two cores,
-    once per session (the slow tests: end to end, resumed, through Slurm)."""
-    return small_demo_run(tmp_path_factory.mktemp("project"))
+    once per session (the slow tests: end to end, resumed, through Slurm, the benchmarks)."""
+    return built_once(tmp_path_factory, "demo_run", small_demo_run)
 
 
 @pytest.fixture(scope="session")

@@ -295,7 +295,7 @@ def _result_files(project: Path) -> dict[str, str]:
 
 @pytest.mark.slow
 def test_a_slice_of_the_workflow_runs_through_slurm_to_the_bytes_of_a_local_run(
-    slurm_cluster: Cluster, demo_run: Path, tmp_path: Path
+    slurm_cluster: Cluster, tmp_path: Path, request: pytest.FixtureRequest
 ) -> None:
     cluster = slurm_cluster
     project = project_copy(tmp_path / "slurm")
@@ -326,7 +326,9 @@ def test_a_slice_of_the_workflow_runs_through_slurm_to_the_bytes_of_a_local_run(
         assert job.time_limit_min == wanted["runtime"], job
         assert job.cpus == wanted["cpus_per_task"], job
 
-    # and wrote the bytes the local run on two cores wrote (which went further: to every path)
+    # and wrote the bytes the local run on two cores wrote (which went further: to every path),
+    # asked for only now: the other worker makes it meanwhile
+    demo_run: Path = request.getfixturevalue("demo_run")
     files, reference = _result_files(project), _result_files(demo_run)
     assert SLICE in files and len(files) > 50 and files.keys() <= reference.keys()
     differ = [name for name in files if files[name] != reference[name]]
