@@ -14,7 +14,7 @@ latency-wait: 60 # seconds an output may take to show up on the shared file syst
 
 # Every job's request unless set-resources says otherwise: one core, 1000 MB, 10 minutes.
 #
-# Partition and account: edit this profile (or a copy of it: `cp -r workflow/profiles/slurm
+# Partition and account: edit this profile (or a copy of it: `cp -r profiles/slurm
 # ~/mylab-slurm`, then `--profile ~/mylab-slurm`): set `slurm_partition` to your cluster's
 # partition (`sinfo -s` lists them) and add `slurm_account: <account>` below it (`sacctmgr show
 # associations user=$USER format=account` lists yours). On the command line,
