@@ -17,6 +17,7 @@ from prosip.errors import ProsipError
 from prosip.io.csv_tables import csv_metadata_path
 from prosip.io.record import sidecar_path
 from prosip.model.methods.base import SubModelFiles
+from prosip.model.methods.prosip import ProsipVariant
 from prosip.model.methods.registry import METHODS
 from prosip.project.folders import RESULTS_ROOT, DataFolder, ResultsFolder
 from prosip.project.layout import discover_layout
@@ -192,12 +193,9 @@ RECORDED_OBJECT, RECORDED_TRIALS = recorded_trials()
 # --------------------------------------------------------------------- the models and paths
 
 
-def variant(curvature, aggregation):
-    """The method name of a ProSIP variant's motion."""
-    return f"prosip-{curvature}-{aggregation}"
-
-
-COMPARED = [name for name in METHODS if name not in ("prosip", variant(CURVATURE, AGGREGATION))]
+REPEATED = ProsipVariant(CURVATURE, AGGREGATION).name
+"""The variant whose motion is the configured ProSIP's."""
+COMPARED = [name for name in METHODS if name not in ("prosip", REPEATED)]
 """The methods whose motions the generalization table compares with the configured ProSIP:
 every registered one but the variant that repeats it, in the registry's order."""
 
