@@ -18,7 +18,16 @@ from prosip.cli import batch, dataset, info, model, paths, record, report, robot
 from prosip.cli.common import Verb
 from prosip.errors import ProsipError
 
-__all__ = ["main"]
+__all__ = [
+    "NOT_PATHS",
+    "OUTPUT_FILES",
+    "OUTPUT_FOLDERS",
+    "VERBS",
+    "input_paths",
+    "main",
+    "output_options",
+    "parser",
+]
 
 VERBS: tuple[Verb, ...] = (
     *synth.VERBS,
@@ -41,7 +50,9 @@ def parser() -> argparse.ArgumentParser:
     for verb in VERBS:
         p = sub.add_parser(verb.name, help=verb.help, description=verb.help)
         verb.arguments(p)
-        p.set_defaults(run=verb.run)
+        # the names a message gives the arguments: the option, or a positional's name
+        names = {a.dest: (a.option_strings or [a.dest])[-1] for a in p._actions}
+        p.set_defaults(run=verb.run, option_names=names)
     return top
 
 
@@ -71,20 +82,59 @@ def main(argv: Sequence[str] | None = None) -> int:
     return 0
 
 
-_OUTPUTS = ("out", "run_out", "xi_out", "weights_out", "markdown")
+OUTPUT_FILES = ("out", "run_out", "xi_out", "weights_out", "markdown")
 """The arguments that name a verb's output files."""
 
-_FOLDERS = ("out_dir", "reference_dir", "by_trial")
+OUTPUT_FOLDERS = ("out_dir", "reference_dir", "by_trial")
 """The arguments that name a verb's output folders."""
+
+REPLACED_WHOLE = ("by_trial",)
+"""The output folders a verb replaces whole (the others it writes its files into: a
+``demonstration`` given ``trial/raw.parquet`` fills the rest of ``trial/``)."""
 
 
 def _check_outputs(args: argparse.Namespace) -> None:
-    """Refuse unwritable outputs before the verb does any work."""
-    from prosip.io.atomic import check_writable
+    """Refuse, before the verb does any work, outputs that cannot be written or that would
+    write over an input or over each other."""
+    from prosip.io.atomic import check_apart, check_writable
 
-    for name in (*_OUTPUTS, *_FOLDERS):
+    for name in (*OUTPUT_FILES, *OUTPUT_FOLDERS):
         if getattr(args, name, None):
-            check_writable(getattr(args, name), folder=name in _FOLDERS)
+            check_writable(getattr(args, name), folder=name in OUTPUT_FOLDERS)
+    whole = {args.option_names[name] for name in REPLACED_WHOLE if name in args.option_names}
+    check_apart(output_options(args), input_paths(args), whole)
+
+
+NOT_PATHS = frozenset(
+    {"verb", "run", "settings", "settings_sections", "method", "series", "trial", "trials",
+     "object", "rigid_body", "name", "labels", "curvature", "up", "commands"}
+)  # fmt: skip
+"""The arguments that never name a file: names, choices and JSON."""
+
+
+def output_options(args: argparse.Namespace) -> dict[str, str]:
+    """The outputs a verb was given, by option (``--out``; a positional by its name)."""
+    return {
+        args.option_names[name]: str(getattr(args, name))
+        for name in (*OUTPUT_FILES, *OUTPUT_FOLDERS)
+        if getattr(args, name, None)
+    }
+
+
+def input_paths(args: argparse.Namespace) -> dict[str, str]:
+    """The existing files and folders among a verb's other arguments, by option (``--models
+    [2]`` for the third of a list; ``--motion NAME=FILE`` by its file)."""
+    found = {}
+    for name, value in vars(args).items():
+        if name in NOT_PATHS or name in OUTPUT_FILES or name in OUTPUT_FOLDERS:
+            continue
+        values = value if isinstance(value, list) else [value]
+        for i, item in enumerate(v for v in values if isinstance(v, str)):
+            path = item if os.path.lexists(item) else item.partition("=")[2]
+            if path and os.path.lexists(path):
+                option = args.option_names[name]
+                found[option + (f" [{i}]" if isinstance(value, list) else "")] = path
+    return found
 
 
 def _fail(verb: str, message: str, status: int = 1) -> int:

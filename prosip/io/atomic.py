@@ -5,13 +5,13 @@ from __future__ import annotations
 import os
 import shutil
 import tempfile
-from collections.abc import Callable, Iterator
+from collections.abc import Callable, Collection, Iterator, Mapping
 from contextlib import contextmanager
 from pathlib import Path
 
 from prosip.errors import OutputError
 
-__all__ = ["atomic_folder", "atomic_path", "check_writable", "write_atomic"]
+__all__ = ["atomic_folder", "atomic_path", "check_apart", "check_writable", "write_atomic"]
 
 
 def check_writable(path: str | Path, folder: bool = False) -> None:
@@ -40,6 +40,50 @@ def check_writable(path: str | Path, folder: bool = False) -> None:
     except OSError as err:
         reason = err.strerror or str(err)
         raise OutputError(f"cannot be written: the folder {ancestor}: {reason}", path=path) from err
+
+
+def check_apart(
+    outputs: Mapping[str, str | Path],
+    inputs: Mapping[str, str | Path],
+    folders: Collection[str] = (),
+) -> None:
+    """Refuse, before any work, outputs that would write over what a verb was given or over
+    each other: an output that is an input, a folder output replaced whole that holds an
+    input, and two outputs that are one file or one inside the other's folder replaced whole.
+    Paths are compared resolved (symbolic links followed). A new file inside an input folder
+    is allowed: a dataset folder (``--dataset .``) may hold the project's outputs.
+
+    Args:
+        outputs: the outputs by the option that names them (``--out``: ``path``).
+        inputs: the existing files and folders the verb reads, by their option.
+        folders: the options of ``outputs`` that name folders replaced whole.
+
+    Raises:
+        OutputError: naming the output, its option and the input or output in its way.
+    """
+    given = {name: Path(path).resolve() for name, path in inputs.items()}
+    made: dict[str, Path] = {}
+    for name, path in outputs.items():
+        target = Path(path).resolve()
+        for other, source in given.items():
+            if target == source or (name in folders and source.is_relative_to(target)):
+                what = "names" if target == source else "holds"
+                raise OutputError(
+                    f"{name} {what} the file given as {other} ({inputs[other]}): it would be "
+                    "written over; give another path",
+                    path=path,
+                )
+        for other, earlier in made.items():
+            inside = (other in folders and target.is_relative_to(earlier)) or (
+                name in folders and earlier.is_relative_to(target)
+            )
+            if target == earlier or inside:
+                raise OutputError(
+                    f"{name} and {other} name the same output ({outputs[other]}); give each "
+                    "its own path",
+                    path=path,
+                )
+        made[name] = target
 
 
 @contextmanager
