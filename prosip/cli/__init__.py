@@ -94,13 +94,16 @@ REPLACED_WHOLE = ("by_trial",)
 
 
 def _check_outputs(args: argparse.Namespace) -> None:
-    """Refuse, before the verb does any work, outputs that cannot be written or that would
-    write over an input or over each other."""
-    from prosip.io.atomic import check_apart, check_writable
+    """Refuse, before the verb does any work, outputs that cannot be written, that would
+    write over an input or over each other, or folders to replace that hold files prosip did
+    not write."""
+    from prosip.io.atomic import check_apart, check_replaceable, check_writable
 
     for name in (*OUTPUT_FILES, *OUTPUT_FOLDERS):
         if getattr(args, name, None):
             check_writable(getattr(args, name), folder=name in OUTPUT_FOLDERS)
+            if name in REPLACED_WHOLE:
+                check_replaceable(getattr(args, name))
     whole = {args.option_names[name] for name in REPLACED_WHOLE if name in args.option_names}
     check_apart(output_options(args), input_paths(args), whole)
 

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import json
 import os
 import shutil
 import tempfile
@@ -11,7 +12,15 @@ from pathlib import Path
 
 from prosip.errors import OutputError
 
-__all__ = ["atomic_folder", "atomic_path", "check_apart", "check_writable", "write_atomic"]
+__all__ = [
+    "MANIFEST",
+    "atomic_folder",
+    "atomic_path",
+    "check_apart",
+    "check_replaceable",
+    "check_writable",
+    "write_atomic",
+]
 
 
 def check_writable(path: str | Path, folder: bool = False) -> None:
@@ -129,16 +138,57 @@ def write_atomic(path: str | Path, write: Callable[[Path], object]) -> Path:
     return Path(path)
 
 
+MANIFEST = ".prosip-files.json"
+"""The list of the files prosip wrote in a folder it replaces whole (hidden: Arrow, DuckDB and
+Polars skip it when they read the folder as a dataset)."""
+
+
+def check_replaceable(path: str | Path) -> None:
+    """Refuse, before any work, to replace a folder that holds anything prosip did not write
+    there: every file in it must be listed in its :data:`MANIFEST` (an empty folder, or none,
+    may be replaced).
+
+    Raises:
+        OutputError: naming the folder and a file that is not prosip's.
+    """
+    path = Path(path)
+    if not path.is_dir():
+        return
+    listed = _listed(path)
+    files = sorted(str(f.relative_to(path)) for f in path.rglob("*") if not f.is_dir())
+    foreign = [f for f in files if f != MANIFEST and f not in listed]
+    if foreign:
+        more = f" and {len(foreign) - 1} more" if len(foreign) > 1 else ""
+        raise OutputError(
+            f"holds {foreign[0]}{more}, which prosip did not write there, and the folder would "
+            "be replaced whole: move them, or give another folder",
+            path=path,
+        )
+
+
+def _listed(folder: Path) -> set[str]:
+    """The files the folder's manifest lists (none without one, or with a broken one)."""
+    try:
+        value = json.loads((folder / MANIFEST).read_text(encoding="utf-8"))
+    except (OSError, UnicodeDecodeError, json.JSONDecodeError):
+        return set()
+    files = value.get("files") if isinstance(value, dict) else None
+    return {f for f in files if isinstance(f, str)} if isinstance(files, list) else set()
+
+
 @contextmanager
 def atomic_folder(path: str | Path) -> Iterator[Path]:
     """Yield a temporary folder beside ``path``; it replaces ``path`` whole only if the block
-    succeeds (a reader sees the old folder or the new one, never a mix).
+    succeeds (a reader sees the old folder or the new one, never a mix), with the
+    :data:`MANIFEST` of the files written in it.
 
     Raises:
-        OutputError: naming ``path``: its parent cannot be made or written to, it is a file, or
-            writing failed.
+        OutputError: naming ``path``: it holds a file prosip did not write (see
+            :func:`check_replaceable`), its parent cannot be made or written to, it is a file,
+            or writing failed.
     """
     path = Path(path)
+    check_replaceable(path)
     try:
         if path.is_file():
             raise NotADirectoryError(20, "it is a file")
@@ -152,6 +202,8 @@ def atomic_folder(path: str | Path) -> Iterator[Path]:
     try:
         tmp.chmod(0o777 & ~_umask())
         yield tmp
+        made = sorted(str(f.relative_to(tmp)) for f in tmp.rglob("*") if not f.is_dir())
+        (tmp / MANIFEST).write_text(json.dumps({"files": made}, indent=1) + "\n", "utf-8")
         if path.exists():
             shutil.rmtree(path)
         os.replace(tmp, path)

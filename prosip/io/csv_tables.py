@@ -23,7 +23,7 @@ import pandas as pd
 from prosip.errors import InputFormatError, SchemaError
 from prosip.io.arrow_schema import StoredSchema, expected_schema
 from prosip.io.atomic import write_atomic
-from prosip.io.sidecar import sidecar_path
+from prosip.io.sidecar import check_sidecar_free, sidecar_path
 from prosip.tables.provenance import PROVENANCE_KEY, Provenance
 from prosip.tables.schemas import SCHEMAS, TableKind, require_columns
 
@@ -42,11 +42,6 @@ CSV_SCHEMA_KEY = "prosip.schema"
 
 _CSVW_TYPES = {"float": "double", "int": "integer", "bool": "boolean", "str": "string"}
 """CSVW's datatype of a column of each declared kind."""
-
-
-csv_metadata_path = sidecar_path
-"""The name ``workflow/rules/common.smk`` imports; delete it once the rules import
-:func:`prosip.io.sidecar.sidecar_path`."""
 
 
 @dataclass(frozen=True)
@@ -82,7 +77,11 @@ def write_csv_table(
     float_format: str,
 ) -> None:
     """Write ``table`` as a report table of ``kind`` to ``path`` (CSV, numbers as
-    ``float_format``) and its schema and provenance to its sidecar, both atomically."""
+    ``float_format``) and its schema and provenance to its sidecar, both atomically.
+
+    Raises:
+        OutputError: the sidecar's place holds a file prosip did not write.
+    """
     schema = SCHEMAS[kind]
     columns = []
     for name in table.columns:
@@ -104,6 +103,7 @@ def write_csv_table(
         PROVENANCE_KEY: provenance.to_json(),
     }
     text = json.dumps(sidecar, indent=1, allow_nan=False)
+    check_sidecar_free(path, CSV_SCHEMA_KEY)
     write_atomic(path, lambda tmp: table.to_csv(tmp, index=False, float_format=float_format))
     write_atomic(sidecar_path(path), lambda tmp: tmp.write_text(text + "\n", "utf-8"))
 

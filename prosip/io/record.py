@@ -24,7 +24,7 @@ from numpy.typing import NDArray
 from prosip import __version__
 from prosip.errors import InputFormatError
 from prosip.io.atomic import atomic_path
-from prosip.io.sidecar import sidecar_path
+from prosip.io.sidecar import check_sidecar_free, sidecar_path
 
 __all__ = ["RecordFormat", "read_record", "write_record"]
 
@@ -60,8 +60,10 @@ def write_record(
     Raises:
         InputFormatError: ``path`` does not end in ``.npz``, or a value cannot be stored (e.g.
             a non-finite number in ``meta``); then neither file is written.
+        OutputError: the sidecar's place holds a file prosip did not write.
     """
     path = _npz_path(path, kind)
+    check_sidecar_free(path, "format")
     try:
         with atomic_path(path) as npz_tmp, atomic_path(sidecar_path(path)) as json_tmp:
             with npz_tmp.open("wb") as stream:

@@ -118,3 +118,18 @@ def test_every_verb_with_an_output_and_an_input_is_covered() -> None:
     covered = {verb for verb, _, _ in _input_cases()}
     expected = {"filter", "train", "generate", "plan", "simulate", "dataset", "annotate"}
     assert expected <= covered and len(list(_input_cases())) > 60
+
+
+def test_a_by_trial_folder_holding_a_users_file_is_refused_before_anything_is_written(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    folder = tmp_path / "by_trial"
+    folder.mkdir()
+    notes = folder / "notes.txt"
+    notes.write_text("a user's notes")
+    rows, out = tmp_path / "rows.parquet", tmp_path / "dataset.parquet"
+    rows.write_bytes(b"rows")
+    result = run(["dataset", str(rows), "--out", str(out), "--by-trial", str(folder)], capsys)
+    fault = r"holds notes\.txt, which prosip did not write"
+    assert_refused(result, "dataset", folder, fault, [out])
+    assert notes.read_text() == "a user's notes"

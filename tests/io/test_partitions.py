@@ -108,10 +108,9 @@ def test_a_rewritten_partitioned_dataset_keeps_no_stale_trial(
     dataset: Path, tmp_path: Path
 ) -> None:
     out = tmp_path / "by_trial"
-    stale = out / "series=S9" / "trial=T1" / "part-0.parquet"
-    stale.parent.mkdir(parents=True)
-    stale.write_bytes(b"old")
-    first = str(dataset / "trials" / "S1_T1.parquet")
+    first, second = (str(dataset / "trials" / f"S1_{t}.parquet") for t in ("T1", "T2"))
+    ok("dataset", first, second, "--out", str(tmp_path / "f.parquet"), "--by-trial", str(out))
+    assert (out / "series=S1" / "trial=T2" / "part-0.parquet").is_file()
     ok("dataset", first, "--out", str(tmp_path / "f.parquet"), "--by-trial", str(out))
     assert sorted(p.relative_to(out).as_posix() for p in out.rglob("*.parquet")) == [
         "series=S1/trial=T1/part-0.parquet"

@@ -14,8 +14,7 @@ from pathlib import Path
 
 from prosip.errors import ProsipError
 
-from prosip.io.csv_tables import csv_metadata_path
-from prosip.io.record import sidecar_path
+from prosip.io.sidecar import sidecar_path
 from prosip.model.methods.base import SubModelFiles
 from prosip.model.methods.prosip import ProsipVariant
 from prosip.model.methods.registry import METHODS
@@ -244,7 +243,7 @@ def path_motions_output(obj, path):
 
 def evaluation_output(obj, path):
     """The evaluation table and its metadata."""
-    return [RESULTS.evaluation(obj, path), csv_metadata_path(RESULTS.evaluation(obj, path))]
+    return [RESULTS.evaluation(obj, path), sidecar_path(RESULTS.evaluation(obj, path))]
 
 
 def annotate_command(obj, path):

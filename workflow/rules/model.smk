@@ -59,7 +59,7 @@ rule evaluate_model:
         ANY.features(),
     output:
         table=ANY.model_evaluation("{series}"),
-        metadata=csv_metadata_path(ANY.model_evaluation("{series}")),
+        metadata=sidecar_path(ANY.model_evaluation("{series}")),
     params:
         settings=settings("model", "evaluation"),
     log:
@@ -78,7 +78,7 @@ rule model_evaluation:
         ],
     output:
         table=ANY.report("model_evaluation.csv"),
-        metadata=csv_metadata_path(ANY.report("model_evaluation.csv")),
+        metadata=sidecar_path(ANY.report("model_evaluation.csv")),
     log:
         ANY.log("model_evaluation", "model_evaluation"),
     benchmark:

@@ -24,7 +24,7 @@ rule generalization:
             category="Generalization",
         ),
         markdown=RESULTS.report("generalization.md"),
-        metadata=csv_metadata_path(RESULTS.report("generalization.csv")),
+        metadata=sidecar_path(RESULTS.report("generalization.csv")),
     log:
         logfile("generalization", "generalization"),
     benchmark:
@@ -43,7 +43,7 @@ rule validation:
             category="Validation",
         ),
         markdown=RESULTS.report("validation.md"),
-        metadata=csv_metadata_path(RESULTS.report("validation.csv")),
+        metadata=sidecar_path(RESULTS.report("validation.csv")),
     log:
         logfile("validation", "validation"),
     benchmark:

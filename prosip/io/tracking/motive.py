@@ -292,14 +292,25 @@ def _time_column(path: Path, header: _MotiveHeader) -> int:
 
 
 def _pose_columns(path: Path, header: _MotiveHeader, body: str) -> list[int]:
-    """Indices of the position X, Y, Z and quaternion W, X, Y, Z columns of ``body``."""
-    index = {
-        (prop, axis): i
-        for i, (kind, name, prop, axis) in enumerate(
-            zip(header.kinds, header.names, header.props, header.axes, strict=True)
-        )
-        if kind == "Rigid Body" and name == body
-    }
+    """Indices of the position X, Y, Z and quaternion W, X, Y, Z columns of ``body``.
+
+    Raises:
+        InputFormatError: a column is missing, or two rigid bodies share the name.
+    """
+    index: dict[tuple[str, str], int] = {}
+    for i, (kind, name, prop, axis) in enumerate(
+        zip(header.kinds, header.names, header.props, header.axes, strict=True)
+    ):
+        if kind != "Rigid Body" or name != body:
+            continue
+        if (prop, axis) in index:
+            raise InputFormatError(
+                f"two rigid bodies are named {body!r} (their {prop} {axis} in columns "
+                f"{index[prop, axis] + 1} and {i + 1}): rename one in Motive and export again",
+                path=path,
+                row=header.frame_line,
+            )
+        index[prop, axis] = i
     missing = [f"{prop} {axis}" for prop, axis in _MOTIVE_POSE if (prop, axis) not in index]
     if missing:
         raise InputFormatError(

@@ -226,3 +226,17 @@ def test_writer_cells_are_those_of_pandas_to_csv_with_six_decimals() -> None:
     )
     assert _six_decimals(values) == [row.split(",")[0] for row in written.split("\n")[:-1]]
     assert _six_decimals(values)[:2] == ["-0.000000", "0.000000"]
+
+
+def test_two_rigid_bodies_of_one_name_are_refused_naming_the_columns(tmp_path: Path) -> None:
+    text = format_motive_csv(make_poses(3, seed=3), rigid_body="sponge", rate_hz=100.0)
+    # A second body named 'sponge' (ID 2): its eight columns after the first one's.
+    first, *rows = motive_rows(text)
+    rows = [row + (["2"] * 8 if row[1:2] == ["ID"] else row[2:10]) if len(row) > 2 else row
+            for row in rows]  # fmt: skip
+    path = save(tmp_path, "".join(",".join(row) + "\r\n" for row in [first, *rows]))
+    with pytest.raises(
+        InputFormatError,
+        match=r"two rigid bodies are named 'sponge' \(their Rotation X in columns 3 and 11\)",
+    ):
+        read_tracking(path, rigid_body="sponge")
