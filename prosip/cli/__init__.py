@@ -110,9 +110,10 @@ def _check_outputs(args: argparse.Namespace) -> None:
 
 NOT_PATHS = frozenset(
     {"verb", "run", "settings", "settings_sections", "method", "series", "trial", "trials",
-     "object", "rigid_body", "name", "labels", "curvature", "up", "commands"}
+     "object", "rigid_body", "name", "labels", "up", "commands"}
 )  # fmt: skip
-"""The arguments that never name a file: names, choices and JSON."""
+"""The arguments that never name a file: names, choices and JSON (``--curvature`` names a
+scale for ``train`` and a file for ``record-dataset``: a path when it is one)."""
 
 
 def output_options(args: argparse.Namespace) -> dict[str, str]:
