@@ -282,7 +282,8 @@ def test_every_table_record_and_model_file_of_a_finished_run_carries_schema_and_
     models = sorted(results.glob("models*/*.npz")) + sorted(results.glob("objects/*/*.npz"))
     assert len(tables) > 100 and len(models) > 10
     reports = sorted(p for p in results.rglob("*.csv") if "benchmarks" not in p.parts)
-    records = sorted(results.rglob("*.json"))
+    # hidden: a folder's list of its files (.prosip-files.json), a killed writer's temporary
+    records = sorted(p for p in results.rglob("*.json") if not p.name.startswith("."))
     records = [p for p in records if not p.name.endswith("-metadata.json")]  # sidecars
     assert len(reports) > 10 and len(records) > 8
     for path in (*tables, *models, *reports, *records):

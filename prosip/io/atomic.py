@@ -143,6 +143,10 @@ MANIFEST = ".prosip-files.json"
 Polars skip it when they read the folder as a dataset)."""
 
 
+_BOOKKEEPING = (".snakemake_timestamp",)
+"""Files a workflow tool keeps in a folder output of ours, and makes again after a job."""
+
+
 def check_replaceable(path: str | Path) -> None:
     """Refuse, before any work, to replace a folder that holds anything prosip did not write
     there: every file in it must be listed in its :data:`MANIFEST` (an empty folder, or none,
@@ -156,7 +160,7 @@ def check_replaceable(path: str | Path) -> None:
         return
     listed = _listed(path)
     files = sorted(str(f.relative_to(path)) for f in path.rglob("*") if not f.is_dir())
-    foreign = [f for f in files if f != MANIFEST and f not in listed]
+    foreign = [f for f in files if f not in (MANIFEST, *_BOOKKEEPING) and f not in listed]
     if foreign:
         more = f" and {len(foreign) - 1} more" if len(foreign) > 1 else ""
         raise OutputError(

@@ -64,6 +64,8 @@ def test_outputs_that_coincide_or_nest_are_refused(tmp_path: Path) -> None:
 def test_a_replaced_folder_lists_its_files_and_is_replaced_again(tmp_path: Path) -> None:
     folder = tmp_path / "by_trial"
     for content in ("first", "second"):
+        if folder.is_dir():  # what Snakemake leaves in a directory output
+            (folder / ".snakemake_timestamp").touch()
         with atomic_folder(folder) as tmp:
             (tmp / "series=a").mkdir()
             (tmp / "series=a" / "part-0.parquet").write_text(content)
