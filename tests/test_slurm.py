@@ -13,6 +13,8 @@ import hashlib
 import json
 import math
 import re
+import subprocess
+import sys
 from collections import Counter
 from collections.abc import Iterator
 from dataclasses import dataclass
@@ -277,8 +279,8 @@ def _job_stats(output: str) -> Counter[str]:
 
 def _result_files(project: Path) -> dict[str, str]:
     """SHA-256 of every file of the demo world and its results but the logs and benchmarks; a
-    validation file without its timings, a Rerun recording by its name only (Rerun's batcher
-    cuts a stream into chunks by the time between messages, so its bytes vary)."""
+    validation file without its timings, a Rerun recording by its name only: its bytes vary
+    from run to run while its contents do not (:func:`_same_recording` compares those)."""
     digests = {}
     for folder in ("data/demo", "results/demo"):
         for path in sorted((project / folder).rglob("*")):
@@ -291,6 +293,14 @@ def _result_files(project: Path) -> dict[str, str]:
                 content = json.dumps(metrics, sort_keys=True).encode()
             digests[name] = hashlib.sha256(content).hexdigest()
     return digests
+
+
+def _same_recording(a: Path, b: Path) -> bool:
+    """Whether two Rerun recordings hold the same chunks (``rerun rrd compare``, which leaves
+    out the log time)."""
+    rerun = Path(sys.executable).with_name("rerun")
+    result = subprocess.run([rerun, "rrd", "compare", a, b], capture_output=True, check=False)
+    return result.returncode == 0
 
 
 @pytest.mark.slow
@@ -332,4 +342,6 @@ def test_a_slice_of_the_workflow_runs_through_slurm_to_the_bytes_of_a_local_run(
     files, reference = _result_files(project), _result_files(demo_run)
     assert SLICE in files and len(files) > 50 and files.keys() <= reference.keys()
     differ = [name for name in files if files[name] != reference[name]]
-    assert differ == [], differ
+    recordings = [name for name in files if name.endswith(".rrd")]
+    differ += [n for n in recordings if not _same_recording(project / n, demo_run / n)]
+    assert recordings and differ == [], differ
