@@ -51,7 +51,8 @@ class ModelConfig(Settings):
         curvature: the scale of those curvatures: ``"object"``, normalised by each object's
             own minimum and maximum (the paper's), or ``"tool"``, times the sponge's
             half-width, which is the same for the same physical edge on any object.
-        n_basis: RBFs per output dimension, G (so N_z = 7 G).
+        n_basis: RBFs per output dimension, G (so N_z = 7 G); at most 64, so that a setting
+            such as 1e9 is refused before the EM allocates its (N_z, N_z) covariances.
         width_scale: RBF width sigma = width_scale * standard deviation of the feature in the
             sub-model's data. Below 1 because 8 RBFs as wide as the feature's spread overlap so
             much that their Gram matrix has a condition number near 1e10.
@@ -78,7 +79,7 @@ class ModelConfig(Settings):
             "times the sponge's half-width (the same for the same physical edge on any object)"
         ),
     )
-    n_basis: int = setting(8, low=1, doc="RBFs per output dimension")
+    n_basis: int = setting(8, low=1, high=64, doc="RBFs per output dimension (at most 64)")
     width_scale: float = setting(
         0.5, low=0, low_open=True, doc="RBF width in standard deviations of the feature [-]"
     )

@@ -49,3 +49,13 @@ def test_a_model_setting_of_the_wrong_kind_is_refused_by_train(
     argv = ["train", "--features", str(chain.features), "--series", "all", "--out", str(out)]
     argv += ["--settings", '{"model": {"curvature": "sharpness"}}']
     assert_refused(run(argv, capsys), "train", "--settings", r"model\.curvature", [out])
+
+
+def test_a_basis_too_large_to_allocate_is_refused_before_training(
+    chain: Chain, tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    out = tmp_path / "all.npz"
+    argv = ["train", "--features", str(chain.features), "--series", "all", "--out", str(out)]
+    argv += ["--settings", '{"model": {"n_basis": 1000000000}}']
+    fault = r"model\.n_basis is 1000000000; it must be in \[1, 64\]"
+    assert_refused(run(argv, capsys), "train", "--settings", fault, [out])

@@ -195,10 +195,11 @@ properties:
         default: tool
         enum: [object, tool]
       n_basis:
-        description: RBFs per output dimension
+        description: RBFs per output dimension (at most 64)
         default: 8
         type: integer
         minimum: 1
+        maximum: 64
       width_scale:
         description: RBF width in standard deviations of the feature [-]
         default: 0.5
