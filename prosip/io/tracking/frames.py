@@ -20,6 +20,7 @@ from prosip.tables.columns import pose_columns
 
 __all__ = [
     "LENGTH_UNITS",
+    "RATES_HZ",
     "TRACKING_COLUMNS",
     "Poses",
     "check_near_one",
@@ -43,6 +44,10 @@ REACH = 50.0
 """No tracked position lies farther than this from the tracking system's origin [m]: optical
 tracking volumes are a few metres to tens of metres across. Beyond it the length units are
 wrong (millimetres read as metres)."""
+
+RATES_HZ = (10.0, 10_000.0)
+"""The frame rates an optical tracking system records a hand-held tool at [Hz] (30-360 Hz is
+usual). Outside them the time unit is wrong (milliseconds read as seconds) or so is the rate."""
 
 # The time column's step may differ from the export's frame period this much (Motive rounds its
 # times to milliseconds: a 360 Hz export steps 2.8 or 2.7 ms); more means another time unit.
@@ -74,12 +79,14 @@ def frame_table(path: Path, poses: Poses) -> pd.DataFrame:
     """The checked output table of raw poses: unit, sign-continuous quaternions, NaN if occluded.
 
     Raises:
-        InputFormatError: naming the row: missing or non-increasing times, a time step that is
-            not the frame period, a quaternion that is not unit, a position beyond
-            :data:`REACH`; or every frame occluded.
+        InputFormatError: naming the row: missing or non-increasing times, a frame rate
+            outside :data:`RATES_HZ`, a time step that is not the frame period, a quaternion
+            that is not unit, a position beyond :data:`REACH`; or every frame occluded.
     """
     _check_time(path, poses.t, poses.first_line)
-    _check_period(path, poses.t, float(str(poses.attrs["rate_hz"])))
+    rate_hz = float(str(poses.attrs["rate_hz"]))
+    _check_rate(path, rate_hz)
+    _check_period(path, poses.t, rate_hz)
     if not poses.valid.any():
         raise InputFormatError(
             f"all {len(poses.t)} frames of rigid body {poses.attrs['rigid_body']!r} are occluded",
@@ -147,6 +154,18 @@ def _check_time(path: Path, t: FloatArray, first_line: int) -> None:
             "time must be strictly increasing",
             path=path,
             row=first_line + i,
+        )
+
+
+def _check_rate(path: Path, rate_hz: float) -> None:
+    """Refuse a frame rate outside :data:`RATES_HZ`."""
+    low, high = RATES_HZ
+    if not low <= rate_hz <= high:
+        raise InputFormatError(
+            f"a frame rate of {rate_hz:.6g} Hz ({1.0 / rate_hz:.6g} s a frame), outside the "
+            f"{low:g}-{high:g} Hz of optical tracking: are the times in another unit than "
+            "seconds (ms), or is the rate wrong?",
+            path=path,
         )
 
 
