@@ -42,3 +42,10 @@ rule all:
     input:
         final_targets(),
     default_target: True
+
+
+# The run's outcome on the console: which paths met every target, and how much of each was the
+# model extrapolating.
+onsuccess:
+    if Path(RESULTS.report("validation.csv")).is_file():
+        shell(f"prosip summary {RESULTS.report('validation.csv')}")

@@ -43,7 +43,12 @@ projection:
   smoothing_length: 0.005
   tangent_window: 0.006
 
+# The paper's reading of curvature at the mesh's own vertices (libigl over `radius` rings), or
+# estimator: sponge for curvature at the sponge's scale (fitted within fit_radius sponge
+# half-widths of every point, the same whatever the mesh's tessellation: for low-poly meshes).
 surface:
+  estimator: vertex
+  fit_radius: 0.5
   radius: 5
   bounds_quantile: 0.0
 

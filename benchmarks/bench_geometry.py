@@ -43,7 +43,7 @@ from table import print_table
 
 from prosip.dataset.contact import face_gaps, face_pattern
 from prosip.dataset.projection import ProjectionConfig, contact_frames, contact_points
-from prosip.geometry.curvature import principal_curvatures
+from prosip.geometry.curvature import SurfaceConfig, principal_curvatures
 from prosip.geometry.mesh import Mesh, SurfacePoints
 from prosip.synth.sink import SINK_A, SinkSpec, make_sink, sink_profile, sink_surface_point
 
@@ -55,6 +55,7 @@ PROJECTION = ProjectionConfig()
 FACE_RADIUS, FACE_SPACING, BAND = PROJECTION.radius, PROJECTION.spacing, PROJECTION.band
 STANDOFF = 0.05  # face_gaps' own default
 CURVATURE_BALL = 0.002
+HALF_WIDTH = 0.03  # the demo sponge's half-width [m]: the sponge estimator's scale
 
 
 @dataclass(frozen=True)
@@ -254,9 +255,14 @@ def bench_face_rays(
 def bench_curvature(
     mesh: Mesh, tm: Any, subset: int, repeats: int, rng: np.random.Generator
 ) -> tuple[list[Row], list[str]]:
-    seconds, _ = best_of(repeats, lambda: principal_curvatures(mesh))
+    vertex, sponge = SurfaceConfig(estimator="vertex"), SurfaceConfig()
+    seconds, _ = best_of(repeats, lambda: principal_curvatures(mesh, vertex, HALF_WIDTH))
     nv = len(mesh.vertices)
     prosip = Row("curvature", "principal_curvatures (igl)", "prosip", nv, seconds, "vertices/s")
+    # A new Mesh each time: the sample cloud is cached per mesh, and building it is the cost.
+    sponge_s, _ = best_of(
+        repeats, lambda: principal_curvatures(Mesh(mesh.vertices, mesh.faces), sponge, HALF_WIDTH)
+    )
     ids = rng.choice(nv, size=min(subset, nv), replace=False)
     points = mesh.vertices[ids]
     mean = trimesh.curvature.discrete_mean_curvature_measure
@@ -266,6 +272,7 @@ def bench_curvature(
     n = len(points)
     rows = [
         prosip,
+        Row("curvature", "principal_curvatures (sponge)", "prosip", nv, sponge_s, "vertices/s"),
         Row(
             "curvature",
             "discrete_mean_curvature_measure",

@@ -33,7 +33,7 @@ from scipy.spatial import cKDTree
 
 from prosip.dataset.annotation import path_frames, path_table
 from prosip.dataset.projection import ProjectionConfig
-from prosip.geometry.curvature import principal_curvatures
+from prosip.geometry.curvature import SurfaceConfig, principal_curvatures
 from prosip.geometry.geodesic import geodesic_through
 from prosip.geometry.mesh import Mesh
 from prosip.model.aggregation import generate
@@ -155,7 +155,7 @@ def run(args: argparse.Namespace) -> list[list[str]]:
     for obj in (o for o in OBJECTS if o.name in args.objects):
         start = time.perf_counter()
         mesh = load_mesh(Path(args.realdata) / "meshes" / obj.file, obj.scale).mesh
-        curvature = principal_curvatures(mesh)
+        curvature = principal_curvatures(mesh, SurfaceConfig(), HALF_WIDTH)
         points = geodesic_through(mesh, picks(obj, mesh))
         path = path_table(mesh, curvature, points, 0.001, window, HALF_WIDTH)
         eta = path[["eta_px", "eta_py", "eta_pz"]].to_numpy()

@@ -160,6 +160,6 @@ def _build_chain(root: Path) -> Chain:
     ok("simulate", *on_sink, "--trajectory", str(made.trajectory), "--out", str(made.simulation),
        "--run-out", str(made.simulation_run))  # fmt: skip
     ok("evaluate", *dataset, "--path-file", str(made.path_file), "--path", str(made.path),
-       "--surface", str(made.surface), "--motion", f"prosip={made.motion}",
+       "--motion", f"prosip={made.motion}",
        "--out", str(made.evaluation))  # fmt: skip
     return made

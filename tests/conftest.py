@@ -17,7 +17,7 @@ from prosip.dataset.filtering import FilterConfig, filter_trajectory
 from prosip.dataset.projection import ProjectionConfig, project
 from prosip.dataset.segmentation import SegmentationConfig, segment
 from prosip.dataset.transform import tool_in_object
-from prosip.geometry.curvature import principal_curvatures
+from prosip.geometry.curvature import SurfaceConfig, principal_curvatures
 from prosip.geometry.mesh import Mesh
 from prosip.synth.demonstrator import DemoConfig
 from prosip.synth.world import TRAINING_OBJECT, World, build_world
@@ -90,7 +90,7 @@ def dataset_of(world: World, raw: dict[tuple[str, str], pd.DataFrame]) -> pd.Dat
     """The features table of recordings of ``world`` (tracking-frame pose tables at 240 Hz,
     keyed by series and trial), through every dataset stage with the default settings."""
     mesh = Mesh(*world.objects[TRAINING_OBJECT])
-    curvature = principal_curvatures(mesh)
+    curvature = principal_curvatures(mesh, SurfaceConfig(), 0.5 * world.lab.sponge_size[1])
     config = FilterConfig()
     tables = []
     for (series, trial), table in raw.items():

@@ -7,11 +7,13 @@ from dataclasses import dataclass
 import numpy as np
 from numpy.typing import NDArray
 
-from prosip.geometry.curvature import Curvature, principal_curvatures
+from prosip.geometry.curvature import Curvature, SurfaceConfig, principal_curvatures
 from prosip.geometry.mesh import Mesh
 from prosip.geometry.rotations import transform_points
 
-__all__ = ["Scene"]
+__all__ = ["HALF_WIDTH", "Scene"]
+
+HALF_WIDTH = 0.03  # the demo sponge's [m]
 
 
 @dataclass(frozen=True)
@@ -24,7 +26,7 @@ class Scene:
     @classmethod
     def of(cls, mesh: Mesh) -> Scene:
         """The scene of ``mesh``, its curvature computed once."""
-        return cls(mesh, principal_curvatures(mesh))
+        return cls(mesh, principal_curvatures(mesh, SurfaceConfig(), HALF_WIDTH))
 
     def moved(self, M: NDArray[np.float64]) -> Scene:
         """The same object with its vertices moved by M (4, 4), the curvature recomputed."""

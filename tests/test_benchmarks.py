@@ -93,6 +93,17 @@ def test_bench_real_geometry_runs_on_one_real_mesh(demo_run: Path, realdata: Pat
     assert "washbasin" in out
 
 
+@pytest.mark.slow
+def test_bench_resolution_compares_a_decimated_sink_and_its_motion(demo_run: Path) -> None:
+    out = _bench(
+        "bench_resolution.py", "--results", demo_run / "results/demo", "--sinks", "sink_b",
+        "--faces", "5000", "--no-real",
+    )  # fmt: skip
+    rows = [line.split() for line in out.splitlines() if line.startswith("sink_b")]
+    assert [row[1] for row in rows] == ["reference", "refined", "5k"]
+    assert all(len(row) == 12 for row in rows)  # sink, mesh, faces and 9 numbers
+
+
 def test_every_benchmark_script_has_a_smoke_test() -> None:
     scripts = {p.name for p in BENCHMARKS.glob("*.py")} - {"runs.py", "table.py"}  # helpers
     source = Path(__file__).read_text()

@@ -119,6 +119,10 @@ def test_workflow_turns_the_demo_world_into_a_dataset_models_and_motions(demo_ru
 
     validation = pd.read_csv(tmp_path / "results/demo/report/validation.csv")
     assert len(validation) == 10
+    # the extrapolation is said where users look: a column, and a shortfall in words
+    rim = validation.set_index(["object", "path"]).loc[("sink_b", "inner_rim")]
+    assert rim["out_of_range"] > 0.5 and "mostly the model extrapolating" in rim["shortfall"]
+    assert validation["out_of_range"].between(0.0, 1.0).all()
     assert (validation["contact_fraction"] > 0.5).all()
     assert (validation[[c for c in validation if c.endswith("_ratio")]] <= 1.0).all().all()
     edge = validation[(validation["object"] == "sink_a") & (validation["path"] == "front_edge_ltr")]

@@ -275,12 +275,13 @@ def cmd_surface(args: argparse.Namespace) -> None:
     from prosip.project.objects import object_mesh
 
     config = settings(args, "surface", SurfaceConfig)
-    loaded = object_mesh(read_description(args.dataset), args.object)
+    description = read_description(args.dataset)
+    loaded = object_mesh(description, args.object)
     mesh = loaded.mesh
     for line in loaded.report.lines():
         log(f"{loaded.path}: {line}")
     start = time.perf_counter()
-    curvature = principal_curvatures(mesh, config)
+    curvature = principal_curvatures(mesh, config, description.sponge_half_width)
     lo, hi = curvature.bounds
     if not hi > lo:
         raise MeshError(f"no curvature to normalise by: range [{lo}, {hi}] 1/m", path=loaded.path)
@@ -289,8 +290,16 @@ def cmd_surface(args: argparse.Namespace) -> None:
     write_curvature(args.out, curvature, mesh.fingerprint, made)
     log(
         f"{loaded.path}: {len(mesh.vertices)} vertices and {len(mesh.faces)} faces used, "
-        f"curvature in [{lo:.2f}, {hi:.2f}] 1/m ({time.perf_counter() - start:.1f} s)"
+        f"{_estimated(curvature)} in [{lo:.2f}, {hi:.2f}] 1/m "
+        f"({time.perf_counter() - start:.1f} s)"
     )
+
+
+def _estimated(curvature: Curvature) -> str:
+    """How the curvature was estimated, in words."""
+    if curvature.radius is None:
+        return "curvature at the vertices (libigl)"
+    return f"curvature at the sponge's scale (fit radius {curvature.radius * 1e3:g} mm)"
 
 
 def _features_arguments(p: argparse.ArgumentParser) -> None:

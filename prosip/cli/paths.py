@@ -62,7 +62,7 @@ def cmd_annotate(args: argparse.Namespace) -> None:
         curvature = (
             read_curvature(args.surface, len(mesh.vertices))
             if args.surface
-            else principal_curvatures(mesh, surface)
+            else principal_curvatures(mesh, surface, description.sponge_half_width)
         )
         half_width = description.sponge_half_width
         table = path_table(mesh, curvature, points, paths.spacing, window, half_width)
@@ -83,7 +83,7 @@ def cmd_annotate(args: argparse.Namespace) -> None:
     log(f"{spec.file}: {len(table)} points along {length * 1000:.1f} mm")
     if snaps:
         log(
-            f"{spec.file}: {len(snaps)} picked points snapped to the nearest vertices, "
+            f"{spec.file}: {len(snaps)} picked points snapped to the surface, "
             f"at most {max(snaps) * 1000:.2f} mm away"
         )
 
@@ -92,7 +92,6 @@ def _evaluate_arguments(p: argparse.ArgumentParser) -> None:
     p.add_argument("--dataset", required=True, help="the demo world's dataset.yaml or folder")
     p.add_argument("--path-file", required=True, help="paths/<object>/<path>.yaml")
     p.add_argument("--path", required=True, help="the annotated path table")
-    p.add_argument("--surface", required=True, help="the object's curvature file")
     p.add_argument("--motion", nargs="+", required=True, metavar="METHOD=FILE")
     p.add_argument("--out", required=True, help="the errors of every method (.csv)")
     add_settings(p, "projection")
@@ -103,10 +102,10 @@ def cmd_evaluate(args: argparse.Namespace) -> None:
 
     from prosip.dataset.projection import ProjectionConfig
     from prosip.io.csv_tables import write_csv_table
-    from prosip.io.curvature import read_curvature
     from prosip.io.tables import read_table, read_table_with_meta
     from prosip.project.description import read_description
     from prosip.project.pathfile import read_path_spec
+    from prosip.synth.demonstrator import true_curvature
     from prosip.synth.policy import SERIES
     from prosip.synth.truth import extrapolation_flags, motion_errors, true_xi
     from prosip.tables.columns import XI_COLUMNS
@@ -126,7 +125,8 @@ def cmd_evaluate(args: argparse.Namespace) -> None:
     methods = [item.partition("=") for item in args.motion]
     path = read_table(args.path, TableKind.PATH)
     mesh = loaded_object_mesh(description, spec.object).mesh
-    curvature = read_curvature(args.surface, len(mesh.vertices))
+    # The person feels the true surface, not the dataset's estimate of it.
+    curvature = true_curvature(mesh)
     points = path[["eta_px", "eta_py", "eta_pz"]].to_numpy()
     style = styles[spec.series]
     truth = true_xi(mesh, curvature, points, style, description.sponge_half_width, projection)
@@ -148,7 +148,7 @@ def cmd_evaluate(args: argparse.Namespace) -> None:
             | errors
         )
     table = extrapolation_flags(pd.DataFrame(rows))
-    files = [description_file(args.dataset), args.path_file, args.path, args.surface]
+    files = [description_file(args.dataset), args.path_file, args.path]
     motions = [file for _, _, file in methods]
     made = made_by("evaluate", [*files, *motions], {"projection": projection})
     write_csv_table(table, args.out, TableKind.EVALUATION, made, "%.6g")

@@ -17,7 +17,7 @@ if TYPE_CHECKING:
 
 __all__ = ["VERBS"]
 
-_RUN_KEYS = ("object", "path", "trajectory", "limit_ratios", PROVENANCE_KEY)
+_RUN_KEYS = ("object", "path", "trajectory", "limit_ratios", "out_of_range", PROVENANCE_KEY)
 """What a validation record (``prosip simulate``) holds besides the metrics: which run it is,
 and what made it."""
 
@@ -91,8 +91,46 @@ def cmd_report_validation(args: argparse.Namespace) -> None:
             raise InputFormatError("not a validation record: the JSON is not an object", path=file)
         run = {key: record.pop(key, None) for key in _RUN_KEYS}
         metrics = metrics_from_record(record, file)
-        rows.append(validation_row(metrics, run["object"], run["path"], run["limit_ratios"]))
+        rows.append(
+            validation_row(
+                metrics, run["object"], run["path"], run["limit_ratios"], run["out_of_range"]
+            )
+        )
     _write_report(pd.DataFrame(rows), args, TableKind.VALIDATION)
+
+
+def _summary_arguments(p: argparse.ArgumentParser) -> None:
+    p.add_argument("validation", help="report/validation.csv (prosip report-validation)")
+
+
+def cmd_summary(args: argparse.Namespace) -> None:
+    import numpy as np
+    import pandas as pd
+
+    from prosip.io.csv_tables import read_csv_table
+    from prosip.tables.schemas import TableKind
+
+    table = read_csv_table(
+        args.validation,
+        ["object", "path", "shortfall"],
+        TableKind.VALIDATION,
+        keep_default_na=False,
+    )
+    missed = table[table["shortfall"] != ""]
+    print(
+        f"{len(table) - len(missed)} of {len(table)} simulated paths meet every target "
+        f"({args.validation})"
+    )
+    fractions = (
+        pd.to_numeric(table["out_of_range"], errors="coerce").to_numpy(dtype=float)
+        if "out_of_range" in table
+        else np.full(len(table), np.nan)
+    )
+    for (_, row), fraction in zip(table.iterrows(), fractions, strict=True):
+        where = f"  {row['object']}/{row['path']}:"
+        extrapolated = "" if np.isnan(fraction) else f" {fraction:.0%} outside the training range"
+        shortfall = f"; missed: {row['shortfall']}" if row["shortfall"] else ""
+        print(where + (extrapolated or " -") + shortfall)
 
 
 def _figure_dataset_arguments(p: argparse.ArgumentParser) -> None:
@@ -148,6 +186,13 @@ VERBS = (
         "one table of all validation runs",
         _table_arguments,
         cmd_report_validation,
+    ),
+    Verb(
+        "summary",
+        "print what the validation found: the paths that met every target, each path's share "
+        "outside the training range, what was missed",
+        _summary_arguments,
+        cmd_summary,
     ),
     Verb(
         "figure-dataset",

@@ -122,7 +122,7 @@ def cmd_simulate(args: argparse.Namespace) -> None:
     from prosip.robot.trajectory import PATH
     from prosip.sim.metrics import record_from_metrics
     from prosip.sim.validation import ValidationConfig, run_table, validate_trajectory
-    from prosip.tables.metadata import RunMeta, TrajectoryMeta
+    from prosip.tables.metadata import ConditionedMeta, RunMeta, TrajectoryMeta
     from prosip.tables.schemas import TableKind
 
     description = read_description(args.dataset)
@@ -160,6 +160,11 @@ def cmd_simulate(args: argparse.Namespace) -> None:
         "path": Path(args.trajectory).stem,
         "trajectory": str(args.trajectory),
         "limit_ratios": dict(meta.limit_ratios),
+        "out_of_range": (
+            meta.motion.conditioning.extrapolated_fraction
+            if isinstance(meta.motion, ConditionedMeta)
+            else None
+        ),
         **record_from_metrics(metrics),
     }
     # Both outputs are made before either is written: a fault leaves neither behind.

@@ -31,8 +31,8 @@ class PathsConfig(Settings):
 
     Attributes:
         spacing: largest arc length between consecutive points of the path table [m].
-        snap_tolerance: a path file's picked point is snapped to the nearest vertex if it lies
-            within this of it, else refused [m].
+        snap_tolerance: a path file's picked point is snapped to the closest point of the
+            surface if it lies within this of it, else refused [m].
     """
 
     spacing: float = setting(0.001, low=0, low_open=True, doc="point spacing along a new path [m]")
@@ -41,8 +41,8 @@ class PathsConfig(Settings):
         low=0,
         low_open=True,
         doc=(
-            "a path file's picked point must lie this close to a vertex of its object, to which it"
-            " is snapped [m]"
+            "a path file's picked point must lie this close to the surface of its object, to "
+            "whose closest point it is snapped [m]"
         ),
     )
 

@@ -1,5 +1,5 @@
-"""Paths on a mesh surface: geodesics through picked vertices, even resampling, and transfer of
-points to a mesh with the same vertex and face ids.
+"""Paths on a mesh surface: geodesics through picked vertices or surface points, and transfer
+of points to a mesh with the same vertex and face ids.
 
 The geodesics are exact shortest paths on the polyhedral surface (locally shortest at least),
 found by potpourri3d's edge-flip solver (Sharp and Crane, "You Can Find Geodesic Paths in
@@ -23,9 +23,9 @@ from numpy.typing import ArrayLike, NDArray
 from scipy.sparse.csgraph import connected_components
 
 from prosip.errors import ConfigError, MeshError
-from prosip.geometry.mesh import Mesh
+from prosip.geometry.mesh import Mesh, SurfacePoints, closest_points_on_triangles
 
-__all__ = ["geodesic_through", "transfer", "vertex_components"]
+__all__ = ["geodesic_through", "transfer", "vertex_components", "with_vertices_at"]
 
 FloatArray = NDArray[np.float64]
 IntArray = NDArray[np.int64]
@@ -175,3 +175,84 @@ def transfer(source: Mesh, target: Mesh, points: ArrayLike) -> FloatArray:
         )
     on_source = source.closest_points(points)
     return target.interpolate(target.vertices, on_source.face_ids, on_source.bary)
+
+
+# A pick this close to a corner becomes the corner, this close to an edge a point on the edge:
+# closer, the split would leave a sliver the geodesic solver cannot resolve.
+_MERGE = 1e-4
+
+
+def with_vertices_at(mesh: Mesh, surface: SurfacePoints) -> tuple[Mesh, IntArray]:
+    """The same surface with a vertex at each of the surface points, and those vertices' ids.
+
+    A point inside a face splits it in three, a point on an edge splits the faces on that edge
+    in two, and a point at a corner is that vertex; within 0.1 mm of a corner or an edge a
+    point is taken to be on it. The mesh's own vertices keep their ids and the new ones follow,
+    so a geodesic through the returned ids runs on the original surface through the points.
+
+    Args:
+        mesh: the surface.
+        surface: points on it, e.g. from :meth:`Mesh.closest_points`.
+
+    Returns:
+        The refined mesh and (n,) the vertex id of every point.
+    """
+    vertices, faces = mesh.vertices.copy(), mesh.faces.copy()
+    origin = np.arange(len(faces))  # the face of ``mesh`` each current face lies in
+    ids = np.empty(len(surface.points), dtype=np.int64)
+    for k, (point, face) in enumerate(zip(surface.points, surface.face_ids, strict=True)):
+        inside = np.flatnonzero(origin == face)
+        c = vertices[faces[inside]]
+        found, _ = closest_points_on_triangles(
+            np.broadcast_to(point, (len(inside), 3)), c[:, 0], c[:, 1], c[:, 2]
+        )
+        f = int(inside[np.argmin(np.linalg.norm(found - point, axis=1))])
+        corners = vertices[faces[f]]
+        near = np.linalg.norm(corners - point, axis=1)
+        if near.min() < _MERGE:
+            ids[k] = faces[f, int(near.argmin())]
+            continue
+        ids[k] = new = len(vertices)
+        edge = _on_edge(corners, point)
+        if edge is None:
+            vertices = np.vstack([vertices, point])
+            a, b, c_ = faces[f]
+            faces[f] = (a, b, new)
+            faces = np.vstack([faces, [(b, c_, new), (c_, a, new)]])
+            origin = np.concatenate([origin, [origin[f], origin[f]]])
+        else:
+            j, on = edge
+            vertices = np.vstack([vertices, on])
+            u, v = faces[f, j], faces[f, (j + 1) % 3]
+            faces, origin = _split_edge(faces, origin, int(u), int(v), new)
+    return Mesh(vertices, faces), ids
+
+
+def _on_edge(corners: FloatArray, point: FloatArray) -> tuple[int, FloatArray] | None:
+    """The edge ``j`` (from corner j to j + 1) within 0.1 mm of the point, and the point moved
+    onto it; None if the point lies farther from every edge."""
+    for j in range(3):
+        a, b = corners[j], corners[(j + 1) % 3]
+        t = np.clip(np.dot(point - a, b - a) / np.dot(b - a, b - a), 0.0, 1.0)
+        on = a + t * (b - a)
+        if np.linalg.norm(on - point) < _MERGE:
+            return j, on
+    return None
+
+
+def _split_edge(
+    faces: IntArray, origin: IntArray, u: int, v: int, new: int
+) -> tuple[IntArray, IntArray]:
+    """Every face on the edge u-v split in two at vertex ``new``, keeping its orientation."""
+    added, added_origin = [], []
+    for f in np.flatnonzero((faces == u).any(axis=1) & (faces == v).any(axis=1)):
+        i = int(np.flatnonzero(faces[f] == u)[0])
+        # The face read as (x, y, w) with its edge x -> y being u-v in its own direction.
+        if faces[f, (i + 1) % 3] == v:
+            x, y, w = u, v, int(faces[f, (i + 2) % 3])
+        else:
+            x, y, w = v, u, int(faces[f, (i + 1) % 3])
+        faces[f] = (x, new, w)
+        added.append((new, y, w))
+        added_origin.append(origin[f])
+    return np.vstack([faces, added]), np.concatenate([origin, added_origin])

@@ -1,4 +1,5 @@
-"""Per-vertex curvature of an object, cached between workflow stages as ``.npz``."""
+"""Per-vertex curvature of an object, cached between workflow stages as ``.npz``, with the
+fit radius of the estimator that made it (:mod:`prosip.geometry.curvature`)."""
 
 from __future__ import annotations
 
@@ -25,6 +26,8 @@ def write_curvature(
     made them (as JSON text in the array ``prosip.provenance``)."""
     arrays: dict[str, Any] = {
         "quantile": curvature.quantile,
+        # NaN: the vertex estimator, interpolated between the vertices.
+        "radius": np.nan if curvature.radius is None else curvature.radius,
         "mesh": np.array(mesh),
         **{name: getattr(curvature, name) for name in _FIELDS},
     }
@@ -52,6 +55,8 @@ def read_curvature(path: str | Path, n_vertices: int, mesh: str = "") -> Curvatu
         with np.load(path) as data:
             arrays = {name: np.asarray(data[name], dtype=np.float64) for name in _FIELDS}
             quantile = float(data["quantile"])
+            # A file from before the sponge estimator holds per-vertex values only.
+            radius = float(data["radius"]) if "radius" in data else np.nan
             made_for = str(data["mesh"]) if "mesh" in data else ""
     except (OSError, KeyError, ValueError, EOFError) as err:
         reason = "not a NumPy .npz archive" if "pickle" in str(err) else str(err)
@@ -69,4 +74,4 @@ def read_curvature(path: str | Path, n_vertices: int, mesh: str = "") -> Curvatu
         if not np.isfinite(values).all():
             row = int(np.argmax(~np.isfinite(values).reshape(len(values), -1).all(axis=1)))
             raise MeshError(f"{name} of vertex {row} is not finite", path=path)
-    return Curvature(**arrays, quantile=quantile)
+    return Curvature(**arrays, quantile=quantile, radius=None if np.isnan(radius) else radius)

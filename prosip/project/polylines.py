@@ -1,6 +1,6 @@
 """Where a path file's path runs on its object: the geodesic polyline through its picks (the
-file's vertex ids, or points snapped to the nearest vertices), or the path it is transferred
-from, carried over by face and barycentric coordinates."""
+file's vertex ids, or points snapped to the closest points of the surface), or the path it is
+transferred from, carried over by face and barycentric coordinates."""
 
 from __future__ import annotations
 
@@ -9,10 +9,9 @@ from dataclasses import dataclass
 
 import numpy as np
 from numpy.typing import NDArray
-from scipy.spatial import cKDTree
 
 from prosip.errors import ConfigError, ProsipError
-from prosip.geometry.geodesic import geodesic_through, transfer
+from prosip.geometry.geodesic import geodesic_through, transfer, with_vertices_at
 from prosip.project.description import DatasetDescription
 from prosip.project.folders import DataFolder
 from prosip.project.objects import ObjectMesh, object_mesh
@@ -29,8 +28,8 @@ class Polyline:
 
     Attributes:
         points: (n, 3) in the object frame [m].
-        snaps: (k,) how far each picked point of a path given by points was from the vertex it
-            was snapped to [m]; empty for picks by vertex id.
+        snaps: (k,) how far each picked point of a path given by points was from the surface
+            [m]; empty for picks by vertex id.
     """
 
     points: FloatArray
@@ -48,7 +47,7 @@ def path_points(
     Args:
         spec: the path file.
         description: its dataset.
-        snap_tolerance: a picked point farther than this from every vertex is refused [m].
+        snap_tolerance: a picked point farther than this from the surface is refused [m].
         load: the mesh of an object of the dataset (the command line's loads each file once a
             process, for the verb that then uses the mesh itself and for the verbs after it).
 
@@ -75,22 +74,32 @@ def path_points(
 def _through_picks(
     spec: PathSpec, loaded: ObjectMesh, description: DatasetDescription, tolerance: float
 ) -> Polyline:
-    """The geodesic polyline through a path file's picked vertices or snapped points."""
+    """The geodesic polyline through a path file's picked vertices or snapped points.
+
+    Snapped points become vertices of a refined copy of the mesh (the same surface), so the
+    geodesics start and end at the points themselves, wherever they lie on a face.
+    """
     if spec.points is None:
         assert spec.vertices is not None  # the schema asks for exactly one of them
         ids = loaded.vertices(np.asarray(spec.vertices))
         return Polyline(geodesic_through(loaded.mesh, ids), np.zeros(0))
     points = np.asarray(spec.points, dtype=float) * description.object_scales[spec.object]
-    found = cKDTree(loaded.mesh.vertices).query(points)
-    distances = np.asarray(found[0], dtype=float)
-    ids = np.asarray(found[1], dtype=np.int64)
+    on = loaded.mesh.closest_points(points)
+    distances = np.linalg.norm(on.points - points, axis=1)
     far = np.flatnonzero(distances > tolerance)
     if len(far):
         k = int(far[0])
         raise ConfigError(
-            f"point {k} {list(spec.points[k])} is {distances[k] * 1e3:.2f} mm from the nearest "
-            f"vertex of {spec.object!r}, more than paths.snap_tolerance "
-            f"({tolerance * 1e3:g} mm): is it on the object, in the object frame and the "
-            "mesh file's units?"
+            f"point {k} {list(spec.points[k])} is {distances[k] * 1e3:.2f} mm from the surface "
+            f"of {spec.object!r}, more than paths.snap_tolerance ({tolerance * 1e3:g} mm): is "
+            "it on the object, in the object frame and the mesh file's units?"
         )
-    return Polyline(geodesic_through(loaded.mesh, ids), distances)
+    refined, ids = with_vertices_at(loaded.mesh, on)
+    same = np.flatnonzero(ids[1:] == ids[:-1])
+    if len(same):
+        k = int(same[0]) + 1
+        raise ConfigError(
+            f"point {k} {list(spec.points[k])} snaps to where point {k - 1} does (within 0.1 mm):"
+            " consecutive points must differ"
+        )
+    return Polyline(geodesic_through(refined, ids), distances)

@@ -7,6 +7,7 @@ from collections.abc import Mapping
 from typing import Any
 
 from prosip.sim.metrics import ValidationMetrics
+from prosip.tables.metadata import MOSTLY_EXTRAPOLATED
 
 __all__ = ["TARGETS", "validation_row"]
 
@@ -19,6 +20,7 @@ def validation_row(
     object_name: str,
     path: str,
     limit_ratios: Mapping[str, float] | None = None,
+    out_of_range: float | None = None,
 ) -> dict[str, Any]:
     """The table row of one simulated path.
 
@@ -37,8 +39,11 @@ def validation_row(
         band_cleaned_fraction (the fields of ``metrics`` of these names; the real-time factor,
         a measure of this machine rather than of the result, stays in the metrics file), the
         trajectory's peak / limit of each limit (``<limit>_ratio``, <= 1 within the limits),
-        and ``shortfall``: every target missed, with the value, the target and the difference
-        (empty when all are met).
+        ``out_of_range``: the fraction of the path outside the training range of every
+        sub-model the motion uses (NaN when the motion does not say, a baseline's), and
+        ``shortfall``: every target missed, with the value, the target and the difference
+        (empty when all are met); a motion mostly out of range
+        (:data:`prosip.tables.metadata.MOSTLY_EXTRAPOLATED`) is one.
     """
     ratios = dict(limit_ratios or {})
     row = {
@@ -56,8 +61,15 @@ def validation_row(
         "cleaned_area_m2": metrics.cleaned_area_m2,
         "band_cleaned_fraction": metrics.band_cleaned_fraction,
         **{f"{name}_ratio": value for name, value in ratios.items()},
+        "out_of_range": float("nan") if out_of_range is None else out_of_range,
     }
-    return {**row, "shortfall": "; ".join(_shortfalls(metrics, row, ratios))}
+    missed = _shortfalls(metrics, row, ratios)
+    if out_of_range is not None and out_of_range > MOSTLY_EXTRAPOLATED:
+        missed.append(
+            f"out_of_range {out_of_range:.3f} > {MOSTLY_EXTRAPOLATED:.2f}: the motion is mostly "
+            "the model extrapolating beyond its training range"
+        )
+    return {**row, "shortfall": "; ".join(missed)}
 
 
 def _shortfalls(

@@ -22,7 +22,7 @@ from tqdm import tqdm
 from prosip.dataset.filtering import lowpass
 from prosip.dataset.projection import ProjectionConfig, contact_frames, path_tangents
 from prosip.errors import SettingError
-from prosip.geometry.curvature import Curvature, curvature_at
+from prosip.geometry.curvature import Curvature, SurfaceConfig, curvature_at, principal_curvatures
 from prosip.geometry.mesh import Mesh, SurfacePoints
 from prosip.geometry.polyline import arc_length
 from prosip.geometry.rotations import invert_transform
@@ -48,6 +48,7 @@ __all__ = [
     "sponge_on_path",
     "trial_motion",
     "trial_name",
+    "true_curvature",
 ]
 
 FloatArray = NDArray[np.float64]
@@ -344,6 +345,13 @@ def _occlusions(n: int, config: DemoConfig, rng: np.random.Generator) -> NDArray
     for start in rng.choice(np.arange(50, n - 50), config.gaps, replace=False):
         valid[start : start + rng.integers(3, config.max_gap_frames + 1)] = False
     return valid
+
+
+def true_curvature(mesh: Mesh) -> Curvature:
+    """The curvature the simulated person feels: the surface's own, libigl's fit at the
+    vertices of the demo world's fine meshes (within a few percent of the analytic fillet
+    radii there). It is the world's truth, deliberately not the dataset's estimator."""
+    return principal_curvatures(mesh, SurfaceConfig(estimator="vertex"), half_width=1.0)
 
 
 def trial_name(j: int) -> str:

@@ -16,16 +16,13 @@ from prosip.geometry.polyline import arc_length
 from prosip.synth.demonstrator import sponge_on_path
 from prosip.synth.policy import SeriesStyle
 from prosip.tables.columns import XI_COLUMNS
+from prosip.tables.metadata import MOSTLY_EXTRAPOLATED
 from prosip.tables.poses import table_from_poses
 from prosip.tables.xi import transform_from_xi
 
-__all__ = ["EXTRAPOLATED", "extrapolation_flags", "motion_errors", "true_xi"]
+__all__ = ["extrapolation_flags", "motion_errors", "true_xi"]
 
 FloatArray = NDArray[np.float64]
-
-EXTRAPOLATED = 0.5
-"""A path of which more than this fraction lies outside the training range of the default
-ProSIP motion's sub-models is reported apart: there no method can know the truth."""
 
 
 def true_xi(
@@ -90,12 +87,13 @@ def extrapolation_flags(rows: pd.DataFrame) -> pd.DataFrame:
 
     Returns:
         The rows with the baselines' ``out_of_range`` taken from the default ``prosip`` motion,
-        and ``extrapolated``: whether that motion lies mostly outside (:data:`EXTRAPOLATED`).
+        and ``extrapolated``: whether that motion lies mostly outside
+        (:data:`prosip.tables.metadata.MOSTLY_EXTRAPOLATED`).
     """
     out = rows.copy()
     default = out.loc[out["method"] == "prosip", "out_of_range"]
     fraction = float(default.iloc[0]) if len(default) and pd.notna(default.iloc[0]) else 0.0
     out["out_of_range"] = out["out_of_range"].astype(float).fillna(fraction)
     position = int(out.columns.get_loc("out_of_range")) + 1  # type: ignore[arg-type]
-    out.insert(position, "extrapolated", fraction > EXTRAPOLATED)
+    out.insert(position, "extrapolated", fraction > MOSTLY_EXTRAPOLATED)
     return out

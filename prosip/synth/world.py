@@ -15,14 +15,20 @@ import numpy as np
 from numpy.typing import NDArray
 
 from prosip.errors import SettingError
-from prosip.geometry.curvature import principal_curvatures
 from prosip.geometry.distortion import twisted
 from prosip.geometry.mesh import Mesh
 from prosip.project.description import dict_from_pose
 from prosip.project.folders import DataFolder
 from prosip.project.layout import Layout
 from prosip.settings import Settings, setting
-from prosip.synth.demonstrator import DemoConfig, Demonstration, Lab, demonstrate, trial_name
+from prosip.synth.demonstrator import (
+    DemoConfig,
+    Demonstration,
+    Lab,
+    demonstrate,
+    trial_name,
+    true_curvature,
+)
 from prosip.synth.paths import DEMO_PATHS
 from prosip.synth.policy import SERIES
 from prosip.synth.rabbit import make_rabbit
@@ -127,7 +133,7 @@ def build_world(config: DemoConfig, seed: int, progress: bool = False) -> World:
     objects = build_objects()
     mesh = Mesh(*objects[TRAINING_OBJECT])
     lab = Lab()
-    curvature = principal_curvatures(mesh)
+    curvature = true_curvature(mesh)
     demos = demonstrate(mesh, curvature, SINK_A, SERIES, lab, config, seed, progress)
     return World(objects, demos, lab, config.rate_hz)
 

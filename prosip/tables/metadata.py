@@ -32,6 +32,7 @@ from typing import Any, Protocol
 from prosip.tables.json_fields import JsonFields
 
 __all__ = [
+    "MOSTLY_EXTRAPOLATED",
     "ConditionedMeta",
     "Conditioning",
     "ContactTimes",
@@ -152,7 +153,7 @@ class PathMeta:
     Attributes:
         path_file: the path file it was annotated from.
         series: the demonstration style the path is to be cleaned in.
-        snap_distances: how far each picked point was from the vertex it snapped to [m]
+        snap_distances: how far each picked point was from the surface it snapped to [m]
             (empty for a path given by vertex ids).
     """
 
@@ -173,6 +174,12 @@ class PathMeta:
         return cls(
             fields.text("path_file"), fields.text("series"), fields.numbers("snap_distances")
         )
+
+
+MOSTLY_EXTRAPOLATED = 0.5
+"""A motion of which more than this fraction of points lies outside the training range of every
+sub-model it uses is mostly the model extrapolating: the evaluation reports such a path apart,
+and the validation counts it a shortfall."""
 
 
 @dataclass(frozen=True)

@@ -451,10 +451,13 @@ _REPORT_TABLES = (
               for name, what in (("velocity", "joint velocity"),
                                  ("acceleration", "joint acceleration"),
                                  ("torque", "joint torque"), ("tcp_speed", "TCP speed"))),
+            Column("out_of_range", "float", "1", "fraction of the path outside the training "
+                   "range of every sub-model the motion uses (empty: not a ProSIP motion)", 0.0,
+                   1.0, nan=True),
             Column("shortfall", "str", "", "every target missed (empty when all are met)"),
         ),
-        optional=frozenset({f"{n}_ratio" for n in ("velocity", "acceleration", "torque",
-                                                   "tcp_speed")}),
+        optional=frozenset({*(f"{n}_ratio" for n in ("velocity", "acceleration", "torque",
+                                                     "tcp_speed")), "out_of_range"}),
         stored_as="csv",
     ),
 )  # fmt: skip

@@ -131,3 +131,19 @@ def test_the_model_evaluation_summary_has_the_columns_its_schema_declares() -> N
     rows = pd.DataFrame([["prosip", "ltr", "t1", 10, -1.0, 0.1, 0.1, 0.1]], columns=names)
     summary = [c.name for c in SCHEMAS[TableKind.MODEL_SUMMARY].columns]
     assert [str(c) for c in per_series(rows).columns] == summary
+
+
+def test_the_summary_prints_each_paths_share_outside_the_training_range(
+    chain: Chain, tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    out, markdown = tmp_path / "validation.csv", tmp_path / "validation.md"
+    ok("report-validation", str(chain.simulation), "--out", str(out), "--markdown", str(markdown))
+    fraction = float(pd.read_csv(out)["out_of_range"].iloc[0])
+    capsys.readouterr()
+    ok("summary", str(out))
+    printed = capsys.readouterr().out.splitlines()
+    assert printed[0].endswith(f"simulated paths meet every target ({out})")
+    assert (
+        printed[1].startswith("  sink_a/")
+        and f"{fraction:.0%} outside the training range" in (printed[1])
+    )

@@ -12,7 +12,7 @@ import yaml
 from prosip.cli import common, main
 from prosip.dataset.annotation import path_table
 from prosip.dataset.projection import ProjectionConfig
-from prosip.geometry.curvature import principal_curvatures
+from prosip.geometry.curvature import SurfaceConfig, principal_curvatures
 from prosip.geometry.geodesic import geodesic_through
 from prosip.io.mesh import write_mesh
 from prosip.io.tables import read_table, read_table_with_meta
@@ -129,7 +129,9 @@ def test_a_configured_tangent_window_reaches_the_path_features(
         # exactly the features that the projection stage's window gives
         mesh = load_mesh(dataset / "objects/tube.ply").mesh
         points = geodesic_through(mesh, picks)
-        expected = path_table(mesh, principal_curvatures(mesh), points, 0.001, window, 0.03)
+        expected = path_table(
+            mesh, principal_curvatures(mesh, SurfaceConfig(), 0.03), points, 0.001, window, 0.03
+        )
         np.testing.assert_array_equal(tables[window]["phi"], expected["phi"])
         np.testing.assert_array_equal(tables[window]["eta_qw"], expected["eta_qw"])
     default, wide = tables.values()
@@ -189,7 +191,7 @@ def test_a_path_file_with_a_single_vertex_is_refused(
     assert code == 1 and str(file) in err
 
 
-def test_a_path_by_points_is_snapped_to_the_nearest_vertices(
+def test_a_path_by_points_is_snapped_to_the_surface(
     dataset: Path, tmp_path: Path, capsys: pytest.CaptureFixture[str]
 ) -> None:
     # points a little above the tube's top line (its radius is 0.02 m): snapped onto it
@@ -200,8 +202,9 @@ def test_a_path_by_points_is_snapped_to_the_nearest_vertices(
     assert code == 0, err
     columns = ["eta_px", "eta_pz"]
     table, meta = read_table_with_meta(out, TableKind.PATH, PathMeta.from_json, columns)
-    assert "3 picked points snapped to the nearest vertices" in err
-    assert len(meta.snap_distances) == 3 and max(meta.snap_distances) < 0.003
+    assert "3 picked points snapped to the surface" in err
+    # each point's height above the faceted tube, not its distance to a vertex
+    np.testing.assert_allclose(meta.snap_distances, [5e-4, 3e-4, 1e-4], atol=2e-5)
     np.testing.assert_allclose(table["eta_pz"], 0.02, atol=2e-4)
     assert table["eta_px"].iloc[0] < -0.04 and table["eta_px"].iloc[-1] > 0.04
 
@@ -214,6 +217,4 @@ def test_a_point_far_from_the_object_is_refused_naming_it(
     out = tmp_path / "off.parquet"
     code, err = _annotate(dataset, file, out, capsys)
     assert code == 1 and not out.exists()
-    assert (
-        str(file) in err and "point 1 [0.0, 0.0, 0.2] is 180.00 mm from the nearest vertex" in err
-    )
+    assert str(file) in err and "point 1 [0.0, 0.0, 0.2] is 180.00 mm from the surface" in err

@@ -10,7 +10,7 @@ from scipy.spatial import cKDTree
 from prosip.dataset.annotation import path_table
 from prosip.dataset.projection import ProjectionConfig
 from prosip.errors import ConfigError
-from prosip.geometry.curvature import Curvature, principal_curvatures
+from prosip.geometry.curvature import Curvature, SurfaceConfig, principal_curvatures
 from prosip.geometry.mesh import Mesh
 from prosip.synth.world import TRAINING_OBJECT, World
 from tests.dataset.shapes import plane_grid
@@ -25,7 +25,7 @@ def test_features_on_a_path_retracing_a_demonstration_match_the_dataset(
     small_world: World, small_reference: pd.DataFrame
 ) -> None:
     mesh = Mesh(*small_world.objects[TRAINING_OBJECT])
-    curvature = principal_curvatures(mesh)
+    curvature = principal_curvatures(mesh, SurfaceConfig(), HALF_WIDTH)
     trial = small_reference[small_reference["series"] == small_reference["series"].iloc[0]]
     contact = trial[["eta_px", "eta_py", "eta_pz"]].to_numpy()
     table = path_table(mesh, curvature, contact, 0.001, WINDOW, HALF_WIDTH)
@@ -40,7 +40,7 @@ def test_features_on_a_path_retracing_a_demonstration_match_the_dataset(
 def test_path_table_points_are_evenly_spaced_on_the_surface_with_s_from_0_to_1() -> None:
     mesh = plane_grid()
     line = np.column_stack([np.linspace(-0.05, 0.05, 7), np.zeros(7), np.zeros(7)])
-    curvature = principal_curvatures(mesh)
+    curvature = principal_curvatures(mesh, SurfaceConfig(), HALF_WIDTH)
     # A plane has no curvature range to normalise by: give it one, so features are defined.
     ramp = np.linspace(0.0, 1.0, len(curvature.k_max))
     curvature = Curvature(ramp, curvature.k_min, curvature.d_max, curvature.d_min)
@@ -59,4 +59,11 @@ def test_a_path_shorter_than_the_tangent_window_is_refused() -> None:
     mesh = plane_grid()
     short = np.array([[0.0, 0.0, 0.0], [0.002, 0.0, 0.0]])
     with pytest.raises(ConfigError, match="shorter than the tangent window"):
-        path_table(mesh, principal_curvatures(mesh), short, 0.001, WINDOW, HALF_WIDTH)
+        path_table(
+            mesh,
+            principal_curvatures(mesh, SurfaceConfig(), HALF_WIDTH),
+            short,
+            0.001,
+            WINDOW,
+            HALF_WIDTH,
+        )

@@ -9,7 +9,12 @@ from numpy.typing import NDArray
 
 from prosip.dataset.features import context_angle, trial_features
 from prosip.dataset.projection import ProjectionConfig, project
-from prosip.geometry.curvature import Curvature, normalise_curvature, principal_curvatures
+from prosip.geometry.curvature import (
+    Curvature,
+    SurfaceConfig,
+    normalise_curvature,
+    principal_curvatures,
+)
 from prosip.geometry.mesh import Mesh
 from prosip.tables.columns import CURVATURE_COLUMNS, FEATURE_COLUMNS, XI_COLUMNS, pose_columns
 from prosip.tables.xi import xi_from_transforms
@@ -41,7 +46,7 @@ def plane() -> Mesh:
 @pytest.fixture(scope="module")
 def tube() -> tuple[Mesh, Curvature]:
     mesh = cylinder(RADIUS, length=0.2)
-    return mesh, principal_curvatures(mesh)
+    return mesh, principal_curvatures(mesh, SurfaceConfig(), HALF_WIDTH)
 
 
 def features(poses: FloatArray, mesh: Mesh, curvature: Curvature) -> pd.DataFrame:

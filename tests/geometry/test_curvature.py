@@ -8,20 +8,29 @@ import pytest
 from prosip.errors import MeshError
 from prosip.geometry.curvature import (
     Curvature,
+    SurfaceConfig,
     curvature_at,
+    fitted_curvatures,
     normalise_curvature,
     principal_curvatures,
 )
 from prosip.geometry.mesh import Mesh, SurfacePoints
-from tests.dataset.shapes import cylinder, plane_grid, sphere
+from prosip.geometry.sampling import area_samples, thinned
+from tests.dataset.shapes import EdgeSpec, cylinder, plane_grid, rounded_edge, sphere
 
 RADIUS = 0.02
+HALF_WIDTH = 0.03
+ESTIMATORS = [SurfaceConfig(estimator="sponge"), SurfaceConfig(estimator="vertex")]
 
 
-@pytest.fixture(scope="module")
-def tube() -> tuple[Mesh, Curvature]:
+def estimated(mesh: Mesh, config: SurfaceConfig) -> Curvature:
+    return principal_curvatures(mesh, config, HALF_WIDTH)
+
+
+@pytest.fixture(scope="module", params=ESTIMATORS, ids=lambda c: c.estimator)
+def tube(request: pytest.FixtureRequest) -> tuple[Mesh, Curvature]:
     mesh = cylinder(RADIUS, length=0.2)
-    return mesh, principal_curvatures(mesh)
+    return mesh, estimated(mesh, request.param)
 
 
 def away_from_the_rims(mesh: Mesh) -> np.ndarray:
@@ -50,15 +59,17 @@ def test_the_maximum_direction_of_a_cylinder_runs_around_it(
     np.testing.assert_allclose(np.linalg.norm(d_max, axis=1), 1.0, atol=1e-9)
 
 
-def test_a_sphere_has_curvature_one_over_radius_in_every_direction() -> None:
-    curvature = principal_curvatures(sphere(0.05))
+@pytest.mark.parametrize("config", ESTIMATORS, ids=lambda c: c.estimator)
+def test_a_sphere_has_curvature_one_over_radius_in_every_direction(config: SurfaceConfig) -> None:
+    curvature = estimated(sphere(0.05), config)
     np.testing.assert_allclose(curvature.k_max * 0.05, 1.0, rtol=0.04)
     np.testing.assert_allclose(curvature.k_min * 0.05, 1.0, rtol=0.04)
     assert np.all(curvature.k_max >= curvature.k_min)
 
 
-def test_a_plane_has_zero_curvature() -> None:
-    curvature = principal_curvatures(plane_grid())
+@pytest.mark.parametrize("config", ESTIMATORS, ids=lambda c: c.estimator)
+def test_a_plane_has_zero_curvature(config: SurfaceConfig) -> None:
+    curvature = estimated(plane_grid(), config)
     assert np.abs(curvature.k_max).max() < 1e-6
     assert np.abs(curvature.k_min).max() < 1e-6
 
@@ -132,3 +143,73 @@ def test_bounds_quantile_outside_zero_to_a_half_is_refused() -> None:
     directions = np.zeros((2, 3))
     with pytest.raises(MeshError, match="quantile"):
         Curvature(np.ones(2), np.zeros(2), directions, directions, quantile=0.5)
+
+
+def loop_fit(mesh: Mesh, point: np.ndarray, normal: np.ndarray, radius: float) -> np.ndarray:
+    """The sponge estimator's (k_max, k_min) at one point, by a plain least-squares fit of
+    n_t = c + S d_t over the sample cloud: the oracle of the vectorised sums."""
+    spacing = radius / 8
+    cloud = thinned(area_samples(mesh, spacing), spacing)
+    d = cloud.points - point
+    keep = (np.linalg.norm(d, axis=1) <= radius) & (cloud.normals @ normal >= -0.5)
+    d, n = d[keep], cloud.normals[keep]
+    w = cloud.areas[keep] * (1 - np.sum(d * d, axis=1) / radius**2) ** 2
+    mean_normal = (w[:, None] * n).sum(axis=0)
+    mean_normal /= np.linalg.norm(mean_normal)
+    t1 = np.cross(mean_normal, [1.0, 0.0, 0.0] if abs(mean_normal[0]) < 0.9 else [0.0, 1.0, 0.0])
+    t1 /= np.linalg.norm(t1)
+    basis = np.stack([t1, np.cross(mean_normal, t1)])
+    x, y = (d @ basis.T).T
+    design = np.zeros((2 * len(x), 5))  # unknowns c1, c2, s11, s12, s22
+    design[0::2] = np.column_stack([np.ones_like(x), 0 * x, x, y, 0 * x])
+    design[1::2] = np.column_stack([0 * x, np.ones_like(x), 0 * x, x, y])
+    target = (n @ basis.T).ravel()
+    root = np.sqrt(np.repeat(w, 2))
+    s = np.linalg.lstsq(design * root[:, None], target * root, rcond=None)[0][2:]
+    return np.linalg.eigvalsh(np.array([[s[0], s[1]], [s[1], s[2]]]))[::-1]
+
+
+def test_the_sponge_fit_matches_a_plain_least_squares_fit_point_by_point() -> None:
+    mesh = rounded_edge(EdgeSpec(radius=0.012))
+    rng = np.random.default_rng(5)
+    ids = rng.choice(len(mesh.vertices), 12, replace=False)
+    k_max, k_min, _, _ = fitted_curvatures(mesh, mesh.vertices[ids], mesh.vertex_normals[ids], 0.02)
+    for k, v in enumerate(ids):
+        expected = loop_fit(mesh, mesh.vertices[v], mesh.vertex_normals[v], 0.02)
+        np.testing.assert_allclose([k_max[k], k_min[k]], expected, rtol=1e-6, atol=1e-6)
+
+
+def test_the_sponge_estimator_reads_a_low_poly_edge_as_the_fine_one() -> None:
+    """Three chords for the whole 90-degree fillet and faces 20 mm long, as a CAD export has
+    them, against 32 chords and 2 mm faces: the same edge at the sponge's scale."""
+    fine = rounded_edge(EdgeSpec(radius=0.02))
+    coarse = rounded_edge(EdgeSpec(radius=0.02, arc_segments=3, spacing=0.02))
+    x = np.linspace(-0.04, 0.04, 21)  # a sponge half-width from the open ends
+    mid = -0.02 + 0.02 * np.sqrt(0.5)  # halfway round the fillet
+    points = np.column_stack([x, np.full_like(x, mid), np.full_like(x, mid)])
+    config = SurfaceConfig(estimator="sponge")
+    k = [
+        curvature_at(m, estimated(m, config), m.closest_points(points)).k_max
+        for m in (fine, coarse)
+    ]
+    assert len(coarse.faces) < 0.03 * len(fine.faces)
+    # 1/R: the 15 mm fit radius lies within the fillet's 31 mm arc
+    assert 48.0 < np.median(k[0]) < 52.0
+    np.testing.assert_allclose(k[1], k[0], rtol=0.05)
+
+
+def test_a_sharp_crease_reads_as_sharp_as_the_fit_radius_allows() -> None:
+    """A 90-degree edge with no fillet (radius 0.1 mm) reads 768 / (105 pi) / R = 2.33 / R.
+
+    Each face is a half-plane at 45 degrees to the fit's tangent plane: n_t = sin 45 sign(x) at
+    x = rho cos 45, rho the distance from the crease. The weighted slope over the ball is
+    E[w rho] / E[w rho^2] = (2 * 8/105) / ((pi/2) * 1/24) / R with w = (1 - r^2/R^2)^2.
+    """
+    crease = rounded_edge(EdgeSpec(radius=1e-4, arc_segments=1, spacing=0.005))
+    point = np.array([[0.0, -1e-4 + 1e-4 * np.sqrt(0.5), -1e-4 + 1e-4 * np.sqrt(0.5)]])
+    curvature = estimated(crease, SurfaceConfig(estimator="sponge"))
+    at = curvature_at(crease, curvature, crease.closest_points(point))
+    radius = curvature.radius
+    assert radius is not None
+    assert at.k_max[0] * radius == pytest.approx(768 / (105 * np.pi), rel=0.02)
+    assert abs(at.k_min[0]) * radius < 0.05

@@ -3,13 +3,20 @@ ids."""
 
 from __future__ import annotations
 
+from itertools import pairwise
+
 import numpy as np
 import pytest
 from numpy.typing import NDArray
 
 from prosip.errors import ConfigError, MeshError
 from prosip.geometry.distortion import torsion
-from prosip.geometry.geodesic import geodesic_through, transfer, vertex_components
+from prosip.geometry.geodesic import (
+    geodesic_through,
+    transfer,
+    vertex_components,
+    with_vertices_at,
+)
 from prosip.geometry.mesh import Mesh
 from prosip.geometry.polyline import arc_length, resample
 from tests.dataset.shapes import cylinder, plane_grid, random_transforms
@@ -96,6 +103,31 @@ def test_a_path_through_three_picks_passes_through_each_exactly_in_order() -> No
     assert order[0] < order[1] < order[2] == len(path) - 1
     # Each join between the segments is in the polyline once.
     assert np.linalg.norm(np.diff(path, axis=0), axis=1).min() > 0
+
+
+def test_points_inside_faces_on_edges_and_at_corners_become_vertices_of_the_same_surface() -> None:
+    mesh = plane_grid(0.1, 4)  # cells 50 mm wide: picks far from any vertex
+    picks = np.array(
+        [
+            [-0.07, -0.03, 0.0],  # inside a face
+            [-0.02, 0.05, 0.0],  # on the grid line y = 0.05
+            [0.05, 0.05, 0.0],  # at a corner
+            [0.031, -0.062, 0.0],  # inside another face
+            [0.0305, -0.0605, 0.0],  # inside the face the point before split
+        ]
+    )
+    refined, ids = with_vertices_at(mesh, mesh.closest_points(picks))
+    np.testing.assert_array_equal(refined.vertices[: len(mesh.vertices)], mesh.vertices)
+    np.testing.assert_allclose(refined.vertices[ids], picks, atol=1e-12)
+    assert ids[2] < len(mesh.vertices)  # the corner is the mesh's own vertex
+    assert refined.face_areas.sum() == pytest.approx(mesh.face_areas.sum(), rel=1e-12)
+    assert refined.face_areas.min() > 0 and (refined.face_normals[:, 2] > 0.999).all()
+    path = geodesic_through(refined, ids)
+    for a, b in pairwise(picks):  # on a plane the geodesics are the segments between picks
+        inside = (np.linalg.norm(path - a, axis=1) + np.linalg.norm(path - b, axis=1)) < (
+            np.linalg.norm(b - a) + 1e-9
+        )
+        assert inside.sum() >= 2
 
 
 def test_resample_keeps_the_ends_and_spaces_the_points_evenly_on_the_polyline() -> None:

@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import numpy as np
+
 from prosip.sim.report import validation_row
 from tests.sim.examples import clean_metrics
 
@@ -15,7 +17,8 @@ def test_the_row_has_the_table_columns_and_the_metrics_values() -> None:
         "object", "path", "duration_s", "contact_fraction", "mean_force_n", "max_force_n",
         "mount_collisions", "link_collisions", "link_object_hits", "tracking_err_mm",
         "tracking_err_max_mm", "cleaned_area_m2", "band_cleaned_fraction",
-        "velocity_ratio", "acceleration_ratio", "torque_ratio", "tcp_speed_ratio", "shortfall",
+        "velocity_ratio", "acceleration_ratio", "torque_ratio", "tcp_speed_ratio", "out_of_range",
+        "shortfall",
     ]  # fmt: skip
     assert (row["object"], row["path"]) == ("sink", "edge")
     for column in list(row)[2:13]:
@@ -51,3 +54,18 @@ def test_every_target_missed_is_listed_with_its_value_and_first_time() -> None:
         "0.000 s; "
         "acceleration 1.200 x its limit"
     )
+
+
+def test_a_motion_mostly_out_of_range_is_a_shortfall_in_words() -> None:
+    inside = validation_row(clean_metrics(), "sink", "edge", out_of_range=0.5)
+    outside = validation_row(clean_metrics(), "sink", "rim", out_of_range=0.8)
+    assert inside["out_of_range"] == 0.5 and inside["shortfall"] == ""
+    assert outside["shortfall"] == (
+        "out_of_range 0.800 > 0.50: the motion is mostly the model extrapolating beyond its "
+        "training range"
+    )
+
+
+def test_a_motion_that_says_nothing_of_its_range_has_no_fraction() -> None:
+    row = validation_row(clean_metrics(), "sink", "edge")
+    assert np.isnan(row["out_of_range"]) and row["shortfall"] == ""

@@ -10,9 +10,8 @@ import pytest
 from prosip.dataset.projection import ProjectionConfig, project
 from prosip.dataset.segmentation import SegmentationConfig, segment
 from prosip.errors import SettingError
-from prosip.geometry.curvature import principal_curvatures
 from prosip.geometry.mesh import Mesh
-from prosip.synth.demonstrator import DemoConfig, demonstrate
+from prosip.synth.demonstrator import DemoConfig, demonstrate, true_curvature
 from prosip.synth.policy import SERIES
 from prosip.synth.sink import SINK_A
 from prosip.synth.world import TRAINING_OBJECT, World
@@ -43,7 +42,7 @@ def test_recorded_poses_are_noisy_occluded_versions_of_the_truth(small_world: Wo
 
 def test_demonstrations_are_deterministic_for_a_seed(small_world: World) -> None:
     mesh = Mesh(*small_world.objects[TRAINING_OBJECT])
-    curvature = principal_curvatures(mesh)
+    curvature = true_curvature(mesh)
     config = DemoConfig(trials=(1, 0, 0, 0))
     first, second = (
         demonstrate(mesh, curvature, SINK_A, SERIES, small_world.lab, config, seed=11)
@@ -58,7 +57,7 @@ def test_demonstrations_are_deterministic_for_a_seed(small_world: World) -> None
 
 def test_trial_counts_that_do_not_match_the_series_are_refused(small_world: World) -> None:
     mesh = Mesh(*small_world.objects[TRAINING_OBJECT])
-    curvature = principal_curvatures(mesh)
+    curvature = true_curvature(mesh)
     config = DemoConfig(trials=(12, 11))
     with pytest.raises(SettingError, match=r"DemoConfig\.trials is \(12, 11\); it must have 4"):
         demonstrate(mesh, curvature, SINK_A, SERIES, small_world.lab, config, seed=0)

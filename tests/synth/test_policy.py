@@ -5,8 +5,8 @@ from __future__ import annotations
 
 import numpy as np
 
-from prosip.geometry.curvature import Curvature, principal_curvatures
-from prosip.synth.demonstrator import sponge_on_path
+from prosip.geometry.curvature import Curvature
+from prosip.synth.demonstrator import sponge_on_path, true_curvature
 from prosip.synth.policy import SERIES, edge_response, edge_sharpness, policy_xi
 from tests.dataset.shapes import cylinder
 
@@ -42,7 +42,7 @@ def test_the_person_feels_the_physical_edge_not_the_objects_normalisation() -> N
     """The same tube gives the same motion whatever else the object has: a sharp crease
     elsewhere changes the object's curvature range (the paper's normalisation) but not xi."""
     tube = cylinder()
-    curvature = principal_curvatures(tube)
+    curvature = true_curvature(tube)
     creased = Curvature(
         k_max=np.where(np.arange(len(tube.vertices)) == 0, 1e4, curvature.k_max),
         k_min=curvature.k_min,

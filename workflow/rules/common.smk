@@ -273,8 +273,7 @@ def evaluate_command(obj, path):
     motions = [f"{m}={RESULTS.motion(obj, path, m)}" for m in ["prosip", *COMPARED]]
     return command_line(
         "evaluate", "--dataset", DATA.description, "--path-file", DATA.path_file(obj, path),
-        "--path", RESULTS.path_table(obj, path), "--surface", RESULTS.curvature(obj),
-        "--motion", *motions, "--settings", settings("projection"),
+        "--path", RESULTS.path_table(obj, path), "--motion", *motions, "--settings", settings("projection"),
         "--out", RESULTS.evaluation(obj, path),
     )  # fmt: skip
 

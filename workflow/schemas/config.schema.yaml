@@ -148,8 +148,20 @@ properties:
     type: object
     additionalProperties: false
     properties:
+      estimator:
+        description: 'sponge: curvature fitted within fit_radius of every point on area-uniform
+          samples, the same whatever the tessellation; vertex: libigl''s fit at the mesh''s
+          vertices over `radius` rings, interpolated between them (the paper''s)'
+        default: vertex
+        enum: [sponge, vertex]
+      fit_radius:
+        description: the sponge estimator's fit radius [sponge half-widths]
+        default: 0.5
+        type: number
+        exclusiveMinimum: 0
+        maximum: 10
       radius:
-        description: libigl curvature fitting radius [rings of average edge length]
+        description: the vertex estimator's fitting radius [rings of average edge length]
         default: 5
         type: integer
         minimum: 1
@@ -172,8 +184,8 @@ properties:
         type: number
         exclusiveMinimum: 0
       snap_tolerance:
-        description: a path file's picked point must lie this close to a vertex of its object,
-          to which it is snapped [m]
+        description: a path file's picked point must lie this close to the surface of its
+          object, to whose closest point it is snapped [m]
         default: 0.005
         type: number
         exclusiveMinimum: 0

@@ -18,7 +18,7 @@ properties:
     type: string
     minLength: 1
   points:
-    description: points on this object (object frame, the mesh file's units), in the order the path runs through them; each is snapped to the nearest vertex
+    description: points on this object (object frame, the mesh file's units), in the order the path runs through them; each is snapped to the closest point of the surface (within paths.snap_tolerance), and the path between them follows the surface
     type: array
     minItems: 2
     items: {type: array, items: {type: number}, minItems: 3, maxItems: 3}

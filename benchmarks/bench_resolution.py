@@ -1,0 +1,242 @@
+"""Does an answer depend on the mesh's tessellation? Curvature and motions along a path, the
+same surface meshed from 2k to 1M faces.
+
+Part 1, the demo sinks: each sink (250k faces, the reference) decimated with Open3D's quadric
+decimation to about 60k, 20k, 5k and 2k faces and refined by one midpoint subdivision to about
+1M. On each mesh the front-edge path of the demo world (its picks as surface points, snapped to
+that mesh) is annotated as ``prosip annotate`` does, and per resolution the table gives:
+
+- the tool-scale curvature ``kappa1_tool`` along the path, median relative difference from the
+  250k mesh's, for the ``sponge`` estimator (the default) and for the ``vertex`` one (the
+  paper's libigl reading at the vertices);
+- with ``--results`` (a finished ``make run``): ProSIP's motion (the default ``intent``
+  aggregation on the path's series) against its motion on the 250k mesh (median position and
+  rotation difference of the tool pose) and against the truth (the simulated person on the
+  fine mesh), with the constant motion (the series' mean xi) as the baseline that must do worse,
+  and the fraction of the path outside the training range.
+
+Part 2, the real meshes of ``--realdata`` (skipped when absent): each mesh as given, refined 4x
+(one midpoint subdivision) and decimated 2x; the curvature along its rim path (the points of
+``bench_real_geometry.py``) against the mesh as given, and, with ``--results``, the fraction
+outside the training range.
+
+Not measured yet: the cleaned fraction per resolution (the simulation's cleaning measure is
+still counted per face).
+
+    .venv/bin/python benchmarks/bench_resolution.py [--results results/demo]
+        [--realdata ../shared/realdata] [--sinks sink_a sink_b] [--faces 60000 20000 5000 2000]
+"""
+
+from __future__ import annotations
+
+import argparse
+import sys
+from collections.abc import Callable
+from pathlib import Path
+
+import numpy as np
+import pandas as pd
+from numpy.typing import NDArray
+
+from prosip.dataset.annotation import path_table
+from prosip.dataset.projection import ProjectionConfig
+from prosip.geometry._open3d import o3d
+from prosip.geometry.curvature import SurfaceConfig, principal_curvatures
+from prosip.geometry.geodesic import geodesic_through, with_vertices_at
+from prosip.geometry.mesh import Mesh
+from prosip.geometry.rotations import invert_transform
+from prosip.model.aggregation import generate
+from prosip.model.baselines import fit_constant, predict_constant
+from prosip.model.record import load_model
+from prosip.project.objects import load_mesh
+from prosip.synth.demonstrator import true_curvature
+from prosip.synth.paths import edge_picks
+from prosip.synth.policy import SERIES
+from prosip.synth.sink import SINK_A, SINK_B, make_sink
+from prosip.synth.truth import true_xi
+from prosip.tables.poses import poses_from_table
+from prosip.tables.xi import motion_table
+
+sys.path.insert(0, str(Path(__file__).parent))
+from bench_real_geometry import OBJECTS
+from table import print_table
+
+FloatArray = NDArray[np.float64]
+HALF_WIDTH = 0.03  # the demo sponge's [m]
+STYLE = SERIES[0]  # front_edge_ltr
+SINKS = {"sink_a": SINK_A, "sink_b": SINK_B}
+WINDOW = ProjectionConfig().tangent_window
+ESTIMATORS = {
+    "sponge": SurfaceConfig(estimator="sponge"),
+    "vertex": SurfaceConfig(estimator="vertex"),
+}
+
+
+def _o3d_mesh(mesh: Mesh) -> o3d.geometry.TriangleMesh:
+    return o3d.geometry.TriangleMesh(
+        o3d.utility.Vector3dVector(mesh.vertices), o3d.utility.Vector3iVector(mesh.faces)
+    )
+
+
+def _from_o3d(m: o3d.geometry.TriangleMesh) -> Mesh:
+    return Mesh(np.asarray(m.vertices), np.asarray(m.triangles))
+
+
+def decimated(mesh: Mesh, faces: int) -> Mesh:
+    """Open3D's quadric decimation to about ``faces`` faces."""
+    return _from_o3d(_o3d_mesh(mesh).simplify_quadric_decimation(faces))
+
+
+def refined(mesh: Mesh) -> Mesh:
+    """One midpoint subdivision: 4x the faces, the same surface."""
+    return _from_o3d(_o3d_mesh(mesh).subdivide_midpoint(1))
+
+
+def annotated(mesh: Mesh, picks: FloatArray, config: SurfaceConfig) -> pd.DataFrame:
+    """The path through the picked points on ``mesh``, as ``prosip annotate`` makes it."""
+    on = mesh.closest_points(picks)
+    finer, ids = with_vertices_at(mesh, on)
+    points = geodesic_through(finer, ids)
+    curvature = principal_curvatures(mesh, config, HALF_WIDTH)
+    return path_table(mesh, curvature, points, 0.001, WINDOW, HALF_WIDTH)
+
+
+def along(reference: pd.DataFrame, table: pd.DataFrame, column: str) -> FloatArray:
+    """``table``'s column at the reference path's normalised arc lengths."""
+    return np.interp(reference["s"], table["s"], table[column])
+
+
+def relative_difference(reference: pd.DataFrame, table: pd.DataFrame) -> float:
+    """Median |kappa1_tool / reference - 1| along the path."""
+    ref = reference["kappa1_tool"].to_numpy()
+    return float(np.median(np.abs(along(reference, table, "kappa1_tool") / ref - 1.0)))
+
+
+def pose_difference(a: pd.DataFrame, b: pd.DataFrame) -> tuple[float, float]:
+    """Median position [mm] and rotation [deg] difference of the tool poses of motion tables,
+    ``b`` taken at ``a``'s nearest normalised arc length."""
+    nearest = np.abs(b["s"].to_numpy()[None, :] - a["s"].to_numpy()[:, None]).argmin(axis=1)
+    Ta, Tb = poses_from_table(a, "tool"), poses_from_table(b, "tool")[nearest]
+    delta = invert_transform(Ta) @ Tb
+    position = np.linalg.norm(delta[:, :3, 3], axis=1) * 1e3
+    cos = np.clip((np.trace(delta[:, :3, :3], axis1=1, axis2=2) - 1.0) / 2.0, -1.0, 1.0)
+    return float(np.median(position)), float(np.median(np.rad2deg(np.arccos(cos))))
+
+
+def cells(x: float, fmt: str = "{:.3f}") -> str:
+    return "-" if np.isnan(x) else fmt.format(x)
+
+
+class Motions:
+    """ProSIP's and the constant's motions on a path table, from a finished run's models."""
+
+    def __init__(self, results: Path) -> None:
+        self.model = load_model(sorted((results / "models").glob("*.npz")))
+        features = pd.read_parquet(results / "dataset/features.parquet")
+        self.constant = fit_constant(features, STYLE.name)
+
+    def __call__(self, path: pd.DataFrame) -> tuple[pd.DataFrame, pd.DataFrame, float]:
+        motion = generate(self.model, path, aggregation="intent", series=STYLE.name)
+        constant = predict_constant(self.constant, len(path))
+        return (
+            motion_table(path, motion.xi, motion.cov),
+            motion_table(path, constant.xi, constant.cov),
+            float(motion.extrapolated.mean()),
+        )
+
+
+def sink_rows(name: str, faces: list[int], motions: Motions | None) -> list[list[str]]:
+    spec = SINKS[name]
+    fine = Mesh(*make_sink(spec))
+    picks = fine.vertices[np.asarray(edge_picks(spec, "front_edge", 0.35, (235.0, 305.0)))]
+    meshes: dict[str, Callable[[], Mesh]] = {"reference": lambda: fine}
+    meshes["refined"] = lambda: refined(fine)
+    for n in faces:
+        meshes[f"{n // 1000}k"] = lambda n=n: decimated(fine, n)  # type: ignore[misc]
+    reference = {k: annotated(fine, picks, c) for k, c in ESTIMATORS.items()}
+    truth = None
+    if motions is not None:
+        ref_motion, _, _ = motions(reference["sponge"])
+        eta = reference["sponge"][["eta_px", "eta_py", "eta_pz"]].to_numpy()
+        xi = true_xi(fine, true_curvature(fine), eta, STYLE, HALF_WIDTH)
+        truth = motion_table(reference["sponge"], xi, np.zeros((len(xi), 6, 6)))
+    rows = []
+    for label, make in meshes.items():
+        mesh = make()
+        tables = {k: annotated(mesh, picks, c) for k, c in ESTIMATORS.items()}
+        row = [name, label, f"{len(mesh.faces)}"]
+        row += [cells(relative_difference(reference[k], tables[k])) for k in ESTIMATORS]
+        if motions is not None and truth is not None:
+            motion, constant, outside = motions(tables["sponge"])
+            to_fine = pose_difference(ref_motion, motion)
+            to_truth = pose_difference(truth, motion)
+            constant_to_truth = pose_difference(truth, constant)
+            row += [f"{v:.2f}" for v in (*to_fine, *to_truth, *constant_to_truth)]
+            row += [f"{outside:.2f}"]
+        rows.append(row)
+        print(f"{name} {label}: {len(mesh.faces)} faces", file=sys.stderr)
+    return rows
+
+
+def real_rows(realdata: Path, motions: Motions | None) -> list[list[str]]:
+    rows = []
+    for obj in OBJECTS:
+        given = load_mesh(realdata / "meshes" / obj.file, obj.scale).mesh
+        picks = np.asarray(obj.points)
+        reference = annotated(given, picks, ESTIMATORS["sponge"])
+        for label, mesh in (
+            ("as given", given),
+            ("refined 4x", refined(given)),
+            ("decimated 2x", decimated(given, len(given.faces) // 2)),
+        ):
+            table = annotated(mesh, picks, ESTIMATORS["sponge"])
+            outside = motions(table)[2] if motions is not None else float("nan")
+            rows.append(
+                [
+                    obj.name,
+                    label,
+                    f"{len(mesh.faces)}",
+                    f"{float(np.median(table['kappa1_tool'])):.3f}",
+                    cells(relative_difference(reference, table)),
+                    cells(outside, "{:.2f}"),
+                ]
+            )
+        print(f"{obj.name}: done", file=sys.stderr)
+    return rows
+
+
+def main(argv: list[str] | None = None) -> None:
+    parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    parser.add_argument("--results", help="a finished run's results folder (results/demo)")
+    parser.add_argument("--realdata", default=str(Path(__file__).parents[2] / "shared/realdata"))
+    parser.add_argument("--sinks", nargs="*", default=list(SINKS), choices=list(SINKS))
+    parser.add_argument("--faces", nargs="*", type=int, default=[60000, 20000, 5000, 2000])
+    parser.add_argument("--no-real", action="store_true", help="skip the real meshes")
+    args = parser.parse_args(argv)
+    motions = Motions(Path(args.results)) if args.results else None
+    header = ["sink", "mesh", "faces", "kappa1_tool rel. diff sponge", "vertex"]
+    if motions is not None:
+        header += [
+            "prosip vs fine mm",
+            "deg",
+            "prosip vs truth mm",
+            "deg",
+            "constant vs truth mm",
+            "deg",
+            "out of range",
+        ]
+    rows = [row for name in args.sinks for row in sink_rows(name, args.faces, motions)]
+    print_table(header, rows, set(range(2, len(header))))
+    realdata = Path(args.realdata)
+    if args.no_real:
+        return
+    if not (realdata / "meshes").is_dir():
+        print(f"\nreal meshes skipped: {realdata / 'meshes'} is absent")
+        return
+    print()
+    header = ["object", "mesh", "faces", "kappa1_tool median", "rel. diff", "out of range"]
+    print_table(header, real_rows(realdata, motions), {2, 3, 4, 5})
+
+
+if __name__ == "__main__":
+    main()
