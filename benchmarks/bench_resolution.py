@@ -25,6 +25,7 @@ still counted per face).
 
     .venv/bin/python benchmarks/bench_resolution.py [--results results/demo]
         [--realdata ../shared/realdata] [--sinks sink_a sink_b] [--faces 60000 20000 5000 2000]
+        [--no-refined] [--no-real]
 """
 
 from __future__ import annotations
@@ -145,12 +146,15 @@ class Motions:
         )
 
 
-def sink_rows(name: str, faces: list[int], motions: Motions | None) -> list[list[str]]:
+def sink_rows(
+    name: str, faces: list[int], motions: Motions | None, refine: bool
+) -> list[list[str]]:
     spec = SINKS[name]
     fine = Mesh(*make_sink(spec))
     picks = fine.vertices[np.asarray(edge_picks(spec, "front_edge", 0.35, (235.0, 305.0)))]
     meshes: dict[str, Callable[[], Mesh]] = {"reference": lambda: fine}
-    meshes["refined"] = lambda: refined(fine)
+    if refine:
+        meshes["refined"] = lambda: refined(fine)
     for n in faces:
         meshes[f"{n // 1000}k"] = lambda n=n: decimated(fine, n)  # type: ignore[misc]
     reference = {k: annotated(fine, picks, c) for k, c in ESTIMATORS.items()}
@@ -212,6 +216,9 @@ def main(argv: list[str] | None = None) -> None:
     parser.add_argument("--sinks", nargs="*", default=list(SINKS), choices=list(SINKS))
     parser.add_argument("--faces", nargs="*", type=int, default=[60000, 20000, 5000, 2000])
     parser.add_argument("--no-real", action="store_true", help="skip the real meshes")
+    parser.add_argument(
+        "--no-refined", action="store_true", help="skip the 1M-face sinks (several minutes)"
+    )
     args = parser.parse_args(argv)
     motions = Motions(Path(args.results)) if args.results else None
     header = ["sink", "mesh", "faces", "kappa1_tool rel. diff sponge", "vertex"]
@@ -225,7 +232,11 @@ def main(argv: list[str] | None = None) -> None:
             "deg",
             "out of range",
         ]
-    rows = [row for name in args.sinks for row in sink_rows(name, args.faces, motions)]
+    rows = [
+        row
+        for name in args.sinks
+        for row in sink_rows(name, args.faces, motions, not args.no_refined)
+    ]
     print_table(header, rows, set(range(2, len(header))))
     realdata = Path(args.realdata)
     if args.no_real:

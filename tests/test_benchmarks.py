@@ -97,10 +97,10 @@ def test_bench_real_geometry_runs_on_one_real_mesh(demo_run: Path, realdata: Pat
 def test_bench_resolution_compares_a_decimated_sink_and_its_motion(demo_run: Path) -> None:
     out = _bench(
         "bench_resolution.py", "--results", demo_run / "results/demo", "--sinks", "sink_b",
-        "--faces", "5000", "--no-real",
+        "--faces", "5000", "--no-real", "--no-refined",
     )  # fmt: skip
     rows = [line.split() for line in out.splitlines() if line.startswith("sink_b")]
-    assert [row[1] for row in rows] == ["reference", "refined", "5k"]
+    assert [row[1] for row in rows] == ["reference", "5k"]
     assert all(len(row) == 12 for row in rows)  # sink, mesh, faces and 9 numbers
 
 
