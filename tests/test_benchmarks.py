@@ -93,15 +93,16 @@ def test_bench_real_geometry_runs_on_one_real_mesh(demo_run: Path, realdata: Pat
     assert "washbasin" in out
 
 
-@pytest.mark.slow
-def test_bench_resolution_compares_a_decimated_sink_and_its_motion(demo_run: Path) -> None:
+def test_bench_resolution_compares_a_decimated_sink() -> None:
+    # Without --results: the motions' columns need a finished run, and this test would then
+    # wait for demo_run at the end of the suite.
     out = _bench(
-        "bench_resolution.py", "--results", demo_run / "results/demo", "--sinks", "sink_b",
-        "--faces", "5000", "--no-real", "--no-refined",
+        "bench_resolution.py", "--sinks", "sink_b", "--faces", "5000", "--no-real",
+        "--no-refined",
     )  # fmt: skip
     rows = [line.split() for line in out.splitlines() if line.startswith("sink_b")]
     assert [row[1] for row in rows] == ["reference", "5k"]
-    assert all(len(row) == 12 for row in rows)  # sink, mesh, faces and 9 numbers
+    assert all(len(row) == 5 for row in rows)  # sink, mesh, faces and two differences
 
 
 def test_every_benchmark_script_has_a_smoke_test() -> None:

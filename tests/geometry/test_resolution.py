@@ -9,7 +9,12 @@ import numpy as np
 import pytest
 
 from prosip.geometry._open3d import o3d
-from prosip.geometry.curvature import SurfaceConfig, curvature_at, principal_curvatures
+from prosip.geometry.curvature import (
+    SurfaceConfig,
+    curvature_at,
+    fitted_curvatures,
+    principal_curvatures,
+)
 from prosip.geometry.geodesic import geodesic_through, vertex_components, with_vertices_at
 from prosip.geometry.mesh import Mesh
 from prosip.project.objects import load_mesh
@@ -30,6 +35,14 @@ def sink() -> Mesh:
     return Mesh(*make_sink(SINK_A))
 
 
+@pytest.fixture(scope="module")
+def coarse(sink: Mesh) -> dict[int, Mesh]:
+    """sink_a decimated to 20k faces, and that to 5k (a quarter of the time of decimating the
+    250k mesh twice), made once for the module."""
+    twenty = decimated(sink, 20000)
+    return {20000: twenty, 5000: decimated(twenty, 5000)}
+
+
 def front_edge(count: int = 40) -> np.ndarray:
     """Points along sink_a's front edge, a third of the way round its fillet, where its radius
     runs from 13 to 27 mm."""
@@ -39,28 +52,33 @@ def front_edge(count: int = 40) -> np.ndarray:
 
 
 def k_max_along(mesh: Mesh, config: SurfaceConfig, points: np.ndarray) -> np.ndarray:
-    curvature = principal_curvatures(mesh, config, HALF_WIDTH)
-    return curvature_at(mesh, curvature, mesh.closest_points(points)).k_max
+    on = mesh.closest_points(points)
+    if config.estimator == "sponge":  # at the points only, not at every vertex
+        radius = config.fit_radius * HALF_WIDTH
+        return fitted_curvatures(mesh, on.points, mesh.normals_at(on), radius)[0]
+    return curvature_at(mesh, principal_curvatures(mesh, config, HALF_WIDTH), on).k_max
 
 
 @pytest.mark.parametrize("faces", [5000, 20000])
 def test_the_front_edges_curvature_on_a_decimated_sink_is_the_fine_ones(
-    sink: Mesh, faces: int
+    sink: Mesh, coarse: dict[int, Mesh], faces: int
 ) -> None:
     points = front_edge()
     fine = k_max_along(sink, SurfaceConfig(estimator="sponge"), points)
-    coarse = k_max_along(decimated(sink, faces), SurfaceConfig(estimator="sponge"), points)
+    decimated_k = k_max_along(coarse[faces], SurfaceConfig(estimator="sponge"), points)
     assert 35.0 < np.median(fine) < 75.0  # 1/R for R of 13-27 mm
-    assert np.median(np.abs(coarse / fine - 1.0)) < 0.15  # measured 0.005 and 0.002
+    assert np.median(np.abs(decimated_k / fine - 1.0)) < 0.15  # measured 0.005 and 0.002
 
 
-def test_the_per_vertex_reading_on_the_5k_sink_misses_the_edge(sink: Mesh) -> None:
+def test_the_per_vertex_reading_on_the_5k_sink_misses_the_edge(
+    sink: Mesh, coarse: dict[int, Mesh]
+) -> None:
     """The paper's per-vertex reading follows the tessellation: the check above can fail."""
     points = front_edge()
     vertex = SurfaceConfig(estimator="vertex")
     fine = k_max_along(sink, vertex, points)
-    coarse = k_max_along(decimated(sink, 5000), vertex, points)
-    assert np.median(np.abs(coarse / fine - 1.0)) > 0.3  # measured 0.65
+    decimated_k = k_max_along(coarse[5000], vertex, points)
+    assert np.median(np.abs(decimated_k / fine - 1.0)) > 0.3  # measured 0.65
 
 
 # Every real mesh a path can be on (the bunny's non-manifold edges are refused when it loads).
