@@ -100,7 +100,12 @@ simulation:
   band_distance: 0.005
   prism_margin: 0.03
   contact_radius: 0.005
+  # the cleaned surface: samples no farther apart than clean_spacing, under the pad's face,
+  # within clean_tolerance of its plane, where a cell of the face presses clean_pressure [Pa]
+  clean_spacing: 0.001
   clean_tolerance: 0.002
+  clean_pressure: 50.0
+  stray_margin: 0.005
   scene:
     timestep: 0.002
     sponge_stiffness: 1500.0

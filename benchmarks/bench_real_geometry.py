@@ -9,7 +9,8 @@ the truth (the demonstrator's policy run through the projection and feature stag
 ``prosip evaluate`` does), planned and simulated. The table has one row per object and method:
 the fraction of the path outside the training range (the ProSIP motions' own flags; the
 baselines' from the default motion), the position and rotation errors (median, 95th
-percentile), and the simulation's contact and band-cleaned fractions.
+percentile), and the simulation's contact fraction and cleaned fraction of the band as wide as
+the sponge.
 
 Run after ``make run`` (it needs ``results/demo``); it skips with a message when the real data
 folder is absent::
@@ -49,7 +50,8 @@ from prosip.model.record import load_model
 from prosip.project.objects import load_mesh
 from prosip.robot.placement import propose_placement
 from prosip.robot.planning import PlanConfig, plan_motion
-from prosip.robot.platform import PlatformConfig, build_platform
+from prosip.robot.platform import Platform, PlatformConfig, build_platform
+from prosip.sim.metrics import ValidationMetrics
 from prosip.sim.validation import validate_trajectory
 from prosip.synth.policy import SERIES
 from prosip.synth.truth import motion_errors, true_xi
@@ -111,9 +113,9 @@ def picks(obj: RealObject, mesh: Mesh) -> NDArray[np.int64]:
 
 def motions(
     path: pd.DataFrame, results: Path, features: pd.DataFrame, config: ModelConfig
-) -> dict[str, tuple[FloatArray, FloatArray | None]]:
+) -> dict[str, tuple[FloatArray, NDArray[np.bool_] | None]]:
     """Every method's xi (n, 6) on the path and, for ProSIP, its per-point extrapolation flags."""
-    out: dict[str, tuple[FloatArray, FloatArray | None]] = {}
+    out: dict[str, tuple[FloatArray, NDArray[np.bool_] | None]] = {}
     other = "object" if config.curvature == "tool" else "tool"
     models = {config.curvature: results / "models", other: results / f"models_{other}"}
     for curvature, folder in models.items():
@@ -129,18 +131,26 @@ def motions(
     return out
 
 
+def simulated_metrics(
+    platform: Platform, mesh: Mesh, motion: pd.DataFrame, T_robot_object: FloatArray, speed: float
+) -> ValidationMetrics:
+    """A motion table on ``mesh`` planned at ``speed`` [m/s] and simulated, as ``prosip plan``
+    and ``prosip simulate`` do."""
+    plan = plan_motion(
+        platform, T_robot_object @ poses_from_table(motion, "tool"), PlanConfig(tcp_speed=speed)
+    )
+    points = motion[["eta_px", "eta_py", "eta_pz"]].to_numpy()
+    return validate_trajectory(platform, mesh, T_robot_object, plan.trajectory, points).metrics
+
+
 def simulated(
     mesh: Mesh, path: pd.DataFrame, xi: FloatArray, T_robot_object: FloatArray, speed: float
 ) -> tuple[float, float]:
-    """Contact and band-cleaned fractions of the motion planned and simulated."""
+    """Contact and sponge-band cleaned fractions of the motion planned and simulated."""
     table = motion_table(path, xi, np.tile(np.eye(6) * 1e-8, (len(xi), 1, 1)))
     platform = build_platform(PlatformConfig())
-    plan = plan_motion(
-        platform, T_robot_object @ poses_from_table(table, "tool"), PlanConfig(tcp_speed=speed)
-    )
-    points = path[["eta_px", "eta_py", "eta_pz"]].to_numpy()
-    metrics = validate_trajectory(platform, mesh, T_robot_object, plan.trajectory, points).metrics
-    return metrics.contact_fraction, metrics.band_cleaned_fraction or 0.0
+    metrics = simulated_metrics(platform, mesh, table, T_robot_object, speed)
+    return metrics.contact_fraction, metrics.sponge_band_cleaned_fraction or 0.0
 
 
 def run(args: argparse.Namespace) -> list[list[str]]:
@@ -222,7 +232,7 @@ def main(argv: list[str] | None = None) -> None:
         "rot med deg",
         "rot p95 deg",
         "contact",
-        "band cleaned",
+        "sponge band cleaned",
     ]
     print_table(header, rows, right=set(range(2, len(header))))
 

@@ -13,15 +13,15 @@ that mesh) is annotated as ``prosip annotate`` does, and per resolution the tabl
   aggregation on the path's series) against its motion on the 250k mesh (median position and
   rotation difference of the tool pose) and against the truth (the simulated person on the
   fine mesh), with the constant motion (the series' mean xi) as the baseline that must do worse,
-  and the fraction of the path outside the training range.
+  and the fraction of the path outside the training range;
+- with ``--results``, that motion planned (``prosip plan``) and simulated on that mesh
+  (``prosip simulate``): the cleaned fraction of the target band (5 mm either side of the path)
+  and of the band as wide as the sponge, and the sponge band's difference from the 250k mesh's.
 
 Part 2, the real meshes of ``--realdata`` (skipped when absent): each mesh as given, refined 4x
 (one midpoint subdivision) and decimated 2x; the curvature along its rim path (the points of
 ``bench_real_geometry.py``) against the mesh as given, and, with ``--results``, the fraction
 outside the training range.
-
-Not measured yet: the cleaned fraction per resolution (the simulation's cleaning measure is
-still counted per face).
 
     .venv/bin/python benchmarks/bench_resolution.py [--results results/demo]
         [--realdata ../shared/realdata] [--sinks sink_a sink_b] [--faces 60000 20000 5000 2000]
@@ -49,7 +49,10 @@ from prosip.geometry.rotations import invert_transform
 from prosip.model.aggregation import generate
 from prosip.model.baselines import fit_constant, predict_constant
 from prosip.model.record import load_model
+from prosip.project.description import read_description
 from prosip.project.objects import load_mesh
+from prosip.robot.platform import PlatformConfig, build_platform
+from prosip.settings import settings_from_dict
 from prosip.synth.demonstrator import true_curvature
 from prosip.synth.paths import edge_picks
 from prosip.synth.policy import SERIES
@@ -59,7 +62,7 @@ from prosip.tables.poses import poses_from_table
 from prosip.tables.xi import motion_table
 
 sys.path.insert(0, str(Path(__file__).parent))
-from bench_real_geometry import OBJECTS
+from bench_real_geometry import OBJECTS, simulated_metrics
 from table import print_table
 
 FloatArray = NDArray[np.float64]
@@ -129,12 +132,30 @@ def cells(x: float, fmt: str = "{:.3f}") -> str:
 
 
 class Motions:
-    """ProSIP's and the constant's motions on a path table, from a finished run's models."""
+    """ProSIP's and the constant's motions on a path table, from a finished run's models, and
+    a motion planned and simulated on a mesh as the run's dataset places its object."""
 
     def __init__(self, results: Path) -> None:
         self.model = load_model(sorted((results / "models").glob("*.npz")))
         features = pd.read_parquet(results / "dataset/features.parquet")
         self.constant = fit_constant(features, STYLE.name)
+        # results/<ds> of a project whose dataset is data/<ds>
+        self.description = read_description(results.parents[1] / "data" / results.name)
+        platform = settings_from_dict(PlatformConfig, self.description.platform, "robot")
+        self.platform = build_platform(platform)
+        speed = self.model.submodels[0].summary.process_speed
+        assert speed is not None, "the run's models record no demonstration speed"
+        self.speed = speed
+
+    def cleaned(self, obj: str, mesh: Mesh, motion: pd.DataFrame) -> tuple[float, float]:
+        """The cleaned fractions of the target band and the sponge-wide band of a motion
+        table on ``mesh``, planned and simulated as ``prosip plan`` and ``simulate`` do."""
+        T_robot_object = self.description.T_robot_object(obj)
+        metrics = simulated_metrics(self.platform, mesh, motion, T_robot_object, self.speed)
+        return (
+            metrics.band_cleaned_fraction or 0.0,
+            metrics.sponge_band_cleaned_fraction or 0.0,
+        )
 
     def __call__(self, path: pd.DataFrame) -> tuple[pd.DataFrame, pd.DataFrame, float]:
         motion = generate(self.model, path, aggregation="intent", series=STYLE.name)
@@ -159,8 +180,10 @@ def sink_rows(
         meshes[f"{n // 1000}k"] = lambda n=n: decimated(fine, n)  # type: ignore[misc]
     reference = {k: annotated(fine, picks, c) for k, c in ESTIMATORS.items()}
     truth = None
+    ref_cleaned = float("nan")
     if motions is not None:
         ref_motion, _, _ = motions(reference["sponge"])
+        ref_cleaned = motions.cleaned(name, fine, ref_motion)[1]
         eta = reference["sponge"][["eta_px", "eta_py", "eta_pz"]].to_numpy()
         xi = true_xi(fine, true_curvature(fine), eta, STYLE, HALF_WIDTH)
         truth = motion_table(reference["sponge"], xi, np.zeros((len(xi), 6, 6)))
@@ -176,7 +199,9 @@ def sink_rows(
             to_truth = pose_difference(truth, motion)
             constant_to_truth = pose_difference(truth, constant)
             row += [f"{v:.2f}" for v in (*to_fine, *to_truth, *constant_to_truth)]
-            row += [f"{outside:.2f}"]
+            target, sponge = motions.cleaned(name, mesh, motion)
+            row += [f"{outside:.2f}", f"{target:.3f}", f"{sponge:.3f}"]
+            row += [f"{sponge - ref_cleaned:+.3f}"]
         rows.append(row)
         print(f"{name} {label}: {len(mesh.faces)} faces", file=sys.stderr)
     return rows
@@ -231,6 +256,9 @@ def main(argv: list[str] | None = None) -> None:
             "constant vs truth mm",
             "deg",
             "out of range",
+            "cleaned 5 mm band",
+            "sponge band",
+            "vs fine",
         ]
     rows = [
         row

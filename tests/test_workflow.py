@@ -127,6 +127,10 @@ def test_workflow_turns_the_demo_world_into_a_dataset_models_and_motions(demo_ru
     assert (validation[[c for c in validation if c.endswith("_ratio")]] <= 1.0).all().all()
     edge = validation[(validation["object"] == "sink_a") & (validation["path"] == "front_edge_ltr")]
     assert edge["band_cleaned_fraction"].iloc[0] >= 0.9
+    # the flat pad at about 1 N cleans the rim's crest, not the sponge's whole width (measured
+    # 0.28): the physics the sponge-wide fraction exists to show
+    assert 0.15 < edge["sponge_band_cleaned_fraction"].iloc[0] < 0.5
+    assert (validation["stray_contact_steps"] == 0).all()
     assert edge["mount_collisions"].iloc[0] == 0
 
     rerun = snakemake(demo_run, *config, "-n", "--cores", "1", targets=TARGETS)

@@ -54,7 +54,10 @@ def cmd_annotate(args: argparse.Namespace) -> None:
             f"({', '.join(description.objects)})",
             path=spec.file,
         )
-    polyline = path_points(spec, description, paths.snap_tolerance, loaded_object_mesh)
+    ridge_radius = surface.fit_radius_m(description.sponge_half_width)
+    polyline = path_points(
+        spec, description, paths.snap_tolerance, ridge_radius, loaded_object_mesh
+    )
     points = polyline.points
     with naming_file(spec.file):
         loaded = loaded_object_mesh(description, spec.object)

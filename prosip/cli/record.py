@@ -30,7 +30,7 @@ _MOTION = [
     *(f"var_{c}" for c in XI_COLUMNS),
     "w_0",
 ]
-_RUN = ["t", *pose_columns("pad"), "normal_force"]
+_RUN = ["t", *pose_columns("pad"), "normal_force", "cleaned_area_m2"]
 """The columns each recording reads (the tables' schemas check the rest where present)."""
 
 
@@ -136,7 +136,7 @@ def cmd_record_path(args: argparse.Namespace) -> None:
         trajectory=trajectory,
         platform=_platform(description),
         run=run,
-        cleaned=(run_meta.cleaned_face_ids, run_meta.cleaned_steps),
+        cleaned=(run_meta.cleaned_points, run_meta.cleaned_steps),
         sponge_size=description.sponge_size,
     )
     write_recording(

@@ -107,7 +107,8 @@ def _simulate_arguments(p: argparse.ArgumentParser) -> None:
     p.add_argument(
         "--run-out",
         help="what happened at every simulation step (.parquet): joints, pad, contact, force, "
-        "the cleaned faces and when each was first cleaned (the recordings play it back)",
+        "the area cleaned so far, and the cleaned surface with when each part of it was first "
+        "cleaned (the recordings play it back)",
     )
     add_settings(p, "simulation")
 
@@ -121,7 +122,12 @@ def cmd_simulate(args: argparse.Namespace) -> None:
     from prosip.robot.table import trajectory_from_table
     from prosip.robot.trajectory import PATH
     from prosip.sim.metrics import record_from_metrics
-    from prosip.sim.validation import ValidationConfig, run_table, validate_trajectory
+    from prosip.sim.validation import (
+        ValidationConfig,
+        cleaned_points,
+        run_table,
+        validate_trajectory,
+    )
     from prosip.tables.metadata import ConditionedMeta, RunMeta, TrajectoryMeta
     from prosip.tables.schemas import TableKind
 
@@ -168,20 +174,23 @@ def cmd_simulate(args: argparse.Namespace) -> None:
         **record_from_metrics(metrics),
     }
     # Both outputs are made before either is written: a fault leaves neither behind.
-    steps, cleaned = run_table(validation.run, validation.cleaning)
+    steps = run_table(validation.run, validation.cleaning)
+    points, when = cleaned_points(validation.cleaning)
     inputs = [description_file(args.dataset), args.trajectory, mesh_file]
     made = made_by("simulate", inputs, {"simulation": config}, object=args.object)
     if args.run_out:
         run_meta = RunMeta(
             record["object"], record["path"], record["trajectory"],
-            tuple(cleaned["cleaned_face_ids"]), tuple(cleaned["cleaned_steps"]),
+            tuple(map(tuple, points.tolist())), tuple(when.tolist()),
         )  # fmt: skip
         write_table(steps, args.run_out, run_meta, kind=TableKind.RUN, provenance=made)
     write_json(args.out, record, provenance=made)
     log(
         f"{args.trajectory}: {metrics.duration_s:.1f} s simulated at "
         f"{metrics.realtime_factor:.1f}x real time; contact {metrics.contact_fraction:.3f}, "
-        f"band cleaned {metrics.band_cleaned_fraction:.3f}, mount collisions "
+        f"cleaned {metrics.cleaned_area_m2 * 1e4:.0f} cm^2, of the target band "
+        f"{metrics.band_cleaned_fraction or 0.0:.3f}, of the sponge-wide band "
+        f"{metrics.sponge_band_cleaned_fraction or 0.0:.3f}, mount collisions "
         f"{metrics.mount_collisions}"
     )
 
@@ -199,7 +208,7 @@ def _place_arguments(p: argparse.ArgumentParser) -> None:
         help="the axis of the mesh that points up when the object stands (not given: z, as "
         "prosip's object frame has it; SweetHome3D models are y-up)",
     )
-    add_settings(p, "paths", "projection")
+    add_settings(p, "paths", "projection", "surface")
 
 
 _UP = {"x": (1, 0, 0), "y": (0, 1, 0), "z": (0, 0, 1), "-x": (-1, 0, 0), "-y": (0, -1, 0)}
@@ -218,6 +227,7 @@ def cmd_place(args: argparse.Namespace) -> None:
 
     from prosip.dataset.annotation import PathsConfig, path_frames
     from prosip.dataset.projection import ProjectionConfig
+    from prosip.geometry.curvature import SurfaceConfig
     from prosip.project.description import dict_from_pose, read_description
     from prosip.project.folders import DataFolder
     from prosip.project.pathfile import find_path_specs
@@ -226,7 +236,9 @@ def cmd_place(args: argparse.Namespace) -> None:
 
     paths = settings(args, "paths", PathsConfig)
     window = settings(args, "projection", ProjectionConfig).tangent_window
+    surface = settings(args, "surface", SurfaceConfig)
     description = read_description(args.dataset)
+    ridge_radius = surface.fit_radius_m(description.sponge_half_width)
     mesh = loaded_object_mesh(description, args.object).mesh
     specs = [s for s in find_path_specs(DataFolder(description.root)) if s.object == args.object]
     if not specs:
@@ -238,7 +250,9 @@ def cmd_place(args: argparse.Namespace) -> None:
     press[2, 3] = _NOMINAL_DEPTH
     poses, names = [], []
     for spec in specs:
-        polyline = path_points(spec, description, paths.snap_tolerance, loaded_object_mesh)
+        polyline = path_points(
+            spec, description, paths.snap_tolerance, ridge_radius, loaded_object_mesh
+        )
         with naming_file(spec.file):
             _, _, T_object_contact = path_frames(mesh, polyline.points, _CHECK_SPACING, window)
         poses.append(T_object_contact @ press)

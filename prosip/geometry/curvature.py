@@ -150,12 +150,17 @@ class SurfaceConfig(Settings):
         ),
     )
 
+    def fit_radius_m(self, half_width: float) -> float:
+        """The ``sponge`` estimator's fit radius [m] for a sponge of half-width ``half_width``
+        [m] (also the radius ridge paths are fitted within, whichever the estimator)."""
+        return self.fit_radius * half_width
+
 
 def principal_curvatures(mesh: Mesh, config: SurfaceConfig, half_width: float) -> Curvature:
     """Principal curvatures at every vertex of an outward-oriented mesh, for a sponge of
     half-width ``half_width`` [m] (which sets the ``sponge`` estimator's fit radius)."""
     if config.estimator == "sponge":
-        radius = config.fit_radius * half_width
+        radius = config.fit_radius_m(half_width)
         fit = fitted_curvatures(mesh, mesh.vertices, mesh.vertex_normals, radius)
         return Curvature(*fit, quantile=config.bounds_quantile, radius=radius)
     d_max, d_min, k_max, k_min, _ = igl.principal_curvature(

@@ -12,7 +12,6 @@ from __future__ import annotations
 import operator
 import weakref
 from collections.abc import Iterable
-from dataclasses import dataclass
 from itertools import pairwise
 from typing import SupportsIndex
 
@@ -25,27 +24,22 @@ from scipy.sparse.csgraph import connected_components
 from prosip.errors import ConfigError, MeshError
 from prosip.geometry.mesh import Mesh, SurfacePoints, closest_points_on_triangles
 
-__all__ = ["geodesic_through", "transfer", "vertex_components", "with_vertices_at"]
+__all__ = [
+    "checked_picks",
+    "geodesic_through",
+    "transfer",
+    "vertex_components",
+    "with_vertices_at",
+]
 
 FloatArray = NDArray[np.float64]
 IntArray = NDArray[np.int64]
 
 
-@dataclass(frozen=True)
-class _Surface:
-    """What the geodesic queries on one mesh need, built once.
-
-    Attributes:
-        solver: potpourri3d's edge-flip solver.
-        components: (V,) connected component of each vertex.
-    """
-
-    solver: pp3d.EdgeFlipGeodesicSolver
-    components: IntArray
-
-
-# Weak keys: the cache must not keep meshes alive that the caller has dropped.
-_SURFACES: weakref.WeakKeyDictionary[Mesh, _Surface] = weakref.WeakKeyDictionary()
+# Weak keys: the caches must not keep meshes alive that the caller has dropped.
+_SOLVERS: weakref.WeakKeyDictionary[Mesh, pp3d.EdgeFlipGeodesicSolver]
+_SOLVERS = weakref.WeakKeyDictionary()
+_COMPONENTS: weakref.WeakKeyDictionary[Mesh, IntArray] = weakref.WeakKeyDictionary()
 
 
 def vertex_components(mesh: Mesh) -> IntArray:
@@ -60,25 +54,23 @@ def vertex_components(mesh: Mesh) -> IntArray:
     return labels.astype(np.int64)
 
 
-def _surface(mesh: Mesh) -> _Surface:
-    """The cached solver and components of ``mesh``.
+def _solver(mesh: Mesh) -> pp3d.EdgeFlipGeodesicSolver:
+    """The cached edge-flip solver of ``mesh``.
 
     Raises:
         MeshError: potpourri3d rejects the mesh (e.g. an edge shared by three faces).
     """
-    if mesh not in _SURFACES:
+    if mesh not in _SOLVERS:
         try:
-            solver = pp3d.EdgeFlipGeodesicSolver(mesh.vertices, mesh.faces)
+            _SOLVERS[mesh] = pp3d.EdgeFlipGeodesicSolver(mesh.vertices, mesh.faces)
         except RuntimeError as err:
             raise MeshError(f"no geodesics on this mesh, it is not a manifold: {err}") from err
-        _SURFACES[mesh] = _Surface(solver, vertex_components(mesh))
-    return _SURFACES[mesh]
+    return _SOLVERS[mesh]
 
 
-def _checked_picks(
-    mesh: Mesh, vertex_ids: Iterable[SupportsIndex], components: IntArray
-) -> list[int]:
-    """The picked ids as ints, after checking that consecutive ones can be joined.
+def checked_picks(mesh: Mesh, vertex_ids: Iterable[SupportsIndex]) -> list[int]:
+    """The picked ids as ints, after checking that consecutive ones can be joined on the
+    surface (the checks of every path through picks: geodesic or ridge).
 
     Raises:
         ConfigError: fewer than two ids, an id out of range, an id repeating the one before it,
@@ -93,6 +85,9 @@ def _checked_picks(
             raise ConfigError(
                 f"picked vertex {k} (id {v}) is out of range: the mesh has vertex ids 0..{n - 1}"
             )
+    if mesh not in _COMPONENTS:
+        _COMPONENTS[mesh] = vertex_components(mesh)
+    components = _COMPONENTS[mesh]
     for k, (a, b) in enumerate(pairwise(ids)):
         if a == b:
             raise ConfigError(f"picked vertex {k + 1} (id {b}) repeats the vertex before it")
@@ -125,12 +120,12 @@ def geodesic_through(mesh: Mesh, vertex_ids: Iterable[SupportsIndex]) -> FloatAr
             it, or two consecutive picks on different connected components.
         MeshError: the mesh is not a manifold, or the solver fails on a segment.
     """
-    surface = _surface(mesh)
-    ids = _checked_picks(mesh, vertex_ids, surface.components)
+    solver = _solver(mesh)
+    ids = checked_picks(mesh, vertex_ids)
     parts = []
     for k, (a, b) in enumerate(pairwise(ids)):
         try:
-            segment = np.asarray(surface.solver.find_geodesic_path(a, b), dtype=np.float64)
+            segment = np.asarray(solver.find_geodesic_path(a, b), dtype=np.float64)
         except RuntimeError as err:
             raise MeshError(
                 f"no geodesic between picked vertices {k} (id {a}) and {k + 1} (id {b}): {err}"

@@ -10,9 +10,14 @@ ids (a distorted copy), to be transferred from there::
     series: front_edge_ltr
     points: [[-0.1, -0.21, 0.17], [0.1, -0.21, 0.17]]  # or: vertices: [1203, 5512, 9034]
                                                        # or: transfer: sink_a/front_edge_ltr
+    follow: ridge                                      # optional: geodesic (default) or ridge
+
+Between its points or vertices a path runs along geodesics, the shortest way over the surface,
+or with ``follow: ridge`` along the crest of the edge they lie on
+(:mod:`prosip.geometry.ridge`); a transferred path runs as its source does.
 
 This module only parses and writes the files; turning a spec into points on a mesh is the
-geometry layer's job (:mod:`prosip.geometry.geodesic`).
+geometry layer's job (:mod:`prosip.geometry.geodesic`, :mod:`prosip.geometry.ridge`).
 """
 
 from __future__ import annotations
@@ -38,18 +43,27 @@ __all__ = [
     "transfer_source",
 ]
 
+# The default ``follow``: the shortest way over the surface between the picks.
+_GEODESIC = "geodesic"
+
 _SCHEMA = package_schema("prosip.project", "path")
 
-# The clear wording of the one rule whose jsonschema message ("... is valid under each of ...")
-# does not say what to do.
+# The clear wordings of the two rules whose jsonschema messages ("... is valid under each of
+# ...", "... should not be valid under ...") do not say what to do: the schema's oneOf, and its
+# one not (a transferred path with a follow of its own).
 _EXACTLY_ONE = (
     "give exactly one of 'points' ([[x, y, z], ...] on the object), 'vertices' (picked vertex "
     "ids) or 'transfer' (<object>/<path>)"
 )
+_FOLLOWS_SOURCE = (
+    "a transferred path runs as its source does: give 'follow' in the source's path file, not here"
+)
 
 
 def _message(err: jsonschema.ValidationError) -> str:
-    return _EXACTLY_ONE if err.validator == "oneOf" else err.message
+    if err.validator == "oneOf":
+        return _EXACTLY_ONE
+    return _FOLLOWS_SOURCE if err.validator == "not" else err.message
 
 
 @dataclass(frozen=True)
@@ -66,6 +80,8 @@ class PathSpec:
         points: (k, 3) the picked points in order, in the object frame and the mesh file's
             units, or None.
         transfer: (object, path) of the path to transfer from, or None.
+        follow: how the path runs between its picks: ``geodesic`` (the shortest way) or
+            ``ridge`` (along the crest of the edge they lie on); ``geodesic`` for a transfer.
     """
 
     name: str
@@ -76,6 +92,7 @@ class PathSpec:
     vertices: tuple[int, ...] | None
     points: tuple[tuple[float, float, float], ...] | None
     transfer: tuple[str, str] | None
+    follow: str = _GEODESIC
 
     @property
     def key(self) -> tuple[str, str]:
@@ -116,6 +133,7 @@ def read_path_spec(file: str | Path) -> PathSpec:
         if "points" in raw
         else None,
         transfer=_transfer_source(raw["transfer"], obj, file) if "transfer" in raw else None,
+        follow=raw.get("follow", _GEODESIC),
     )
 
 
@@ -174,6 +192,7 @@ def format_path_spec(
     transfer: tuple[str, str] | None = None,
     description: str | None = None,
     points: Iterable[Iterable[float]] | None = None,
+    follow: str = _GEODESIC,
 ) -> str:
     """The YAML text of a path file (what :func:`read_path_spec` reads back).
 
@@ -183,6 +202,7 @@ def format_path_spec(
         transfer: (object, path) to transfer from.
         description: free text, left out if None.
         points: (k, 3) picked points in the object frame and the mesh file's units.
+        follow: ``geodesic`` or ``ridge`` between the picks; written only if not the default.
 
     Raises:
         ConfigError: the content would not be a valid path file.
@@ -198,5 +218,7 @@ def format_path_spec(
         raw["points"] = [[float(x) for x in point] for point in points]
     if transfer is not None:
         raw["transfer"] = "/".join(transfer)
+    if follow != _GEODESIC:
+        raw["follow"] = follow
     validate(raw, _SCHEMA, None, _message)
     return yaml.dump(raw, Dumper=_Dumper, sort_keys=False, allow_unicode=True)

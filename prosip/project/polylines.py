@@ -1,6 +1,7 @@
-"""Where a path file's path runs on its object: the geodesic polyline through its picks (the
-file's vertex ids, or points snapped to the closest points of the surface), or the path it is
-transferred from, carried over by face and barycentric coordinates."""
+"""Where a path file's path runs on its object: the polyline through its picks (the file's vertex
+ids, or points snapped to the closest points of the surface) along geodesics or, with ``follow:
+ridge``, along the crest of the edge they lie on; or the path it is transferred from, carried
+over by face and barycentric coordinates."""
 
 from __future__ import annotations
 
@@ -12,6 +13,8 @@ from numpy.typing import NDArray
 
 from prosip.errors import ConfigError, ProsipError
 from prosip.geometry.geodesic import geodesic_through, transfer, with_vertices_at
+from prosip.geometry.mesh import Mesh
+from prosip.geometry.ridge import ridge_through
 from prosip.project.description import DatasetDescription
 from prosip.project.folders import DataFolder
 from prosip.project.objects import ObjectMesh, object_mesh
@@ -40,6 +43,7 @@ def path_points(
     spec: PathSpec,
     description: DatasetDescription,
     snap_tolerance: float,
+    ridge_radius: float,
     load: Callable[[DatasetDescription, str], ObjectMesh] = object_mesh,
 ) -> Polyline:
     """The path's polyline on its object.
@@ -48,6 +52,8 @@ def path_points(
         spec: the path file.
         description: its dataset.
         snap_tolerance: a picked point farther than this from the surface is refused [m].
+        ridge_radius: the curvature fit radius of a path that follows the ridge [m], the
+            chain's (:meth:`prosip.geometry.curvature.SurfaceConfig.fit_radius_m`).
         load: the mesh of an object of the dataset (the command line's loads each file once a
             process, for the verb that then uses the mesh itself and for the verbs after it).
 
@@ -60,29 +66,33 @@ def path_points(
     try:
         target = load(description, spec.object)
         if spec.transfer is None:
-            return _through_picks(spec, target, description, snap_tolerance)
+            return _through_picks(spec, target, description, snap_tolerance, ridge_radius)
         source = transfer_source(spec, DataFolder(description.root))
         if source.object not in description.objects:
             raise ConfigError(f"transfers from object {source.object!r}, which the dataset lacks")
         origin = load(description, source.object)
-        picked = _through_picks(source, origin, description, snap_tolerance)
+        picked = _through_picks(source, origin, description, snap_tolerance, ridge_radius)
         return Polyline(transfer(origin.mesh, target.mesh, picked.points), picked.snaps)
     except ProsipError as error:
         raise error.located(spec.file) from error
 
 
 def _through_picks(
-    spec: PathSpec, loaded: ObjectMesh, description: DatasetDescription, tolerance: float
+    spec: PathSpec,
+    loaded: ObjectMesh,
+    description: DatasetDescription,
+    tolerance: float,
+    radius: float,
 ) -> Polyline:
-    """The geodesic polyline through a path file's picked vertices or snapped points.
+    """The polyline through a path file's picked vertices or snapped points, as it follows.
 
     Snapped points become vertices of a refined copy of the mesh (the same surface), so the
-    geodesics start and end at the points themselves, wherever they lie on a face.
+    path starts and ends at the points themselves, wherever they lie on a face.
     """
     if spec.points is None:
         assert spec.vertices is not None  # the schema asks for exactly one of them
         ids = loaded.vertices(np.asarray(spec.vertices))
-        return Polyline(geodesic_through(loaded.mesh, ids), np.zeros(0))
+        return Polyline(_joined(spec, loaded.mesh, ids, radius), np.zeros(0))
     points = np.asarray(spec.points, dtype=float) * description.object_scales[spec.object]
     on = loaded.mesh.closest_points(points)
     distances = np.linalg.norm(on.points - points, axis=1)
@@ -102,4 +112,12 @@ def _through_picks(
             f"point {k} {list(spec.points[k])} snaps to where point {k - 1} does (within 0.1 mm):"
             " consecutive points must differ"
         )
-    return Polyline(geodesic_through(refined, ids), distances)
+    return Polyline(_joined(spec, refined, ids, radius), distances)
+
+
+def _joined(spec: PathSpec, mesh: Mesh, ids: NDArray[np.int64], radius: float) -> FloatArray:
+    """(n, 3) the polyline through the picked vertex ids [m], along the ridge fitted within
+    ``radius`` [m] if the path file follows it, else along geodesics."""
+    if spec.follow == "ridge":
+        return ridge_through(mesh, ids, radius)
+    return geodesic_through(mesh, ids)

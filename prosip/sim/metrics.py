@@ -42,17 +42,24 @@ class ValidationMetrics:
         link_object_hit_first_s: time of the first such instant [s]; None without any.
         link_object_hit_links: names of the links that did, sorted.
         link_object_checked_samples: instants checked.
+        stray_contact_steps: steps with a contact of the sponge more than ``stray_margin``
+            outside the commanded pad's face (another part of the object, a neighbouring
+            surface).
+        stray_contact_first_s: time of the first such step [s]; None without any.
         tracking_err_mm, tracking_err_max_mm: mean and largest distance of the simulated from
             the commanded TCP in the commanded tool's x-y plane [mm] (along z the compliance
             lets the pad stop at the surface).
         tracking_mm_mean, tracking_mm_max: the same in 3-D [mm].
         tracking_rotation_deg_mean, tracking_rotation_deg_max: angle between the simulated
             and the commanded TCP orientation [deg].
-        cleaned_face_ids: sorted ids of the mesh faces the sponge cleaned.
-        cleaned_area_m2: their area [m^2].
-        band_face_count: faces within ``band_distance`` of the path (the target band).
-        band_area_m2: their area [m^2].
+        clean_samples: area-uniform samples of the simulated surface the cleaning is measured
+            on (:func:`prosip.sim.cleaning.cleaning_samples`).
+        cleaned_area_m2: the area the sponge cleaned: under its face, pressing [m^2].
+        band_area_m2: the area of the target band, ``band_distance`` either side of the path
+            between its ends [m^2].
         band_cleaned_fraction: cleaned fraction of the band's area; None for an empty band.
+        sponge_band_area_m2, sponge_band_cleaned_fraction: the same for the band as wide as the
+            sponge along the path (half its width either side).
         torque_saturated_steps: steps with an arm torque command beyond its joint's limit.
         joint_limit_steps: steps with a joint at or beyond its range (a trajectory the robot
             cannot follow).
@@ -82,17 +89,20 @@ class ValidationMetrics:
     link_object_hit_first_s: float | None
     link_object_hit_links: list[str]
     link_object_checked_samples: int
+    stray_contact_steps: int
+    stray_contact_first_s: float | None
     tracking_err_mm: float
     tracking_err_max_mm: float
     tracking_mm_mean: float
     tracking_mm_max: float
     tracking_rotation_deg_mean: float
     tracking_rotation_deg_max: float
-    cleaned_face_ids: list[int]
+    clean_samples: int
     cleaned_area_m2: float
-    band_face_count: int
     band_area_m2: float
     band_cleaned_fraction: float | None
+    sponge_band_area_m2: float
+    sponge_band_cleaned_fraction: float | None
     torque_saturated_steps: int
     joint_limit_steps: int
     initial_pad_retraction_mm: float

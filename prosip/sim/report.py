@@ -34,10 +34,13 @@ def validation_row(
         Columns: object, path, duration_s, contact_fraction, mean_force_n, max_force_n,
         mount_collisions, link_collisions (simulation steps with contact near the path),
         link_object_hits (checked instants with a link inside the object anywhere),
+        stray_contact_steps (steps with the sponge touching the object outside its commanded
+        face),
         tracking_err_mm (mean TCP error in the tool's x-y plane; along z the compliance lets
         the pad stop at the surface), tracking_err_max_mm, cleaned_area_m2,
-        band_cleaned_fraction (the fields of ``metrics`` of these names; the real-time factor,
-        a measure of this machine rather than of the result, stays in the metrics file), the
+        band_cleaned_fraction, sponge_band_cleaned_fraction (the fields of ``metrics`` of these
+        names; the real-time factor, a measure of this machine rather than of the result, stays
+        in the metrics file), the
         trajectory's peak / limit of each limit (``<limit>_ratio``, <= 1 within the limits),
         ``out_of_range``: the fraction of the path outside the training range of every
         sub-model the motion uses (NaN when the motion does not say, a baseline's), and
@@ -56,10 +59,12 @@ def validation_row(
         "mount_collisions": metrics.mount_collisions,
         "link_collisions": metrics.link_collisions,
         "link_object_hits": metrics.link_object_hits,
+        "stray_contact_steps": metrics.stray_contact_steps,
         "tracking_err_mm": metrics.tracking_err_mm,
         "tracking_err_max_mm": metrics.tracking_err_max_mm,
         "cleaned_area_m2": metrics.cleaned_area_m2,
         "band_cleaned_fraction": metrics.band_cleaned_fraction,
+        "sponge_band_cleaned_fraction": metrics.sponge_band_cleaned_fraction,
         **{f"{name}_ratio": value for name, value in ratios.items()},
         "out_of_range": float("nan") if out_of_range is None else out_of_range,
     }
@@ -95,6 +100,11 @@ def _shortfalls(
             f"links {', '.join(metrics.link_object_hit_links)} inside the object at "
             f"{metrics.link_object_hits} checked instants, first at "
             f"{metrics.link_object_hit_first_s:.3f} s"
+        )
+    if metrics.stray_contact_steps > 0:
+        missed.append(
+            f"the sponge touched the object outside its commanded face in "
+            f"{metrics.stray_contact_steps} steps, first at {metrics.stray_contact_first_s:.3f} s"
         )
     missed += [f"{name} {value:.3f} x its limit" for name, value in ratios.items() if value > 1.0]
     return missed

@@ -228,13 +228,14 @@ class SpongeFriction:
         self._push = np.zeros(3)
         self._zero = np.zeros(3)
 
-    def measure(self, data: mujoco.MjData, contacts: IntArray) -> float:
-        """Normal force [N] of the sponge's ``contacts`` (ids into ``data.contact``)."""
+    def measure(self, data: mujoco.MjData, contacts: IntArray) -> FloatArray:
+        """(c,) normal force [N] of each of the sponge's ``contacts`` (ids into
+        ``data.contact``)."""
         # frictionless (condim 1): one constraint row per contact, its force the normal force
-        force = data.efc_force[data.contact.efc_address[contacts]]
+        force: FloatArray = data.efc_force[data.contact.efc_address[contacts]]
         self._force = float(force.sum())
         self._normal = force @ data.contact.frame[contacts, :3]
-        return self._force
+        return force
 
     def apply(self, data: mujoco.MjData) -> None:
         """Write the friction of the last measured contact into ``data.qfrc_applied``."""

@@ -31,10 +31,18 @@ from scipy.spatial import cKDTree
 from prosip.errors import SimulationError
 from prosip.geometry.mesh import Mesh
 from prosip.geometry.rotations import transform_points
+from prosip.geometry.sampling import SurfaceSamples
 from prosip.robot.platform import SPONGE_LINK, Platform
 from prosip.robot.trajectory import Trajectory
 from prosip.settings import Settings, setting
-from prosip.sim.cleaning import NEVER_CLEANED, cleaning_steps, faces_near_path
+from prosip.sim.cleaning import (
+    NEVER_CLEANED,
+    cell_pressures,
+    cleaning_samples,
+    cleaning_steps,
+    faces_near_path,
+    in_band,
+)
 from prosip.sim.clearance import LinkHits, link_hits
 from prosip.sim.controller import (
     ControllerGains,
@@ -48,12 +56,15 @@ from prosip.tables.columns import joint_columns
 from prosip.tables.poses import table_from_poses
 
 __all__ = [
+    "CleanedSurface",
     "SimulationRun",
     "Validation",
     "ValidationConfig",
+    "cleaned_points",
     "run_cleaning",
     "run_table",
     "simulate",
+    "stray_contacts",
     "validate_trajectory",
     "validation_metrics",
 ]
@@ -73,10 +84,15 @@ class ValidationConfig(Settings):
         gains: the controller.
         prism_margin: faces within the sponge's half-diagonal plus this of the path become
             prisms [m].
-        band_distance: faces within this of the path form the target band [m].
+        band_distance: the target band runs this far either side of the path [m].
         contact_radius: a path point counts as touched when the centre of the pad's face
             passed within this of it with the sponge in contact [m].
-        clean_tolerance: a cleaned face's vertices lie within this of the pad's face plane [m].
+        clean_spacing: the surface near the path is measured at samples no farther apart than
+            this [m] (:func:`prosip.sim.cleaning.cleaning_samples`).
+        clean_tolerance: a cleaned sample lies within this of the pad's face plane [m].
+        clean_pressure: a cell of the pad cleans where it presses at least this [Pa].
+        stray_margin: a contact of the sponge farther than this outside the commanded pad's
+            face (in its plane) touches the object where it should not [m].
         progress_every: steps between calls of the progress hook.
     """
 
@@ -94,7 +110,7 @@ class ValidationConfig(Settings):
         ),
     )
     band_distance: float = setting(
-        0.005, low=0, low_open=True, doc="faces within this of the path form the target band [m]"
+        0.005, low=0, low_open=True, doc="the target band runs this far either side of the path [m]"
     )
     contact_radius: float = setting(
         0.005,
@@ -105,8 +121,26 @@ class ValidationConfig(Settings):
             "[m]"
         ),
     )
+    clean_spacing: float = setting(
+        0.001,
+        low=0.0001,
+        doc="the cleaned surface is measured at samples no farther apart than this [m]",
+    )
     clean_tolerance: float = setting(
-        0.002, low=0, doc="a cleaned face's vertices lie within this of the pad's face plane [m]"
+        0.002, low=0, doc="a cleaned sample lies within this of the pad's face plane [m]"
+    )
+    clean_pressure: float = setting(
+        50.0,
+        low=0,
+        doc=(
+            "a cell of the pad cleans where it presses at least this [Pa] (1.3 N spread flat "
+            "over a 90 x 60 mm face is 240 Pa)"
+        ),
+    )
+    stray_margin: float = setting(
+        0.005,
+        low=0,
+        doc="a sponge contact this far outside the commanded pad's face is a stray contact [m]",
     )
     progress_every: int = setting(250, low=1, doc="simulation steps between progress updates")
 
@@ -123,6 +157,8 @@ class SimulationRun:
         sponge_contact, mount_contact, link_contact: (n,) whether the sponge, the mounting
             plate, any other robot geom touches the object.
         normal_force: (n,) sum of the normal forces of the sponge's contacts [N].
+        contact_steps, contact_points, contact_forces: every contact of the sponge with the
+            object: (c,) its step, (c, 3) where in R [m], (c,) its normal force [N].
         torque_saturated: (n,) whether an arm torque command exceeded its joint's limit.
         initial_retraction: how far the pad was pushed back along its slide at the start to
             leave an object it started inside [m].
@@ -139,6 +175,9 @@ class SimulationRun:
     mount_contact: BoolArray
     link_contact: BoolArray
     normal_force: FloatArray
+    contact_steps: IntArray
+    contact_points: FloatArray
+    contact_forces: FloatArray
     torque_saturated: BoolArray
     initial_retraction: float
     warnings: dict[str, int]
@@ -146,14 +185,39 @@ class SimulationRun:
 
 
 @dataclass(frozen=True)
+class CleanedSurface:
+    """The surface near the path, and what of it a run cleaned (:func:`run_cleaning`).
+
+    Attributes:
+        samples: (S,) area-uniform samples of the simulated faces, in O.
+        steps: (S,) the step of the run at which each was first cleaned, NEVER_CLEANED for a
+            sample never cleaned.
+        band: (S,) whether each lies in the target band along the path (``band_distance``
+            either side).
+        sponge_band: (S,) whether each lies in the band as wide as the sponge along the path.
+    """
+
+    samples: SurfaceSamples
+    steps: IntArray
+    band: BoolArray
+    sponge_band: BoolArray
+
+    @property
+    def cleaned(self) -> BoolArray:
+        """(S,) whether each sample was cleaned."""
+        cleaned: BoolArray = self.steps != NEVER_CLEANED
+        return cleaned
+
+
+@dataclass(frozen=True)
 class Validation:
-    """A validation run: its metrics, the run itself, the scene it ran in, and (F,) the step of
-    the run at which each face of the object was first cleaned (:func:`run_cleaning`)."""
+    """A validation run: its metrics, the run itself, the scene it ran in, and the cleaned
+    surface."""
 
     metrics: ValidationMetrics
     run: SimulationRun
     scene: Scene
-    cleaning: IntArray
+    cleaning: CleanedSurface
 
 
 def validate_trajectory(
@@ -188,7 +252,7 @@ def validate_trajectory(
     )
     run = simulate(scene, reference, config.gains, progress, config.progress_every)
     hits = link_hits(platform, run.q, transform_points(T_ro, mesh.vertices))
-    cleaning = run_cleaning(scene, run, mesh, T_ro, config)
+    cleaning = run_cleaning(scene, run, mesh, T_ro, path, config)
     metrics = validation_metrics(scene, reference, run, hits, mesh, T_ro, path, config, cleaning)
     return Validation(metrics, run, scene, cleaning)
 
@@ -229,7 +293,7 @@ def simulate(
         record.state(data, k, np.abs(data.ctrl[scene.actuator_arm]) > limit)
         mujoco.mj_step2(model, data)
         _check_stable(data, float(reference.t[k]))
-        record.force[k] = friction.measure(data, record.sponge_contacts)
+        record.forces(data, k, friction.measure(data, record.sponge_contacts))
         if progress is not None and ((k + 1) % progress_every == 0 or k + 1 == n):
             progress(k + 1 - reported)
             reported = k + 1
@@ -246,7 +310,7 @@ def validation_metrics(
     T_robot_object: FloatArray,
     path_points: FloatArray,
     config: ValidationConfig = ValidationConfig(),
-    cleaning: IntArray | None = None,
+    cleaning: CleanedSurface | None = None,
 ) -> ValidationMetrics:
     """The metrics of a run along ``reference`` in ``scene``.
 
@@ -256,16 +320,19 @@ def validation_metrics(
         mesh: the object in its frame O.
         T_robot_object: (4, 4) pose of O in R.
         path_points: (n, 3) the surface path in O [m].
-        config: the contact radius, band distance and cleaning tolerance.
-        cleaning: (F,) :func:`run_cleaning` of the run, if already known.
+        config: the contact radius, the cleaning's settings and the stray contacts' margin.
+        cleaning: :func:`run_cleaning` of the run, if already known.
     """
     contact = run.sponge_contact
     if cleaning is None:
-        cleaning = run_cleaning(scene, run, mesh, T_robot_object, config)
-    cleaned = np.flatnonzero(cleaning != NEVER_CLEANED)
-    band = faces_near_path(mesh.vertices, mesh.faces, path_points, config.band_distance)
-    band_area = float(mesh.face_areas[band].sum())
-    band_cleaned = float(mesh.face_areas[np.intersect1d(band, cleaned)].sum())
+        cleaning = run_cleaning(scene, run, mesh, T_robot_object, path_points, config)
+    areas = cleaning.samples.areas
+    band_area, band_cleaned = _areas(areas, cleaning.band, cleaning.cleaned)
+    sponge_area, sponge_cleaned = _areas(areas, cleaning.sponge_band, cleaning.cleaned)
+    size = (float(scene.sponge_size[0]), float(scene.sponge_size[1]))
+    stray = stray_contacts(
+        reference.T_robot_tcp, run.contact_steps, run.contact_points, size, config.stray_margin
+    )
     duration = float(reference.t[-1] - reference.t[0])
     force = run.normal_force[contact]
     lateral, full, angle = _tracking_errors(reference.T_robot_tcp, run.T_robot_tcp)
@@ -289,17 +356,20 @@ def validation_metrics(
         link_object_hit_first_s=_first_time(run.t[hits.samples], hits.hits),
         link_object_hit_links=list(hits.links),
         link_object_checked_samples=len(hits.samples),
+        stray_contact_steps=int(stray.sum()),
+        stray_contact_first_s=_first_time(run.t, stray),
         tracking_err_mm=float(lateral.mean()),
         tracking_err_max_mm=float(lateral.max()),
         tracking_mm_mean=float(full.mean()),
         tracking_mm_max=float(full.max()),
         tracking_rotation_deg_mean=float(angle.mean()),
         tracking_rotation_deg_max=float(angle.max()),
-        cleaned_face_ids=cleaned.tolist(),
-        cleaned_area_m2=float(mesh.face_areas[cleaned].sum()),
-        band_face_count=len(band),
+        clean_samples=len(areas),
+        cleaned_area_m2=float(areas[cleaning.cleaned].sum()),
         band_area_m2=band_area,
         band_cleaned_fraction=band_cleaned / band_area if band_area > 0 else None,
+        sponge_band_area_m2=sponge_area,
+        sponge_band_cleaned_fraction=sponge_cleaned / sponge_area if sponge_area > 0 else None,
         torque_saturated_steps=int(run.torque_saturated.sum()),
         joint_limit_steps=_joint_limit_steps(scene, run.q),
         initial_pad_retraction_mm=1000.0 * run.initial_retraction,
@@ -317,40 +387,69 @@ def run_cleaning(
     run: SimulationRun,
     mesh: Mesh,
     T_robot_object: FloatArray,
+    path_points: FloatArray,
     config: ValidationConfig = ValidationConfig(),
-) -> IntArray:
-    """(F,) the step of ``run`` at which each face of ``mesh`` (the object in O, placed at
-    T_robot_object (4, 4) in R) was first cleaned; NEVER_CLEANED for a face never cleaned."""
-    return cleaning_steps(
-        transform_points(T_robot_object, mesh.vertices),
-        mesh.faces,
+) -> CleanedSurface:
+    """What ``run`` cleaned of the faces ``scene`` simulated (the object ``mesh`` in O, placed
+    at T_robot_object (4, 4) in R), the target band and the band half the sponge's width either
+    side of the path (path_points (n, 3) in O [m])."""
+    samples = cleaning_samples(mesh, scene.prism_faces, config.clean_spacing)
+    size = (float(scene.sponge_size[0]), float(scene.sponge_size[1]))
+    pressure = cell_pressures(
         run.T_robot_pad,
-        run.sponge_contact,
-        (float(scene.sponge_size[0]), float(scene.sponge_size[1])),
+        run.contact_steps,
+        run.contact_points,
+        run.contact_forces,
+        size,
+        config.scene.pad_spheres,
+    )
+    steps = cleaning_steps(
+        transform_points(T_robot_object, samples.points),
+        run.T_robot_pad,
+        pressure,
+        size,
         config.clean_tolerance,
+        config.clean_pressure,
+    )
+    return CleanedSurface(
+        samples,
+        steps,
+        in_band(samples.points, path_points, config.band_distance),
+        in_band(samples.points, path_points, 0.5 * size[1]),
     )
 
 
-def run_table(run: SimulationRun, cleaning: IntArray) -> tuple[pd.DataFrame, dict[str, list[int]]]:
-    """The run as a table of one row per step, and the faces it cleaned.
+def cleaned_points(cleaning: CleanedSurface, spacing: float = 0.002) -> tuple[FloatArray, IntArray]:
+    """The cleaned surface to show: one cleaned sample a cube of ``spacing`` [m] (the first
+    cleaned there), as (m, 3) points in O [m] and (m,) the step each was first cleaned, in the
+    order of the steps."""
+    cleaned = np.flatnonzero(cleaning.cleaned)
+    order = cleaned[np.argsort(cleaning.steps[cleaned], kind="stable")]
+    cells = np.floor(cleaning.samples.points[order] / spacing).astype(np.int64)
+    _, first = np.unique(cells, axis=0, return_index=True)
+    shown = order[np.sort(first)]
+    return cleaning.samples.points[shown], cleaning.steps[shown]
+
+
+def run_table(run: SimulationRun, cleaning: CleanedSurface) -> pd.DataFrame:
+    """The run as a table of one row per step.
 
     Args:
         run: the simulation run (n steps).
-        cleaning: (F,) the step at which each face was first cleaned (:func:`run_cleaning`).
+        cleaning: what it cleaned (:func:`run_cleaning`).
 
     Returns:
-        The table: ``t`` [s], the simulated joints ``q_0 .. q_8`` [m, rad], the simulated
-        rigid TCP ``tcp_px .. tcp_qz`` and the pad's face ``pad_px .. pad_qz`` in R,
+        ``t`` [s], the simulated joints ``q_0 .. q_8`` [m, rad], the simulated rigid TCP
+        ``tcp_px .. tcp_qz`` and the pad's face ``pad_px .. pad_qz`` in R,
         ``sponge_contact, mount_contact, link_contact, torque_saturated`` (bool),
-        ``normal_force`` [N] and ``cleaned_faces`` (faces cleaned up to and including the
-        step); and ``cleaned_face_ids``, ``cleaned_steps``: every cleaned face and the step at
-        which it was first cleaned, in the order of the steps.
+        ``normal_force`` [N] and ``cleaned_area_m2`` (the area cleaned up to and including the
+        step [m^2]).
     """
-    face = np.flatnonzero(cleaning != NEVER_CLEANED)
-    order = np.lexsort((face, cleaning[face]))
-    face, step = face[order], cleaning[face[order]]
-    new = np.bincount(step, minlength=len(run.t))
-    table = pd.concat(
+    cleaned = cleaning.cleaned
+    area = np.bincount(
+        cleaning.steps[cleaned], weights=cleaning.samples.areas[cleaned], minlength=len(run.t)
+    )
+    return pd.concat(
         [
             pd.DataFrame({"t": run.t}),
             pd.DataFrame(run.q, columns=joint_columns("q")),
@@ -363,13 +462,12 @@ def run_table(run: SimulationRun, cleaning: IntArray) -> tuple[pd.DataFrame, dic
                     "link_contact": run.link_contact,
                     "torque_saturated": run.torque_saturated,
                     "normal_force": run.normal_force,
-                    "cleaned_faces": np.cumsum(new),
+                    "cleaned_area_m2": np.cumsum(area),
                 }
             ),
         ],
         axis=1,
     )
-    return table, {"cleaned_face_ids": face.tolist(), "cleaned_steps": step.tolist()}
 
 
 class _Recorder:
@@ -384,6 +482,7 @@ class _Recorder:
         self.force = np.zeros(n)
         self.saturated = np.zeros(n, dtype=bool)
         self.sponge_contacts = np.zeros(0, dtype=np.int64)  # ids into data.contact, last step
+        self.touches: list[tuple[int, FloatArray, FloatArray]] = []  # step, points, forces
 
     def state(self, data: mujoco.MjData, k: int, saturated: BoolArray) -> None:
         """Kinematics and contacts of the state at the start of step k."""
@@ -403,9 +502,16 @@ class _Recorder:
         ]
         self.sponge_contacts = np.flatnonzero(robot_part == GeomRole.SPONGE)
 
+    def forces(self, data: mujoco.MjData, k: int, forces: FloatArray) -> None:
+        """The normal forces (c,) [N] of the sponge's contacts of step k, after its step."""
+        self.force[k] = float(forces.sum())
+        if len(forces):
+            self.touches.append((k, data.contact.pos[self.sponge_contacts].copy(), forces.copy()))
+
     def run(
         self, t: FloatArray, retraction: float, warnings: dict[str, int], wall: float
     ) -> SimulationRun:
+        steps = [np.full(len(f), k, dtype=np.int64) for k, _, f in self.touches]
         return SimulationRun(
             t=t,
             q=self.q,
@@ -415,6 +521,9 @@ class _Recorder:
             mount_contact=self.contact[:, 1].copy(),
             link_contact=self.contact[:, 2].copy(),
             normal_force=self.force,
+            contact_steps=np.concatenate([np.zeros(0, dtype=np.int64), *steps]),
+            contact_points=np.concatenate([np.zeros((0, 3)), *(p for _, p, _ in self.touches)]),
+            contact_forces=np.concatenate([np.zeros(0), *(f for _, _, f in self.touches)]),
             torque_saturated=self.saturated,
             initial_retraction=retraction,
             warnings=warnings,
@@ -470,6 +579,41 @@ def _joint_limit_steps(scene: Scene, q: FloatArray) -> int:
     """Steps whose q (n, 9) has a joint within 1e-6 of its range's ends or beyond."""
     lower, upper = scene.model.jnt_range[scene.model.dof_jntid[scene.dof_q]].T
     return int(np.any((q <= lower + 1e-6) | (q >= upper - 1e-6), axis=1).sum())
+
+
+def stray_contacts(
+    T_robot_commanded: FloatArray,
+    contact_steps: IntArray,
+    contact_points: FloatArray,
+    sponge_size: tuple[float, float],
+    margin: float,
+) -> BoolArray:
+    """Whether a contact of the sponge lay farther than ``margin`` [m] outside the commanded
+    pad's face at each step, in its plane: the sponge touching another part of the object, or
+    a neighbouring surface, than the one it was sent to.
+
+    Args:
+        T_robot_commanded: (n, 4, 4) the commanded pad's face (the TCP) in R at n steps.
+        contact_steps: (c,) the step of each of the sponge's contacts.
+        contact_points: (c, 3) where each touched the object, in R [m].
+        sponge_size: the face's length along its x and width along its y [m].
+        margin: [m].
+
+    Returns:
+        (n,) bool.
+    """
+    T = T_robot_commanded[contact_steps]
+    local = np.einsum("cji,cj->ci", T[:, :3, :3], contact_points - T[:, :3, 3])
+    half = 0.5 * np.asarray(sponge_size, dtype=np.float64)
+    outside = (np.abs(local[:, :2]) > half + margin).any(axis=1)
+    stray = np.zeros(len(T_robot_commanded), dtype=bool)
+    stray[contact_steps[outside]] = True
+    return stray
+
+
+def _areas(areas: FloatArray, band: BoolArray, cleaned: BoolArray) -> tuple[float, float]:
+    """The area [m^2] of a band of samples (areas (S,), band (S,)), and of its cleaned part."""
+    return float(areas[band].sum()), float(areas[band & cleaned].sum())
 
 
 def _touched_fraction(path: FloatArray, track: FloatArray, radius: float) -> float:

@@ -70,6 +70,11 @@ class JsonFields:
         """The list of integers under ``key``."""
         return tuple(self._list(key, _is_integer, "integers"))
 
+    def points(self, key: str) -> tuple[tuple[float, float, float], ...]:
+        """The list of (x, y, z) number triples under ``key``."""
+        value = self._list(key, _is_triple, "[x, y, z] number triples")
+        return tuple((float(x), float(y), float(z)) for x, y, z in value)
+
     def number_map(self, key: str) -> dict[str, float]:
         """The object of numbers under ``key`` (its keys in stored order)."""
         value = self._checked(key, _is_object, "an object of numbers")
@@ -108,6 +113,10 @@ def _is_number(value: Any) -> bool:
 
 def _is_integer(value: Any) -> bool:
     return isinstance(value, int) and not isinstance(value, bool)
+
+
+def _is_triple(value: Any) -> bool:
+    return isinstance(value, list) and len(value) == 3 and all(_is_number(v) for v in value)
 
 
 def _is_list(value: Any) -> bool:

@@ -328,14 +328,15 @@ class RunMeta:
     Attributes:
         object, path: the object and the path cleaned.
         trajectory: the trajectory table's path, as given to ``prosip simulate``.
-        cleaned_face_ids: every mesh face cleaned, in the order they were first cleaned.
+        cleaned_points: the cleaned surface to show, (x, y, z) in O [m] to 0.1 mm, one a 2 mm
+            cube, in the order they were first cleaned.
         cleaned_steps: the simulation step at which each of them was.
     """
 
     object: str
     path: str
     trajectory: str
-    cleaned_face_ids: tuple[int, ...]
+    cleaned_points: tuple[tuple[float, float, float], ...]
     cleaned_steps: tuple[int, ...]
 
     def to_json(self) -> dict[str, Any]:
@@ -343,7 +344,7 @@ class RunMeta:
             "object": self.object,
             "path": self.path,
             "trajectory": self.trajectory,
-            "cleaned_face_ids": list(self.cleaned_face_ids),
+            "cleaned_points": [[round(c, 4) for c in p] for p in self.cleaned_points],
             "cleaned_steps": list(self.cleaned_steps),
         }
 
@@ -354,6 +355,6 @@ class RunMeta:
             object=fields.text("object"),
             path=fields.text("path"),
             trajectory=fields.text("trajectory"),
-            cleaned_face_ids=fields.integers("cleaned_face_ids"),
+            cleaned_points=fields.points("cleaned_points"),
             cleaned_steps=fields.integers("cleaned_steps"),
         )

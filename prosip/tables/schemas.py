@@ -441,11 +441,16 @@ _REPORT_TABLES = (
             Column("link_collisions", "int", "", "steps a robot link touched near the path", 0),
             Column("link_object_hits", "int", "", "checked instants a link was inside the object",
                    0),
+            Column("stray_contact_steps", "int", "", "steps the sponge touched the object outside "
+                   "its commanded face", 0),
             Column("tracking_err_mm", "float", "mm", "mean TCP error in the tool's x-y plane",
                    0.0),
             Column("tracking_err_max_mm", "float", "mm", "largest TCP error in that plane", 0.0),
-            Column("cleaned_area_m2", "float", "m^2", "area of the faces cleaned", 0.0),
-            Column("band_cleaned_fraction", "float", "1", "fraction of the path's band cleaned",
+            Column("cleaned_area_m2", "float", "m^2", "surface the sponge cleaned, pressing", 0.0),
+            Column("band_cleaned_fraction", "float", "1", "cleaned fraction of the target band "
+                   "along the path", 0.0, 1.0),
+            Column("sponge_band_cleaned_fraction", "float", "1", "cleaned fraction of the band "
+                   "as wide as the sponge along the path",
                    0.0, 1.0),
             *(Column(f"{name}_ratio", "float", "1", f"peak {what} / its limit (<= 1 within)", 0.0)
               for name, what in (("velocity", "joint velocity"),
@@ -591,7 +596,7 @@ SCHEMAS = _schemas(
                   for name, what in _CONTACT),
                 Column("torque_saturated", "bool", "", "a joint torque is at its limit"),
                 Column("normal_force", "float", "N", "contact force along the surface normal"),
-                Column("cleaned_faces", "int", "", "mesh faces cleaned up to this step", 0),
+                Column("cleaned_area_m2", "float", "m^2", "surface cleaned up to this step", 0.0),
             ),
         ),
         *_REPORT_TABLES,

@@ -1,5 +1,5 @@
 """The colours of the recordings: one per series, the curvature on a mesh, and the fixed colours
-of paper Fig. 6 (white surface path, yellow tool path, green sponge, cyan cleaned faces).
+of paper Fig. 6 (white surface path, yellow tool path, green sponge, cyan cleaned surface).
 
 Colours are RGBA, 0..255. The curvature is a grey ramp, light where the surface is flat and
 dark on sharp edges, so that a series' colour stays visible on the edge it was demonstrated on.
@@ -40,7 +40,7 @@ SPONGE: Colour = (40, 200, 80, 90)
 SIMULATED_PAD: Colour = (255, 140, 0, 110)
 """The simulated sponge, where the physics put it (transparent orange)."""
 CLEANED: Colour = (0, 230, 230, 255)
-"""The centres of the cleaned faces (cyan dots)."""
+"""The cleaned surface (cyan dots)."""
 MESH: Colour = (190, 190, 195, 255)
 """An object without curvature colours."""
 FREE_MOTION: Colour = (150, 150, 150, 255)

@@ -24,7 +24,7 @@ from prosip.geometry.mesh import Mesh
 from prosip.robot.platform import Platform
 from prosip.viz.recording_motion import MOTION, TOOL, path_times, record_motion
 from prosip.viz.recording_robot import LIMITS, record_robot
-from prosip.viz.recording_simulation import CLEANED_FACES, PAD, SIMULATION, record_simulation
+from prosip.viz.recording_simulation import CLEANED_SURFACE, PAD, SIMULATION, record_simulation
 from prosip.viz.timelines import PATH_POSITION, S_STEPS, TIME
 
 __all__ = ["PathRecording", "path_blueprint", "record_path"]
@@ -46,8 +46,8 @@ class PathRecording:
         trajectory: the planned trajectory (``prosip plan``).
         platform: the robot.
         run: the simulation's steps (``prosip simulate --run-out``).
-        cleaned: the cleaned faces' ids and the step of ``run`` at which each was first
-            cleaned.
+        cleaned: the cleaned surface's points (m, 3) in O [m] and the step of ``run`` at which
+            each was first cleaned.
         sponge_size: (3,) the sponge box [m].
     """
 
@@ -61,7 +61,7 @@ class PathRecording:
     trajectory: pd.DataFrame
     platform: Platform
     run: pd.DataFrame
-    cleaned: tuple[Sequence[int], Sequence[int]]
+    cleaned: tuple[Sequence[Sequence[float]], Sequence[int]]
     sponge_size: tuple[float, float, float]
 
 
@@ -86,9 +86,7 @@ def record_path(stream: rr.RecordingStream, recording: PathRecording) -> None:
         trajectory["t"].to_numpy(dtype=np.float64),
         s_trajectory,
     )
-    record_simulation(
-        stream, recording.run, s_run, recording.mesh, recording.cleaned, recording.sponge_size
-    )
+    record_simulation(stream, recording.run, s_run, recording.cleaned, recording.sponge_size)
     stream.log(ABOUT, rr.TextDocument(_about(recording), media_type="text/markdown"), static=True)
 
 
@@ -103,7 +101,7 @@ def path_blueprint() -> rrb.Blueprint:
         for timeline in (TIME, PATH_POSITION)
     ]
     scene = rrb.Spatial3DView(
-        origin=WORLD, contents=["+ /world/**", f"- {CLEANED_FACES}"], name="robot cleaning"
+        origin=WORLD, contents=["+ /world/**", f"- {CLEANED_SURFACE}"], name="robot cleaning"
     )
     cleaned = rrb.Spatial3DView(
         origin=WORLD,
@@ -172,17 +170,18 @@ def _path_position(trajectory: pd.DataFrame, s_points: NDArray[np.float64]) -> N
 def _about(recording: PathRecording) -> str:
     """The recording's legend, in Markdown."""
     duration = float(np.ptp(recording.trajectory["t"].to_numpy(dtype=np.float64)))
-    cleaned = len(recording.cleaned[0])
+    cleaned = 1e4 * float(recording.run["cleaned_area_m2"].iloc[-1]) if len(recording.run) else 0.0
     return f"""# `{recording.obj}` / `{recording.path}` (dataset `{recording.dataset}`)
 
-{len(recording.motion)} path points, a {duration:.1f} s trajectory, {cleaned} faces cleaned
+{len(recording.motion)} path points, a {duration:.1f} s trajectory, {cleaned:.0f} cm^2 cleaned
 in the simulation.
 
 **Scene** (robot base frame R): the object; white, the annotated path and its contact frames
 C (x red along the path, y green, z blue into the surface); yellow, the generated tool path,
 its frames and its uncertainty (ellipsoids of two standard deviations of the TCP position);
 green, the sponge on the generated TCP; the robot (its collision shapes) on the planned
-joints; orange, the simulated sponge; cyan dots, the faces the simulated sponge cleaned.
+joints; orange, the simulated sponge; cyan dots, the surface the simulated sponge cleaned
+(where its face pressed).
 
 **Plots**: xi along the path with plus / minus one standard deviation, the sub-models'
 weights (paper Fig. 7, 8) and training-range flags; every joint's velocity, acceleration and

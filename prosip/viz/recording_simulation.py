@@ -1,12 +1,12 @@
 """The simulated execution in a path recording (paper VI-B.3): where the physics put the sponge,
-the contact force, the contacts, and the cleaned faces growing over time.
+the contact force, the contacts, and the cleaned surface growing over time.
 
 Entities, on ``t`` and ``s``:
 
 - ``/world/simulation/pad``: the simulated pad's face in R, with ``pad/sponge`` (orange);
-- ``/world/object/cleaned``: the centres of the cleaned faces (cyan dots, paper Fig. 6), each
-  logged once, at the step at which it was first cleaned: a view whose visible time range runs
-  from the start to the cursor shows the cleaned surface grow;
+- ``/world/object/cleaned``: the cleaned surface (cyan dots, paper Fig. 6, one a 2 mm cube),
+  each logged once, at the step at which it was first cleaned: a view whose visible time range
+  runs from the start to the cursor shows the cleaned surface grow;
 - ``/simulation/force``: the sponge's normal force [N]; ``/simulation/contact/<part>``: 1 while
   the sponge, the mounting plate or another link touches the object; ``/simulation/cleaned_area``
   the area cleaned so far [cm^2] (both logged where they change, drawn as steps).
@@ -21,17 +21,16 @@ import pandas as pd
 import rerun as rr
 from numpy.typing import NDArray
 
-from prosip.geometry.mesh import Mesh
 from prosip.viz.archetypes import sponge_box, transform_columns
 from prosip.viz.colours import CLEANED, SIMULATED_PAD
 from prosip.viz.recording_motion import OBJECT
 from prosip.viz.signals import send_series, send_steps
 from prosip.viz.timelines import time_columns
 
-__all__ = ["CLEANED_FACES", "PAD", "SIMULATION", "record_simulation"]
+__all__ = ["CLEANED_SURFACE", "PAD", "SIMULATION", "record_simulation"]
 
 PAD = "/world/simulation/pad"
-CLEANED_FACES = f"{OBJECT}/cleaned"
+CLEANED_SURFACE = f"{OBJECT}/cleaned"
 SIMULATION = "/simulation"
 _CONTACTS = (("sponge", "sponge_contact"), ("mount", "mount_contact"), ("link", "link_contact"))
 
@@ -40,8 +39,7 @@ def record_simulation(
     stream: rr.RecordingStream,
     run: pd.DataFrame,
     s: NDArray[np.float64],
-    mesh: Mesh,
-    cleaned: tuple[Sequence[int], Sequence[int]],
+    cleaned: tuple[Sequence[Sequence[float]], Sequence[int]],
     sponge_size: tuple[float, float, float],
 ) -> None:
     """Log the simulation run into ``stream``.
@@ -49,10 +47,10 @@ def record_simulation(
     Args:
         stream: the recording.
         run: the run table (n steps, ``prosip simulate --run-out``): ``t``, ``pad_*``,
-            ``normal_force`` and the contact flags.
+            ``normal_force``, ``cleaned_area_m2`` and the contact flags.
         s: (n,) the path position at each step.
-        mesh: the object in O (the run's face ids index its faces).
-        cleaned: the cleaned faces' ids and the step at which each was first cleaned.
+        cleaned: the cleaned surface's points (m, 3) in O [m] and the step at which each was
+            first cleaned (:class:`~prosip.tables.metadata.RunMeta`).
         sponge_size: (3,) the sponge box [m].
     """
     t = run["t"].to_numpy(dtype=np.float64)
@@ -66,32 +64,28 @@ def record_simulation(
         if column in run:
             flags = run[column].to_numpy(dtype=np.float64)
             send_steps(stream, f"{SIMULATION}/contact/{part}", flags, part, t, s)
-    face, step = (np.asarray(a, dtype=np.int64) for a in cleaned)
-    order = np.argsort(step, kind="stable")
-    face, step = face[order], step[order]
-    area = np.zeros(len(t))
-    np.add.at(area, step, mesh.face_areas[face])
-    total = 1e4 * np.cumsum(area)
+    total = 1e4 * run["cleaned_area_m2"].to_numpy(dtype=np.float64)
     send_steps(stream, f"{SIMULATION}/cleaned_area", total, "cleaned [cm^2]", t, s, CLEANED)
-    _record_cleaned(stream, mesh, face, step, t, s)
+    points = np.asarray(cleaned[0], dtype=np.float64).reshape(-1, 3)
+    step = np.asarray(cleaned[1], dtype=np.int64)
+    order = np.argsort(step, kind="stable")
+    _record_cleaned(stream, points[order], step[order], t, s)
 
 
 def _record_cleaned(
     stream: rr.RecordingStream,
-    mesh: Mesh,
-    face: NDArray[np.int64],
+    points: NDArray[np.float64],
     step: NDArray[np.int64],
     t: NDArray[np.float64],
     s: NDArray[np.float64],
 ) -> None:
-    """Each cleaned face's centre, once, at the step (sorted) at which it was first cleaned."""
+    """Each cleaned point (m, 3), once, at the step (sorted) at which it was first cleaned."""
     dots = rr.Points3D.from_fields(colors=[CLEANED], radii=[0.0008])
-    stream.log(CLEANED_FACES, dots, static=True)
-    if len(face) == 0:
+    stream.log(CLEANED_SURFACE, dots, static=True)
+    if len(points) == 0:
         return
     steps, counts = np.unique(step, return_counts=True)
-    centres = mesh.corners[face].mean(axis=1)
-    columns = rr.Points3D.columns(positions=centres).partition(counts)
+    columns = rr.Points3D.columns(positions=points).partition(counts)
     stream.send_columns(
-        CLEANED_FACES, indexes=time_columns(t=t[steps], s=s[steps]), columns=columns
+        CLEANED_SURFACE, indexes=time_columns(t=t[steps], s=s[steps]), columns=columns
     )

@@ -46,8 +46,10 @@ _TABLES = {
         "Validation in simulation",
         "Every planned path run in MuJoCo (paper VI-B.3): fraction of the path in contact, "
         "normal force [N], collisions of the mounting plate and the links, TCP tracking "
-        "[mm], cleaned area [m^2] and fraction of the target band, real-time factor, and the "
-        "peak / limit ratio of every limit of the plan.",
+        "[mm], contacts of the sponge outside its commanded face, cleaned area [m^2] (where the "
+        "pad pressed) and cleaned fraction of the target band and of the band as wide as the "
+        "sponge, the share of the path outside the training range, and the peak / limit ratio "
+        "of every limit of the plan.",
     ),
 }
 _FIGURES = {

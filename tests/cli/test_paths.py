@@ -3,26 +3,33 @@
 from __future__ import annotations
 
 import json
+from collections.abc import Iterable
 from pathlib import Path
+from typing import SupportsIndex
 
 import numpy as np
 import pytest
 import yaml
+from numpy.typing import NDArray
 
 from prosip.cli import common, main
 from prosip.dataset.annotation import path_table
 from prosip.dataset.projection import ProjectionConfig
+from prosip.geometry import ridge
 from prosip.geometry.curvature import SurfaceConfig, principal_curvatures
 from prosip.geometry.geodesic import geodesic_through
+from prosip.geometry.mesh import Mesh
 from prosip.io.mesh import write_mesh
 from prosip.io.tables import read_table, read_table_with_meta
-from prosip.project import objects
+from prosip.project import objects, polylines
 from prosip.project.description import DatasetDescription
 from prosip.project.objects import load_mesh
 from prosip.project.pathfile import format_path_spec
 from prosip.tables.metadata import PathMeta
 from prosip.tables.schemas import TableKind
 from tests.dataset.shapes import cylinder
+
+FloatArray = NDArray[np.float64]
 
 POSE = {"position": [0.0, 0.0, 0.0], "quaternion_wxyz": [1.0, 0.0, 0.0, 0.0]}
 
@@ -138,10 +145,55 @@ def test_a_configured_tangent_window_reaches_the_path_features(
     assert np.abs(default["phi"] - wide["phi"]).max() > 0.01
 
 
-def test_a_transferred_path_follows_its_source_onto_the_moved_object(
+@pytest.mark.parametrize(
+    ("settings", "radius"), [(None, 0.015), ({"surface": {"fit_radius": 1.0}}, 0.03)]
+)
+def test_a_path_that_follows_the_ridge_is_fitted_within_the_chains_fit_radius(
+    dataset: Path,
+    tmp_path: Path,
+    capsys: pytest.CaptureFixture[str],
+    monkeypatch: pytest.MonkeyPatch,
+    settings: dict[str, object] | None,
+    radius: float,
+) -> None:
+    radii: list[float] = []
+
+    def recorded(mesh: Mesh, vertex_ids: Iterable[SupportsIndex], fit: float) -> FloatArray:
+        radii.append(fit)
+        return ridge.ridge_through(mesh, vertex_ids, fit)
+
+    monkeypatch.setattr(polylines, "ridge_through", recorded)
+    picks = [_ring_vertex(0, 2), _ring_vertex(40, 50), _ring_vertex(0, 98)]
+    file = _path_file(dataset, "tube", "rim", vertices=picks, follow="ridge")
+    out = tmp_path / "rim.parquet"
+    extra = ["--settings", json.dumps(settings)] if settings else []
+    args = ["--dataset", str(dataset), "--path-file", str(file), "--out", str(out), *extra]
+    assert main(["annotate", *args]) == 0, capsys.readouterr().err
+    # the sponge's half-width is 0.03 m; surface.fit_radius is 0.5 of it unless set
+    assert radii == [pytest.approx(radius)]
+    ends = read_table(out)[["eta_px", "eta_py", "eta_pz"]].to_numpy()[[0, -1]]
+    tube = load_mesh(dataset / "objects/tube.ply").mesh
+    np.testing.assert_allclose(ends, tube.vertices[[picks[0], picks[-1]]], atol=1e-9)
+
+
+def test_a_path_file_following_an_unknown_line_is_refused_naming_it(
     dataset: Path, tmp_path: Path, capsys: pytest.CaptureFixture[str]
 ) -> None:
-    _path_file(dataset, "tube", "along", vertices=[_ring_vertex(3, 2), _ring_vertex(3, 60)])
+    file = dataset / "paths/tube/crest.yaml"
+    file.parent.mkdir(parents=True, exist_ok=True)
+    file.write_text("series: ltr\nvertices: [5, 400]\nfollow: crest\n")
+    out = tmp_path / "crest.parquet"
+    code, err = _annotate(dataset, file, out, capsys)
+    assert code == 1 and not out.exists()
+    assert f"{file}: at follow: 'crest' is not one of ['geodesic', 'ridge']" in err
+
+
+@pytest.mark.parametrize("follow", ["geodesic", "ridge"])
+def test_a_transferred_path_follows_its_source_onto_the_moved_object(
+    dataset: Path, tmp_path: Path, capsys: pytest.CaptureFixture[str], follow: str
+) -> None:
+    picks = [_ring_vertex(3, 2), _ring_vertex(3, 60)]
+    _path_file(dataset, "tube", "along", vertices=picks, follow=follow)
     moved = _path_file(dataset, "turned", "along", transfer=("tube", "along"))
     assert (
         _annotate(dataset, dataset / "paths/tube/along.yaml", tmp_path / "a.parquet", capsys)[0]

@@ -149,7 +149,9 @@ def test_plan_simulate_and_record_path_play_back_the_stroke(lab: Path) -> None:
     assert (cleaned.object, cleaned.path, cleaned.trajectory) == (
         "plate", "trajectory", "trajectory.parquet"
     )  # fmt: skip
-    assert sorted(cleaned.cleaned_face_ids) == metrics["cleaned_face_ids"] != []
+    assert len(cleaned.cleaned_points) == len(cleaned.cleaned_steps) > 0
+    assert metrics["cleaned_area_m2"] > 0
+    assert run["cleaned_area_m2"].iloc[-1] == pytest.approx(metrics["cleaned_area_m2"])
     out = Path("results/lab/recordings/plate/stroke.rrd")
     record = ["record-path", *common, "--object", "plate", "--motion", str(motion)]
     record += ["--trajectory", "trajectory.parquet", "--simulation", "stroke.run.parquet"]

@@ -40,6 +40,17 @@ def test_a_vertices_file_gives_the_picks_with_object_and_name_from_its_location(
         points=None,
         vertices=(1203, 5512, 9034),
         transfer=None,
+        follow="geodesic",
+    )
+
+
+def test_a_file_may_ask_for_the_path_to_follow_the_ridge_between_its_picks(
+    tmp_path: Path,
+) -> None:
+    text = "series: s\npoints: [[0, 0, 0], [1, 0, 0]]\nfollow: ridge\n"
+    assert read_path_spec(write(tmp_path, "sink_a", "rim", text)).follow == "ridge"
+    assert format_path_spec("s", points=[[0, 0, 0], [1, 0, 0]], follow="ridge") == (
+        "series: s\npoints: [[0.0, 0.0, 0.0], [1.0, 0.0, 0.0]]\nfollow: ridge\n"
     )
 
 
@@ -66,6 +77,14 @@ def test_a_transfer_file_names_the_source_object_and_path(tmp_path: Path) -> Non
         ("series: s\nvertices: [1, 2]\ncolour: red\n", "'colour' was unexpected"),
         ("series: s\ntransfer: front_ltr\n", "at transfer: 'front_ltr' does not match"),
         ("series: s\ntransfer: obj/front\n", "on this path's own object 'obj'"),
+        (
+            "series: s\nvertices: [1, 2]\nfollow: crest\n",
+            r"at follow: 'crest' is not one of \['geodesic', 'ridge'\]",
+        ),
+        (
+            "series: s\ntransfer: a/b\nfollow: ridge\n",
+            "top level: a transferred path runs as its source does: give 'follow' in the source",
+        ),
         ("series: s\nvertices: [1, 2\n", "invalid YAML"),
         ("", "top level: None is not of type 'object'"),
     ],

@@ -15,13 +15,13 @@ def test_the_row_has_the_table_columns_and_the_metrics_values() -> None:
     row = validation_row(metrics, "sink", "edge", RATIOS)
     assert list(row) == [
         "object", "path", "duration_s", "contact_fraction", "mean_force_n", "max_force_n",
-        "mount_collisions", "link_collisions", "link_object_hits", "tracking_err_mm",
-        "tracking_err_max_mm", "cleaned_area_m2", "band_cleaned_fraction",
-        "velocity_ratio", "acceleration_ratio", "torque_ratio", "tcp_speed_ratio", "out_of_range",
-        "shortfall",
+        "mount_collisions", "link_collisions", "link_object_hits", "stray_contact_steps",
+        "tracking_err_mm", "tracking_err_max_mm", "cleaned_area_m2", "band_cleaned_fraction",
+        "sponge_band_cleaned_fraction", "velocity_ratio", "acceleration_ratio", "torque_ratio",
+        "tcp_speed_ratio", "out_of_range", "shortfall",
     ]  # fmt: skip
     assert (row["object"], row["path"]) == ("sink", "edge")
-    for column in list(row)[2:13]:
+    for column in list(row)[2:15]:
         assert row[column] == getattr(metrics, column)
     assert row["acceleration_ratio"] == 1.2
 
@@ -43,6 +43,8 @@ def test_every_target_missed_is_listed_with_its_value_and_first_time() -> None:
         link_object_hits=102,
         link_object_hit_first_s=0.0,
         link_object_hit_links=["iiwa_link_3", "iiwa_link_4"],
+        stray_contact_steps=40,
+        stray_contact_first_s=3.25,
     )
     assert validation_row(metrics, "sink", "edge", RATIOS)["shortfall"] == (
         "contact_fraction 0.900 < 0.95 (by 0.050); "
@@ -52,6 +54,7 @@ def test_every_target_missed_is_listed_with_its_value_and_first_time() -> None:
         "link collisions in 2 steps, first at 0.500 s; "
         "links iiwa_link_3, iiwa_link_4 inside the object at 102 checked instants, first at "
         "0.000 s; "
+        "the sponge touched the object outside its commanded face in 40 steps, first at 3.250 s; "
         "acceleration 1.200 x its limit"
     )
 

@@ -14,11 +14,18 @@ from numpy.typing import NDArray
 from prosip.errors import ConfigError
 from prosip.geometry.mesh import Mesh
 from prosip.robot.kinematics import TCP_FRAME, frame_pose, pinocchio_model
-from prosip.robot.platform import build_platform
+from prosip.robot.platform import SPONGE_LINK, build_platform
 from prosip.robot.timing import Trajectory
 from prosip.sim.metrics import record_from_metrics
 from prosip.sim.scene import SceneConfig, build_scene
-from prosip.sim.validation import Validation, ValidationConfig, run_table, validate_trajectory
+from prosip.sim.validation import (
+    Validation,
+    ValidationConfig,
+    cleaned_points,
+    run_table,
+    stray_contacts,
+    validate_trajectory,
+)
 
 FloatArray = NDArray[np.float64]
 PLATFORM = build_platform()
@@ -150,15 +157,53 @@ def test_a_pressed_stroke_over_a_plate_keeps_contact_and_cleans_the_band(
     assert metrics.mount_collision_first_s is None
     assert metrics.link_collisions == 0
     assert metrics.link_object_hits == 0
-    assert metrics.band_cleaned_fraction is not None
-    assert metrics.band_cleaned_fraction > 0.95
-    assert metrics.cleaned_area_m2 > metrics.band_area_m2
+    assert metrics.stray_contact_steps == 0 and metrics.stray_contact_first_s is None
     assert metrics.tracking_err_max_mm < 1.0
     assert metrics.initial_pad_retraction_mm == 0.0
     assert metrics.joint_limit_steps == 0
     assert metrics.torque_saturated_steps == 0
     assert metrics.mujoco_warnings == {}
     json.dumps(record_from_metrics(metrics))  # JSON-ready
+
+
+def test_a_pressed_stroke_cleans_the_rectangle_its_face_swept(
+    pressed_stroke: _PressedStroke,
+) -> None:
+    metrics = pressed_stroke.validation.metrics
+    length, width = PLATFORM.link(SPONGE_LINK).collision.size[:2]
+    # the face, its length along the stroke, swept from x = 0 to LENGTH; the bands run 5 mm
+    # and half the sponge's width either side of the path, between its ends: the face covers both
+    assert metrics.cleaned_area_m2 == pytest.approx((LENGTH + length) * width, rel=0.02)
+    assert metrics.band_area_m2 == pytest.approx(LENGTH * 0.01, rel=0.01)
+    assert metrics.sponge_band_area_m2 == pytest.approx(LENGTH * width, rel=0.01)
+    assert metrics.band_cleaned_fraction == pytest.approx(1.0)
+    assert metrics.sponge_band_cleaned_fraction is not None
+    assert metrics.sponge_band_cleaned_fraction > 0.98
+
+
+def test_the_cleaned_area_of_a_stroke_does_not_depend_on_the_plate_s_tessellation(
+    pressed_stroke: _PressedStroke,
+) -> None:
+    trajectory, T_robot_object = _stroke(DEPTH)
+    coarse = validate_trajectory(
+        PLATFORM, _meshes(_plate(0.025)), T_robot_object, trajectory, PATH
+    ).metrics
+    fine = pressed_stroke.validation.metrics
+    assert coarse.prism_count < fine.prism_count / 20
+    assert coarse.cleaned_area_m2 == pytest.approx(fine.cleaned_area_m2, rel=0.01)
+    assert coarse.sponge_band_cleaned_fraction == pytest.approx(
+        fine.sponge_band_cleaned_fraction, abs=0.01
+    )
+
+
+def test_a_contact_outside_the_commanded_face_is_a_stray_contact() -> None:
+    T = np.stack([np.eye(4)] * 3)
+    T[2, :3, :3] = [[0.0, -1.0, 0.0], [1.0, 0.0, 0.0], [0.0, 0.0, 1.0]]  # turned a quarter
+    points = np.array([[0.049, 0.0, 0.0], [0.0, 0.036, -0.02], [0.049, 0.0, 0.0]])
+    stray = stray_contacts(T, np.array([0, 1, 2]), points, (0.09, 0.06), 0.005)
+    # inside the 45 mm + 5 mm half-length; 1 mm beyond the 30 mm + 5 mm half-width (depth is
+    # not looked at); the turned face's half-width lies along x
+    assert stray.tolist() == [False, True, True]
 
 
 def test_the_normal_force_is_the_series_stiffness_times_the_commanded_depth(
@@ -189,21 +234,35 @@ def test_the_sponge_drags_the_tcp_back_by_friction_over_the_lateral_stiffness(
     np.testing.assert_allclose(lag[stroke], expected, rtol=0.2)
 
 
-def test_the_run_table_has_every_step_and_the_cleaned_faces_of_the_metrics(
+def test_the_run_table_has_every_step_and_the_cleaned_area_of_the_metrics(
     pressed_stroke: _PressedStroke,
 ) -> None:
     validation = pressed_stroke.validation
-    table, cleaned = run_table(validation.run, validation.cleaning)
+    table = run_table(validation.run, validation.cleaning)
     assert len(table) == validation.metrics.steps
     np.testing.assert_array_equal(table["t"], validation.run.t)
     np.testing.assert_allclose(
         table[["pad_px", "pad_py", "pad_pz"]], validation.run.T_robot_pad[:, :3, 3]
     )
-    faces, steps = cleaned["cleaned_face_ids"], cleaned["cleaned_steps"]
-    assert sorted(faces) == validation.metrics.cleaned_face_ids
-    assert steps == sorted(steps) and table["sponge_contact"].to_numpy()[steps].all()
-    assert table["cleaned_faces"].iloc[-1] == len(faces)
-    assert np.all(np.diff(table["cleaned_faces"].to_numpy()) >= 0)
+    area = table["cleaned_area_m2"].to_numpy()
+    assert area[-1] == pytest.approx(validation.metrics.cleaned_area_m2)
+    assert np.all(np.diff(area) >= 0)
+    # it grows only while the sponge touches
+    assert table["sponge_contact"].to_numpy()[np.flatnonzero(np.diff(area) > 0) + 1].all()
+
+
+def test_the_cleaned_points_shown_are_a_2_mm_thinning_in_the_order_they_were_cleaned(
+    pressed_stroke: _PressedStroke,
+) -> None:
+    cleaning = pressed_stroke.validation.cleaning
+    points, steps = cleaned_points(cleaning)
+    cleaned = cleaning.samples.points[cleaning.cleaned]
+    assert np.all(np.diff(steps) >= 0)
+    assert len(np.unique(np.floor(points / 0.002), axis=0)) == len(points)
+    # every cleaned sample has a shown point in its 2 mm cube, none is shown that was not
+    cubes = {tuple(c) for c in np.floor(points / 0.002).astype(int)}
+    assert cubes == {tuple(c) for c in np.floor(cleaned / 0.002).astype(int)}
+    assert 0.01 / 0.002**2 < len(points) < 0.02 / 0.002**2
 
 
 def test_the_progress_hook_counts_every_step(pressed_stroke: _PressedStroke) -> None:

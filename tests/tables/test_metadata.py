@@ -74,9 +74,10 @@ CASES: list[tuple[str, Any, Callable[[Any, Path], Any], dict[str, Any]]] = [
      TrajectoryMeta.from_json,
      {**PATH.to_json(), "object": "sink_b", "motion": "m.parquet", "tcp_speed": 0.05,
       "rate_hz": 500.0, "limit_ratios": RATIOS}),
-    ("run", RunMeta("sink_b", "front", "t.parquet", (4, 2, 9), (0, 0, 3)), RunMeta.from_json,
+    ("run", RunMeta("sink_b", "front", "t.parquet", ((0.1, 0.2, 0.0), (0.1, 0.2125, 0.0)),
+                    (0, 3)), RunMeta.from_json,
      {"object": "sink_b", "path": "front", "trajectory": "t.parquet",
-      "cleaned_face_ids": [4, 2, 9], "cleaned_steps": [0, 0, 3]}),
+      "cleaned_points": [[0.1, 0.2, 0.0], [0.1, 0.2125, 0.0]], "cleaned_steps": [0, 3]}),
 ]  # fmt: skip
 
 
@@ -120,8 +121,13 @@ REFUSED: list[tuple[str, Callable[[Any, Path], Any], dict[str, Any], str]] = [
       "limit_ratios": {"velocity": "high"}},
      "its prosip metadata 'limit_ratios' is {'velocity': 'high'}; it must be an object of "
      "numbers"),
-    ("cleaned_faces_missing", RunMeta.from_json, {"object": "o", "path": "p", "trajectory": "t"},
-     "its prosip metadata lacks the key 'cleaned_face_ids'"),
+    ("cleaned_points_missing", RunMeta.from_json, {"object": "o", "path": "p", "trajectory": "t"},
+     "its prosip metadata lacks the key 'cleaned_points'"),
+    ("cleaned_point_of_two", RunMeta.from_json,
+     {"object": "o", "path": "p", "trajectory": "t", "cleaned_points": [[0.1, 0.2]],
+      "cleaned_steps": [0]},
+     "its prosip metadata 'cleaned_points' is [[0.1, 0.2]]; it must be a list of [x, y, z] "
+     "number triples"),
     ("not_an_object", PathMeta.from_json, ["path_file"],
      "its prosip metadata is not a JSON object"),
 ]  # fmt: skip

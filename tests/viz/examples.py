@@ -191,12 +191,14 @@ def _run(m: int) -> pd.DataFrame:
     table["mount_contact"] = False
     table["link_contact"] = False
     table["normal_force"] = np.where(contact, 1.2, 0.0)
+    # 2 cm^2 cleaned at step 50, 1 cm^2 more at step 120
+    table["cleaned_area_m2"] = 1e-4 * (2.0 * (np.arange(m) >= 50) + (np.arange(m) >= 120))
     return table
 
 
 def path_recording(n_points: int = 40, m: int = 300, in_range: bool = True) -> PathRecording:
     """A path recording of a stroke over the small plate: n_points path points, m trajectory
-    samples (and simulation steps), faces 3, 4, 5 cleaned at steps 50, 50, 120."""
+    samples (and simulation steps), three points cleaned: two at step 50, one at step 120."""
     T_robot_object = np.eye(4)
     T_robot_object[:3, 3] = [0.55, 0.0, 0.1]
     return PathRecording(
@@ -210,6 +212,6 @@ def path_recording(n_points: int = 40, m: int = 300, in_range: bool = True) -> P
         trajectory=_trajectory(m, n_points),
         platform=PLATFORM,
         run=_run(m),
-        cleaned=([3, 4, 5], [50, 50, 120]),
+        cleaned=([(0.0, 0.0, 0.0), (0.002, 0.0, 0.0), (0.01, 0.0, 0.0)], [50, 50, 120]),
         sponge_size=SPONGE,
     )

@@ -1,5 +1,5 @@
 """A path's recording, read back with the rerun-sdk: the motion along the path, the robot at
-every trajectory sample, the simulation and the cleaned faces, the blueprint, and that two runs
+every trajectory sample, the simulation and the cleaned surface, the blueprint, and that two runs
 give recordings ``rerun rrd compare`` finds identical."""
 
 from __future__ import annotations
@@ -83,7 +83,7 @@ def test_the_joint_signals_are_fractions_of_their_limits(recording: Path) -> Non
     np.testing.assert_allclose(values, np.tile(5.0 / PLATFORM.limits.effort, (SAMPLES, 1)))
 
 
-def test_each_cleaned_face_is_logged_once_at_the_step_it_was_first_cleaned(
+def test_each_cleaned_point_is_logged_once_at_the_step_it_was_first_cleaned(
     recording: Path,
 ) -> None:
     rows = []
@@ -95,7 +95,8 @@ def test_each_cleaned_face_is_logged_once_at_the_step_it_was_first_cleaned(
                 batch.column("Points3D:positions").to_pylist(),
                 strict=True,
             )
-    assert [len(points) for _, points in rows] == [2, 1]  # faces 3, 4 at step 50; 5 at 120
+    assert [len(points) for _, points in rows] == [2, 1]  # two at step 50, one at 120
+    assert rows[1][1] == [pytest.approx([0.01, 0.0, 0.0])]
 
 
 def test_the_simulation_has_a_force_per_step_and_the_contact_where_it_changes(
@@ -104,7 +105,7 @@ def test_the_simulation_has_a_force_per_step_and_the_contact_where_it_changes(
     assert contents.rows["/world/simulation/pad"] == SAMPLES
     assert contents.rows["/simulation/force"] == SAMPLES
     assert contents.rows["/simulation/contact/sponge"] == 4  # off, on, off, last
-    assert contents.rows["/simulation/cleaned_area"] == 4  # 0, 2 faces, 3 faces, last
+    assert contents.rows["/simulation/cleaned_area"] == 4  # 0, 2 cm^2, 3 cm^2, last
 
 
 def test_path_points_take_the_time_the_trajectory_passes_them() -> None:

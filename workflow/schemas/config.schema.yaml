@@ -456,7 +456,7 @@ properties:
         type: number
         exclusiveMinimum: 0
       band_distance:
-        description: faces within this of the path form the target band [m]
+        description: the target band runs this far either side of the path [m]
         default: 0.005
         type: number
         exclusiveMinimum: 0
@@ -466,9 +466,27 @@ properties:
         default: 0.005
         type: number
         exclusiveMinimum: 0
+      clean_spacing:
+        description: the cleaned surface is measured at samples no farther apart than this
+          [m]
+        default: 0.001
+        type: number
+        minimum: 0.0001
       clean_tolerance:
-        description: a cleaned face's vertices lie within this of the pad's face plane [m]
+        description: a cleaned sample lies within this of the pad's face plane [m]
         default: 0.002
+        type: number
+        minimum: 0
+      clean_pressure:
+        description: a cell of the pad cleans where it presses at least this [Pa] (1.3 N spread
+          flat over a 90 x 60 mm face is 240 Pa)
+        default: 50.0
+        type: number
+        minimum: 0
+      stray_margin:
+        description: a sponge contact this far outside the commanded pad's face is a stray
+          contact [m]
+        default: 0.005
         type: number
         minimum: 0
       progress_every:

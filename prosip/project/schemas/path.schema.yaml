@@ -31,3 +31,10 @@ properties:
     description: <object>/<path> of the path on another object with the same vertex/face ids
     type: string
     pattern: "^[A-Za-z0-9_.-]+/[A-Za-z0-9_.-]+$"
+  follow:
+    description: how the path runs between its points or vertices, geodesic (the default) the shortest way over the surface, ridge along the crest of the edge they lie on (the line of largest curvature, fitted within surface.fit_radius sponge half-widths); not for a transferred path, which runs as its source does
+    enum: [geodesic, ridge]
+    default: geodesic
+# A transferred path is its source's polyline carried over: how it runs is the source's to say.
+dependentSchemas:
+  transfer: {not: {required: [follow]}}
