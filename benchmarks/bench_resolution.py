@@ -7,9 +7,11 @@ decimation to about 60k, 20k, 5k and 2k faces and refined by one midpoint subdiv
 that mesh) is annotated as ``prosip annotate`` does, and per resolution the table gives:
 
 - the tool-scale curvature ``kappa1_tool`` along the path, median relative difference from the
-  250k mesh's, for the ``sponge`` estimator (the default) and for the ``vertex`` one (the
-  paper's libigl reading at the vertices);
-- with ``--results`` (a finished ``make run``): ProSIP's motion (the default ``intent``
+  250k mesh's, for the ``sponge`` estimator (fitted within ``--fit-radius`` sponge
+  half-widths) and for the ``vertex`` one (the paper's libigl reading at the vertices, the
+  chain's default);
+- with ``--results`` (a finished ``make run``): ProSIP's motion on the path read by the
+  ``sponge`` estimator (the default ``intent``
   aggregation on the path's series) against its motion on the 250k mesh (median position and
   rotation difference of the tool pose) and against the truth (the simulated person on the
   fine mesh), with the constant motion (the series' mean xi) as the baseline that must do worse,
@@ -25,7 +27,7 @@ outside the training range.
 
     .venv/bin/python benchmarks/bench_resolution.py [--results results/demo]
         [--realdata ../shared/realdata] [--sinks sink_a sink_b] [--faces 60000 20000 5000 2000]
-        [--no-refined] [--no-real]
+        [--no-refined] [--no-real] [--fit-radius 0.25]
 """
 
 from __future__ import annotations
@@ -41,10 +43,10 @@ from numpy.typing import NDArray
 
 from prosip.dataset.annotation import path_table
 from prosip.dataset.projection import ProjectionConfig
-from prosip.geometry._open3d import o3d
 from prosip.geometry.curvature import SurfaceConfig, principal_curvatures
 from prosip.geometry.geodesic import geodesic_through, with_vertices_at
 from prosip.geometry.mesh import Mesh
+from prosip.geometry.remeshing import decimated, subdivided
 from prosip.geometry.rotations import invert_transform
 from prosip.model.aggregation import generate
 from prosip.model.baselines import fit_constant, predict_constant
@@ -70,30 +72,14 @@ HALF_WIDTH = 0.03  # the demo sponge's [m]
 STYLE = SERIES[0]  # front_edge_ltr
 SINKS = {"sink_a": SINK_A, "sink_b": SINK_B}
 WINDOW = ProjectionConfig().tangent_window
-ESTIMATORS = {
-    "sponge": SurfaceConfig(estimator="sponge"),
-    "vertex": SurfaceConfig(estimator="vertex"),
-}
 
 
-def _o3d_mesh(mesh: Mesh) -> o3d.geometry.TriangleMesh:
-    return o3d.geometry.TriangleMesh(
-        o3d.utility.Vector3dVector(mesh.vertices), o3d.utility.Vector3iVector(mesh.faces)
-    )
-
-
-def _from_o3d(m: o3d.geometry.TriangleMesh) -> Mesh:
-    return Mesh(np.asarray(m.vertices), np.asarray(m.triangles))
-
-
-def decimated(mesh: Mesh, faces: int) -> Mesh:
-    """Open3D's quadric decimation to about ``faces`` faces."""
-    return _from_o3d(_o3d_mesh(mesh).simplify_quadric_decimation(faces))
-
-
-def refined(mesh: Mesh) -> Mesh:
-    """One midpoint subdivision: 4x the faces, the same surface."""
-    return _from_o3d(_o3d_mesh(mesh).subdivide_midpoint(1))
+def estimators(fit_radius: float) -> dict[str, SurfaceConfig]:
+    """The two curvature estimators, the sponge's fitted within ``fit_radius`` half-widths."""
+    return {
+        "sponge": SurfaceConfig(estimator="sponge", fit_radius=fit_radius),
+        "vertex": SurfaceConfig(estimator="vertex"),
+    }
 
 
 def annotated(mesh: Mesh, picks: FloatArray, config: SurfaceConfig) -> pd.DataFrame:
@@ -168,17 +154,21 @@ class Motions:
 
 
 def sink_rows(
-    name: str, faces: list[int], motions: Motions | None, refine: bool
+    name: str,
+    faces: list[int],
+    motions: Motions | None,
+    refine: bool,
+    readers: dict[str, SurfaceConfig],
 ) -> list[list[str]]:
     spec = SINKS[name]
     fine = Mesh(*make_sink(spec))
     picks = fine.vertices[np.asarray(edge_picks(spec, "front_edge", 0.35, (235.0, 305.0)))]
     meshes: dict[str, Callable[[], Mesh]] = {"reference": lambda: fine}
     if refine:
-        meshes["refined"] = lambda: refined(fine)
+        meshes["refined"] = lambda: subdivided(fine)
     for n in faces:
         meshes[f"{n // 1000}k"] = lambda n=n: decimated(fine, n)  # type: ignore[misc]
-    reference = {k: annotated(fine, picks, c) for k, c in ESTIMATORS.items()}
+    reference = {k: annotated(fine, picks, c) for k, c in readers.items()}
     truth = None
     ref_cleaned = float("nan")
     if motions is not None:
@@ -190,9 +180,9 @@ def sink_rows(
     rows = []
     for label, make in meshes.items():
         mesh = make()
-        tables = {k: annotated(mesh, picks, c) for k, c in ESTIMATORS.items()}
+        tables = {k: annotated(mesh, picks, c) for k, c in readers.items()}
         row = [name, label, f"{len(mesh.faces)}"]
-        row += [cells(relative_difference(reference[k], tables[k])) for k in ESTIMATORS]
+        row += [cells(relative_difference(reference[k], tables[k])) for k in readers]
         if motions is not None and truth is not None:
             motion, constant, outside = motions(tables["sponge"])
             to_fine = pose_difference(ref_motion, motion)
@@ -207,18 +197,20 @@ def sink_rows(
     return rows
 
 
-def real_rows(realdata: Path, motions: Motions | None) -> list[list[str]]:
+def real_rows(
+    realdata: Path, motions: Motions | None, readers: dict[str, SurfaceConfig]
+) -> list[list[str]]:
     rows = []
     for obj in OBJECTS:
         given = load_mesh(realdata / "meshes" / obj.file, obj.scale).mesh
         picks = np.asarray(obj.points)
-        reference = annotated(given, picks, ESTIMATORS["sponge"])
+        reference = annotated(given, picks, readers["sponge"])
         for label, mesh in (
             ("as given", given),
-            ("refined 4x", refined(given)),
+            ("refined 4x", subdivided(given)),
             ("decimated 2x", decimated(given, len(given.faces) // 2)),
         ):
-            table = annotated(mesh, picks, ESTIMATORS["sponge"])
+            table = annotated(mesh, picks, readers["sponge"])
             outside = motions(table)[2] if motions is not None else float("nan")
             rows.append(
                 [
@@ -244,8 +236,15 @@ def main(argv: list[str] | None = None) -> None:
     parser.add_argument(
         "--no-refined", action="store_true", help="skip the 1M-face sinks (several minutes)"
     )
+    parser.add_argument(
+        "--fit-radius",
+        type=float,
+        default=SurfaceConfig().fit_radius,
+        help="the sponge estimator's fit radius [sponge half-widths] (surface.fit_radius)",
+    )
     args = parser.parse_args(argv)
     motions = Motions(Path(args.results)) if args.results else None
+    readers = estimators(args.fit_radius)
     header = ["sink", "mesh", "faces", "kappa1_tool rel. diff sponge", "vertex"]
     if motions is not None:
         header += [
@@ -263,7 +262,7 @@ def main(argv: list[str] | None = None) -> None:
     rows = [
         row
         for name in args.sinks
-        for row in sink_rows(name, args.faces, motions, not args.no_refined)
+        for row in sink_rows(name, args.faces, motions, not args.no_refined, readers)
     ]
     print_table(header, rows, set(range(2, len(header))))
     realdata = Path(args.realdata)
@@ -274,7 +273,7 @@ def main(argv: list[str] | None = None) -> None:
         return
     print()
     header = ["object", "mesh", "faces", "kappa1_tool median", "rel. diff", "out of range"]
-    print_table(header, real_rows(realdata, motions), {2, 3, 4, 5})
+    print_table(header, real_rows(realdata, motions, readers), {2, 3, 4, 5})
 
 
 if __name__ == "__main__":

@@ -4,7 +4,9 @@ Two estimators (``surface.estimator``):
 
 - ``sponge``: the curvature the sponge meets, the same for the same physical
   surface whatever its tessellation. The surface is replaced by area-uniform samples spaced an
-  eighth of the fit radius (:mod:`prosip.geometry.sampling`), and at each query point the shape
+  eighth of the fit radius (:mod:`prosip.geometry.sampling`; on a mesh of more than 4 m^2 at
+  the default radius, wider, so that there are at most 4 million), and at each query point the
+  shape
   operator ``S`` (the derivative of the unit normal along the tangent plane, ``dn = S dx``) is
   fitted by weighted least squares to the samples' normals within a sphere of the fit radius
   (weights: area times ``(1 - r^2 / R^2)^2``). A fit of normals, not of heights, stays defined on
@@ -17,8 +19,15 @@ Two estimators (``surface.estimator``):
   ``principal_curvature`` at the mesh's own vertices over a number of rings, interpolated
   between them. It follows the tessellation: on a CAD model with faces tens of millimetres long
   a rounded edge reads as flat (``benchmarks/bench_resolution.py``). The sponge estimator is not
-  the default yet because the demo world's person responds to the fine mesh's per-vertex
-  curvature, and ProSIP trained on sponge-scale features is less accurate there (README).
+  the default yet: trained on it, the demo world's checks of its own features (their spread
+  along a stroke once normalised by the object's range, their speed invariance) no longer
+  hold, and the generalization table changes (README).
+
+The default fit radius, a quarter of the sponge's half-width (7.5 mm for the demo sponge), is
+the smallest at which the demo sinks decimated to 5k faces read within 3 % of the 250k meshes
+(4 mm: 10-18 %), and small enough that on the fine meshes it reads what libigl does within 1 %
+across the front edges' fillets (15 mm: 10 % less near a fillet's ends, where the flat beside
+it falls within the radius).
 
 Sign convention: with outward normals, a convex edge has a positive maximum curvature
 ``k_max = 1 / radius``; a flat region has zero.
@@ -130,7 +139,7 @@ class SurfaceConfig(Settings):
         ),
     )
     fit_radius: float = setting(
-        0.5,
+        0.25,
         low=0,
         high=10,
         low_open=True,
@@ -195,9 +204,13 @@ def curvature_at(mesh: Mesh, curvature: Curvature, surface: SurfacePoints) -> Cu
     return CurvatureAt(k_max, k_min, d)
 
 
-# Samples a fit radius apart: enough for the fit to vary by well under a percent between
-# tessellations (benchmarks/bench_resolution.py), few enough for a 250k-face mesh in seconds.
+# Samples an eighth of a fit radius apart: enough for the fit to vary by a few percent at most
+# between tessellations (benchmarks/bench_resolution.py), few enough for a 250k-face mesh in
+# seconds.
 _SAMPLES_PER_RADIUS = 8
+# At most this many samples (about 90 bytes each for the fit): a large object (a kitchen unit's
+# 10 m^2 of CAD faces) gets samples spaced wider than an eighth of the radius instead.
+_MAX_CLOUD = 4_000_000
 # Samples whose normal is farther than this from the query point's (cos 120 deg) are left out.
 _FACING = -0.5
 # Query points fitted at once: bounds the memory of their pairs with samples to a few hundred MB.
@@ -223,7 +236,8 @@ def _cloud(mesh: Mesh, radius: float) -> _Cloud:
     """The cached sample cloud of ``mesh`` for fits of ``radius`` [m]."""
     clouds = _CLOUDS.setdefault(mesh, {})
     if radius not in clouds:
-        spacing = radius / _SAMPLES_PER_RADIUS
+        area = float(mesh.face_areas.sum())
+        spacing = max(radius / _SAMPLES_PER_RADIUS, float(np.sqrt(area / _MAX_CLOUD)))
         samples = thinned(area_samples(mesh, spacing), spacing)
         p, n = samples.points, samples.normals
         terms = np.column_stack(

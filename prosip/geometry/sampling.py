@@ -28,6 +28,12 @@ IntArray = NDArray[np.int64]
 
 # A spacing this small against the mesh would make more samples than fit in memory.
 _MAX_SAMPLES = 20_000_000
+# Lengths within this relative difference are equal (rounding, not geometry, tells them apart).
+_TIE = 1e-9
+# The merge radii are this much under the spacing, an irrational ratio: a mesh of round sizes
+# (5 mm faces), bisected in halves, has samples exactly a round spacing apart, a tie that
+# rounding breaks one way at home and the other after a rigid motion.
+_OFF_GRID = 1.0 - 1.0 / (1000.0 * np.e)
 # Samples merged into one face the same way within this (cos 60 deg): the two sides of a thin
 # wall and the faces of a sharp edge stay apart.
 _SAME_FACING = 0.5
@@ -71,8 +77,11 @@ def area_samples(mesh: Mesh, spacing: float) -> SurfaceSamples:
     corners, owner = mesh.corners[faces], faces
     while len(corners):
         edges = np.linalg.norm(corners - np.roll(corners, -1, axis=1), axis=2)  # edge k: k, k+1
-        longest = edges.argmax(axis=1)
-        split = edges[np.arange(len(edges)), longest] > spacing
+        # Edges of equal length (a grid's bisected squares have them) differ by rounding, and
+        # differently after a rigid motion: the first of those within 1e-9 of the longest is cut.
+        longest_length = edges.max(axis=1)
+        longest = np.argmax(edges >= longest_length[:, None] * (1.0 - _TIE), axis=1)
+        split = longest_length > spacing * (1.0 + _TIE)
         done.append((corners[~split], owner[~split]))
         corners, owner, longest = corners[split], owner[split], longest[split]
         # Corners rolled so that the longest edge runs 0-1; both halves share its midpoint.
@@ -96,7 +105,7 @@ def thinned(samples: SurfaceSamples, spacing: float) -> SurfaceSamples:
     radius (a quarter, half and all of it), so that each finds only a few neighbours a sample
     on however fine a mesh."""
     for radius in (0.25 * spacing, 0.5 * spacing, spacing):
-        samples = merged(samples, radius)
+        samples = merged(samples, radius * _OFF_GRID)
     return samples
 
 

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
+from numpy.typing import NDArray
 
 from prosip.errors import MeshError
 from prosip.geometry.curvature import (
@@ -20,6 +21,7 @@ from tests.dataset.shapes import EdgeSpec, cylinder, plane_grid, rounded_edge, s
 
 RADIUS = 0.02
 HALF_WIDTH = 0.03
+FloatArray = NDArray[np.float64]
 ESTIMATORS = [SurfaceConfig(estimator="sponge"), SurfaceConfig(estimator="vertex")]
 
 
@@ -179,23 +181,37 @@ def test_the_sponge_fit_matches_a_plain_least_squares_fit_point_by_point() -> No
         np.testing.assert_allclose([k_max[k], k_min[k]], expected, rtol=1e-6, atol=1e-6)
 
 
-def test_the_sponge_estimator_reads_a_low_poly_edge_as_the_fine_one() -> None:
-    """Three chords for the whole 90-degree fillet and faces 20 mm long, as a CAD export has
-    them, against 32 chords and 2 mm faces: the same edge at the sponge's scale."""
+def _low_poly_edge_reading(fit_radius: float) -> tuple[FloatArray, FloatArray]:
+    """k_max along a 20 mm fillet meshed finely (32 chords, 2 mm faces) and as a CAD export
+    has it (three 10 mm chords for the whole 90 degrees, faces 20 mm long), halfway round."""
     fine = rounded_edge(EdgeSpec(radius=0.02))
     coarse = rounded_edge(EdgeSpec(radius=0.02, arc_segments=3, spacing=0.02))
+    assert len(coarse.faces) < 0.03 * len(fine.faces)
     x = np.linspace(-0.04, 0.04, 21)  # a sponge half-width from the open ends
-    mid = -0.02 + 0.02 * np.sqrt(0.5)  # halfway round the fillet
+    mid = -0.02 + 0.02 * np.sqrt(0.5)
     points = np.column_stack([x, np.full_like(x, mid), np.full_like(x, mid)])
-    config = SurfaceConfig(estimator="sponge")
-    k = [
+    config = SurfaceConfig(estimator="sponge", fit_radius=fit_radius)
+    fine_k, coarse_k = (
         curvature_at(m, estimated(m, config), m.closest_points(points)).k_max
         for m in (fine, coarse)
-    ]
-    assert len(coarse.faces) < 0.03 * len(fine.faces)
+    )
+    return fine_k, coarse_k
+
+
+def test_the_sponge_estimator_reads_a_low_poly_edge_as_the_fine_one() -> None:
+    """Fitted within 15 mm (fit_radius 0.5), wider than the CAD export's chords."""
+    fine, coarse = _low_poly_edge_reading(0.5)
     # 1/R: the 15 mm fit radius lies within the fillet's 31 mm arc
-    assert 48.0 < np.median(k[0]) < 52.0
-    np.testing.assert_allclose(k[1], k[0], rtol=0.05)
+    assert 48.0 < np.median(fine) < 52.0
+    np.testing.assert_allclose(coarse, fine, rtol=0.05)
+
+
+def test_a_fit_radius_smaller_than_the_chords_reads_a_low_poly_edge_flatter() -> None:
+    """At the default 7.5 mm the fit sees one 10 mm chord, flat, and the creases beside it:
+    the README says to raise the radius above such chords."""
+    fine, coarse = _low_poly_edge_reading(SurfaceConfig().fit_radius)
+    assert 48.0 < np.median(fine) < 52.0
+    assert np.median(coarse) < 0.6 * np.median(fine)  # measured 20 against 50
 
 
 def test_a_sharp_crease_reads_as_sharp_as_the_fit_radius_allows() -> None:

@@ -1,14 +1,23 @@
-"""No answer depends on the tessellation: the demo sinks decimated, and paths by points on the
-faces of real meshes (benchmarks/bench_resolution.py measures the rest)."""
+"""No answer depends on the tessellation: the demo sinks decimated (curvature along the front
+edge, a demonstration projected and read), and paths by points on the faces of real meshes
+(benchmarks/bench_resolution.py measures the rest)."""
 
 from __future__ import annotations
 
+import sys
 from pathlib import Path
+from typing import Any
 
 import numpy as np
+import pandas as pd
 import pytest
 
-from prosip.geometry._open3d import o3d
+from prosip.dataset.annotation import path_table
+from prosip.dataset.features import trial_features
+from prosip.dataset.filtering import FilterConfig, filter_trajectory
+from prosip.dataset.projection import ProjectionConfig, project
+from prosip.dataset.segmentation import SegmentationConfig, segment
+from prosip.dataset.transform import tool_in_object
 from prosip.geometry.curvature import (
     SurfaceConfig,
     curvature_at,
@@ -17,17 +26,19 @@ from prosip.geometry.curvature import (
 )
 from prosip.geometry.geodesic import geodesic_through, vertex_components, with_vertices_at
 from prosip.geometry.mesh import Mesh
+from prosip.geometry.remeshing import decimated, subdivided
+from prosip.geometry.rotations import invert_transform
+from prosip.model.aggregation import generate
+from prosip.model.record import load_model
 from prosip.project.objects import load_mesh
+from prosip.sim.cleaning import faces_near_path
+from prosip.synth.policy import SERIES
 from prosip.synth.sink import SINK_A, make_sink, sink_profile, sink_surface_point
+from prosip.synth.world import World
+from prosip.tables.poses import poses_from_table
 
 HALF_WIDTH = 0.03
-
-
-def decimated(mesh: Mesh, faces: int) -> Mesh:
-    m = o3d.geometry.TriangleMesh(
-        o3d.utility.Vector3dVector(mesh.vertices), o3d.utility.Vector3iVector(mesh.faces)
-    ).simplify_quadric_decimation(faces)
-    return Mesh(np.asarray(m.vertices), np.asarray(m.triangles))
+WINDOW = ProjectionConfig().tangent_window
 
 
 @pytest.fixture(scope="module")
@@ -81,6 +92,46 @@ def test_the_per_vertex_reading_on_the_5k_sink_misses_the_edge(
     assert np.median(np.abs(decimated_k / fine - 1.0)) > 0.3  # measured 0.65
 
 
+def demonstration_features(world: World, mesh: Mesh, estimator: str) -> pd.DataFrame:
+    """The features table of the world's first (noise-free) demonstration, through every
+    dataset stage on ``mesh``, indexed by sample."""
+    demo = world.demos[0]
+    half_width = world.lab.half_width
+    curvature = principal_curvatures(mesh, SurfaceConfig(estimator=estimator), half_width)
+    config = FilterConfig()
+    filtered = filter_trajectory(demo.truth, world.rate_hz, config)
+    tool = tool_in_object(filtered, world.lab.T_object_tracking, world.lab.T_body_tool)
+    segmented = segment(tool, mesh, config.target_rate_hz, SegmentationConfig())
+    projected = project(segmented, mesh, ProjectionConfig())
+    return trial_features(projected, mesh, curvature, half_width).set_index("sample")
+
+
+@pytest.mark.parametrize("faces", [5000, 20000])
+def test_a_demonstration_on_a_decimated_copy_projects_and_reads_as_on_the_fine_mesh(
+    small_world: World, sink: Mesh, coarse: dict[int, Mesh], faces: int
+) -> None:
+    fine = demonstration_features(small_world, sink, "sponge")
+    on_coarse = demonstration_features(small_world, coarse[faces], "sponge")
+    common = fine.index.intersection(on_coarse.index)
+    # the segmentation finds the same interaction samples, to a couple at a phase's ends
+    assert len(common) > 0.999 * max(len(fine), len(on_coarse))
+    a, b = fine.loc[common], on_coarse.loc[common]
+    delta = invert_transform(poses_from_table(a, "eta")) @ poses_from_table(b, "eta")
+    position = 1e3 * np.linalg.norm(delta[:, :3, 3], axis=1)
+    cos = (np.trace(delta[:, :3, :3], axis1=1, axis2=2) - 1.0) / 2.0
+    angle = np.degrees(np.arccos(np.clip(cos, -1.0, 1.0)))
+    # measured: contact points 0.25 / 0.05 mm, contact frames 0.85 / 0.17 degrees (median)
+    assert np.median(position) < 0.5 and np.median(angle) < 1.5
+    kappa = np.abs(b["kappa1_tool"].to_numpy() / a["kappa1_tool"].to_numpy() - 1.0)
+    assert np.median(kappa) < 0.05  # measured 0.010 / 0.003
+    # the paper's per-vertex reading of the same samples does not agree on the 5k copy
+    if faces == 5000:
+        vertex = demonstration_features(small_world, sink, "vertex").loc[common]
+        coarse_vertex = demonstration_features(small_world, coarse[faces], "vertex").loc[common]
+        ratio = coarse_vertex["kappa1_tool"].to_numpy() / vertex["kappa1_tool"].to_numpy()
+        assert np.median(np.abs(ratio - 1.0)) > 0.3  # measured 0.78
+
+
 # Every real mesh a path can be on (the bunny's non-manifold edges are refused when it loads).
 REAL = ["sh3d_washbasin.obj", "sh3d_sink.obj", "sh3d_washbasinWithCabinet.obj", "ycb_bowl_16k.stl"]
 
@@ -106,3 +157,48 @@ def test_a_path_through_points_inside_faces_runs_through_them_on_every_real_mesh
     path = geodesic_through(refined, ids)
     for p in on.points:
         assert np.linalg.norm(path - p, axis=1).min() < 1e-9
+
+
+@pytest.fixture(scope="module")
+def real_paths() -> tuple[Any, ...]:
+    """The rim paths of benchmarks/bench_real_geometry.py, on the real meshes."""
+    sys.path.insert(0, str(Path(__file__).parents[2] / "benchmarks"))
+    from bench_real_geometry import OBJECTS
+
+    return tuple(OBJECTS)
+
+
+def test_a_rim_path_reads_the_same_on_a_real_mesh_refined_and_decimated(
+    realdata: Path, real_paths: tuple[Any, ...], demo_run: Path
+) -> None:
+    """The sponge's reading (the README's for low-poly meshes) and the out-of-range fraction
+    of the demo models, on each real mesh as given, refined 4x and decimated 2x
+    (benchmarks/bench_resolution.py)."""
+    config = SurfaceConfig(estimator="sponge")
+    model = load_model(sorted((demo_run / "results/demo/models").glob("*.npz")))
+    for obj in real_paths:
+        given = load_mesh(realdata / "meshes" / obj.file, obj.scale).mesh
+        readings = {}
+        for label, mesh in (
+            ("as given", given),
+            ("refined 4x", subdivided(given)),
+            ("decimated 2x", decimated(given, len(given.faces) // 2)),
+        ):
+            on = mesh.closest_points(np.asarray(obj.points))
+            finer, ids = with_vertices_at(mesh, on)
+            points = geodesic_through(finer, ids)
+            # the faces within 5 cm of the path: all the fit within 7.5 mm sees, without the
+            # kitchen unit's 10 m^2 of cabinet
+            kept = mesh.faces[faces_near_path(mesh.vertices, mesh.faces, points, 0.05)]
+            used, faces = np.unique(kept, return_inverse=True)
+            near = Mesh(mesh.vertices[used], faces.reshape(-1, 3))
+            curvature = principal_curvatures(near, config, HALF_WIDTH)
+            table = path_table(near, curvature, points, 0.001, WINDOW, HALF_WIDTH)
+            motion = generate(model, table, aggregation="intent", series=SERIES[0].name)
+            readings[label] = (table, float(motion.extrapolated.mean()))
+        reference, outside = readings["as given"]
+        for label, (table, fraction) in readings.items():
+            kappa = np.interp(reference["s"], table["s"], table["kappa1_tool"])
+            change = np.median(np.abs(kappa / reference["kappa1_tool"].to_numpy() - 1.0))
+            assert change < 0.15, (obj.name, label, change)
+            assert abs(fraction - outside) < 0.15, (obj.name, label, fraction, outside)

@@ -11,10 +11,10 @@ import pytest
 from numpy.typing import NDArray
 
 from prosip.errors import ConfigError
-from prosip.geometry._open3d import o3d
 from prosip.geometry.geodesic import geodesic_through
 from prosip.geometry.mesh import Mesh
 from prosip.geometry.polyline import arc_length
+from prosip.geometry.remeshing import decimated
 from prosip.geometry.ridge import ridge_through
 from tests.dataset.shapes import plane_grid
 
@@ -101,14 +101,6 @@ def counter_top(jitter: float, seed: int = 0) -> Mesh:
     a, b, c, d = i * m + j, (i + 1) * m + j, (i + 1) * m + (j + 1) % m, i * m + (j + 1) % m
     faces = np.concatenate([np.column_stack([a, c, b]), np.column_stack([a, d, c])])
     return Mesh(vertices.reshape(-1, 3), faces)
-
-
-def decimated(mesh: Mesh, faces: int) -> Mesh:
-    """Open3D's quadric decimation of the mesh to about ``faces`` faces."""
-    m = o3d.geometry.TriangleMesh(
-        o3d.utility.Vector3dVector(mesh.vertices), o3d.utility.Vector3iVector(mesh.faces)
-    ).simplify_quadric_decimation(faces)
-    return Mesh(np.asarray(m.vertices), np.asarray(m.triangles))
 
 
 def off_crest(points: FloatArray) -> FloatArray:
