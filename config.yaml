@@ -48,7 +48,7 @@ projection:
 # half-widths of every point, the same whatever the mesh's tessellation: for low-poly meshes).
 surface:
   estimator: vertex
-  fit_radius: 0.25
+  fit_radius: 0.5
   radius: 5
   bounds_quantile: 0.0
 

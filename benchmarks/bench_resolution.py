@@ -27,7 +27,7 @@ outside the training range.
 
     .venv/bin/python benchmarks/bench_resolution.py [--results results/demo]
         [--realdata ../shared/realdata] [--sinks sink_a sink_b] [--faces 60000 20000 5000 2000]
-        [--no-refined] [--no-real] [--fit-radius 0.25]
+        [--no-refined] [--no-real] [--fit-radius 0.5]
 """
 
 from __future__ import annotations

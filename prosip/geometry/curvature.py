@@ -23,11 +23,12 @@ Two estimators (``surface.estimator``):
   along a stroke once normalised by the object's range, their speed invariance) no longer
   hold, and the generalization table changes (README).
 
-The default fit radius, a quarter of the sponge's half-width (7.5 mm for the demo sponge), is
-the smallest at which the demo sinks decimated to 5k faces read within 3 % of the 250k meshes
-(4 mm: 10-18 %), and small enough that on the fine meshes it reads what libigl does within 1 %
-across the front edges' fillets (15 mm: 10 % less near a fillet's ends, where the flat beside
-it falls within the radius).
+The default fit radius is half the sponge's half-width (15 mm for the demo sponge): wider than
+the facets of a CAD export's rounded edge, so that a low-poly model reads as its fine mesh. A
+quarter (7.5 mm) reads what libigl does on the fine demo meshes within 1 % across the front
+edges' fillets (15 mm: 10 % less near a fillet's ends, where the flat beside it falls within
+the radius) and the 5k-face sinks within 3 % (4 mm: 10-18 %), but a CAD fillet of 10 mm chords
+at 40 % of its curvature, and it costs about four times as much.
 
 Sign convention: with outward normals, a convex edge has a positive maximum curvature
 ``k_max = 1 / radius``; a flat region has zero.
@@ -139,7 +140,7 @@ class SurfaceConfig(Settings):
         ),
     )
     fit_radius: float = setting(
-        0.25,
+        0.5,
         low=0,
         high=10,
         low_open=True,

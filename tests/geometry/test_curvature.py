@@ -199,17 +199,17 @@ def _low_poly_edge_reading(fit_radius: float) -> tuple[FloatArray, FloatArray]:
 
 
 def test_the_sponge_estimator_reads_a_low_poly_edge_as_the_fine_one() -> None:
-    """Fitted within 15 mm (fit_radius 0.5), wider than the CAD export's chords."""
-    fine, coarse = _low_poly_edge_reading(0.5)
+    """Fitted within the default 15 mm (fit_radius 0.5), wider than the CAD export's chords."""
+    fine, coarse = _low_poly_edge_reading(SurfaceConfig().fit_radius)
     # 1/R: the 15 mm fit radius lies within the fillet's 31 mm arc
     assert 48.0 < np.median(fine) < 52.0
     np.testing.assert_allclose(coarse, fine, rtol=0.05)
 
 
 def test_a_fit_radius_smaller_than_the_chords_reads_a_low_poly_edge_flatter() -> None:
-    """At the default 7.5 mm the fit sees one 10 mm chord, flat, and the creases beside it:
-    the README says to raise the radius above such chords."""
-    fine, coarse = _low_poly_edge_reading(SurfaceConfig().fit_radius)
+    """At 7.5 mm (fit_radius 0.25) the fit sees one 10 mm chord, flat, and the creases beside
+    it: the README says to keep the radius above such chords."""
+    fine, coarse = _low_poly_edge_reading(0.25)
     assert 48.0 < np.median(fine) < 52.0
     assert np.median(coarse) < 0.6 * np.median(fine)  # measured 20 against 50
 

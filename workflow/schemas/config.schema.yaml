@@ -156,7 +156,7 @@ properties:
         enum: [sponge, vertex]
       fit_radius:
         description: the sponge estimator's fit radius [sponge half-widths]
-        default: 0.25
+        default: 0.5
         type: number
         exclusiveMinimum: 0
         maximum: 10
