@@ -88,7 +88,7 @@ def cell_pressures(
     size = np.asarray(sponge_size, dtype=np.float64)
     grid = np.asarray(cells, dtype=np.int64)
     local = np.einsum("nji,nj->ni", T[step, :3, :3], points - T[step, :3, 3])[:, :2]
-    cell = np.clip(np.floor((local / size + 0.5) * grid).astype(np.int64), 0, grid - 1)
+    cell = _cell(local, size, grid)
     pressure = np.zeros((len(T), int(grid[0]), int(grid[1])))
     np.add.at(pressure, (step, cell[:, 0], cell[:, 1]), force)
     return pressure / float(np.prod(size / grid))
@@ -202,9 +202,15 @@ def _pressed_under(
     T (q, 4, 4), in a cell that presses (pressed (g, nx, ny), at rows (q,) of it)."""
     local = np.einsum("qji,qj->qi", T[:, :3, :3], points - T[:, :3, 3])
     inside = (np.abs(local[:, 2]) <= tolerance) & (np.abs(local[:, :2]) <= size / 2).all(axis=1)
-    grid = np.asarray(pressed.shape[1:])
-    cell = np.clip(np.floor((local[:, :2] / size + 0.5) * grid).astype(np.int64), 0, grid - 1)
+    cell = _cell(local[:, :2], size, np.asarray(pressed.shape[1:]))
     return inside & pressed[rows, cell[:, 0], cell[:, 1]]
+
+
+def _cell(local: FloatArray, size: FloatArray, grid: IntArray) -> IntArray:
+    """(q, 2) the cell of the face's grid (grid (2,) cells over size (2,) [m]) that each point
+    at local (q, 2) face coordinates [m] lies in; a point beyond the face's edge, the nearest."""
+    cell: IntArray = np.clip(np.floor((local / size + 0.5) * grid).astype(np.int64), 0, grid - 1)
+    return cell
 
 
 def in_band(points: ArrayLike, path_points: ArrayLike, half_width: float) -> BoolArray:
