@@ -16,8 +16,12 @@ $(STAMP): pyproject.toml
 run: $(STAMP)
 	PATH="$(BIN):$$PATH" $(BIN)/snakemake --cores all
 
-# one pytest worker a core; tests/conftest.py groups them a module at a time
-PYTEST := $(BIN)/pytest -n auto --dist loadgroup
+# One pytest worker a core, and one more: the Slurm test's worker mostly waits for the
+# cluster's status checks. tests/conftest.py groups the tests a module at a time and puts the
+# modules with slow tests first; xdist would otherwise hand out the modules with the most tests
+# first (--no-loadscope-reorder), which left the Slurm run alone at the end.
+WORKERS := $(shell echo $$(( $$(nproc) + 1 )))
+PYTEST := $(BIN)/pytest -n $(WORKERS) --dist loadgroup --no-loadscope-reorder
 
 ## the test suite, the slow end-to-end workflow test included
 test: $(STAMP)

@@ -27,7 +27,7 @@ outside the training range.
 
     .venv/bin/python benchmarks/bench_resolution.py [--results results/demo]
         [--realdata ../shared/realdata] [--sinks sink_a sink_b] [--faces 60000 20000 5000 2000]
-        [--no-refined] [--no-real] [--fit-radius 0.5]
+        [--no-refined] [--no-real] [--fit-radius 0.5] [--region 0.06]
 """
 
 from __future__ import annotations
@@ -46,7 +46,7 @@ from prosip.dataset.projection import ProjectionConfig
 from prosip.geometry.curvature import SurfaceConfig, principal_curvatures
 from prosip.geometry.geodesic import geodesic_through, with_vertices_at
 from prosip.geometry.mesh import Mesh
-from prosip.geometry.remeshing import decimated, subdivided
+from prosip.geometry.remeshing import decimated, subdivided, submesh
 from prosip.geometry.rotations import invert_transform
 from prosip.model.aggregation import generate
 from prosip.model.baselines import fit_constant, predict_constant
@@ -55,6 +55,7 @@ from prosip.project.description import read_description
 from prosip.project.objects import load_mesh
 from prosip.robot.platform import PlatformConfig, build_platform
 from prosip.settings import settings_from_dict
+from prosip.sim.cleaning import faces_near_path
 from prosip.synth.demonstrator import true_curvature
 from prosip.synth.paths import edge_picks
 from prosip.synth.policy import SERIES
@@ -159,15 +160,21 @@ def sink_rows(
     motions: Motions | None,
     refine: bool,
     readers: dict[str, SurfaceConfig],
+    region: float | None = None,
 ) -> list[list[str]]:
     spec = SINKS[name]
     fine = Mesh(*make_sink(spec))
     picks = fine.vertices[np.asarray(edge_picks(spec, "front_edge", 0.35, (235.0, 305.0)))]
+    share = 1.0
+    if region is not None:  # the part near the path, decimated as the whole sink would be
+        whole = len(fine.faces)
+        fine = submesh(fine, faces_near_path(fine.vertices, fine.faces, picks, region))
+        share = len(fine.faces) / whole
     meshes: dict[str, Callable[[], Mesh]] = {"reference": lambda: fine}
     if refine:
         meshes["refined"] = lambda: subdivided(fine)
     for n in faces:
-        meshes[f"{n // 1000}k"] = lambda n=n: decimated(fine, n)  # type: ignore[misc]
+        meshes[f"{n // 1000}k"] = lambda n=n: decimated(fine, round(n * share))  # type: ignore[misc]
     reference = {k: annotated(fine, picks, c) for k, c in readers.items()}
     truth = None
     ref_cleaned = float("nan")
@@ -242,6 +249,12 @@ def main(argv: list[str] | None = None) -> None:
         default=SurfaceConfig().fit_radius,
         help="the sponge estimator's fit radius [sponge half-widths] (surface.fit_radius)",
     )
+    parser.add_argument(
+        "--region",
+        type=float,
+        help="read each sink within this of the path only [m], decimated to the share of the "
+        "faces the whole sink's counts give it (a quick look; the default is the whole sink)",
+    )
     args = parser.parse_args(argv)
     motions = Motions(Path(args.results)) if args.results else None
     readers = estimators(args.fit_radius)
@@ -262,7 +275,7 @@ def main(argv: list[str] | None = None) -> None:
     rows = [
         row
         for name in args.sinks
-        for row in sink_rows(name, args.faces, motions, not args.no_refined, readers)
+        for row in sink_rows(name, args.faces, motions, not args.no_refined, readers, args.region)
     ]
     print_table(header, rows, set(range(2, len(header))))
     realdata = Path(args.realdata)

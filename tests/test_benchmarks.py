@@ -98,7 +98,7 @@ def test_bench_resolution_compares_a_decimated_sink() -> None:
     # wait for demo_run at the end of the suite.
     out = _bench(
         "bench_resolution.py", "--sinks", "sink_b", "--faces", "5000", "--no-real",
-        "--no-refined",
+        "--no-refined", "--region", "0.06",
     )  # fmt: skip
     rows = [line.split() for line in out.splitlines() if line.startswith("sink_b")]
     assert [row[1] for row in rows] == ["reference", "5k"]

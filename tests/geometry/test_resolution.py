@@ -1,6 +1,7 @@
-"""No answer depends on the tessellation: the demo sinks decimated (curvature along the front
-edge, a demonstration projected and read), and paths by points on the faces of real meshes
-(benchmarks/bench_resolution.py measures the rest)."""
+"""No answer depends on the tessellation: sink_a's front edge decimated as the whole sink to 20k
+and 5k faces (the curvature along it, a demonstration projected and read, ProSIP's motion and
+the area it cleans), and paths by points on the faces of real meshes
+(benchmarks/bench_resolution.py measures the rest, on the whole sinks)."""
 
 from __future__ import annotations
 
@@ -26,39 +27,57 @@ from prosip.geometry.curvature import (
 )
 from prosip.geometry.geodesic import geodesic_through, vertex_components, with_vertices_at
 from prosip.geometry.mesh import Mesh
-from prosip.geometry.remeshing import decimated, subdivided
+from prosip.geometry.remeshing import decimated, subdivided, submesh
 from prosip.geometry.rotations import invert_transform
 from prosip.model.aggregation import generate
+from prosip.model.prosip import ProSIPModel, train
 from prosip.model.record import load_model
 from prosip.project.objects import load_mesh
+from prosip.robot.planning import PlanConfig, plan_motion
+from prosip.robot.platform import PlatformConfig, build_platform
 from prosip.sim.cleaning import faces_near_path
+from prosip.sim.validation import validate_trajectory
+from prosip.synth.demonstrator import DemoConfig, Demonstration, Lab, demonstrate, true_curvature
 from prosip.synth.policy import SERIES
 from prosip.synth.sink import SINK_A, make_sink, sink_profile, sink_surface_point
-from prosip.synth.world import World
+from prosip.synth.world import T_ROBOT_OBJECT, World
 from prosip.tables.poses import poses_from_table
+from prosip.tables.xi import motion_table
 
 HALF_WIDTH = 0.03
 WINDOW = ProjectionConfig().tangent_window
 
 
+SINK_FACES = len(make_sink(SINK_A)[1])
+REGION = 0.06
+"""[m]: the tests read sink_a within this of its front edge and of the demonstration's tool,
+the part of it the fit (15 mm), the projection and the segmentation see."""
+
+
 @pytest.fixture(scope="module")
-def sink() -> Mesh:
-    return Mesh(*make_sink(SINK_A))
+def sink(small_world: World) -> Mesh:
+    """sink_a's front edge, where the world's first demonstration wipes (a quarter of the
+    250k-face sink, and of the time of every fit and decimation)."""
+    whole = Mesh(*make_sink(SINK_A))
+    tool = small_world.demos[0].truth[["tool_px", "tool_py", "tool_pz"]].to_numpy()
+    near = [faces_near_path(whole.vertices, whole.faces, p, REGION) for p in (front_edge(), tool)]
+    return submesh(whole, np.concatenate(near))
 
 
 @pytest.fixture(scope="module")
 def coarse(sink: Mesh) -> dict[int, Mesh]:
-    """sink_a decimated to 20k faces, and that to 5k (a quarter of the time of decimating the
-    250k mesh twice), made once for the module."""
-    twenty = decimated(sink, 20000)
-    return {20000: twenty, 5000: decimated(twenty, 5000)}
+    """The front edge decimated as the whole sink decimated to 20k faces would be, and that
+    as to 5k, keyed by the whole sink's face count (made once for the module)."""
+    share = len(sink.faces) / SINK_FACES
+    twenty = decimated(sink, round(20000 * share))
+    return {20000: twenty, 5000: decimated(twenty, round(5000 * share))}
 
 
-def front_edge(count: int = 40) -> np.ndarray:
-    """Points along sink_a's front edge, a third of the way round its fillet, where its radius
-    runs from 13 to 27 mm."""
+def front_edge(count: int = 40, degrees: tuple[float, float] = (235.0, 305.0)) -> np.ndarray:
+    """Points along sink_a's front edge at plan angles ``degrees`` [deg] (270: the front
+    centre), a third of the way round its fillet, where its radius runs from 13 to 27 mm."""
     start, end = sink_profile(SINK_A).parts["front_edge"]
-    theta = np.deg2rad(np.linspace(235.0, 305.0, count))
+    theta = np.deg2rad(np.linspace(*degrees, count))
     return sink_surface_point(SINK_A, theta, np.full_like(theta, start + 0.35 * (end - start)))
 
 
@@ -78,7 +97,7 @@ def test_the_front_edges_curvature_on_a_decimated_sink_is_the_fine_ones(
     fine = k_max_along(sink, SurfaceConfig(estimator="sponge"), points)
     decimated_k = k_max_along(coarse[faces], SurfaceConfig(estimator="sponge"), points)
     assert 35.0 < np.median(fine) < 75.0  # 1/R for R of 13-27 mm
-    assert np.median(np.abs(decimated_k / fine - 1.0)) < 0.15  # measured 0.005 and 0.002
+    assert np.median(np.abs(decimated_k / fine - 1.0)) < 0.15  # measured 0.010 and 0.002
 
 
 def test_the_per_vertex_reading_on_the_5k_sink_misses_the_edge(
@@ -89,29 +108,34 @@ def test_the_per_vertex_reading_on_the_5k_sink_misses_the_edge(
     vertex = SurfaceConfig(estimator="vertex")
     fine = k_max_along(sink, vertex, points)
     decimated_k = k_max_along(coarse[5000], vertex, points)
-    assert np.median(np.abs(decimated_k / fine - 1.0)) > 0.3  # measured 0.65
+    assert np.median(np.abs(decimated_k / fine - 1.0)) > 0.3  # measured 0.59
 
 
-def demonstration_features(world: World, mesh: Mesh, estimator: str) -> pd.DataFrame:
-    """The features table of the world's first (noise-free) demonstration, through every
-    dataset stage on ``mesh``, indexed by sample."""
-    demo = world.demos[0]
-    half_width = world.lab.half_width
-    curvature = principal_curvatures(mesh, SurfaceConfig(estimator=estimator), half_width)
+def demonstration_features(
+    demo: Demonstration, lab: Lab, rate_hz: float, mesh: Mesh, estimator: str
+) -> pd.DataFrame:
+    """The features table of a demonstration's noise-free motion, through every dataset stage
+    on ``mesh``, indexed by sample."""
+    curvature = principal_curvatures(mesh, SurfaceConfig(estimator=estimator), lab.half_width)
     config = FilterConfig()
-    filtered = filter_trajectory(demo.truth, world.rate_hz, config)
-    tool = tool_in_object(filtered, world.lab.T_object_tracking, world.lab.T_body_tool)
+    filtered = filter_trajectory(demo.truth, rate_hz, config)
+    tool = tool_in_object(filtered, lab.T_object_tracking, lab.T_body_tool)
     segmented = segment(tool, mesh, config.target_rate_hz, SegmentationConfig())
     projected = project(segmented, mesh, ProjectionConfig())
-    return trial_features(projected, mesh, curvature, half_width).set_index("sample")
+    return trial_features(projected, mesh, curvature, lab.half_width).set_index("sample")
+
+
+def first_features(world: World, mesh: Mesh, estimator: str) -> pd.DataFrame:
+    """:func:`demonstration_features` of the world's first demonstration."""
+    return demonstration_features(world.demos[0], world.lab, world.rate_hz, mesh, estimator)
 
 
 @pytest.mark.parametrize("faces", [5000, 20000])
 def test_a_demonstration_on_a_decimated_copy_projects_and_reads_as_on_the_fine_mesh(
     small_world: World, sink: Mesh, coarse: dict[int, Mesh], faces: int
 ) -> None:
-    fine = demonstration_features(small_world, sink, "sponge")
-    on_coarse = demonstration_features(small_world, coarse[faces], "sponge")
+    fine = first_features(small_world, sink, "sponge")
+    on_coarse = first_features(small_world, coarse[faces], "sponge")
     common = fine.index.intersection(on_coarse.index)
     # the segmentation finds the same interaction samples, to a couple at a phase's ends
     assert len(common) > 0.999 * max(len(fine), len(on_coarse))
@@ -120,16 +144,98 @@ def test_a_demonstration_on_a_decimated_copy_projects_and_reads_as_on_the_fine_m
     position = 1e3 * np.linalg.norm(delta[:, :3, 3], axis=1)
     cos = (np.trace(delta[:, :3, :3], axis1=1, axis2=2) - 1.0) / 2.0
     angle = np.degrees(np.arccos(np.clip(cos, -1.0, 1.0)))
-    # measured: contact points 0.25 / 0.05 mm, contact frames 0.85 / 0.17 degrees (median)
+    # measured: contact points 0.21 / 0.04 mm, contact frames 0.61 / 0.20 degrees (median)
     assert np.median(position) < 0.5 and np.median(angle) < 1.5
     kappa = np.abs(b["kappa1_tool"].to_numpy() / a["kappa1_tool"].to_numpy() - 1.0)
-    assert np.median(kappa) < 0.05  # measured 0.010 / 0.003
+    assert np.median(kappa) < 0.05  # measured 0.014 / 0.002
     # the paper's per-vertex reading of the same samples does not agree on the 5k copy
     if faces == 5000:
-        vertex = demonstration_features(small_world, sink, "vertex").loc[common]
-        coarse_vertex = demonstration_features(small_world, coarse[faces], "vertex").loc[common]
+        vertex = first_features(small_world, sink, "vertex").loc[common]
+        coarse_vertex = first_features(small_world, coarse[faces], "vertex").loc[common]
         ratio = coarse_vertex["kappa1_tool"].to_numpy() / vertex["kappa1_tool"].to_numpy()
-        assert np.median(np.abs(ratio - 1.0)) > 0.3  # measured 0.78
+        assert np.median(np.abs(ratio - 1.0)) > 0.3  # measured 0.57
+
+
+@pytest.fixture(scope="module")
+def sponge_model(sink: Mesh) -> ProSIPModel:
+    """ProSIP trained on three noise-free demonstrations of the first series, read on the
+    front edge by the sponge estimator (the one a low-poly mesh needs)."""
+    whole = Mesh(*make_sink(SINK_A))
+    lab, config = Lab(), DemoConfig(trials=(3,))
+    demos = demonstrate(whole, true_curvature(whole), SINK_A, SERIES[:1], lab, config, seed=11)
+    frame = pd.concat(
+        demonstration_features(d, lab, config.rate_hz, sink, "sponge")
+        .reset_index()
+        .assign(series=d.series, trial=d.trial)
+        for d in demos
+    )
+    return train(frame.reset_index(drop=True))
+
+
+def front_edge_motion(model: ProSIPModel, mesh: Mesh) -> pd.DataFrame:
+    """ProSIP's motion along 17 cm of the front edge, its picks snapped to ``mesh`` and read by
+    the sponge estimator, as ``prosip annotate`` and ``generate`` make it."""
+    picks = front_edge(5, (250.0, 290.0))
+    finer, ids = with_vertices_at(mesh, mesh.closest_points(picks))
+    curvature = principal_curvatures(mesh, SurfaceConfig(estimator="sponge"), HALF_WIDTH)
+    path = path_table(mesh, curvature, geodesic_through(finer, ids), 0.001, WINDOW, HALF_WIDTH)
+    motion = generate(model, path, aggregation="intent", series=SERIES[0].name)
+    # three trials span a narrow range: 2 of the 158 points on the 5k copy fall just outside it
+    assert motion.extrapolated.mean() < 0.05
+    return motion_table(path, motion.xi, motion.cov)
+
+
+def pose_difference(a: pd.DataFrame, b: pd.DataFrame) -> tuple[float, float]:
+    """Median position [mm] and rotation [deg] between the tool poses of two motion tables,
+    ``b``'s taken at ``a``'s nearest normalised arc length."""
+    nearest = np.abs(b["s"].to_numpy()[None, :] - a["s"].to_numpy()[:, None]).argmin(axis=1)
+    delta = invert_transform(poses_from_table(a, "tool")) @ poses_from_table(b, "tool")[nearest]
+    cos = (np.trace(delta[:, :3, :3], axis1=1, axis2=2) - 1.0) / 2.0
+    return (
+        float(np.median(1e3 * np.linalg.norm(delta[:, :3, 3], axis=1))),
+        float(np.median(np.degrees(np.arccos(np.clip(cos, -1.0, 1.0))))),
+    )
+
+
+def sponge_band_cleaned(mesh: Mesh, motion: pd.DataFrame) -> float:
+    """The cleaned fraction of the sponge-wide band of a motion planned at the demonstrations'
+    mean speed and simulated on ``mesh``, as ``prosip plan`` and ``simulate`` do."""
+    platform = build_platform(PlatformConfig())
+    speed = float(np.mean(DemoConfig().speed))
+    plan = plan_motion(
+        platform, T_ROBOT_OBJECT @ poses_from_table(motion, "tool"), PlanConfig(tcp_speed=speed)
+    )
+    points = motion[["eta_px", "eta_py", "eta_pz"]].to_numpy()
+    metrics = validate_trajectory(platform, mesh, T_ROBOT_OBJECT, plan.trajectory, points).metrics
+    assert metrics.sponge_band_cleaned_fraction is not None
+    return metrics.sponge_band_cleaned_fraction
+
+
+@pytest.fixture(scope="module")
+def fine_motion(sponge_model: ProSIPModel, sink: Mesh) -> tuple[pd.DataFrame, float]:
+    """The motion on the fine front edge and its cleaned sponge-wide band."""
+    motion = front_edge_motion(sponge_model, sink)
+    return motion, sponge_band_cleaned(sink, motion)
+
+
+@pytest.mark.parametrize("faces", [5000, 20000])
+def test_prosips_motion_and_cleaning_on_a_decimated_sink_are_those_on_the_fine_mesh(
+    sponge_model: ProSIPModel,
+    coarse: dict[int, Mesh],
+    fine_motion: tuple[pd.DataFrame, float],
+    faces: int,
+) -> None:
+    reference, reference_cleaned = fine_motion
+    motion = front_edge_motion(sponge_model, coarse[faces])
+    position, angle = pose_difference(reference, motion)
+    # measured 0.14 mm / 0.32 degrees (5k), 0.05 mm / 0.10 degrees (20k)
+    assert position < 0.5 and angle < 1.0, (position, angle)
+    cleaned = sponge_band_cleaned(coarse[faces], motion)
+    # measured 0.288 on the fine mesh, +0.006 (5k) and +0.001 (20k)
+    assert reference_cleaned > 0.1 and abs(cleaned - reference_cleaned) < 0.03, (
+        reference_cleaned,
+        cleaned,
+    )
 
 
 # Every real mesh a path can be on (the bunny's non-manifold edges are refused when it loads).
@@ -189,9 +295,7 @@ def test_a_rim_path_reads_the_same_on_a_real_mesh_refined_and_decimated(
             points = geodesic_through(finer, ids)
             # the faces within 5 cm of the path: all the fit within 7.5 mm sees, without the
             # kitchen unit's 10 m^2 of cabinet
-            kept = mesh.faces[faces_near_path(mesh.vertices, mesh.faces, points, 0.05)]
-            used, faces = np.unique(kept, return_inverse=True)
-            near = Mesh(mesh.vertices[used], faces.reshape(-1, 3))
+            near = submesh(mesh, faces_near_path(mesh.vertices, mesh.faces, points, 0.05))
             curvature = principal_curvatures(near, config, HALF_WIDTH)
             table = path_table(near, curvature, points, 0.001, WINDOW, HALF_WIDTH)
             motion = generate(model, table, aggregation="intent", series=SERIES[0].name)
