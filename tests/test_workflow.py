@@ -23,7 +23,6 @@ from prosip.synth.sink import SinkSpec, make_sink, sink_profile, sink_surface_po
 from prosip.tables.columns import XI_COLUMNS, pose_columns
 from tests.workflow_runs import (
     ROOT,
-    SLICE,
     SMALL,
     TARGETS,
     project_copy,
@@ -31,6 +30,9 @@ from tests.workflow_runs import (
     snakemake,
     snakemake_command,
 )
+
+DATASET = "results/demo/dataset/features.parquet"
+"""The small demo world's dataset: its trials' stage tables and features."""
 
 REQUIRED = [
     "series",
@@ -229,12 +231,13 @@ def _steps_done(log: Path) -> tuple[int, int]:
 def test_a_killed_run_on_one_core_resumes_to_the_files_of_an_uninterrupted_run(
     demo_run: Path, tmp_path_factory: pytest.TempPathFactory
 ) -> None:
-    """Two fresh runs, one on two cores (demo_run), one of a slice of it (the dataset, the
-    models and one path to its simulation) on one core that is killed (SIGKILL, its jobs with
-    it) a third of the way, unlocked and resumed on two cores with --rerun-incomplete: the same
-    bytes in every table and model file."""
+    """Two fresh runs, one on two cores (demo_run), one of its dataset (the world, the trials'
+    stage tables, the training object's curvature, the features) on one core that is killed
+    (SIGKILL, its jobs with it) a third of the way, unlocked and resumed on two cores with
+    --rerun-incomplete: the same bytes in every table. (The jobs after the dataset would only
+    run afresh after the resumption; the Slurm test runs them.)"""
     project = project_copy(tmp_path_factory.mktemp("killed"))
-    command = snakemake_command(project, str(project / SMALL), "--cores", "1", targets=(SLICE,))
+    command = snakemake_command(project, str(project / SMALL), "--cores", "1", targets=(DATASET,))
     log = project / "killed.log"
     with log.open("w") as stream:
         process = subprocess.Popen(
@@ -249,13 +252,14 @@ def test_a_killed_run_on_one_core_resumes_to_the_files_of_an_uninterrupted_run(
     done, total = _steps_done(log)
     assert 0 < done < total, log.read_text()[-2000:]
     # SIGKILL leaves Snakemake's lock behind; the user unlocks as its message says
-    unlocked = snakemake(project, str(project / SMALL), "--unlock", targets=(SLICE,))
+    unlocked = snakemake(project, str(project / SMALL), "--unlock", targets=(DATASET,))
     assert unlocked.returncode == 0, unlocked.stderr[-3000:]
     resumed = snakemake(project, str(project / SMALL), "--cores", "2",
-                         "--rerun-incomplete", targets=(SLICE,))  # fmt: skip
+                         "--rerun-incomplete", targets=(DATASET,))  # fmt: skip
     assert resumed.returncode == 0, resumed.stderr[-3000:]
     files, reference = _run_files(project), _run_files(demo_run)
-    assert len(files) > 50 and "models/all.npz" in files and files.keys() <= reference.keys()
+    assert "dataset/features.parquet" in files and files.keys() <= reference.keys()
+    assert sum(name.startswith("dataset/by_trial/") for name in files) == 8  # 2 trials a series
     differ = [name for name in files if files[name] != reference[name]]
     assert differ == [], differ
 

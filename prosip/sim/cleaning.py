@@ -235,7 +235,9 @@ def in_band(points: ArrayLike, path_points: ArrayLike, half_width: float) -> Boo
     # fine enough that the distance to the nearest point is the distance to the polyline to
     # well under a millimetre at the band's edge
     dense = resample(path, min(0.0005, 0.02 * half_width))
-    distance, nearest = cKDTree(dense).query(p)
+    # a point farther than the half-width is out whatever its nearest point (inf, len(dense)),
+    # and the tree stops looking for it early
+    distance, nearest = cKDTree(dense).query(p, distance_upper_bound=2.0 * half_width)
     before = (nearest == 0) & (np.einsum("ij,j->i", p - dense[0], dense[1] - dense[0]) < 0)
     after = (nearest == len(dense) - 1) & (
         np.einsum("ij,j->i", p - dense[-1], dense[-1] - dense[-2]) > 0
