@@ -5,6 +5,7 @@ from __future__ import annotations
 import fcntl
 import os
 import pickle
+from collections import Counter
 from collections.abc import Callable
 from pathlib import Path
 from typing import TypeVar
@@ -30,13 +31,25 @@ T = TypeVar("T")
 
 @pytest.hookimpl(tryfirst=True)
 def pytest_collection_modifyitems(items: list[pytest.Item]) -> None:
-    """Spread the suite over workers (``make test``: ``-n auto --dist loadgroup``) a module at
-    a time, so that a module's fixtures are built once, the modules with slow tests first: the
-    Slurm run and the small demo world's run (``demo_run``) start together, one a worker."""
-    slow = {item.path for item in items if item.get_closest_marker("slow")}
+    """Spread the suite over workers (``make test``: ``--dist loadgroup``, one worker more
+    than the cores) a module at a time, so that a module's fixtures are built once, in an
+    order that keeps the cores busy while the small demo world's run (``demo_run``) is made:
+    first the Slurm run (slow, and mostly waiting for the cluster), then the slow module that
+    builds demo_run (the one with the most slow tests), then half of the quick modules, then
+    the other modules that need demo_run (by then made), then the rest."""
+    slow = Counter(item.path for item in items if item.get_closest_marker("slow"))
+    users = {item.path for item in items if "demo_run" in item.fixturenames}
     for item in items:
         item.add_marker(pytest.mark.xdist_group(item.nodeid.split("::")[0]))
-    items.sort(key=lambda item: item.path not in slow)
+    modules = list(dict.fromkeys(item.path for item in items))
+    waiting = [m for m in modules if m in slow and m not in users]
+    builders = sorted((m for m in modules if m in slow and m in users), key=lambda m: -slow[m])
+    later = [m for m in modules if m in users and m not in builders[:1]]
+    quick = [m for m in modules if m not in slow and m not in users]
+    half = len(quick) // 2
+    order = [*waiting, *builders[:1], *quick[:half], *later, *quick[half:]]
+    rank = {module: k for k, module in enumerate(dict.fromkeys(order))}
+    items.sort(key=lambda item: rank[item.path])
 
 
 def built_once(factory: pytest.TempPathFactory, name: str, build: Callable[[Path], T]) -> T:

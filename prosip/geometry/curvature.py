@@ -79,6 +79,9 @@ class Curvature:
         radius: the fit radius of the ``sponge`` estimator [m], with which
             :func:`curvature_at` fits again at every surface point; None for the ``vertex``
             estimator, whose values are interpolated between the vertices.
+        samples: the ``sponge`` estimator's samples of the mesh for that radius, kept so that
+            the fits at surface points in another process need not sample the mesh again
+            (seconds on a 250k-face mesh); None: sampled when first needed.
     """
 
     k_max: FloatArray
@@ -87,6 +90,7 @@ class Curvature:
     d_min: FloatArray
     quantile: float = 0.0
     radius: float | None = None
+    samples: SurfaceSamples | None = None
 
     def __post_init__(self) -> None:
         if not 0.0 <= self.quantile < 0.5:
@@ -95,6 +99,8 @@ class Curvature:
             )
         if self.radius is not None and not (np.isfinite(self.radius) and self.radius > 0):
             raise MeshError(f"the curvature fit radius must be positive, got {self.radius} m")
+        if self.samples is not None and self.radius is None:
+            raise MeshError("samples of the sponge estimator need its fit radius")
 
     @property
     def bounds(self) -> tuple[float, float]:
@@ -172,7 +178,8 @@ def principal_curvatures(mesh: Mesh, config: SurfaceConfig, half_width: float) -
     if config.estimator == "sponge":
         radius = config.fit_radius_m(half_width)
         fit = fitted_curvatures(mesh, mesh.vertices, mesh.vertex_normals, radius)
-        return Curvature(*fit, quantile=config.bounds_quantile, radius=radius)
+        samples = _cloud(mesh, radius).samples
+        return Curvature(*fit, quantile=config.bounds_quantile, radius=radius, samples=samples)
     d_max, d_min, k_max, k_min, _ = igl.principal_curvature(
         mesh.vertices, mesh.faces, config.radius
     )
@@ -192,7 +199,8 @@ def curvature_at(mesh: Mesh, curvature: Curvature, surface: SurfacePoints) -> Cu
     """
     n = mesh.normals_at(surface)
     if curvature.radius is not None:
-        k_max, k_min, d, _ = fitted_curvatures(mesh, surface.points, n, curvature.radius)
+        fit = fitted_curvatures(mesh, surface.points, n, curvature.radius, curvature.samples)
+        k_max, k_min, d, _ = fit
     else:
         k_max = mesh.interpolate(curvature.k_max, surface.face_ids, surface.bary)
         k_min = mesh.interpolate(curvature.k_min, surface.face_ids, surface.bary)
@@ -233,13 +241,15 @@ _CLOUDS: weakref.WeakKeyDictionary[Mesh, dict[float, _Cloud]] = weakref.WeakKeyD
 _UPPER = ((0, 0), (0, 1), (0, 2), (1, 1), (1, 2), (2, 2))
 
 
-def _cloud(mesh: Mesh, radius: float) -> _Cloud:
-    """The cached sample cloud of ``mesh`` for fits of ``radius`` [m]."""
+def _cloud(mesh: Mesh, radius: float, samples: SurfaceSamples | None = None) -> _Cloud:
+    """The cached sample cloud of ``mesh`` for fits of ``radius`` [m], made of ``samples``
+    (those :class:`Curvature` kept) when it is not cached yet, else sampled."""
     clouds = _CLOUDS.setdefault(mesh, {})
     if radius not in clouds:
-        area = float(mesh.face_areas.sum())
-        spacing = max(radius / _SAMPLES_PER_RADIUS, float(np.sqrt(area / _MAX_CLOUD)))
-        samples = thinned(area_samples(mesh, spacing), spacing)
+        if samples is None:
+            area = float(mesh.face_areas.sum())
+            spacing = max(radius / _SAMPLES_PER_RADIUS, float(np.sqrt(area / _MAX_CLOUD)))
+            samples = thinned(area_samples(mesh, spacing), spacing)
         p, n = samples.points, samples.normals
         terms = np.column_stack(
             [
@@ -255,7 +265,11 @@ def _cloud(mesh: Mesh, radius: float) -> _Cloud:
 
 
 def fitted_curvatures(
-    mesh: Mesh, points: FloatArray, normals: FloatArray, radius: float
+    mesh: Mesh,
+    points: FloatArray,
+    normals: FloatArray,
+    radius: float,
+    samples: SurfaceSamples | None = None,
 ) -> tuple[FloatArray, FloatArray, FloatArray, FloatArray]:
     """The ``sponge`` estimator at points on or near the surface (the module docstring).
 
@@ -264,13 +278,15 @@ def fitted_curvatures(
         points: (n, 3) query points [m].
         normals: (n, 3) their unit outward normals, which pick the side of a thin wall.
         radius: the fit radius [m].
+        samples: the mesh's samples for this radius, as :class:`Curvature` keeps them (None:
+            sampled, once a mesh and radius).
 
     Returns:
         ``k_max, k_min`` (n,) [1/m] and the unit principal directions ``d_max, d_min`` (n, 3),
         in the tangent plane of ``normals``; a point with no sample within the radius reads
         as flat.
     """
-    cloud = _cloud(mesh, radius)
+    cloud = _cloud(mesh, radius, samples)
     q = np.asarray(points, dtype=np.float64).reshape(-1, 3)
     n = np.asarray(normals, dtype=np.float64).reshape(-1, 3)
     moments = np.empty((len(q), 22))

@@ -1,5 +1,6 @@
 """Per-vertex curvature of an object, cached between workflow stages as ``.npz``, with the
-fit radius of the estimator that made it (:mod:`prosip.geometry.curvature`)."""
+fit radius of the estimator that made it and, for the ``sponge`` estimator, its samples of the
+mesh, which the later stages fit at their surface points (:mod:`prosip.geometry.curvature`)."""
 
 from __future__ import annotations
 
@@ -10,12 +11,14 @@ import numpy as np
 
 from prosip.errors import MeshError
 from prosip.geometry.curvature import Curvature
+from prosip.geometry.sampling import SurfaceSamples
 from prosip.io.atomic import atomic_path
 from prosip.tables.provenance import PROVENANCE_KEY, Provenance, canonical_json
 
 __all__ = ["read_curvature", "write_curvature"]
 
 _FIELDS = ("k_max", "k_min", "d_max", "d_min")
+_SAMPLES = {"points": 3, "normals": 3, "areas": 0, "face_ids": 0}  # name: columns (0: a vector)
 
 
 def write_curvature(
@@ -31,6 +34,8 @@ def write_curvature(
         "mesh": np.array(mesh),
         **{name: getattr(curvature, name) for name in _FIELDS},
     }
+    if curvature.samples is not None:
+        arrays |= {f"samples_{name}": getattr(curvature.samples, name) for name in _SAMPLES}
     if provenance is not None:
         arrays[PROVENANCE_KEY] = np.array(canonical_json(provenance.to_json()))
     with atomic_path(path) as tmp, tmp.open("wb") as fh:
@@ -58,6 +63,8 @@ def read_curvature(path: str | Path, n_vertices: int, mesh: str = "") -> Curvatu
             # A file from before the sponge estimator holds per-vertex values only.
             radius = float(data["radius"]) if "radius" in data else np.nan
             made_for = str(data["mesh"]) if "mesh" in data else ""
+            stored = {name: np.asarray(data[f"samples_{name}"]) for name in _SAMPLES
+                      if f"samples_{name}" in data}  # fmt: skip
     except (OSError, KeyError, ValueError, EOFError) as err:
         reason = "not a NumPy .npz archive" if "pickle" in str(err) else str(err)
         raise MeshError(f"not a curvature file ({reason})", path=path) from err
@@ -74,4 +81,31 @@ def read_curvature(path: str | Path, n_vertices: int, mesh: str = "") -> Curvatu
         if not np.isfinite(values).all():
             row = int(np.argmax(~np.isfinite(values).reshape(len(values), -1).all(axis=1)))
             raise MeshError(f"{name} of vertex {row} is not finite", path=path)
-    return Curvature(**arrays, quantile=quantile, radius=None if np.isnan(radius) else radius)
+    fit_radius = None if np.isnan(radius) else radius
+    samples = _samples(stored, path) if stored and fit_radius is not None else None
+    return Curvature(**arrays, quantile=quantile, radius=fit_radius, samples=samples)
+
+
+def _samples(stored: dict[str, Any], path: Path) -> SurfaceSamples:
+    """The sponge estimator's samples of a curvature file, checked: all four arrays, of one
+    length and their columns, finite positions, unit normals, positive areas."""
+    if stored.keys() != _SAMPLES.keys():
+        missing = ", ".join(f"samples_{name}" for name in _SAMPLES if name not in stored)
+        raise MeshError(f"its sponge samples lack {missing}", path=path)
+    count = len(stored["points"])
+    for name, columns in _SAMPLES.items():
+        shape = (count, columns) if columns else (count,)
+        if stored[name].shape != shape:
+            raise MeshError(
+                f"samples_{name} has shape {stored[name].shape}, expected {shape}", path=path
+            )
+    points, normals = (np.asarray(stored[k], dtype=np.float64) for k in ("points", "normals"))
+    areas = np.asarray(stored["areas"], dtype=np.float64)
+    if not (np.isfinite(points).all() and np.isfinite(normals).all() and np.isfinite(areas).all()):
+        raise MeshError("its sponge samples hold a value that is not finite", path=path)
+    if np.abs(np.linalg.norm(normals, axis=1) - 1.0).max(initial=0.0) > 1e-6 or (areas <= 0).any():
+        raise MeshError("its sponge samples need unit normals and positive areas", path=path)
+    face_ids = stored["face_ids"]
+    if face_ids.dtype.kind not in "iu" or (face_ids < 0).any():
+        raise MeshError("its sponge samples' face ids must be non-negative integers", path=path)
+    return SurfaceSamples(points, normals, areas, face_ids.astype(np.int64))
