@@ -1,6 +1,6 @@
-"""No answer depends on the tessellation: sink_a's front edge decimated as the whole sink to 20k
-and 5k faces (the curvature along it, a demonstration projected and read, ProSIP's motion and
-the area it cleans), and paths by points on the faces of real meshes
+"""No answer depends on the tessellation: the demo sinks' front edges decimated as the whole
+sinks to 20k and 5k faces (the curvature along them, ProSIP's motion and the area it cleans, and
+on sink_a a demonstration projected and read), and paths by points on the faces of real meshes
 (benchmarks/bench_resolution.py measures the rest, on the whole sinks)."""
 
 from __future__ import annotations
@@ -39,7 +39,7 @@ from prosip.sim.cleaning import faces_near_path
 from prosip.sim.validation import validate_trajectory
 from prosip.synth.demonstrator import DemoConfig, Demonstration, Lab, demonstrate, true_curvature
 from prosip.synth.policy import SERIES
-from prosip.synth.sink import SINK_A, make_sink, sink_profile, sink_surface_point
+from prosip.synth.sink import SINK_A, SINK_B, SinkSpec, make_sink, sink_profile, sink_surface_point
 from prosip.synth.world import T_ROBOT_OBJECT, World
 from prosip.tables.poses import poses_from_table
 from prosip.tables.xi import motion_table
@@ -48,6 +48,7 @@ HALF_WIDTH = 0.03
 WINDOW = ProjectionConfig().tangent_window
 
 
+SINKS = {"sink_a": SINK_A, "sink_b": SINK_B}
 SINK_FACES = len(make_sink(SINK_A)[1])
 REGION = 0.06
 """[m]: the tests read sink_a within this of its front edge and of the demonstration's tool,
@@ -64,21 +65,38 @@ def sink(small_world: World) -> Mesh:
     return submesh(whole, np.concatenate(near))
 
 
-@pytest.fixture(scope="module")
-def coarse(sink: Mesh) -> dict[int, Mesh]:
-    """The front edge decimated as the whole sink decimated to 20k faces would be, and that
-    as to 5k, keyed by the whole sink's face count (made once for the module)."""
-    share = len(sink.faces) / SINK_FACES
-    twenty = decimated(sink, round(20000 * share))
+def decimations(part: Mesh, whole: int) -> dict[int, Mesh]:
+    """A part of a sink of ``whole`` faces decimated as the whole sink decimated to 20k faces
+    would be, and that as to 5k, keyed by the whole sink's face count."""
+    share = len(part.faces) / whole
+    twenty = decimated(part, round(20000 * share))
     return {20000: twenty, 5000: decimated(twenty, round(5000 * share))}
 
 
-def front_edge(count: int = 40, degrees: tuple[float, float] = (235.0, 305.0)) -> np.ndarray:
-    """Points along sink_a's front edge at plan angles ``degrees`` [deg] (270: the front
-    centre), a third of the way round its fillet, where its radius runs from 13 to 27 mm."""
-    start, end = sink_profile(SINK_A).parts["front_edge"]
+@pytest.fixture(scope="module")
+def coarse(sink: Mesh) -> dict[int, Mesh]:
+    """sink_a's front edge decimated (made once for the module)."""
+    return decimations(sink, SINK_FACES)
+
+
+@pytest.fixture(scope="module")
+def sinks(sink: Mesh, coarse: dict[int, Mesh]) -> dict[str, tuple[Mesh, dict[int, Mesh]]]:
+    """Both demo sinks' front edges, fine and decimated."""
+    whole = Mesh(*make_sink(SINK_B))
+    near = faces_near_path(whole.vertices, whole.faces, front_edge(spec=SINK_B), REGION)
+    part = submesh(whole, near)
+    return {"sink_a": (sink, coarse), "sink_b": (part, decimations(part, len(whole.faces)))}
+
+
+def front_edge(
+    count: int = 40, degrees: tuple[float, float] = (235.0, 305.0), spec: SinkSpec = SINK_A
+) -> np.ndarray:
+    """Points along a sink's front edge at plan angles ``degrees`` [deg] (270: the front
+    centre), a third of the way round its fillet (sink_a's radius there runs from 13 to
+    27 mm)."""
+    start, end = sink_profile(spec).parts["front_edge"]
     theta = np.deg2rad(np.linspace(*degrees, count))
-    return sink_surface_point(SINK_A, theta, np.full_like(theta, start + 0.35 * (end - start)))
+    return sink_surface_point(spec, theta, np.full_like(theta, start + 0.35 * (end - start)))
 
 
 def k_max_along(mesh: Mesh, config: SurfaceConfig, points: np.ndarray) -> np.ndarray:
@@ -90,14 +108,17 @@ def k_max_along(mesh: Mesh, config: SurfaceConfig, points: np.ndarray) -> np.nda
 
 
 @pytest.mark.parametrize("faces", [5000, 20000])
+@pytest.mark.parametrize("name", ["sink_a", "sink_b"])
 def test_the_front_edges_curvature_on_a_decimated_sink_is_the_fine_ones(
-    sink: Mesh, coarse: dict[int, Mesh], faces: int
+    sinks: dict[str, tuple[Mesh, dict[int, Mesh]]], name: str, faces: int
 ) -> None:
-    points = front_edge()
-    fine = k_max_along(sink, SurfaceConfig(estimator="sponge"), points)
+    fine_mesh, coarse = sinks[name]
+    points = front_edge(spec=SINKS[name])
+    fine = k_max_along(fine_mesh, SurfaceConfig(estimator="sponge"), points)
     decimated_k = k_max_along(coarse[faces], SurfaceConfig(estimator="sponge"), points)
-    assert 35.0 < np.median(fine) < 75.0  # 1/R for R of 13-27 mm
-    assert np.median(np.abs(decimated_k / fine - 1.0)) < 0.15  # measured 0.010 and 0.002
+    assert 35.0 < np.median(fine) < 75.0  # 1/R for R of 13-27 mm (sink_a; 40 on sink_b)
+    # measured 0.010 (5k) and 0.002 (20k) on sink_a, 0.010 and 0.001 on sink_b
+    assert np.median(np.abs(decimated_k / fine - 1.0)) < 0.15
 
 
 def test_the_per_vertex_reading_on_the_5k_sink_misses_the_edge(
@@ -172,15 +193,16 @@ def sponge_model(sink: Mesh) -> ProSIPModel:
     return train(frame.reset_index(drop=True))
 
 
-def front_edge_motion(model: ProSIPModel, mesh: Mesh) -> pd.DataFrame:
-    """ProSIP's motion along 17 cm of the front edge, its picks snapped to ``mesh`` and read by
-    the sponge estimator, as ``prosip annotate`` and ``generate`` make it."""
-    picks = front_edge(5, (250.0, 290.0))
+def front_edge_motion(model: ProSIPModel, mesh: Mesh, name: str) -> pd.DataFrame:
+    """ProSIP's motion along 17 cm of sink ``name``'s front edge, its picks snapped to ``mesh``
+    and read by the sponge estimator, as ``prosip annotate`` and ``generate`` make it."""
+    picks = front_edge(5, (250.0, 290.0), SINKS[name])
     finer, ids = with_vertices_at(mesh, mesh.closest_points(picks))
     curvature = principal_curvatures(mesh, SurfaceConfig(estimator="sponge"), HALF_WIDTH)
     path = path_table(mesh, curvature, geodesic_through(finer, ids), 0.001, WINDOW, HALF_WIDTH)
     motion = generate(model, path, aggregation="intent", series=SERIES[0].name)
-    # three trials span a narrow range: 2 of the 158 points on the 5k copy fall just outside it
+    # three trials span a narrow range: 2 of the 158 points on sink_a's 5k copy fall just
+    # outside it
     assert motion.extrapolated.mean() < 0.05
     return motion_table(path, motion.xi, motion.cov)
 
@@ -212,26 +234,38 @@ def sponge_band_cleaned(mesh: Mesh, motion: pd.DataFrame) -> float:
 
 
 @pytest.fixture(scope="module")
-def fine_motion(sponge_model: ProSIPModel, sink: Mesh) -> tuple[pd.DataFrame, float]:
-    """The motion on the fine front edge and its cleaned sponge-wide band."""
-    motion = front_edge_motion(sponge_model, sink)
-    return motion, sponge_band_cleaned(sink, motion)
+def fine_motions(
+    sponge_model: ProSIPModel, sinks: dict[str, tuple[Mesh, dict[int, Mesh]]]
+) -> dict[str, tuple[pd.DataFrame, float]]:
+    """Per sink, the motion on its fine front edge and its cleaned sponge-wide band."""
+    motions = {
+        name: front_edge_motion(sponge_model, fine, name) for name, (fine, _) in sinks.items()
+    }
+    return {
+        name: (motion, sponge_band_cleaned(sinks[name][0], motion))
+        for name, motion in motions.items()
+    }
 
 
 @pytest.mark.parametrize("faces", [5000, 20000])
+@pytest.mark.parametrize("name", ["sink_a", "sink_b"])
 def test_prosips_motion_and_cleaning_on_a_decimated_sink_are_those_on_the_fine_mesh(
     sponge_model: ProSIPModel,
-    coarse: dict[int, Mesh],
-    fine_motion: tuple[pd.DataFrame, float],
+    sinks: dict[str, tuple[Mesh, dict[int, Mesh]]],
+    fine_motions: dict[str, tuple[pd.DataFrame, float]],
+    name: str,
     faces: int,
 ) -> None:
-    reference, reference_cleaned = fine_motion
-    motion = front_edge_motion(sponge_model, coarse[faces])
+    reference, reference_cleaned = fine_motions[name]
+    coarse = sinks[name][1][faces]
+    motion = front_edge_motion(sponge_model, coarse, name)
     position, angle = pose_difference(reference, motion)
-    # measured 0.14 mm / 0.32 degrees (5k), 0.05 mm / 0.10 degrees (20k)
+    # measured 0.14 mm / 0.32 degrees (5k), 0.05 mm / 0.10 degrees (20k) on sink_a,
+    # 0.17 mm / 0.47 degrees and 0.03 mm / 0.06 degrees on sink_b
     assert position < 0.5 and angle < 1.0, (position, angle)
-    cleaned = sponge_band_cleaned(coarse[faces], motion)
-    # measured 0.288 on the fine mesh, +0.006 (5k) and +0.001 (20k)
+    cleaned = sponge_band_cleaned(coarse, motion)
+    # measured 0.288 on sink_a's fine mesh, +0.006 (5k) and +0.001 (20k); 0.279, +0.006 and
+    # +0.002 on sink_b
     assert reference_cleaned > 0.1 and abs(cleaned - reference_cleaned) < 0.03, (
         reference_cleaned,
         cleaned,
