@@ -18,9 +18,9 @@ from prosip.dataset.filtering import FilterConfig, filter_trajectory
 from prosip.dataset.projection import ProjectionConfig, project
 from prosip.dataset.segmentation import SegmentationConfig, segment
 from prosip.dataset.transform import tool_in_object
-from prosip.geometry.curvature import SurfaceConfig, principal_curvatures
+from prosip.geometry.curvature import Curvature, SurfaceConfig, principal_curvatures
 from prosip.geometry.mesh import Mesh
-from prosip.synth.demonstrator import DemoConfig
+from prosip.synth.demonstrator import DemoConfig, Lab
 from prosip.synth.world import TRAINING_OBJECT, World, build_world
 from tests.chain import Chain, build_chain
 from tests.workflow_runs import small_demo_run
@@ -99,23 +99,30 @@ def small_world(tmp_path_factory: pytest.TempPathFactory) -> World:
     )
 
 
+def recording_features(
+    table: pd.DataFrame, lab: Lab, rate_hz: float, mesh: Mesh, curvature: Curvature
+) -> pd.DataFrame:
+    """The features table of one recording (a tracking-frame pose table at ``rate_hz`` [Hz])
+    on ``mesh``, through every dataset stage with the default settings."""
+    config = FilterConfig()
+    filtered = filter_trajectory(table, rate_hz, config)
+    tool = tool_in_object(filtered, lab.T_object_tracking, lab.T_body_tool)
+    segmented = segment(tool, mesh, config.target_rate_hz, SegmentationConfig())
+    projected = project(segmented, mesh, ProjectionConfig())
+    return trial_features(projected, mesh, curvature, lab.half_width)
+
+
 def dataset_of(world: World, raw: dict[tuple[str, str], pd.DataFrame]) -> pd.DataFrame:
     """The features table of recordings of ``world`` (tracking-frame pose tables at 240 Hz,
     keyed by series and trial), through every dataset stage with the default settings."""
     mesh = Mesh(*world.objects[TRAINING_OBJECT])
     curvature = principal_curvatures(mesh, SurfaceConfig(), 0.5 * world.lab.sponge_size[1])
-    config = FilterConfig()
-    tables = []
-    for (series, trial), table in raw.items():
-        filtered = filter_trajectory(table, world.rate_hz, config)
-        tool = tool_in_object(filtered, world.lab.T_object_tracking, world.lab.T_body_tool)
-        segmented = segment(tool, mesh, config.target_rate_hz, SegmentationConfig())
-        projected = project(segmented, mesh, ProjectionConfig())
-        tables.append(
-            trial_features(projected, mesh, curvature, world.lab.half_width).assign(
-                series=series, trial=trial
-            )
+    tables = [
+        recording_features(table, world.lab, world.rate_hz, mesh, curvature).assign(
+            series=series, trial=trial
         )
+        for (series, trial), table in raw.items()
+    ]
     return pd.concat(tables, ignore_index=True)
 
 

@@ -7,18 +7,13 @@ from __future__ import annotations
 
 import sys
 from pathlib import Path
-from typing import Any
 
 import numpy as np
 import pandas as pd
 import pytest
 
 from prosip.dataset.annotation import path_table
-from prosip.dataset.features import trial_features
-from prosip.dataset.filtering import FilterConfig, filter_trajectory
-from prosip.dataset.projection import ProjectionConfig, project
-from prosip.dataset.segmentation import SegmentationConfig, segment
-from prosip.dataset.transform import tool_in_object
+from prosip.dataset.projection import ProjectionConfig
 from prosip.geometry.curvature import (
     SurfaceConfig,
     curvature_at,
@@ -33,16 +28,20 @@ from prosip.model.aggregation import generate
 from prosip.model.prosip import ProSIPModel, train
 from prosip.model.record import load_model
 from prosip.project.objects import load_mesh
-from prosip.robot.planning import PlanConfig, plan_motion
 from prosip.robot.platform import PlatformConfig, build_platform
 from prosip.sim.cleaning import faces_near_path
-from prosip.sim.validation import validate_trajectory
 from prosip.synth.demonstrator import DemoConfig, Demonstration, Lab, demonstrate, true_curvature
 from prosip.synth.policy import SERIES
 from prosip.synth.sink import SINK_A, SINK_B, SinkSpec, make_sink, sink_profile, sink_surface_point
 from prosip.synth.world import T_ROBOT_OBJECT, World
 from prosip.tables.poses import poses_from_table
 from prosip.tables.xi import motion_table
+from tests.conftest import recording_features
+
+# the benchmarks' rim paths of the real meshes, simulation and motion comparison
+sys.path.insert(0, str(Path(__file__).parents[2] / "benchmarks"))
+from bench_real_geometry import OBJECTS, simulated_metrics
+from bench_resolution import pose_difference
 
 HALF_WIDTH = 0.03
 WINDOW = ProjectionConfig().tangent_window
@@ -138,12 +137,7 @@ def demonstration_features(
     """The features table of a demonstration's noise-free motion, through every dataset stage
     on ``mesh``, indexed by sample."""
     curvature = principal_curvatures(mesh, SurfaceConfig(estimator=estimator), lab.half_width)
-    config = FilterConfig()
-    filtered = filter_trajectory(demo.truth, rate_hz, config)
-    tool = tool_in_object(filtered, lab.T_object_tracking, lab.T_body_tool)
-    segmented = segment(tool, mesh, config.target_rate_hz, SegmentationConfig())
-    projected = project(segmented, mesh, ProjectionConfig())
-    return trial_features(projected, mesh, curvature, lab.half_width).set_index("sample")
+    return recording_features(demo.truth, lab, rate_hz, mesh, curvature).set_index("sample")
 
 
 def first_features(world: World, mesh: Mesh, estimator: str) -> pd.DataFrame:
@@ -207,28 +201,12 @@ def front_edge_motion(model: ProSIPModel, mesh: Mesh, name: str) -> pd.DataFrame
     return motion_table(path, motion.xi, motion.cov)
 
 
-def pose_difference(a: pd.DataFrame, b: pd.DataFrame) -> tuple[float, float]:
-    """Median position [mm] and rotation [deg] between the tool poses of two motion tables,
-    ``b``'s taken at ``a``'s nearest normalised arc length."""
-    nearest = np.abs(b["s"].to_numpy()[None, :] - a["s"].to_numpy()[:, None]).argmin(axis=1)
-    delta = invert_transform(poses_from_table(a, "tool")) @ poses_from_table(b, "tool")[nearest]
-    cos = (np.trace(delta[:, :3, :3], axis1=1, axis2=2) - 1.0) / 2.0
-    return (
-        float(np.median(1e3 * np.linalg.norm(delta[:, :3, 3], axis=1))),
-        float(np.median(np.degrees(np.arccos(np.clip(cos, -1.0, 1.0))))),
-    )
-
-
 def sponge_band_cleaned(mesh: Mesh, motion: pd.DataFrame) -> float:
     """The cleaned fraction of the sponge-wide band of a motion planned at the demonstrations'
     mean speed and simulated on ``mesh``, as ``prosip plan`` and ``simulate`` do."""
     platform = build_platform(PlatformConfig())
     speed = float(np.mean(DemoConfig().speed))
-    plan = plan_motion(
-        platform, T_ROBOT_OBJECT @ poses_from_table(motion, "tool"), PlanConfig(tcp_speed=speed)
-    )
-    points = motion[["eta_px", "eta_py", "eta_pz"]].to_numpy()
-    metrics = validate_trajectory(platform, mesh, T_ROBOT_OBJECT, plan.trajectory, points).metrics
+    metrics = simulated_metrics(platform, mesh, motion, T_ROBOT_OBJECT, speed)
     assert metrics.sponge_band_cleaned_fraction is not None
     return metrics.sponge_band_cleaned_fraction
 
@@ -299,24 +277,15 @@ def test_a_path_through_points_inside_faces_runs_through_them_on_every_real_mesh
         assert np.linalg.norm(path - p, axis=1).min() < 1e-9
 
 
-@pytest.fixture(scope="module")
-def real_paths() -> tuple[Any, ...]:
-    """The rim paths of benchmarks/bench_real_geometry.py, on the real meshes."""
-    sys.path.insert(0, str(Path(__file__).parents[2] / "benchmarks"))
-    from bench_real_geometry import OBJECTS
-
-    return tuple(OBJECTS)
-
-
 def test_a_rim_path_reads_the_same_on_a_real_mesh_refined_and_decimated(
-    realdata: Path, real_paths: tuple[Any, ...], demo_run: Path
+    realdata: Path, demo_run: Path
 ) -> None:
     """The sponge's reading (the README's for low-poly meshes) and the out-of-range fraction
     of the demo models, on each real mesh as given, refined 4x and decimated 2x
     (benchmarks/bench_resolution.py)."""
     config = SurfaceConfig(estimator="sponge")
     model = load_model(sorted((demo_run / "results/demo/models").glob("*.npz")))
-    for obj in real_paths:
+    for obj in OBJECTS:  # the rim paths of benchmarks/bench_real_geometry.py
         given = load_mesh(realdata / "meshes" / obj.file, obj.scale).mesh
         readings = {}
         for label, mesh in (
