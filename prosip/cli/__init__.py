@@ -138,7 +138,26 @@ def input_paths(args: argparse.Namespace) -> dict[str, str]:
             if path and os.path.lexists(path):
                 option = args.option_names[name]
                 found[option + (f" [{i}]" if isinstance(value, list) else "")] = path
+    if getattr(args, "dataset", None):
+        found |= _object_meshes(args.dataset, args.option_names["dataset"])
     return found
+
+
+def _object_meshes(dataset: str, option: str) -> dict[str, str]:
+    """The mesh files the dataset description names, as inputs (``prosip surface --out`` given
+    an object's own mesh would write over it); none if it does not read, which the verb itself
+    reports."""
+    from prosip.project.description import read_description
+
+    try:
+        description = read_description(dataset)
+    except ProsipError:
+        return {}
+    return {
+        f"the mesh of object {name!r} in {option}": str(path)
+        for name, path in description.objects.items()
+        if os.path.lexists(path)
+    }
 
 
 def _fail(verb: str, message: str, status: int = 1) -> int:

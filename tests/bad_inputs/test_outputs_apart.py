@@ -114,6 +114,35 @@ def test_two_outputs_of_a_verb_given_one_path_are_refused(
     assert not Path(same).exists()
 
 
+def _dataset_cases() -> Iterator[tuple[str, str]]:
+    for verb in _verbs():
+        dests = [a.dest for a in _arguments(verb)]
+        if verb != "batch" and "dataset" in dests:
+            yield from ((verb, o) for o in dests if o in OUTPUT_FILES)
+
+
+@pytest.mark.parametrize(("verb", "output"), list(_dataset_cases()))
+def test_an_output_given_a_mesh_the_dataset_names_is_refused_and_the_mesh_kept(
+    verb: str, output: str, tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    """``prosip surface --out objects/basin.obj`` would have written the curvature over the
+    user's mesh: the meshes a --dataset names are inputs too."""
+    (tmp_path / "objects").mkdir()
+    mesh = tmp_path / "objects" / "basin.obj"
+    mesh.write_text("v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n")
+    before = _digest(mesh)
+    (tmp_path / "dataset.yaml").write_text(
+        "name: mylab\ntool: {sponge_size: [0.09, 0.06, 0.03]}\n"
+        "objects:\n  basin: {file: objects/basin.obj}\n"
+    )
+    given = {"dataset": str(tmp_path / "dataset.yaml"), output: str(mesh), "object": "basin"}
+    result = run(_argv(verb, tmp_path, given), capsys)
+    actions = {a.dest: a for a in _arguments(verb)}
+    fault = rf"{re.escape(_name(actions[output]))} names the file given as the mesh of object"
+    assert_refused(result, verb, mesh, fault)
+    assert _digest(mesh) == before
+
+
 def test_every_verb_with_an_output_and_an_input_is_covered() -> None:
     covered = {verb for verb, _, _ in _input_cases()}
     expected = {"filter", "train", "generate", "plan", "simulate", "dataset", "annotate"}
