@@ -43,12 +43,15 @@ projection:
   smoothing_length: 0.005
   tangent_window: 0.006
 
-# The paper's reading of curvature at the mesh's own vertices (libigl over `radius` rings), or
-# estimator: sponge for curvature at the sponge's scale (fitted within fit_radius sponge
-# half-widths of every point, the same whatever the mesh's tessellation: for low-poly meshes).
+# Curvature at the sponge's scale (estimator: sponge, fitted within fit_radius sponge half-widths
+# of every point: the same whatever the mesh's tessellation, low-poly CAD models included), or
+# the paper's reading at the mesh's own vertices (estimator: vertex, libigl over `radius` rings).
+# The maximum curvature is the largest within edge_reach half-widths across the edge (0: at the
+# contact point, the paper's).
 surface:
-  estimator: vertex
+  estimator: sponge
   fit_radius: 0.5
+  edge_reach: 0.5
   radius: 5
   bounds_quantile: 0.0
 

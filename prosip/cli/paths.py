@@ -129,7 +129,7 @@ def cmd_evaluate(args: argparse.Namespace) -> None:
     path = read_table(args.path, TableKind.PATH)
     mesh = loaded_object_mesh(description, spec.object).mesh
     # The person feels the true surface, not the dataset's estimate of it.
-    curvature = true_curvature(mesh)
+    curvature = true_curvature(mesh, description.sponge_half_width)
     points = path[["eta_px", "eta_py", "eta_pz"]].to_numpy()
     style = styles[spec.series]
     truth = true_xi(mesh, curvature, points, style, description.sponge_half_width, projection)

@@ -2,8 +2,10 @@
 
 - ``xi = [d, q_vec]``: the TCP pose in the contact frame C, position [m] and the vector part of
   its unit quaternion (``w >= 0``).
-- ``kappa1, kappa2``: the maximum and minimum principal curvature at the contact point,
-  normalised by the object's minimum and maximum principal curvature to [0, 1] (the paper's);
+- ``kappa1, kappa2``: the maximum and minimum principal curvature the sponge meets at the
+  contact point (the maximum: the largest within ``surface.edge_reach`` across the edge,
+  :func:`prosip.geometry.curvature.curvature_at`), normalised by the object's minimum and
+  maximum principal curvature to [0, 1] (the paper's);
   ``kappa1_tool, kappa2_tool``: the same curvatures times the sponge's half-width, which is the
   same for the same physical edge on any object (1: the edge's radius is the half-width).
 - ``phi``: the angle between the path tangent and the maximum principal direction [rad], an

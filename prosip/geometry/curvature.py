@@ -2,7 +2,7 @@
 
 Two estimators (``surface.estimator``):
 
-- ``sponge``: the curvature the sponge meets, the same for the same physical
+- ``sponge`` (the default): the curvature the sponge meets, the same for the same physical
   surface whatever its tessellation. The surface is replaced by area-uniform samples spaced an
   eighth of the fit radius (:mod:`prosip.geometry.sampling`; on a mesh of more than 4 m^2 at
   the default radius, wider, so that there are at most 4 million), and at each query point the
@@ -15,20 +15,20 @@ Two estimators (``surface.estimator``):
   sponge half-widths: an edge much sharper than the sponge reads as sharp as the sponge can
   feel. Samples facing more than 120 degrees away from the query point's normal (the far side
   of a thin wall) are not the surface the sponge touches and are left out.
-- ``vertex`` (the default, for now): the paper's reading, libigl's quadric-fitting
-  ``principal_curvature`` at the mesh's own vertices over a number of rings, interpolated
-  between them. It follows the tessellation: on a CAD model with faces tens of millimetres long
-  a rounded edge reads as flat (``benchmarks/bench_resolution.py``). The sponge estimator is not
-  the default yet: trained on it, the demo world's checks of its own features (their spread
-  along a stroke once normalised by the object's range, their speed invariance) no longer
-  hold, and the generalization table changes (README).
+- ``vertex``: the paper's reading, libigl's quadric-fitting ``principal_curvature`` at the
+  mesh's own vertices over a number of rings, interpolated between them. It follows the
+  tessellation: on a CAD model with faces tens of millimetres long a rounded edge reads as flat
+  (``benchmarks/bench_resolution.py``).
+
+Either way :func:`curvature_at` reads the maximum curvature the sponge meets: the largest
+within ``surface.edge_reach`` sponge half-widths across the edge (15 mm for the demo sponge), as
+the sponge spans a fillet wherever across it its contact point runs.
 
 The default fit radius is half the sponge's half-width (15 mm for the demo sponge): wider than
 the facets of a CAD export's rounded edge, so that a low-poly model reads as its fine mesh. A
-quarter (7.5 mm) reads what libigl does on the fine demo meshes within 1 % across the front
-edges' fillets (15 mm: 10 % less near a fillet's ends, where the flat beside it falls within
-the radius) and the 5k-face sinks within 3 % (4 mm: 10-18 %), but a CAD fillet of 10 mm chords
-at 40 % of its curvature, and it costs about four times as much.
+quarter (7.5 mm) reads what libigl does on the fine demo meshes within 1 % at a fillet's middle,
+but a CAD fillet of 10 mm chords at 40 % of its curvature halfway along a chord and 164 % at the
+creases between them, and it costs about four times as much.
 
 Sign convention: with outward normals, a convex edge has a positive maximum curvature
 ``k_max = 1 / radius``; a flat region has zero.
@@ -60,6 +60,7 @@ __all__ = [
     "fitted_curvatures",
     "normalise_curvature",
     "principal_curvatures",
+    "quadric_curvatures",
 ]
 
 FloatArray = NDArray[np.float64]
@@ -82,6 +83,9 @@ class Curvature:
         samples: the ``sponge`` estimator's samples of the mesh for that radius, kept so that
             the fits at surface points in another process need not sample the mesh again
             (seconds on a 250k-face mesh); None: sampled when first needed.
+        reach: how far across an edge the sponge meets it [m]: :func:`curvature_at` reads the
+            largest maximum curvature within this distance along the maximum principal
+            direction; 0 reads it at the point itself (the paper's).
     """
 
     k_max: FloatArray
@@ -91,6 +95,7 @@ class Curvature:
     quantile: float = 0.0
     radius: float | None = None
     samples: SurfaceSamples | None = None
+    reach: float = 0.0
 
     def __post_init__(self) -> None:
         if not 0.0 <= self.quantile < 0.5:
@@ -101,6 +106,8 @@ class Curvature:
             raise MeshError(f"the curvature fit radius must be positive, got {self.radius} m")
         if self.samples is not None and self.radius is None:
             raise MeshError("samples of the sponge estimator need its fit radius")
+        if not (np.isfinite(self.reach) and self.reach >= 0):
+            raise MeshError(f"the curvature's reach must be 0 or more, got {self.reach} m")
 
     @property
     def bounds(self) -> tuple[float, float]:
@@ -133,12 +140,14 @@ class SurfaceConfig(Settings):
         estimator: ``sponge`` fits at the sponge's scale, ``vertex`` reads libigl's per-vertex
             fit (the paper's).
         fit_radius: the ``sponge`` estimator's fit radius, in sponge half-widths.
+        edge_reach: how far across an edge the sponge meets it, in sponge half-widths
+            (:attr:`Curvature.reach`; 0: at the contact point, the paper's reading).
         radius: the ``vertex`` estimator's neighbourhood, in rings of average edge length.
         bounds_quantile: of the normalisation range, see :class:`Curvature` (0: min/max).
     """
 
     estimator: Literal["sponge", "vertex"] = setting(
-        "vertex",
+        "sponge",
         doc=(
             "sponge: curvature fitted within fit_radius of every point on area-uniform samples, "
             "the same whatever the tessellation; vertex: libigl's fit at the mesh's vertices "
@@ -151,6 +160,15 @@ class SurfaceConfig(Settings):
         high=10,
         low_open=True,
         doc="the sponge estimator's fit radius [sponge half-widths]",
+    )
+    edge_reach: float = setting(
+        0.5,
+        low=0,
+        high=10,
+        doc=(
+            "the maximum curvature is the largest within this distance of the point across the "
+            "edge, as the sponge spans it; 0: at the point (the paper's) [sponge half-widths]"
+        ),
     )
     radius: int = setting(
         5, low=1, doc="the vertex estimator's fitting radius [rings of average edge length]"
@@ -174,22 +192,62 @@ class SurfaceConfig(Settings):
 
 def principal_curvatures(mesh: Mesh, config: SurfaceConfig, half_width: float) -> Curvature:
     """Principal curvatures at every vertex of an outward-oriented mesh, for a sponge of
-    half-width ``half_width`` [m] (which sets the ``sponge`` estimator's fit radius)."""
+    half-width ``half_width`` [m] (which sets the ``sponge`` estimator's fit radius and the
+    reach across edges)."""
+    reach = config.edge_reach * half_width
     if config.estimator == "sponge":
         radius = config.fit_radius_m(half_width)
         fit = fitted_curvatures(mesh, mesh.vertices, mesh.vertex_normals, radius)
         samples = _cloud(mesh, radius).samples
-        return Curvature(*fit, quantile=config.bounds_quantile, radius=radius, samples=samples)
+        return Curvature(
+            *fit, quantile=config.bounds_quantile, radius=radius, samples=samples, reach=reach
+        )
+    return quadric_curvatures(mesh, config.radius, quantile=config.bounds_quantile, reach=reach)
+
+
+def quadric_curvatures(
+    mesh: Mesh, radius: int, ball: bool = False, quantile: float = 0.0, reach: float = 0.0
+) -> Curvature:
+    """libigl's quadric fit at every vertex: over ``radius`` rings of neighbours, or (``ball``)
+    over the vertices within ``radius`` mean edge lengths; ``quantile`` and ``reach`` as
+    :class:`Curvature`'s."""
     d_max, d_min, k_max, k_min, _ = igl.principal_curvature(
-        mesh.vertices, mesh.faces, config.radius
+        mesh.vertices, mesh.faces, radius, not ball
     )
     k_max, k_min, d_max, d_min = (
         np.asarray(x, dtype=np.float64) for x in (k_max, k_min, d_max, d_min)
     )
-    return Curvature(k_max, k_min, d_max, d_min, quantile=config.bounds_quantile)
+    return Curvature(k_max, k_min, d_max, d_min, quantile=quantile, reach=reach)
 
 
 def curvature_at(mesh: Mesh, curvature: Curvature, surface: SurfacePoints) -> CurvatureAt:
+    """The curvatures the sponge meets at surface points: those at the points (:func:`_at`),
+    with the maximum curvature raised to the largest within ``curvature.reach`` across the edge.
+
+    The sponge spans an edge: it meets a fillet's curvature wherever across the fillet its
+    contact point runs, where a reading at the point alone falls off towards the flats beside
+    it (by the fit radius, for the ``sponge`` estimator). The points across are taken along the
+    maximum principal direction at a third of the reach apart, put back on the surface, and
+    count only where the surface there faces the same side (not the far side of a thin wall).
+    """
+    at = _at(mesh, curvature, surface)
+    if curvature.reach == 0.0 or len(surface.points) == 0:
+        return at
+    n = mesh.normals_at(surface)
+    offsets = curvature.reach * _ACROSS[:, None, None] * at.d_max[None]
+    across = mesh.closest_points((surface.points[None] + offsets).reshape(-1, 3))
+    facing = np.einsum("ij,ij->i", mesh.normals_at(across), np.tile(n, (len(_ACROSS), 1))) > 0
+    there = np.where(facing, _at(mesh, curvature, across).k_max, -np.inf)
+    k_max = np.maximum(at.k_max, there.reshape(len(_ACROSS), -1).max(axis=0))
+    return CurvatureAt(k_max, at.k_min, at.d_max)
+
+
+# Where across the edge curvature_at looks, in reaches: a third of the reach apart, so that a
+# fillet's middle lies within a sixth of the reach of one of them.
+_ACROSS = np.array([-1.0, -2.0 / 3.0, -1.0 / 3.0, 1.0 / 3.0, 2.0 / 3.0, 1.0])
+
+
+def _at(mesh: Mesh, curvature: Curvature, surface: SurfacePoints) -> CurvatureAt:
     """Curvatures and the maximum direction at surface points: fitted there again for the
     ``sponge`` estimator, interpolated between the face's corners for the ``vertex`` one.
 

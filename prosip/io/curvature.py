@@ -1,6 +1,7 @@
 """Per-vertex curvature of an object, cached between workflow stages as ``.npz``, with the
-fit radius of the estimator that made it and, for the ``sponge`` estimator, its samples of the
-mesh, which the later stages fit at their surface points (:mod:`prosip.geometry.curvature`)."""
+fit radius of the estimator that made it, its reach across edges and, for the ``sponge``
+estimator, its samples of the mesh, which the later stages fit at their surface points
+(:mod:`prosip.geometry.curvature`)."""
 
 from __future__ import annotations
 
@@ -31,6 +32,7 @@ def write_curvature(
         "quantile": curvature.quantile,
         # NaN: the vertex estimator, interpolated between the vertices.
         "radius": np.nan if curvature.radius is None else curvature.radius,
+        "reach": curvature.reach,
         "mesh": np.array(mesh),
         **{name: getattr(curvature, name) for name in _FIELDS},
     }
@@ -62,6 +64,8 @@ def read_curvature(path: str | Path, n_vertices: int, mesh: str = "") -> Curvatu
             quantile = float(data["quantile"])
             # A file from before the sponge estimator holds per-vertex values only.
             radius = float(data["radius"]) if "radius" in data else np.nan
+            # A file from before the reach across edges reads at the points themselves.
+            reach = float(data["reach"]) if "reach" in data else 0.0
             made_for = str(data["mesh"]) if "mesh" in data else ""
             stored = {name: np.asarray(data[f"samples_{name}"]) for name in _SAMPLES
                       if f"samples_{name}" in data}  # fmt: skip
@@ -83,7 +87,12 @@ def read_curvature(path: str | Path, n_vertices: int, mesh: str = "") -> Curvatu
             raise MeshError(f"{name} of vertex {row} is not finite", path=path)
     fit_radius = None if np.isnan(radius) else radius
     samples = _samples(stored, path) if stored and fit_radius is not None else None
-    return Curvature(**arrays, quantile=quantile, radius=fit_radius, samples=samples)
+    try:
+        return Curvature(
+            **arrays, quantile=quantile, radius=fit_radius, samples=samples, reach=reach
+        )
+    except MeshError as err:
+        raise MeshError(str(err), path=path) from err
 
 
 def _samples(stored: dict[str, Any], path: Path) -> SurfaceSamples:

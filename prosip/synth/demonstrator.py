@@ -13,6 +13,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass, field
 
+import igl
 import numpy as np
 import pandas as pd
 from numpy.typing import NDArray
@@ -22,7 +23,7 @@ from tqdm import tqdm
 from prosip.dataset.filtering import lowpass
 from prosip.dataset.projection import ProjectionConfig, contact_frames, path_tangents
 from prosip.errors import SettingError
-from prosip.geometry.curvature import Curvature, SurfaceConfig, curvature_at, principal_curvatures
+from prosip.geometry.curvature import Curvature, curvature_at, quadric_curvatures
 from prosip.geometry.mesh import Mesh, SurfacePoints
 from prosip.geometry.polyline import arc_length
 from prosip.geometry.rotations import invert_transform
@@ -40,6 +41,7 @@ from prosip.tables.poses import table_from_poses
 from prosip.tables.xi import transform_from_xi
 
 __all__ = [
+    "FELT_RADIUS",
     "TANGENT_WINDOW",
     "DemoConfig",
     "Demonstration",
@@ -347,11 +349,26 @@ def _occlusions(n: int, config: DemoConfig, rng: np.random.Generator) -> NDArray
     return valid
 
 
-def true_curvature(mesh: Mesh) -> Curvature:
-    """The curvature the simulated person feels: the surface's own, libigl's fit at the
-    vertices of the demo world's fine meshes (within a few percent of the analytic fillet
-    radii there). It is the world's truth, deliberately not the dataset's estimator."""
-    return principal_curvatures(mesh, SurfaceConfig(estimator="vertex"), half_width=1.0)
+FELT_RADIUS = 0.5
+"""The scale at which the simulated person feels the surface, in sponge half-widths (15 mm for
+the demo sponge): the size of the surface patch a reading is fitted over, and how far across an
+edge the sponge meets it."""
+
+
+def true_curvature(mesh: Mesh, half_width: float) -> Curvature:
+    """The curvature the simulated person feels with a sponge of half-width ``half_width`` [m]:
+    the surface at the sponge's scale, libigl's quadric fit at each vertex of the demo world's
+    fine mesh over a ball of about :data:`FELT_RADIUS` half-widths (a whole number of the mesh's
+    mean edge lengths, as libigl takes it), met across an edge as far as that (its ``reach``).
+
+    It is the world's truth, deliberately neither of the dataset's estimators: the ``vertex``
+    one fits over rings at the mesh's own scale, the ``sponge`` one fits the normals of area
+    samples with a smooth weight. On the demo front edges it reads 5-13 % above the fillet's
+    1/r at its middle (a quadric fitted over the flats beside it overshoots).
+    """
+    edge = float(igl.avg_edge_length(mesh.vertices, mesh.faces))
+    rings = max(1, round(FELT_RADIUS * half_width / edge))
+    return quadric_curvatures(mesh, rings, ball=True, reach=FELT_RADIUS * half_width)
 
 
 def trial_name(j: int) -> str:

@@ -133,7 +133,7 @@ def build_world(config: DemoConfig, seed: int, progress: bool = False) -> World:
     objects = build_objects()
     mesh = Mesh(*objects[TRAINING_OBJECT])
     lab = Lab()
-    curvature = true_curvature(mesh)
+    curvature = true_curvature(mesh, lab.half_width)
     demos = demonstrate(mesh, curvature, SINK_A, SERIES, lab, config, seed, progress)
     return World(objects, demos, lab, config.rate_hz)
 

@@ -48,12 +48,12 @@ from prosip.synth.sink import SINK_A, make_sink
 from prosip.tables.columns import XI_COLUMNS, pose_columns
 from prosip.tables.poses import poses_from_table, table_from_poses
 from tests.properties import DETERMINISTIC, rigid_transforms
-from tests.scene import Scene
+from tests.scene import Scene, front_of
 
 FloatArray = NDArray[np.float64]
 
 SINK = dataclasses.replace(SINK_A, n_theta=160, fine_spacing=0.002, coarse_spacing=0.015)
-"""The training sink, meshed coarsely (26k faces): its curvature takes a third of a second."""
+"""The training sink, meshed coarsely (26k faces; its front, :func:`front_of`, 5.6k)."""
 
 DEMO = DemoConfig(
     trials=(1,), plan_span=np.deg2rad(8.0), hover_s=0.1, approach_s=0.4, retreat_s=0.4
@@ -116,8 +116,8 @@ def played_back(raw: pd.DataFrame, factor: float) -> pd.DataFrame:
 
 @pytest.fixture(scope="module")
 def home() -> Scene:
-    """The coarse training sink in its own object frame."""
-    return Scene.of(Mesh(*make_sink(SINK)))
+    """The front of the coarse training sink in its own object frame."""
+    return Scene.of(front_of(Mesh(*make_sink(SINK))))
 
 
 @pytest.fixture(scope="module")
@@ -133,9 +133,11 @@ def recorded(demo: Demonstration, home: Scene) -> pd.DataFrame:
 
 
 def test_the_demonstration_varies_kappa_and_phi_along_one_phase(recorded: pd.DataFrame) -> None:
-    # Otherwise the invariances below would hold for constant features.
+    # Otherwise the invariances below would hold for constant features. The fillet's radius
+    # changes along the stroke, and with it the curvature the sponge meets: by 0.07 of the
+    # object's range (measured), 7e4 times the tolerance of the rigid-motion tests below.
     assert set(recorded["phase"]) == {0} and len(recorded) > 1000
-    assert np.ptp(recorded["kappa1"]) > 0.3 and np.ptp(recorded["phi"]) > 0.8
+    assert np.ptp(recorded["kappa1"]) > 0.05 and np.ptp(recorded["phi"]) > 0.8
     assert np.ptp(recorded["q_z"]) > 0.1 and np.ptp(recorded["d_z"]) > 0.003
 
 

@@ -181,7 +181,9 @@ def test_the_sponge_fit_matches_a_plain_least_squares_fit_point_by_point() -> No
         np.testing.assert_allclose([k_max[k], k_min[k]], expected, rtol=1e-6, atol=1e-6)
 
 
-def _low_poly_edge_reading(fit_radius: float) -> tuple[FloatArray, FloatArray]:
+def _low_poly_edge_reading(
+    fit_radius: float, edge_reach: float = SurfaceConfig().edge_reach
+) -> tuple[FloatArray, FloatArray]:
     """k_max along a 20 mm fillet meshed finely (32 chords, 2 mm faces) and as a CAD export
     has it (three 10 mm chords for the whole 90 degrees, faces 20 mm long), halfway round."""
     fine = rounded_edge(EdgeSpec(radius=0.02))
@@ -190,7 +192,7 @@ def _low_poly_edge_reading(fit_radius: float) -> tuple[FloatArray, FloatArray]:
     x = np.linspace(-0.04, 0.04, 21)  # a sponge half-width from the open ends
     mid = -0.02 + 0.02 * np.sqrt(0.5)
     points = np.column_stack([x, np.full_like(x, mid), np.full_like(x, mid)])
-    config = SurfaceConfig(estimator="sponge", fit_radius=fit_radius)
+    config = SurfaceConfig(estimator="sponge", fit_radius=fit_radius, edge_reach=edge_reach)
     fine_k, coarse_k = (
         curvature_at(m, estimated(m, config), m.closest_points(points)).k_max
         for m in (fine, coarse)
@@ -206,12 +208,15 @@ def test_the_sponge_estimator_reads_a_low_poly_edge_as_the_fine_one() -> None:
     np.testing.assert_allclose(coarse, fine, rtol=0.05)
 
 
-def test_a_fit_radius_smaller_than_the_chords_reads_a_low_poly_edge_flatter() -> None:
-    """At 7.5 mm (fit_radius 0.25) the fit sees one 10 mm chord, flat, and the creases beside
-    it: the README says to keep the radius above such chords."""
+def test_a_fit_radius_smaller_than_the_chords_reads_a_low_poly_edge_wrong() -> None:
+    """At 7.5 mm (fit_radius 0.25) the fit sees one 10 mm chord, flat, halfway along it, and
+    the 30-degree creases between the chords within the reach: the README says to keep the
+    radius above such chords."""
     fine, coarse = _low_poly_edge_reading(0.25)
     assert 48.0 < np.median(fine) < 52.0
-    assert np.median(coarse) < 0.6 * np.median(fine)  # measured 20 against 50
+    assert np.median(coarse) > 1.4 * np.median(fine)  # measured 82 against 50: a crease
+    fine, coarse = _low_poly_edge_reading(0.25, edge_reach=0.0)
+    assert np.median(coarse) < 0.6 * np.median(fine)  # measured 20 against 50: the chord
 
 
 def test_a_sharp_crease_reads_as_sharp_as_the_fit_radius_allows() -> None:
@@ -229,3 +234,52 @@ def test_a_sharp_crease_reads_as_sharp_as_the_fit_radius_allows() -> None:
     assert radius is not None
     assert at.k_max[0] * radius == pytest.approx(768 / (105 * np.pi), rel=0.02)
     assert abs(at.k_min[0]) * radius < 0.05
+
+
+def across_a_fillet(config: SurfaceConfig, fractions: FloatArray) -> FloatArray:
+    """k_max [1/m] at points ``fractions`` of the way round a finely meshed 20 mm fillet, from
+    the deck (0) to the front face (1), on a slab deep and tall enough that its other edges lie
+    beyond the fit radius and the reach of the points tested."""
+    radius = 0.02
+    edge = rounded_edge(EdgeSpec(radius=radius, width=0.12, height=0.1))
+    angle = 0.5 * np.pi * (1.0 - np.asarray(fractions))
+    y, z = -radius + radius * np.cos(angle), -radius + radius * np.sin(angle)
+    points = np.column_stack([np.zeros_like(y), y, z])
+    return curvature_at(edge, estimated(edge, config), edge.closest_points(points)).k_max
+
+
+@pytest.mark.parametrize("config", ESTIMATORS, ids=lambda c: c.estimator)
+def test_a_fillet_reads_its_radius_wherever_across_it_the_point_lies(
+    config: SurfaceConfig,
+) -> None:
+    """The sponge spans the edge: from 5 % to 95 % of the way round, it meets the fillet's
+    curvature (the largest within the 15 mm reach across it)."""
+    k_max = across_a_fillet(config, np.linspace(0.05, 0.95, 10))
+    np.testing.assert_allclose(k_max * 0.02, 1.0, rtol=0.05)
+
+
+def test_read_at_the_point_alone_the_sponge_fit_falls_off_towards_the_flats() -> None:
+    """Reach 0 (the paper's reading at the point): 5 % of the way round a 20 mm fillet, the
+    15 mm fit also covers the flat deck beside it."""
+    at_point = SurfaceConfig(estimator="sponge", edge_reach=0.0)
+    ends, middle = (
+        across_a_fillet(at_point, np.array([0.05, 0.95])),
+        across_a_fillet(at_point, np.array([0.5])),
+    )
+    assert middle[0] * 0.02 == pytest.approx(1.0, rel=0.05)
+    assert (ends < 0.75 * middle[0]).all()
+
+
+def test_a_flat_beyond_the_reach_and_the_fit_radius_of_an_edge_reads_flat() -> None:
+    """35 mm from the fillet, past the 15 mm reach plus the 15 mm fit radius."""
+    edge = rounded_edge(EdgeSpec(radius=0.02, width=0.12, height=0.1))
+    curvature = estimated(edge, SurfaceConfig())
+    at = curvature_at(edge, curvature, edge.closest_points(np.array([[0.0, -0.055, 0.0]])))
+    assert abs(at.k_max[0]) < 0.5  # [1/m], against 50 on the fillet
+
+
+def test_a_negative_reach_is_refused() -> None:
+    mesh = sphere(0.05)
+    curvature = estimated(mesh, SurfaceConfig(estimator="vertex"))
+    with pytest.raises(MeshError, match="reach must be 0 or more"):
+        Curvature(curvature.k_max, curvature.k_min, curvature.d_max, curvature.d_min, reach=-0.01)

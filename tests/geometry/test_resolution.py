@@ -177,7 +177,9 @@ def sponge_model(sink: Mesh) -> ProSIPModel:
     front edge by the sponge estimator (the one a low-poly mesh needs)."""
     whole = Mesh(*make_sink(SINK_A))
     lab, config = Lab(), DemoConfig(trials=(3,))
-    demos = demonstrate(whole, true_curvature(whole), SINK_A, SERIES[:1], lab, config, seed=11)
+    demos = demonstrate(
+        whole, true_curvature(whole, lab.half_width), SINK_A, SERIES[:1], lab, config, seed=11
+    )
     frame = pd.concat(
         demonstration_features(d, lab, config.rate_hz, sink, "sponge")
         .reset_index()

@@ -38,14 +38,27 @@ def test_a_sponge_curvature_file_fits_at_surface_points_without_sampling_the_mes
     got = curvature_at(again, read, again.closest_points(points.points))
     np.testing.assert_allclose(got.k_max, expected.k_max, rtol=1e-12)
     np.testing.assert_allclose(got.k_min, expected.k_min, rtol=1e-12)
+    assert read.reach == fresh.reach == SurfaceConfig().edge_reach * HALF_WIDTH
     np.testing.assert_allclose(np.median(got.k_max), 1 / 0.05, rtol=0.02)
 
 
 def test_a_vertex_curvature_file_holds_no_samples(tmp_path: Path) -> None:
     mesh = sphere(0.05, 3)
     path = tmp_path / "sphere.npz"
-    write_curvature(path, principal_curvatures(mesh, SurfaceConfig(), HALF_WIDTH))
+    write_curvature(path, principal_curvatures(mesh, SurfaceConfig(estimator="vertex"), HALF_WIDTH))
     assert read_curvature(path, len(mesh.vertices)).samples is None
+
+
+def test_a_curvature_file_from_before_the_reach_reads_at_the_points_themselves(
+    tmp_path: Path,
+) -> None:
+    mesh = sphere(0.05, 2)
+    path = tmp_path / "sphere.npz"
+    write_curvature(path, principal_curvatures(mesh, SurfaceConfig(estimator="vertex"), 0.03))
+    with np.load(path) as data:
+        arrays = {name: data[name] for name in data if name != "reach"}
+    np.savez(path, **arrays)
+    assert read_curvature(path, len(mesh.vertices)).reach == 0.0
 
 
 @pytest.mark.parametrize(
@@ -56,6 +69,7 @@ def test_a_vertex_curvature_file_holds_no_samples(tmp_path: Path) -> None:
         ("no_areas", "lack samples_areas"),
         ("zero_area", "positive areas"),
         ("float_faces", "non-negative integers"),
+        ("negative_reach", "reach must be 0 or more"),
     ],
 )
 def test_a_curvature_file_with_broken_sponge_samples_is_refused_naming_the_fault(
@@ -74,6 +88,8 @@ def test_a_curvature_file_with_broken_sponge_samples_is_refused_naming_the_fault
         del arrays["samples_areas"]
     elif fault == "zero_area":
         arrays["samples_areas"][0] = 0.0
+    elif fault == "negative_reach":
+        arrays["reach"] = np.array(-0.015)
     else:
         arrays["samples_face_ids"] = arrays["samples_face_ids"].astype(float)
     broken = tmp_path / "broken.npz"

@@ -37,13 +37,13 @@ from prosip.tables.xi import motion_table
 from tests.model.synthetic_demos import FAST, synthetic_frame
 from tests.model.synthetic_demos import path_table as edge_path
 from tests.properties import DETERMINISTIC, rigid_transforms
-from tests.scene import Scene
+from tests.scene import Scene, front_of
 
 FloatArray = NDArray[np.float64]
 Warp = Callable[[FloatArray], FloatArray]
 
 SINK = dataclasses.replace(SINK_A, n_theta=160, fine_spacing=0.002, coarse_spacing=0.015)
-"""The training sink, meshed coarsely (26k faces): its curvature takes a third of a second."""
+"""The training sink, meshed coarsely (26k faces; its front, :func:`front_of`, 5.6k)."""
 
 HALF_WIDTH = 0.03
 """The sponge's half-width [m] the tool-scaled curvatures are measured with."""
@@ -83,8 +83,8 @@ def model() -> ProSIPModel:
 
 @pytest.fixture(scope="module")
 def home() -> Scene:
-    """The coarse training sink in its own object frame."""
-    return Scene.of(Mesh(*make_sink(SINK)))
+    """The front of the coarse training sink in its own object frame."""
+    return Scene.of(front_of(Mesh(*make_sink(SINK))))
 
 
 @pytest.fixture(scope="module")
@@ -102,10 +102,12 @@ def motion(model: ProSIPModel, path: pd.DataFrame) -> Motion:
 def test_the_path_varies_the_features_within_the_models_training_range(
     path: pd.DataFrame, motion: Motion
 ) -> None:
-    # Otherwise the invariances below would hold for a constant motion.
+    # Otherwise the invariances below would hold for a constant motion. The sponge meets the
+    # same edge wherever across it the zigzag runs, so the curvature varies with the fillet's
+    # radius along the edge: by 0.07 of the object's range (measured).
     assert len(path) > 60
     mean_curvature = path[["kappa1", "kappa2"]].mean(axis=1)
-    assert np.ptp(mean_curvature) > 0.15 and np.ptp(path["phi"]) > 0.5
+    assert np.ptp(mean_curvature) > 0.05 and np.ptp(path["phi"]) > 0.5
     assert motion.in_range.any(axis=1).mean() > 0.7
     assert np.ptp(motion.xi, axis=0).min() > 5e-4
 

@@ -42,7 +42,7 @@ def test_recorded_poses_are_noisy_occluded_versions_of_the_truth(small_world: Wo
 
 def test_demonstrations_are_deterministic_for_a_seed(small_world: World) -> None:
     mesh = Mesh(*small_world.objects[TRAINING_OBJECT])
-    curvature = true_curvature(mesh)
+    curvature = true_curvature(mesh, small_world.lab.half_width)
     config = DemoConfig(trials=(1, 0, 0, 0))
     first, second = (
         demonstrate(mesh, curvature, SINK_A, SERIES, small_world.lab, config, seed=11)
@@ -57,7 +57,7 @@ def test_demonstrations_are_deterministic_for_a_seed(small_world: World) -> None
 
 def test_trial_counts_that_do_not_match_the_series_are_refused(small_world: World) -> None:
     mesh = Mesh(*small_world.objects[TRAINING_OBJECT])
-    curvature = true_curvature(mesh)
+    curvature = true_curvature(mesh, small_world.lab.half_width)
     config = DemoConfig(trials=(12, 11))
     with pytest.raises(SettingError, match=r"DemoConfig\.trials is \(12, 11\); it must have 4"):
         demonstrate(mesh, curvature, SINK_A, SERIES, small_world.lab, config, seed=0)

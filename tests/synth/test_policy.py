@@ -3,9 +3,10 @@ every sharpness the demo objects have: a constant motion cannot match it."""
 
 from __future__ import annotations
 
+import dataclasses
+
 import numpy as np
 
-from prosip.geometry.curvature import Curvature
 from prosip.synth.demonstrator import sponge_on_path, true_curvature
 from prosip.synth.policy import SERIES, edge_response, edge_sharpness, policy_xi
 from tests.dataset.shapes import cylinder
@@ -42,12 +43,9 @@ def test_the_person_feels_the_physical_edge_not_the_objects_normalisation() -> N
     """The same tube gives the same motion whatever else the object has: a sharp crease
     elsewhere changes the object's curvature range (the paper's normalisation) but not xi."""
     tube = cylinder()
-    curvature = true_curvature(tube)
-    creased = Curvature(
-        k_max=np.where(np.arange(len(tube.vertices)) == 0, 1e4, curvature.k_max),
-        k_min=curvature.k_min,
-        d_max=curvature.d_max,
-        d_min=curvature.d_min,
+    curvature = true_curvature(tube, 0.03)
+    creased = dataclasses.replace(
+        curvature, k_max=np.where(np.arange(len(tube.vertices)) == 0, 1e4, curvature.k_max)
     )
     assert creased.bounds[1] > 10 * curvature.bounds[1]
     line = tube.vertices[(np.abs(tube.vertices[:, 1]) < 1e-9) & (tube.vertices[:, 2] > 0.0)]

@@ -152,13 +152,21 @@ properties:
         description: 'sponge: curvature fitted within fit_radius of every point on area-uniform
           samples, the same whatever the tessellation; vertex: libigl''s fit at the mesh''s
           vertices over `radius` rings, interpolated between them (the paper''s)'
-        default: vertex
+        default: sponge
         enum: [sponge, vertex]
       fit_radius:
         description: the sponge estimator's fit radius [sponge half-widths]
         default: 0.5
         type: number
         exclusiveMinimum: 0
+        maximum: 10
+      edge_reach:
+        description: 'the maximum curvature is the largest within this distance of the point
+          across the edge, as the sponge spans it; 0: at the point (the paper''s) [sponge
+          half-widths]'
+        default: 0.5
+        type: number
+        minimum: 0
         maximum: 10
       radius:
         description: the vertex estimator's fitting radius [rings of average edge length]
