@@ -8,8 +8,8 @@ that mesh) is annotated as ``prosip annotate`` does, and per resolution the tabl
 
 - the tool-scale curvature ``kappa1_tool`` along the path, median relative difference from the
   250k mesh's, for the ``sponge`` estimator (fitted within ``--fit-radius`` sponge
-  half-widths) and for the ``vertex`` one (the paper's libigl reading at the vertices, the
-  chain's default);
+  half-widths, the chain's default) and for the paper's reading (libigl's at the vertices,
+  at the point itself: ``PAPER_READING``);
 - with ``--results`` (a finished ``make run``): ProSIP's motion on the path read by the
   ``sponge`` estimator (the default ``intent``
   aggregation on the path's series) against its motion on the 250k mesh (median position and
@@ -43,7 +43,7 @@ from numpy.typing import NDArray
 
 from prosip.dataset.annotation import path_table
 from prosip.dataset.projection import ProjectionConfig
-from prosip.geometry.curvature import SurfaceConfig, principal_curvatures
+from prosip.geometry.curvature import PAPER_READING, SurfaceConfig, principal_curvatures
 from prosip.geometry.geodesic import geodesic_through, with_vertices_at
 from prosip.geometry.mesh import Mesh
 from prosip.geometry.remeshing import decimated, subdivided, submesh
@@ -73,21 +73,28 @@ HALF_WIDTH = 0.03  # the demo sponge's [m]
 STYLE = SERIES[0]  # front_edge_ltr
 SINKS = {"sink_a": SINK_A, "sink_b": SINK_B}
 WINDOW = ProjectionConfig().tangent_window
+REAL_CROP = 0.05  # [m]: the real meshes are read within this of their rim paths
 
 
 def estimators(fit_radius: float) -> dict[str, SurfaceConfig]:
     """The two curvature estimators, the sponge's fitted within ``fit_radius`` half-widths."""
     return {
         "sponge": SurfaceConfig(estimator="sponge", fit_radius=fit_radius),
-        "vertex": SurfaceConfig(estimator="vertex"),
+        "vertex": PAPER_READING,
     }
 
 
-def annotated(mesh: Mesh, picks: FloatArray, config: SurfaceConfig) -> pd.DataFrame:
-    """The path through the picked points on ``mesh``, as ``prosip annotate`` makes it."""
+def annotated(
+    mesh: Mesh, picks: FloatArray, config: SurfaceConfig, crop: float | None = None
+) -> pd.DataFrame:
+    """The path through the picked points on ``mesh``, as ``prosip annotate`` makes it; with
+    ``crop`` [m], read on the faces within that of the path only (all a fit within 7.5 mm
+    sees, without a kitchen unit's 10 m^2 of cabinet)."""
     on = mesh.closest_points(picks)
     finer, ids = with_vertices_at(mesh, on)
     points = geodesic_through(finer, ids)
+    if crop is not None:
+        mesh = submesh(mesh, faces_near_path(mesh.vertices, mesh.faces, points, crop))
     curvature = principal_curvatures(mesh, config, HALF_WIDTH)
     return path_table(mesh, curvature, points, 0.001, WINDOW, HALF_WIDTH)
 
@@ -211,13 +218,13 @@ def real_rows(
     for obj in OBJECTS:
         given = load_mesh(realdata / "meshes" / obj.file, obj.scale).mesh
         picks = np.asarray(obj.points)
-        reference = annotated(given, picks, readers["sponge"])
+        reference = annotated(given, picks, readers["sponge"], REAL_CROP)
         for label, mesh in (
             ("as given", given),
             ("refined 4x", subdivided(given)),
             ("decimated 2x", decimated(given, len(given.faces) // 2)),
         ):
-            table = annotated(mesh, picks, readers["sponge"])
+            table = annotated(mesh, picks, readers["sponge"], REAL_CROP)
             outside = motions(table)[2] if motions is not None else float("nan")
             rows.append(
                 [
@@ -256,9 +263,11 @@ def main(argv: list[str] | None = None) -> None:
         "faces the whole sink's counts give it (a quick look; the default is the whole sink)",
     )
     args = parser.parse_args(argv)
+    if args.results and not (Path(args.results) / "models").is_dir():
+        parser.error(f"--results {args.results}: no models/ folder (a finished run's results)")
     motions = Motions(Path(args.results)) if args.results else None
     readers = estimators(args.fit_radius)
-    header = ["sink", "mesh", "faces", "kappa1_tool rel. diff sponge", "vertex"]
+    header = ["sink", "mesh", "faces", "kappa1_tool rel. diff sponge", "paper's"]
     if motions is not None:
         header += [
             "prosip vs fine mm",
@@ -277,7 +286,8 @@ def main(argv: list[str] | None = None) -> None:
         for name in args.sinks
         for row in sink_rows(name, args.faces, motions, not args.no_refined, readers, args.region)
     ]
-    print_table(header, rows, set(range(2, len(header))))
+    if rows:
+        print_table(header, rows, set(range(2, len(header))))
     realdata = Path(args.realdata)
     if args.no_real:
         return

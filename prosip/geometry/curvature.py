@@ -53,6 +53,7 @@ from prosip.geometry.sampling import SurfaceSamples, area_samples, thinned
 from prosip.settings import Settings, setting
 
 __all__ = [
+    "PAPER_READING",
     "Curvature",
     "CurvatureAt",
     "SurfaceConfig",
@@ -188,6 +189,10 @@ class SurfaceConfig(Settings):
         """The ``sponge`` estimator's fit radius [m] for a sponge of half-width ``half_width``
         [m] (also the radius ridge paths are fitted within, whichever the estimator)."""
         return self.fit_radius * half_width
+
+
+PAPER_READING = SurfaceConfig(estimator="vertex", edge_reach=0.0)
+"""The paper's curvature: libigl's at the mesh's vertices, interpolated, at the point itself."""
 
 
 def principal_curvatures(mesh: Mesh, config: SurfaceConfig, half_width: float) -> Curvature:

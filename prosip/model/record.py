@@ -79,10 +79,13 @@ def load_model(paths: Iterable[str | Path]) -> ProSIPModel:
     """Sub-model files (any order) as one model; their indices must be 0..N.
 
     Raises:
-        InputFormatError, ModelError: a file is bad (see :func:`load_submodel`), or indices
-            are missing or repeated (the message lists the files).
+        InputFormatError, ModelError: no file is given, a file is bad (see
+            :func:`load_submodel`), or indices are missing or repeated (the message lists the
+            files).
     """
     files = [Path(p) for p in paths]
+    if not files:
+        raise ModelError("no sub-model files given (a model is one .npz file a series)")
     subs = sorted((load_submodel(p) for p in files), key=lambda sub: sub.index)
     try:
         return ProSIPModel(submodels=tuple(subs))

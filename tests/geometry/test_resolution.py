@@ -12,9 +12,8 @@ import numpy as np
 import pandas as pd
 import pytest
 
-from prosip.dataset.annotation import path_table
-from prosip.dataset.projection import ProjectionConfig
 from prosip.geometry.curvature import (
+    PAPER_READING,
     SurfaceConfig,
     curvature_at,
     fitted_curvatures,
@@ -41,10 +40,9 @@ from tests.conftest import recording_features
 # the benchmarks' rim paths of the real meshes, simulation and motion comparison
 sys.path.insert(0, str(Path(__file__).parents[2] / "benchmarks"))
 from bench_real_geometry import OBJECTS, simulated_metrics
-from bench_resolution import pose_difference
+from bench_resolution import REAL_CROP, annotated, pose_difference
 
 HALF_WIDTH = 0.03
-WINDOW = ProjectionConfig().tangent_window
 
 
 SINKS = {"sink_a": SINK_A, "sink_b": SINK_B}
@@ -116,7 +114,7 @@ def test_the_front_edges_curvature_on_a_decimated_sink_is_the_fine_ones(
     fine = k_max_along(fine_mesh, SurfaceConfig(estimator="sponge"), points)
     decimated_k = k_max_along(coarse[faces], SurfaceConfig(estimator="sponge"), points)
     assert 35.0 < np.median(fine) < 75.0  # 1/R for R of 13-27 mm (sink_a; 40 on sink_b)
-    # measured 0.010 (5k) and 0.002 (20k) on sink_a, 0.010 and 0.001 on sink_b
+    # measured 0.008 (5k) and 0.001 (20k) on sink_a, 0.010 and 0.001 on sink_b
     assert np.median(np.abs(decimated_k / fine - 1.0)) < 0.15
 
 
@@ -125,32 +123,31 @@ def test_the_per_vertex_reading_on_the_5k_sink_misses_the_edge(
 ) -> None:
     """The paper's per-vertex reading follows the tessellation: the check above can fail."""
     points = front_edge()
-    vertex = SurfaceConfig(estimator="vertex")
-    fine = k_max_along(sink, vertex, points)
-    decimated_k = k_max_along(coarse[5000], vertex, points)
-    assert np.median(np.abs(decimated_k / fine - 1.0)) > 0.3  # measured 0.59
+    fine = k_max_along(sink, PAPER_READING, points)
+    decimated_k = k_max_along(coarse[5000], PAPER_READING, points)
+    assert np.median(np.abs(decimated_k / fine - 1.0)) > 0.3  # measured 0.55
 
 
 def demonstration_features(
-    demo: Demonstration, lab: Lab, rate_hz: float, mesh: Mesh, estimator: str
+    demo: Demonstration, lab: Lab, rate_hz: float, mesh: Mesh, reading: SurfaceConfig
 ) -> pd.DataFrame:
     """The features table of a demonstration's noise-free motion, through every dataset stage
-    on ``mesh``, indexed by sample."""
-    curvature = principal_curvatures(mesh, SurfaceConfig(estimator=estimator), lab.half_width)
+    on ``mesh`` with the curvature ``reading``, indexed by sample."""
+    curvature = principal_curvatures(mesh, reading, lab.half_width)
     return recording_features(demo.truth, lab, rate_hz, mesh, curvature).set_index("sample")
 
 
-def first_features(world: World, mesh: Mesh, estimator: str) -> pd.DataFrame:
+def first_features(world: World, mesh: Mesh, reading: SurfaceConfig) -> pd.DataFrame:
     """:func:`demonstration_features` of the world's first demonstration."""
-    return demonstration_features(world.demos[0], world.lab, world.rate_hz, mesh, estimator)
+    return demonstration_features(world.demos[0], world.lab, world.rate_hz, mesh, reading)
 
 
 @pytest.mark.parametrize("faces", [5000, 20000])
 def test_a_demonstration_on_a_decimated_copy_projects_and_reads_as_on_the_fine_mesh(
     small_world: World, sink: Mesh, coarse: dict[int, Mesh], faces: int
 ) -> None:
-    fine = first_features(small_world, sink, "sponge")
-    on_coarse = first_features(small_world, coarse[faces], "sponge")
+    fine = first_features(small_world, sink, SurfaceConfig())
+    on_coarse = first_features(small_world, coarse[faces], SurfaceConfig())
     common = fine.index.intersection(on_coarse.index)
     # the segmentation finds the same interaction samples, to a couple at a phase's ends
     assert len(common) > 0.999 * max(len(fine), len(on_coarse))
@@ -159,16 +156,16 @@ def test_a_demonstration_on_a_decimated_copy_projects_and_reads_as_on_the_fine_m
     position = 1e3 * np.linalg.norm(delta[:, :3, 3], axis=1)
     cos = (np.trace(delta[:, :3, :3], axis1=1, axis2=2) - 1.0) / 2.0
     angle = np.degrees(np.arccos(np.clip(cos, -1.0, 1.0)))
-    # measured: contact points 0.21 / 0.04 mm, contact frames 0.61 / 0.20 degrees (median)
+    # measured: contact points 0.22 / 0.03 mm, contact frames 0.60 / 0.19 degrees (median)
     assert np.median(position) < 0.5 and np.median(angle) < 1.5
     kappa = np.abs(b["kappa1_tool"].to_numpy() / a["kappa1_tool"].to_numpy() - 1.0)
-    assert np.median(kappa) < 0.05  # measured 0.014 / 0.002
+    assert np.median(kappa) < 0.05  # measured 0.006 / 0.001
     # the paper's per-vertex reading of the same samples does not agree on the 5k copy
     if faces == 5000:
-        vertex = first_features(small_world, sink, "vertex").loc[common]
-        coarse_vertex = first_features(small_world, coarse[faces], "vertex").loc[common]
+        vertex = first_features(small_world, sink, PAPER_READING).loc[common]
+        coarse_vertex = first_features(small_world, coarse[faces], PAPER_READING).loc[common]
         ratio = coarse_vertex["kappa1_tool"].to_numpy() / vertex["kappa1_tool"].to_numpy()
-        assert np.median(np.abs(ratio - 1.0)) > 0.3  # measured 0.57
+        assert np.median(np.abs(ratio - 1.0)) > 0.3  # measured 0.53
 
 
 @pytest.fixture(scope="module")
@@ -181,7 +178,7 @@ def sponge_model(sink: Mesh) -> ProSIPModel:
         whole, true_curvature(whole, lab.half_width), SINK_A, SERIES[:1], lab, config, seed=11
     )
     frame = pd.concat(
-        demonstration_features(d, lab, config.rate_hz, sink, "sponge")
+        demonstration_features(d, lab, config.rate_hz, sink, SurfaceConfig())
         .reset_index()
         .assign(series=d.series, trial=d.trial)
         for d in demos
@@ -193,9 +190,7 @@ def front_edge_motion(model: ProSIPModel, mesh: Mesh, name: str) -> pd.DataFrame
     """ProSIP's motion along 17 cm of sink ``name``'s front edge, its picks snapped to ``mesh``
     and read by the sponge estimator, as ``prosip annotate`` and ``generate`` make it."""
     picks = front_edge(5, (250.0, 290.0), SINKS[name])
-    finer, ids = with_vertices_at(mesh, mesh.closest_points(picks))
-    curvature = principal_curvatures(mesh, SurfaceConfig(estimator="sponge"), HALF_WIDTH)
-    path = path_table(mesh, curvature, geodesic_through(finer, ids), 0.001, WINDOW, HALF_WIDTH)
+    path = annotated(mesh, picks, SurfaceConfig())
     motion = generate(model, path, aggregation="intent", series=SERIES[0].name)
     # three trials span a narrow range: 2 of the 158 points on sink_a's 5k copy fall just
     # outside it
@@ -240,12 +235,12 @@ def test_prosips_motion_and_cleaning_on_a_decimated_sink_are_those_on_the_fine_m
     coarse = sinks[name][1][faces]
     motion = front_edge_motion(sponge_model, coarse, name)
     position, angle = pose_difference(reference, motion)
-    # measured 0.14 mm / 0.32 degrees (5k), 0.05 mm / 0.10 degrees (20k) on sink_a,
-    # 0.17 mm / 0.47 degrees and 0.03 mm / 0.06 degrees on sink_b
+    # measured 0.17 mm / 0.57 degrees (5k), 0.05 mm / 0.13 degrees (20k) on sink_a,
+    # 0.20 mm / 0.45 degrees and 0.03 mm / 0.06 degrees on sink_b
     assert position < 0.5 and angle < 1.0, (position, angle)
     cleaned = sponge_band_cleaned(coarse, motion)
-    # measured 0.288 on sink_a's fine mesh, +0.006 (5k) and +0.001 (20k); 0.279, +0.006 and
-    # +0.002 on sink_b
+    # measured 0.287 on sink_a's fine mesh, +0.007 (5k) and +0.004 (20k); 0.283, +0.004 and
+    # +0.003 on sink_b
     assert reference_cleaned > 0.1 and abs(cleaned - reference_cleaned) < 0.03, (
         reference_cleaned,
         cleaned,
@@ -295,14 +290,7 @@ def test_a_rim_path_reads_the_same_on_a_real_mesh_refined_and_decimated(
             ("refined 4x", subdivided(given)),
             ("decimated 2x", decimated(given, len(given.faces) // 2)),
         ):
-            on = mesh.closest_points(np.asarray(obj.points))
-            finer, ids = with_vertices_at(mesh, on)
-            points = geodesic_through(finer, ids)
-            # the faces within 5 cm of the path: all the fit within 7.5 mm sees, without the
-            # kitchen unit's 10 m^2 of cabinet
-            near = submesh(mesh, faces_near_path(mesh.vertices, mesh.faces, points, 0.05))
-            curvature = principal_curvatures(near, config, HALF_WIDTH)
-            table = path_table(near, curvature, points, 0.001, WINDOW, HALF_WIDTH)
+            table = annotated(mesh, np.asarray(obj.points), config, REAL_CROP)
             motion = generate(model, table, aggregation="intent", series=SERIES[0].name)
             readings[label] = (table, float(motion.extrapolated.mean()))
         reference, outside = readings["as given"]

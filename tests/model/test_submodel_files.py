@@ -161,3 +161,8 @@ def test_a_model_missing_a_sub_model_is_a_model_error(model: ProSIPModel, tmp_pa
     paths = save_model(model, tmp_path)
     with pytest.raises(ModelError, match=r"indices are \[0, 2\].*files"):
         load_model([paths[0], paths[2]])
+
+
+def test_no_model_files_is_a_model_error_saying_so() -> None:
+    with pytest.raises(ModelError, match="no sub-model files given"):
+        load_model([])
