@@ -52,7 +52,7 @@ from prosip.robot.placement import propose_placement
 from prosip.robot.planning import PlanConfig, plan_motion
 from prosip.robot.platform import Platform, PlatformConfig, build_platform
 from prosip.sim.metrics import ValidationMetrics
-from prosip.sim.validation import validate_trajectory
+from prosip.sim.validation import ValidationConfig, validate_trajectory
 from prosip.synth.policy import SERIES
 from prosip.synth.truth import motion_errors, true_xi
 from prosip.tables.poses import poses_from_table
@@ -132,15 +132,22 @@ def motions(
 
 
 def simulated_metrics(
-    platform: Platform, mesh: Mesh, motion: pd.DataFrame, T_robot_object: FloatArray, speed: float
+    platform: Platform,
+    mesh: Mesh,
+    motion: pd.DataFrame,
+    T_robot_object: FloatArray,
+    speed: float,
+    config: ValidationConfig | None = None,
 ) -> ValidationMetrics:
     """A motion table on ``mesh`` planned at ``speed`` [m/s] and simulated, as ``prosip plan``
-    and ``prosip simulate`` do."""
+    and ``prosip simulate`` do (with the simulation settings ``config``)."""
     plan = plan_motion(
         platform, T_robot_object @ poses_from_table(motion, "tool"), PlanConfig(tcp_speed=speed)
     )
     points = motion[["eta_px", "eta_py", "eta_pz"]].to_numpy()
-    return validate_trajectory(platform, mesh, T_robot_object, plan.trajectory, points).metrics
+    trajectory = plan.trajectory
+    settings = config or ValidationConfig()
+    return validate_trajectory(platform, mesh, T_robot_object, trajectory, points, settings).metrics
 
 
 def simulated(

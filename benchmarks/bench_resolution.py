@@ -56,6 +56,8 @@ from prosip.project.objects import load_mesh
 from prosip.robot.platform import PlatformConfig, build_platform
 from prosip.settings import settings_from_dict
 from prosip.sim.cleaning import faces_near_path
+from prosip.sim.scene import SceneConfig
+from prosip.sim.validation import ValidationConfig
 from prosip.synth.demonstrator import true_curvature
 from prosip.synth.paths import edge_picks
 from prosip.synth.policy import SERIES
@@ -74,6 +76,9 @@ STYLE = SERIES[0]  # front_edge_ltr
 SINKS = {"sink_a": SINK_A, "sink_b": SINK_B}
 WINDOW = ProjectionConfig().tangent_window
 REAL_CROP = 0.05  # [m]: the real meshes are read within this of their rim paths
+# The 1M-face sinks make about 125k prisms near the path, over the default cap (compiling them
+# takes about half a minute); the cap only refuses, so the other rows simulate as by default.
+SIMULATION = ValidationConfig(scene=SceneConfig(max_prisms=300_000))
 
 
 def estimators(fit_radius: float) -> dict[str, SurfaceConfig]:
@@ -145,7 +150,9 @@ class Motions:
         """The cleaned fractions of the target band and the sponge-wide band of a motion
         table on ``mesh``, planned and simulated as ``prosip plan`` and ``simulate`` do."""
         T_robot_object = self.description.T_robot_object(obj)
-        metrics = simulated_metrics(self.platform, mesh, motion, T_robot_object, self.speed)
+        metrics = simulated_metrics(
+            self.platform, mesh, motion, T_robot_object, self.speed, SIMULATION
+        )
         return (
             metrics.band_cleaned_fraction or 0.0,
             metrics.sponge_band_cleaned_fraction or 0.0,

@@ -34,16 +34,22 @@ def pytest_collection_modifyitems(items: list[pytest.Item]) -> None:
     """Spread the suite over workers (``make test``: ``--dist loadgroup``, one worker more
     than the cores) a module at a time, so that a module's fixtures are built once, in an
     order that keeps the cores busy while the small demo world's run (``demo_run``) is made:
-    first the Slurm run (slow, and mostly waiting for the cluster), then the slow module that
-    builds demo_run (the one with the most slow tests), then half of the quick modules, then
+    first the slow modules that need no demo_run before their end (the Slurm run, mostly
+    waiting for the cluster; the fresh runs set against demo_run), then the slow module that
+    builds demo_run (the one that asks for it soonest), then half of the quick modules, then
     the other modules that need demo_run (by then made), then the rest."""
     slow = Counter(item.path for item in items if item.get_closest_marker("slow"))
-    users = {item.path for item in items if "demo_run" in item.fixturenames}
+    tests_before_use: dict[Path, int] = {}  # per module that asks for demo_run
+    position: Counter[Path] = Counter()
     for item in items:
         item.add_marker(pytest.mark.xdist_group(item.nodeid.split("::")[0]))
+        if "demo_run" in item.fixturenames:
+            tests_before_use.setdefault(item.path, position[item.path])
+        position[item.path] += 1
+    users = set(tests_before_use)
     modules = list(dict.fromkeys(item.path for item in items))
     waiting = [m for m in modules if m in slow and m not in users]
-    builders = sorted((m for m in modules if m in slow and m in users), key=lambda m: -slow[m])
+    builders = sorted((m for m in modules if m in slow and m in users), key=tests_before_use.get)
     later = [m for m in modules if m in users and m not in builders[:1]]
     quick = [m for m in modules if m not in slow and m not in users]
     half = len(quick) // 2

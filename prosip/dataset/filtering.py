@@ -16,7 +16,6 @@ import numpy as np
 import pandas as pd
 from numpy.typing import NDArray
 from scipy.interpolate import CubicSpline
-from scipy.signal import butter, sosfiltfilt
 from scipy.spatial.transform import Rotation, Slerp
 
 from prosip.errors import InputFormatError, SettingError
@@ -108,6 +107,10 @@ def lowpass(
     filter (or as far as it goes), so that a uniform motion passes unchanged to its very ends;
     scipy's default extension of a few samples lets the ends drift by millimetres.
     """
+    # imported here: scipy.signal takes most of a second to import (it imports scipy.stats),
+    # and most of the verbs that import this module never filter
+    from scipy.signal import butter, sosfiltfilt
+
     sos = butter(order, cutoff_hz, fs=rate_hz, output="sos")
     padlen = min(len(x) - 1, int(np.ceil(10.0 * rate_hz / cutoff_hz)))
     return sosfiltfilt(sos, x, axis=0, padlen=padlen) if padlen > 0 else x
