@@ -120,7 +120,7 @@ def cmd_simulate(args: argparse.Namespace) -> None:
     from prosip.io.tables import read_table_with_meta, write_table
     from prosip.project.description import read_description
     from prosip.robot.table import trajectory_from_table
-    from prosip.robot.trajectory import PATH
+    from prosip.robot.trajectory import PATH, check_samples
     from prosip.sim.metrics import record_from_metrics
     from prosip.sim.validation import (
         ValidationConfig,
@@ -147,6 +147,8 @@ def cmd_simulate(args: argparse.Namespace) -> None:
     trajectory = trajectory_from_table(table)
     T_robot_object = description.T_robot_object(args.object)
     platform = _platform(description)
+    with naming_file(args.trajectory):
+        check_samples(trajectory, meta.rate_hz, platform.limits.velocity)
     mesh = object_mesh_of(args)
     mesh_file = description.objects[args.object]
     with progress_bar("simulation", "sample", len(table)) as bar:

@@ -154,7 +154,7 @@ def _submodel(meta: Mapping[str, Any], arrays: Mapping[str, FloatArray]) -> SubM
         feature_names=tuple(str(n) for n in training["feature_names"]),
         feature_min=tuple(float(v) for v in training["feature_min"]),
         feature_max=tuple(float(v) for v in training["feature_max"]),
-        process_speed=_optional_float(training.get("process_speed")),
+        process_speed=_process_speed(training.get("process_speed")),
         context_min=tuple(float(v) for v in training.get("context_min", ())),
         context_max=tuple(float(v) for v in training.get("context_max", ())),
     )
@@ -226,5 +226,19 @@ def _config(meta: Mapping[str, Any]) -> dict[str, Any]:
     return config
 
 
-def _optional_float(value: Any) -> float | None:
-    return None if value is None else float(value)
+# People wipe at 0.1-0.3 m/s: a recorded speed above this is no hand-held wipe, and would
+# become the robot's speed limit.
+_MAX_PROCESS_SPEED = 2.0  # [m/s]
+
+
+def _process_speed(value: Any) -> float | None:
+    """The recorded demonstration speed [m/s], refused outside (0, 2] m/s."""
+    if value is None:
+        return None
+    speed = float(value)
+    if not 0.0 < speed <= _MAX_PROCESS_SPEED:
+        raise ValueError(
+            f"training.process_speed is {speed:g} m/s; it must be in (0, {_MAX_PROCESS_SPEED:g}] "
+            "(a hand-held wipe along a surface)"
+        )
+    return speed

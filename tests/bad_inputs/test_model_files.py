@@ -49,6 +49,13 @@ def _widths(value: float) -> Tamper:
     return tamper
 
 
+def _process_speed(value: float) -> Tamper:
+    def tamper(arrays: Arrays, meta: Meta) -> None:
+        meta["training"]["process_speed"] = value
+
+    return tamper
+
+
 def _not_positive_definite(arrays: Arrays, meta: Meta) -> None:
     arrays["sigma_z"] = -arrays["sigma_z"]
 
@@ -69,6 +76,9 @@ TAMPERED: list[tuple[str, Tamper, str]] = [
     ("rbf_widths_zero", _widths(0.0), r"basis widths\[0, 0, 0\] is 0.0; it must be > 0"),
     ("rbf_widths_negative", _widths(-0.1), r"basis widths\[0, 0, 0\] is -0.1; it must be > 0"),
     ("mu_z_of_another_size", _shorter_mu_z, r"array shapes .* do not fit the basis"),
+    ("process_speed_50_m_s", _process_speed(50.0),
+     r"training.process_speed is 50 m/s; it must be in \(0, 2\]"),
+    ("process_speed_zero", _process_speed(0.0), r"training.process_speed is 0 m/s"),
 ]  # fmt: skip
 
 

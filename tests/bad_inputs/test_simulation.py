@@ -72,3 +72,28 @@ def test_a_simulation_mujoco_calls_unstable_is_a_failure_not_a_result(
     result = run(_simulate(chain, chain.trajectory, tmp_path, "--settings", settings), capsys)
     fault = r"MuJoCo stopped trusting the simulation at t = .* diverged"
     assert_refused(result, "simulate", chain.trajectory, fault, _outputs(tmp_path))
+
+
+def test_a_trajectory_whose_time_is_in_milliseconds_is_refused_before_simulating(
+    chain: Chain, tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    table, meta = _trajectory(chain)
+    in_ms = tmp_path / "in_ms.parquet"
+    write_table(table.assign(t=table["t"] * 1000.0), in_ms, meta)
+    result = run(_simulate(chain, in_ms, tmp_path), capsys)
+    fault = rf"row 2: t advances .* s a row where its rate of {meta.rate_hz:g} Hz says .* unit\?"
+    assert_refused(result, "simulate", in_ms, fault, _outputs(tmp_path))
+
+
+def test_a_trajectory_whose_joint_jumps_half_a_radian_is_refused_naming_the_row(
+    chain: Chain, tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    table, meta = _trajectory(chain)
+    k = len(table) // 2
+    jumped = table.copy()
+    jumped.loc[k:, "q_3"] += 0.5
+    path = tmp_path / "jumped.parquet"
+    write_table(jumped, path, meta)
+    result = run(_simulate(chain, path, tmp_path), capsys)
+    fault = rf"row {k + 1}: joint 3 moves 0\.(49|50)\d* between two rows, more than 1.5 times"
+    assert_refused(result, "simulate", path, fault, _outputs(tmp_path))

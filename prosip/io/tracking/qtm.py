@@ -60,6 +60,13 @@ def read_qtm(path: Path, text: str, rigid_body: str | None) -> Poses:
     rate = positive_float(path, header.keys.get("FREQUENCY", [""])[0], "FREQUENCY", None)
     bodies = header.keys.get("BODY_NAMES", [])
     body = select_body(path, bodies, rigid_body, "no assets")
+    numbers = [k + 1 for k, name in enumerate(bodies) if name == body]
+    if len(numbers) > 1:
+        raise InputFormatError(
+            f"{len(numbers)} rigid bodies are named {body!r} (bodies "
+            f"{', '.join(map(str, numbers))} of BODY_NAMES): rename them in QTM and export again",
+            path=path,
+        )
     columns = _qtm_columns(path, header, bodies.index(body), len(bodies))
     labels = [f"{body} {field}" for field in _QTM_FIELDS]
     values = read_cells(path, header.data, "\t", header.width, columns, labels, header.data_line)

@@ -52,3 +52,17 @@ def test_qtm_reader_refuses_a_choice_of_several_bodies_listing_them(tracking: Pa
     with pytest.raises(InputFormatError, match="3 rigid bodies found") as caught:
         read_tracking(tracking / "imusim_stand_6D.tsv")
     assert all(body in str(caught.value) for body in QTM_BODIES)
+
+
+def test_qtm_reader_refuses_two_bodies_of_the_chosen_name(tracking: Path, tmp_path: Path) -> None:
+    text = (tracking / "imusim_stand_6D.tsv").read_text()
+    named = text.replace("\tLower Leg IMU", "\tFoot IMU", 1)
+    assert named != text
+    path = tmp_path / "two_feet_6D.tsv"
+    path.write_text(named)
+    with pytest.raises(
+        InputFormatError, match=r"2 rigid bodies are named 'Foot IMU' \(bodies 2, 3"
+    ):
+        read_tracking(path, rigid_body="Foot IMU")
+    # the other body's name is unambiguous
+    assert len(read_tracking(path, rigid_body="Upper Leg IMU")) == 513
