@@ -145,9 +145,10 @@ def simulated_metrics(
         platform, T_robot_object @ poses_from_table(motion, "tool"), PlanConfig(tcp_speed=speed)
     )
     points = motion[["eta_px", "eta_py", "eta_pz"]].to_numpy()
-    trajectory = plan.trajectory
     settings = config or ValidationConfig()
-    return validate_trajectory(platform, mesh, T_robot_object, trajectory, points, settings).metrics
+    return validate_trajectory(
+        platform, mesh, T_robot_object, plan.trajectory, points, settings
+    ).metrics
 
 
 def simulated(

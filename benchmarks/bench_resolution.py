@@ -93,8 +93,8 @@ def annotated(
     mesh: Mesh, picks: FloatArray, config: SurfaceConfig, crop: float | None = None
 ) -> pd.DataFrame:
     """The path through the picked points on ``mesh``, as ``prosip annotate`` makes it; with
-    ``crop`` [m], read on the faces within that of the path only (all a fit within 7.5 mm
-    sees, without a kitchen unit's 10 m^2 of cabinet)."""
+    ``crop`` [m], read on the faces within that of the path only (all the fit and its reach
+    across the edge see, 15 mm each by default, without a kitchen unit's 10 m^2 of cabinet)."""
     on = mesh.closest_points(picks)
     finer, ids = with_vertices_at(mesh, on)
     points = geodesic_through(finer, ids)
