@@ -53,6 +53,7 @@ from prosip.robot.planning import PlanConfig, plan_motion
 from prosip.robot.platform import Platform, PlatformConfig, build_platform
 from prosip.sim.metrics import ValidationMetrics
 from prosip.sim.validation import ValidationConfig, validate_trajectory
+from prosip.synth.demonstrator import Lab
 from prosip.synth.policy import SERIES
 from prosip.synth.truth import motion_errors, true_xi
 from prosip.tables.poses import poses_from_table
@@ -63,7 +64,8 @@ from table import print_table
 
 FloatArray = NDArray[np.float64]
 STYLE = SERIES[0]  # front_edge_ltr: the sponge along the path
-HALF_WIDTH = 0.03  # the demo world's sponge [m]
+FOAM = Lab().foam  # the demo world's sponge
+HALF_WIDTH = 0.5 * FOAM.size[1]  # [m]
 
 
 @dataclass(frozen=True)
@@ -177,7 +179,7 @@ def run(args: argparse.Namespace) -> list[list[str]]:
         points = geodesic_through(mesh, picks(obj, mesh))
         path = path_table(mesh, curvature, points, 0.001, window, HALF_WIDTH)
         eta = path[["eta_px", "eta_py", "eta_pz"]].to_numpy()
-        truth = true_xi(mesh, curvature, eta, STYLE, HALF_WIDTH)
+        truth = true_xi(mesh, curvature, eta, STYLE, FOAM)
         _, _, frames = path_frames(mesh, points, 0.005, window)
         press = np.eye(4)
         press[2, 3] = 0.003

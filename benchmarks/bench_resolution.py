@@ -58,7 +58,7 @@ from prosip.settings import settings_from_dict
 from prosip.sim.cleaning import faces_near_path
 from prosip.sim.scene import SceneConfig
 from prosip.sim.validation import ValidationConfig
-from prosip.synth.demonstrator import true_curvature
+from prosip.synth.demonstrator import Lab, true_curvature
 from prosip.synth.paths import edge_picks
 from prosip.synth.policy import SERIES
 from prosip.synth.sink import SINK_A, SINK_B, make_sink
@@ -71,7 +71,8 @@ from bench_real_geometry import OBJECTS, simulated_metrics
 from table import print_table
 
 FloatArray = NDArray[np.float64]
-HALF_WIDTH = 0.03  # the demo sponge's [m]
+FOAM = Lab().foam  # the demo world's sponge
+HALF_WIDTH = 0.5 * FOAM.size[1]  # [m]
 STYLE = SERIES[0]  # front_edge_ltr
 SINKS = {"sink_a": SINK_A, "sink_b": SINK_B}
 WINDOW = ProjectionConfig().tangent_window
@@ -196,7 +197,7 @@ def sink_rows(
         ref_motion, _, _ = motions(reference["sponge"])
         ref_cleaned = motions.cleaned(name, fine, ref_motion)[1]
         eta = reference["sponge"][["eta_px", "eta_py", "eta_pz"]].to_numpy()
-        xi = true_xi(fine, true_curvature(fine, HALF_WIDTH), eta, STYLE, HALF_WIDTH)
+        xi = true_xi(fine, true_curvature(fine, HALF_WIDTH), eta, STYLE, FOAM)
         truth = motion_table(reference["sponge"], xi, np.zeros((len(xi), 6, 6)))
     rows = []
     for label, make in meshes.items():

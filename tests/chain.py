@@ -50,6 +50,9 @@ class Chain:
     def export(self, trial: str = TRIALS[0]) -> Path:
         return self.data / "demos" / SERIES / f"{trial}.csv"
 
+    def force_export(self, trial: str = TRIALS[0]) -> Path:
+        return self.data / "demos" / SERIES / f"{trial}.ft.csv"
+
     def stage(self, name: str, trial: str = TRIALS[0]) -> Path:
         return self.trial(trial) / f"{name}.parquet"
 
@@ -144,8 +147,10 @@ def _build_chain(root: Path) -> Chain:
         ok("transform", filtered, *dataset, "--series", SERIES, "--out", tool)
         ok("segment", tool, *on_sink, "--out", segmented)
         ok("project", segmented, *on_sink, "--out", projected)
+        wrench = str(made.stage("wrench", trial))
+        ok("forces", segmented, *on_sink, "--ft", str(made.force_export(trial)), "--out", wrench)
         ok("features", projected, *on_sink, "--surface", str(made.surface), "--series", SERIES,
-           "--trial", trial, "--out", features)  # fmt: skip
+           "--trial", trial, "--wrench", wrench, "--out", features)  # fmt: skip
     ok("dataset", *(str(made.stage("features", t)) for t in TRIALS), "--out", str(made.features),
        "--by-trial", str(made.by_trial))  # fmt: skip
     for model, series in zip(made.models, ("all", SERIES), strict=True):

@@ -34,7 +34,7 @@ if TYPE_CHECKING:
     from prosip.geometry.curvature import Curvature
     from prosip.geometry.mesh import Mesh
     from prosip.project.description import DatasetDescription
-    from prosip.tables.metadata import ObjectTrialMeta, TableMeta, TrialMeta
+    from prosip.tables.metadata import ObjectTrialMeta, TableMeta, TrialMeta, WrenchMeta
     from prosip.tables.provenance import Provenance
     from prosip.tables.schemas import TableKind
 
@@ -164,6 +164,47 @@ def _projected(
     return _Made(projected, meta, made)
 
 
+def _wrench(
+    segmented: pd.DataFrame,
+    meta: ObjectTrialMeta,
+    on: _OnObject,
+    description: DatasetDescription,
+    files: tuple[str | Path, str | Path],
+    config: FilterConfig,
+) -> _Made[WrenchMeta]:
+    """The force/torque export ``files[1]`` at the samples of the segmented table read from
+    ``files[0]``: bias removed, clock aligned, in the tool frame, low-passed as the poses are
+    (``config``)."""
+    from prosip.dataset.forces import align_wrench
+    from prosip.geometry.pressing import Foam
+    from prosip.io.forcetorque import read_force_torque
+    from prosip.tables.metadata import WrenchMeta
+
+    path, export = files
+    if description.T_tool_sensor is None:
+        raise ConfigError(
+            "tool has no T_tool_sensor: reading a force/torque export needs the sensor's pose "
+            "in the TCP frame (tool: T_tool_sensor: {position: [...], quaternion_wxyz: [...]})",
+            path=description.root / "dataset.yaml",
+        )
+    ft = read_force_torque(export)
+    foam = Foam(description.sponge_size, description.foam_modulus or 1.0)
+    with naming_file(export):
+        table, found = align_wrench(
+            ft, segmented, on.mesh, foam, description.T_tool_sensor, config.cutoff_hz
+        )
+    log(
+        f"{export}: {len(ft)} readings at {ft.attrs['rate_hz']:g} Hz; sensor clock "
+        f"{found.clock_offset:+.4f} s from the tracking's (correlation {found.correlation:.4f}), "
+        f"foam modulus {found.foam_modulus / 1e3:.1f} kPa as the force and the tracked "
+        "compression imply"
+    )
+    made = made_by("forces", [path, export, *on.files], {"filter": config}, object=on.name)
+    wrench_meta = WrenchMeta(meta, str(export), found.clock_offset, found.bias,
+                             found.correlation, found.foam_modulus)  # fmt: skip
+    return _Made(table, wrench_meta, made)
+
+
 def _features(
     projected: pd.DataFrame,
     meta: ObjectTrialMeta,
@@ -171,15 +212,21 @@ def _features(
     surface: tuple[str | Path, Curvature],
     description: DatasetDescription,
     names: tuple[str, str, str | Path],
+    wrench: tuple[str | Path, pd.DataFrame, float] | None = None,
 ) -> _Made[ObjectTrialMeta]:
     """The trial's dataset rows; ``names`` are its series, its trial and the projected table's
-    path; ``surface`` the curvature file and its curvature."""
+    path; ``surface`` the curvature file and its curvature; ``wrench`` the wrench table's path,
+    the table and the clock offset it was aligned by [s] (None: the trial has no force/torque
+    export)."""
     from prosip.dataset.features import dataset_rows, trial_features
 
     series, trial, path = names
-    features = trial_features(projected, on.mesh, surface[1], description.sponge_half_width)
+    aligned = None if wrench is None else (wrench[1], wrench[2])
+    features = trial_features(
+        projected, on.mesh, surface[1], description.sponge_half_width, aligned
+    )
     rows = dataset_rows(features, series, trial, on.name)
-    inputs = [path, *on.files, surface[0]]
+    inputs = [path, *on.files, surface[0], *([] if wrench is None else [wrench[0]])]
     made = made_by("features", inputs, series=series, trial=trial, object=on.name)
     return _Made(rows, meta, made)
 
@@ -262,6 +309,32 @@ def cmd_project(args: argparse.Namespace) -> None:
     _projected(segmented, meta, on, config, args.input).write(args.out, TableKind.PROJECTED)
 
 
+def _forces_arguments(p: argparse.ArgumentParser) -> None:
+    p.add_argument("input", help="the trial's segmented table (.parquet)")
+    p.add_argument("--ft", required=True, help="the trial's force/torque export (.ft.csv)")
+    p.add_argument("--out", required=True, help="the wrench at every sample (.parquet)")
+    add_object(p)
+    add_settings(p, "filter")
+
+
+def cmd_forces(args: argparse.Namespace) -> None:
+    from prosip.dataset.filtering import FilterConfig
+    from prosip.io.tables import read_table_with_meta
+    from prosip.project.description import read_description
+    from prosip.tables.metadata import ObjectTrialMeta
+    from prosip.tables.schemas import TableKind
+
+    config = settings(args, "filter", FilterConfig)
+    description = read_description(args.dataset)
+    segmented, meta = read_table_with_meta(
+        args.input, TableKind.SEGMENTED, ObjectTrialMeta.from_json
+    )
+    on = _on_object(args.dataset, description, args.object)
+    check_same_mesh(meta, on.mesh.fingerprint, args.input, args.object)
+    made = _wrench(segmented, meta, on, description, (args.input, args.ft), config)
+    made.write(args.out, TableKind.WRENCH)
+
+
 def _surface_arguments(p: argparse.ArgumentParser) -> None:
     add_object(p)
     p.add_argument("--out", required=True, help="curvature file (.npz)")
@@ -309,6 +382,7 @@ def _features_arguments(p: argparse.ArgumentParser) -> None:
     p.add_argument("--series", required=True)
     p.add_argument("--trial", required=True)
     p.add_argument("--out", required=True, help="the trial's dataset rows (.parquet)")
+    p.add_argument("--wrench", help="the trial's wrench table (prosip forces), if it has one")
 
 
 def cmd_features(args: argparse.Namespace) -> None:
@@ -326,7 +400,15 @@ def cmd_features(args: argparse.Namespace) -> None:
     check_same_mesh(meta, on.mesh.fingerprint, args.input, args.object)
     curvature = read_curvature(args.surface, len(on.mesh.vertices), on.mesh.fingerprint)
     names = (args.series, args.trial, args.input)
-    made = _features(projected, meta, on, (args.surface, curvature), description, names)
+    wrench = None
+    if args.wrench is not None:
+        from prosip.tables.metadata import WrenchMeta
+
+        table, wrench_meta = read_table_with_meta(
+            args.wrench, TableKind.WRENCH, WrenchMeta.from_json
+        )
+        wrench = (args.wrench, table, wrench_meta.clock_offset)
+    made = _features(projected, meta, on, (args.surface, curvature), description, names, wrench)
     made.write(args.out, TableKind.FEATURES)
 
 
@@ -340,6 +422,7 @@ def _demonstration_arguments(p: argparse.ArgumentParser) -> None:
     p.add_argument("--surface", required=True, help="the series object's curvature file")
     p.add_argument("--out-dir", required=True, help="the trial's folder of stage tables")
     p.add_argument("--rigid-body", help="the body to read (needed when the export has several)")
+    p.add_argument("--ft", help="the trial's force/torque export (.ft.csv), if it has one")
     p.add_argument(
         "--reference",
         metavar="TRUTH",
@@ -363,6 +446,7 @@ class _Trial:
     on: _OnObject
     surface: tuple[str, Curvature]
     configs: tuple[FilterConfig, SegmentationConfig, ProjectionConfig]
+    ft: str | None
 
 
 def cmd_demonstration(args: argparse.Namespace) -> None:
@@ -389,8 +473,9 @@ def cmd_demonstration(args: argparse.Namespace) -> None:
     on = _on_object(args.dataset, description, description.series[args.series].object)
     curvature = read_curvature(args.surface, len(on.mesh.vertices), on.mesh.fingerprint)
     trial = _Trial(
-        args.series, args.trial, args.dataset, description, on, (args.surface, curvature), configs
-    )
+        args.series, args.trial, args.dataset, description, on, (args.surface, curvature),
+        configs, args.ft,
+    )  # fmt: skip
     # both raw tables are read before anything is written: a bad one leaves no table behind
     reference = _raw_table(args.reference, None, None) if args.reference else None
     out = Path(args.out_dir)
@@ -436,10 +521,16 @@ def _demonstration_stages(
     posed.write(table(TableKind.TOOL), TableKind.TOOL)
     on = _segmented(posed.table, posed.meta, trial.on, segmentation_config, table(TableKind.TOOL))
     on.write(table(TableKind.SEGMENTED), TableKind.SEGMENTED)
+    wrench = None
+    if trial.ft is not None:
+        files = (table(TableKind.SEGMENTED), trial.ft)
+        made = _wrench(on.table, on.meta, trial.on, trial.description, files, filter_config)
+        made.write(table(TableKind.WRENCH), TableKind.WRENCH)
+        wrench = (table(TableKind.WRENCH), made.table, made.meta.clock_offset)
     on = _projected(on.table, on.meta, trial.on, projection_config, table(TableKind.SEGMENTED))
     on.write(table(TableKind.PROJECTED), TableKind.PROJECTED)
     names = (trial.series, trial.trial, table(TableKind.PROJECTED))
-    on = _features(on.table, on.meta, trial.on, trial.surface, trial.description, names)
+    on = _features(on.table, on.meta, trial.on, trial.surface, trial.description, names, wrench)
     on.write(table(TableKind.FEATURES), TableKind.FEATURES)
 
 
@@ -455,6 +546,7 @@ def _dataset_arguments(p: argparse.ArgumentParser) -> None:
 
 
 def cmd_dataset(args: argparse.Namespace) -> None:
+    import numpy as np
     import pandas as pd
 
     from prosip.io.partitions import write_partitioned
@@ -474,6 +566,7 @@ def cmd_dataset(args: argparse.Namespace) -> None:
                 )
             seen[series, trial] = path
         tables.append(table)
+    _check_forces(tables, args.inputs)
     dataset = pd.concat(tables, ignore_index=True)
     trials = int(dataset.groupby(["series", "trial"]).ngroups)
     meta = DatasetMeta(trials)
@@ -488,6 +581,27 @@ def cmd_dataset(args: argparse.Namespace) -> None:
         log(f"{args.by_trial}: {len(files)} partitions (series=.../trial=...)")
     series = dataset["series"].nunique()
     log(f"{args.out}: {len(dataset)} samples, {series} series, {trials} trials")
+    if "f_n" in dataset:
+        pressed = dataset["f_n"].to_numpy()
+        log(
+            f"normal force {np.median(pressed):.1f} N median, {np.percentile(pressed, 5):.1f}-"
+            f"{np.percentile(pressed, 95):.1f} N (5-95 %), from the force/torque exports"
+        )
+    else:
+        log("no force/torque exports (demos/<series>/<trial>.ft.csv): the dataset has no force")
+
+
+def _check_forces(tables: list[pd.DataFrame], paths: list[str]) -> None:
+    """Refuse trials with a force and trials without in one dataset: the model learns the
+    force from every trial or from none."""
+    with_force = [path for table, path in zip(tables, paths, strict=True) if "f_n" in table]
+    if with_force and len(with_force) < len(paths):
+        without = next(p for t, p in zip(tables, paths, strict=True) if "f_n" not in t)
+        raise InputFormatError(
+            f"has no force (f_n), while {len(with_force)} of the {len(paths)} trials do (e.g. "
+            f"{with_force[0]}): give every trial its force/torque export, or none",
+            path=without,
+        )
 
 
 def _check_reference_arguments(p: argparse.ArgumentParser) -> None:
@@ -500,7 +614,7 @@ def _check_reference_arguments(p: argparse.ArgumentParser) -> None:
 
 def cmd_check_reference(args: argparse.Namespace) -> None:
     from prosip.dataset.filtering import FilterConfig
-    from prosip.dataset.reference import compare_with_reference, switching_errors
+    from prosip.dataset.reference import compare_with_reference, force_errors, switching_errors
     from prosip.io.jsonfile import write_json
     from prosip.io.tables import read_table, read_table_with_meta
     from prosip.project.description import read_description
@@ -513,17 +627,22 @@ def cmd_check_reference(args: argparse.Namespace) -> None:
         raise ConfigError("names no truth folder: only the demo world has one", path=args.dataset)
     dataset = read_table(args.features, TableKind.DATASET)
     reference = read_table(args.reference, TableKind.DATASET)
-    truth = {}
+    truth, forces = {}, {}
     truth_files = sorted(description.truth.glob("*/*.parquet"))
     for path in truth_files:
-        _, meta = read_table_with_meta(path, TableKind.TRUTH, TrialMeta.from_json)
+        table, meta = read_table_with_meta(path, TableKind.TRUTH, TrialMeta.from_json)
         if not isinstance(meta.origin, ContactTimes):
             raise InputFormatError("is not a demo truth table: it names a rigid body", path=path)
-        truth[(path.parent.name, path.stem)] = (meta.origin.t_touch, meta.origin.t_leave)
+        key = (path.parent.name, path.stem)
+        truth[key] = (meta.origin.t_touch, meta.origin.t_leave)
+        if meta.origin.ft_clock_offset is not None and "f_n" in table:
+            forces[key] = (meta.origin.ft_clock_offset, table)
     report = {
         **compare_with_reference(dataset, reference),
         **switching_errors(dataset, truth, config.target_rate_hz),
     }
+    if "f_n" in dataset and forces:
+        report |= force_errors(dataset, forces)
     inputs = [args.features, args.reference, description_file(args.dataset), *truth_files]
     made = made_by("check-reference", inputs, {"filter": config})
     write_json(args.out, report, indent=2, provenance=made)
@@ -560,6 +679,12 @@ VERBS = (
         "project the interaction phases onto the surface",
         lambda p: _stage_arguments(p, "projection", mesh=True),
         cmd_project,
+    ),
+    Verb(
+        "forces",
+        "a force/torque export at a segmented trial's samples: bias, clock, tool frame",
+        _forces_arguments,
+        cmd_forces,
     ),
     Verb("surface", "principal curvatures of an object's mesh", _surface_arguments, cmd_surface),
     Verb(

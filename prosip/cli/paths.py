@@ -4,6 +4,7 @@ and, in the demo world, the errors of generated motions against the demonstrator
 from __future__ import annotations
 
 import argparse
+from typing import TYPE_CHECKING
 
 import numpy as np
 
@@ -18,6 +19,10 @@ from prosip.cli.common import (
     settings,
 )
 from prosip.errors import ConfigError
+
+if TYPE_CHECKING:
+    from prosip.geometry.pressing import Foam
+    from prosip.project.description import DatasetDescription
 
 __all__ = ["VERBS"]
 
@@ -100,6 +105,15 @@ def _evaluate_arguments(p: argparse.ArgumentParser) -> None:
     add_settings(p, "projection")
 
 
+def _foam(description: DatasetDescription) -> Foam:
+    """The demo person's sponge as ``dataset.yaml`` describes it (a world generated before the
+    foam was described has the simulated lab's)."""
+    from prosip.geometry.pressing import Foam
+    from prosip.synth.demonstrator import Lab
+
+    return Foam(description.sponge_size, description.foam_modulus or Lab().foam_modulus)
+
+
 def cmd_evaluate(args: argparse.Namespace) -> None:
     import pandas as pd
 
@@ -132,7 +146,7 @@ def cmd_evaluate(args: argparse.Namespace) -> None:
     curvature = true_curvature(mesh, description.sponge_half_width)
     points = path[["eta_px", "eta_py", "eta_pz"]].to_numpy()
     style = styles[spec.series]
-    truth = true_xi(mesh, curvature, points, style, description.sponge_half_width, projection)
+    truth = true_xi(mesh, curvature, points, style, _foam(description), projection)
     rows = []
     for method, _, file in methods:
         motion, meta = read_table_with_meta(file, TableKind.MOTION, motion_meta_from_json)

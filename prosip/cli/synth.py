@@ -46,6 +46,7 @@ def cmd_synth(args: argparse.Namespace) -> None:
     import numpy as np
     import yaml
 
+    from prosip.io.forcetorque import format_force_torque_csv, write_force_torque_csv
     from prosip.io.mesh import write_mesh
     from prosip.io.tables import write_table
     from prosip.io.tracking.motive import format_motive_csv, write_motive_csv
@@ -82,7 +83,11 @@ def cmd_synth(args: argparse.Namespace) -> None:
                 markers=motive_markers(demo.recorded, world.lab.marker_offsets, rng),
             )
             write_motive_csv(data.tracking_export(demo.series, demo.trial), text)
-            meta = TrialMeta(config.rate_hz, ContactTimes(demo.t_touch, demo.t_leave))
+            write_force_torque_csv(
+                data.force_export(demo.series, demo.trial), format_force_torque_csv(demo.wrench)
+            )
+            times = ContactTimes(demo.t_touch, demo.t_leave, demo.ft_clock_offset)
+            meta = TrialMeta(config.rate_hz, times)
             path = data.truth(demo.series, demo.trial)
             write_table(demo.truth, path, meta, kind=TableKind.TRUTH, provenance=made)
         data.description.write_text(
@@ -96,7 +101,10 @@ def cmd_synth(args: argparse.Namespace) -> None:
     finally:
         if tmp.exists():
             shutil.rmtree(tmp)
-    log(f"wrote {out}: {len(world.objects)} meshes, {len(world.demos)} tracking exports")
+    log(
+        f"wrote {out}: {len(world.objects)} meshes, {len(world.demos)} tracking exports and as "
+        "many force/torque exports"
+    )
 
 
 def _synth_paths_arguments(p: argparse.ArgumentParser) -> None:

@@ -10,6 +10,9 @@
   same for the same physical edge on any object (1: the edge's radius is the half-width).
 - ``phi``: the angle between the path tangent and the maximum principal direction [rad], an
   angle between lines, in [0, pi/2].
+- ``f_n, f_t`` (with a force/torque export): the normal force the sponge presses with and the
+  force along the surface [N], in the contact frame (:mod:`prosip.dataset.forces`), and
+  ``ft_clock_offset``, the sensor clock's time at the tracking's zero [s].
 """
 
 from __future__ import annotations
@@ -18,9 +21,10 @@ import numpy as np
 import pandas as pd
 from numpy.typing import NDArray
 
+from prosip.dataset.forces import contact_forces
 from prosip.geometry.curvature import Curvature, curvature_at, normalise_curvature
 from prosip.geometry.mesh import Mesh, SurfacePoints
-from prosip.tables.columns import CURVATURE_COLUMNS, XI_COLUMNS
+from prosip.tables.columns import CURVATURE_COLUMNS, FORCE_COLUMNS, WRENCH_COLUMNS, XI_COLUMNS
 from prosip.tables.poses import poses_from_table
 from prosip.tables.xi import xi_from_transforms
 
@@ -65,7 +69,11 @@ def surface_features(
 
 
 def trial_features(
-    projected: pd.DataFrame, mesh: Mesh, curvature: Curvature, half_width: float
+    projected: pd.DataFrame,
+    mesh: Mesh,
+    curvature: Curvature,
+    half_width: float,
+    wrench: tuple[pd.DataFrame, float] | None = None,
 ) -> pd.DataFrame:
     """The dataset rows of one trial's projected table.
 
@@ -73,13 +81,18 @@ def trial_features(
         projected: output of :func:`prosip.dataset.projection.project`.
         mesh, curvature: the object and its per-vertex curvature.
         half_width: the sponge's half-width [m].
+        wrench: the sensor's wrench at every sample of the segmented table (its ``fx..tz``
+            rows in the tool frame, :func:`prosip.dataset.forces.align_wrench`) and the clock
+            offset it was aligned by [s]; None without a force/torque export.
 
     Returns:
         ``sample, part, phase, t, s``, xi ``d_x..q_z``, ``kappa1, kappa2, phi,
-        kappa1_tool, kappa2_tool`` and the contact frame ``eta_*``.
+        kappa1_tool, kappa2_tool``, the contact frame ``eta_*``, and with a wrench ``f_n, f_t``
+        [N] and ``ft_clock_offset`` [s].
     """
     T_oc = poses_from_table(projected, "eta")
-    xi = xi_from_transforms(T_oc, poses_from_table(projected, "tool"))
+    T_ot = poses_from_table(projected, "tool")
+    xi = xi_from_transforms(T_oc, T_ot)
     surface = SurfacePoints(
         T_oc[:, :3, 3],
         projected["face"].to_numpy(dtype=np.int64),
@@ -88,7 +101,7 @@ def trial_features(
     feats = surface_features(mesh, curvature, surface, T_oc[:, :3, 0], half_width)
     keep = ["sample", "part", "phase", "t", "s"]
     eta = [c for c in projected.columns if c.startswith("eta_")]
-    return pd.concat(
+    rows = pd.concat(
         [
             projected[keep].reset_index(drop=True),
             pd.DataFrame(xi, columns=list(XI_COLUMNS)),
@@ -97,6 +110,13 @@ def trial_features(
         ],
         axis=1,
     )
+    if wrench is not None:
+        table, offset = wrench
+        at = table[list(WRENCH_COLUMNS)].to_numpy(dtype=float)[projected["sample"].to_numpy()]
+        R_ct = np.einsum("nji,njk->nik", T_oc[:, :3, :3], T_ot[:, :3, :3])
+        rows[list(FORCE_COLUMNS)] = contact_forces(at, R_ct)
+        rows["ft_clock_offset"] = offset
+    return rows
 
 
 def dataset_rows(features: pd.DataFrame, series: str, trial: str, obj: str) -> pd.DataFrame:

@@ -3,7 +3,7 @@
 The reference is the output of the same stages run on the true, noise-free tool poses; the
 dataset made from the noisy tracking exports must agree with it sample by sample, and its
 interaction phases must start and end where the simulated sponge really touched and left the
-surface.
+surface, and its force must be the person's, its sensor's clock aligned to the simulated one.
 """
 
 from __future__ import annotations
@@ -19,6 +19,7 @@ from prosip.tables.columns import XI_COLUMNS
 
 __all__ = [
     "compare_with_reference",
+    "force_errors",
     "summary",
     "switching_errors",
     "transform_quats",
@@ -112,4 +113,35 @@ def switching_errors(
         "switch_start_max_samples": float(start.max()),
         "switch_end_median_samples": float(np.median(end)),
         "switch_end_max_samples": float(end.max()),
+    }
+
+
+def force_errors(
+    dataset: pd.DataFrame, truth: Mapping[tuple[str, str], tuple[float, pd.DataFrame]]
+) -> dict[str, float]:
+    """How far the dataset's force and its sensor's clock are from the simulated person's.
+
+    Args:
+        dataset: the features table with ``f_n`` [N] and ``ft_clock_offset`` [s].
+        truth: of each (series, trial) recording, the sensor clock's simulated offset [s] and
+            the truth table (``t`` [s], ``f_n`` [N]).
+
+    Returns:
+        ``force_trials`` compared; the largest absolute clock-offset error [ms]; and the median
+        and 95th percentile of the normal force's absolute error [N] and of the true normal
+        force [N].
+    """
+    recording = dataset["trial"].str.replace(r"-\d+$", "", regex=True)
+    offset_errors, force_errors, pressed = [], [], []
+    for (series, trial), rows in dataset.groupby([dataset["series"], recording]):
+        offset, table = truth[(str(series), str(trial))]
+        offset_errors.append(float(rows["ft_clock_offset"].iloc[0]) - offset)
+        true_force = np.interp(rows["t"], table["t"], table["f_n"])
+        force_errors.append(np.abs(rows["f_n"].to_numpy() - true_force))
+        pressed.append(true_force)
+    return {
+        "force_trials": len(offset_errors),
+        "clock_offset_max_error_ms": float(np.max(np.abs(offset_errors)) * 1e3),
+        **summary(np.concatenate(force_errors), "normal_force_error", 1.0, "_n"),
+        **summary(np.concatenate(pressed), "normal_force", 1.0, "_n"),
     }

@@ -61,6 +61,9 @@ class DatasetDescription:
         training_object: the object the demonstrations were made on (None without them).
         sponge_size: (3,) sponge box size [m].
         T_body_tool: (4, 4) TCP in the rigid body's frame (None without demonstrations).
+        T_tool_sensor: (4, 4) the force/torque sensor's frame in the TCP's (None: the tool
+            has no sensor described).
+        foam_modulus: the sponge foam's compressive modulus [Pa], if the file gives it.
         sessions: (4, 4) T_object_tracking of each recording session.
         objects: mesh path of each object.
         object_scales: metres per unit of each object's mesh file (its units times its scale).
@@ -79,6 +82,8 @@ class DatasetDescription:
     training_object: str | None
     sponge_size: tuple[float, float, float]
     T_body_tool: NDArray[np.float64] | None
+    T_tool_sensor: NDArray[np.float64] | None
+    foam_modulus: float | None
     sessions: dict[str, NDArray[np.float64]]
     objects: dict[str, Path]
     object_scales: dict[str, float]
@@ -161,6 +166,7 @@ _SCHEMA = package_schema("prosip.project", "dataset")
 _LENGTHS = {
     "tool/sponge_size": 0.5,
     "tool/T_body_tool/position": 0.5,
+    "tool/T_tool_sensor/position": 0.5,
     "sessions/*/T_object_tracking/position": 50.0,
     "robot/objects/*/position": 5.0,
 }
@@ -193,7 +199,12 @@ def _check_lengths(raw: dict[str, Any], path: Path) -> None:
                 )
 
 
-_POSES = ("tool/T_body_tool", "sessions/*/T_object_tracking", "robot/objects/*")
+_POSES = (
+    "tool/T_body_tool",
+    "tool/T_tool_sensor",
+    "sessions/*/T_object_tracking",
+    "robot/objects/*",
+)
 """The places of dataset.yaml that hold a pose."""
 
 # A quaternion written with rounded digits is normalised; one this far from unit is no rotation.
@@ -263,6 +274,8 @@ def read_description(path: str | Path) -> DatasetDescription:
         training_object=raw.get("training_object"),
         sponge_size=tuple(tool["sponge_size"]),
         T_body_tool=pose_from_dict(tool["T_body_tool"]) if "T_body_tool" in tool else None,
+        T_tool_sensor=pose_from_dict(tool["T_tool_sensor"]) if "T_tool_sensor" in tool else None,
+        foam_modulus=float(tool["foam_modulus"]) if "foam_modulus" in tool else None,
         sessions={
             k: pose_from_dict(v["T_object_tracking"]) for k, v in raw.get("sessions", {}).items()
         },

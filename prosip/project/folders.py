@@ -12,7 +12,10 @@ from __future__ import annotations
 from dataclasses import dataclass
 from pathlib import Path
 
-__all__ = ["RESULTS_ROOT", "TRIAL_STAGES", "DataFolder", "ResultsFolder"]
+__all__ = ["FORCE_EXPORT_SUFFIX", "RESULTS_ROOT", "TRIAL_STAGES", "DataFolder", "ResultsFolder"]
+
+FORCE_EXPORT_SUFFIX = ".ft.csv"
+"""A trial's force/torque export is named for it: ``<trial>.ft.csv`` beside ``<trial>.csv``."""
 
 RESULTS_ROOT = Path("results")
 """The results of dataset ``data/<ds>`` go to ``results/<ds>`` (relative to the workflow)."""
@@ -46,8 +49,13 @@ class DataFolder:
         return self.root / "demos" / series / f"{trial}.csv"
 
     def tracking_exports(self) -> list[Path]:
-        """Every ``demos/<series>/<trial>.csv``, sorted."""
-        return sorted((self.root / "demos").glob("*/*.csv"))
+        """Every ``demos/<series>/<trial>.csv``, sorted (not the force/torque exports)."""
+        exports = (self.root / "demos").glob("*/*.csv")
+        return sorted(p for p in exports if not p.name.endswith(FORCE_EXPORT_SUFFIX))
+
+    def force_export(self, series: str, trial: str) -> Path:
+        """A trial's force/torque export (optional): ``demos/<series>/<trial>.ft.csv``."""
+        return self.root / "demos" / series / f"{trial}{FORCE_EXPORT_SUFFIX}"
 
     @property
     def truth_folder(self) -> Path:

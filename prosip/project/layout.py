@@ -23,6 +23,7 @@ class Layout:
         object_files: mesh file of each object.
         series_objects: the object each series was demonstrated on.
         trials: (series, trial) of every tracking export.
+        forces: the trials of :attr:`trials` that have a force/torque export.
         paths: (object, path) of every new surface path.
         transfers: (object, path) of the path each transferred path is taken from.
     """
@@ -34,6 +35,7 @@ class Layout:
     trials: list[tuple[str, str]]
     paths: list[tuple[str, str]]
     transfers: dict[tuple[str, str], tuple[str, str]]
+    forces: frozenset[tuple[str, str]] = frozenset()
 
     @property
     def results(self) -> ResultsFolder:
@@ -69,12 +71,14 @@ def discover_layout(root: str | Path) -> Layout:
             path=demos,
         )
     specs = find_path_specs(data)
+    trials = [(f.parent.name, f.stem) for f in files]
     return Layout(
         data=data,
         objects=list(description.objects),
         object_files=dict(description.objects),
         series_objects={name: s.object for name, s in description.series.items()},
-        trials=[(f.parent.name, f.stem) for f in files],
+        trials=trials,
         paths=[spec.key for spec in specs],
         transfers={spec.key: spec.transfer for spec in specs if spec.transfer},
+        forces=frozenset(trial for trial in trials if data.force_export(*trial).is_file()),
     )

@@ -3,16 +3,18 @@
 The person places the sponge relative to the contact frame C as a function of the physical
 geometry under it and the series: ``xi = pi(sharpness, phi; series) + per-trial variation``,
 where the sharpness is the edge's curvature relative to the sponge (its maximum principal
-curvature times the sponge's half-width: 1 when the edge's radius equals the half-width), not
-a curvature normalised by the object. The sharper the edge, the harder the sponge is pressed,
-the further it is pushed over the edge (along the direction of maximum curvature, across the
-edge) and the more it is turned about the normal; crossing an edge obliquely the person turns
-it further with the edge. The response keeps growing over every sharpness an object here has
-(it flattens only slowly, :func:`edge_response`), so no constant motion matches it. The sponge
-face stays tangent to the surface at the contact point (its tilt over the edge is *where* on
-the edge the contact runs, chosen by the path), so the rotation in C is about the normal only;
-an offset of the TCP along the edge, or anywhere on a flat patch, would not be observable from
-the sponge's pose, so the person makes none.
+curvature times the sponge's half-width: 1 when the edge's radius equals the half-width), not a
+curvature normalised by the object. The person presses with a force (:func:`policy_force`:
+about 20 N on a flat face, lighter the sharper the edge, as people do), and how deep the sponge
+sinks follows from its foam and the surface under it (:mod:`prosip.synth.demonstrator`). The
+sharper the edge, the further the sponge is pushed over the edge (along the direction of
+maximum curvature, across the edge) and the more it is turned about the normal; crossing an
+edge obliquely the person turns it further with the edge. The response keeps growing over every
+sharpness an object here has (it flattens only slowly, :func:`edge_response`), so no constant
+motion matches it. The sponge face stays tangent to the surface at the contact point (its tilt
+over the edge is *where* on the edge the contact runs, chosen by the path), so the rotation in
+C is about the normal only; an offset of the TCP along the edge, or anywhere on a flat patch,
+would not be observable from the sponge's pose, so the person makes none.
 
 This module is the ground truth of the demo world: only the synthesiser and the evaluation
 against the truth use it, never the learning code.
@@ -26,21 +28,25 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 __all__ = [
-    "MIN_DEPTH",
+    "FORCE_RANGE",
     "SERIES",
     "SeriesStyle",
     "TrialVariation",
     "draw_variation",
     "edge_response",
     "edge_sharpness",
+    "policy_force",
     "policy_xi",
 ]
 
 FloatArray = NDArray[np.float64]
 
 
-MIN_DEPTH = 0.0005
-"""The sponge is always pressed a little [m]: in contact its face is never above the surface."""
+FORCE_RANGE = (5.0, 25.0)
+"""The normal forces the person presses with [N]: people wiping with a tool press 10-27 N
+(median) in public wiping demonstrations, lighter over edges."""
+
+_FLAT_FORCE = 20.0  # [N] on a flat face
 
 
 @dataclass(frozen=True)
@@ -93,22 +99,22 @@ class TrialVariation:
     """Per-trial deviation from the series' policy: the latent spread ProSIP should learn.
 
     Attributes:
-        depth: extra pressing depth [m].
+        force: factor on the pressing force.
         offset: extra offset across the path [m].
         yaw: extra rotation about the normal [rad].
         gain: factor on the curvature-dependent part.
     """
 
-    depth: float = 0.0
+    force: float = 1.0
     offset: float = 0.0
     yaw: float = 0.0
     gain: float = 1.0
 
 
 def draw_variation(rng: np.random.Generator) -> TrialVariation:
-    """A random per-trial variation (about 0.4 mm, 0.6 mm, 1.5 deg, 10 %)."""
+    """A random per-trial variation (about 8 % of the force, 0.6 mm, 1.5 deg, 10 %)."""
     return TrialVariation(
-        depth=float(rng.normal(0.0, 0.0004)),
+        force=float(rng.normal(1.0, 0.08)),
         offset=float(rng.normal(0.0, 0.0006)),
         yaw=float(rng.normal(0.0, np.deg2rad(1.5))),
         gain=float(rng.normal(1.0, 0.1)),
@@ -146,7 +152,8 @@ def policy_xi(
         variation: the trial's deviation (none: the series' mean behaviour).
 
     Returns:
-        (n, 6) xi = ``d_x, d_y, d_z`` [m] and ``q_x, q_y, q_z`` (unit quaternion, w >= 0).
+        (n, 6) xi = ``d_x, d_y, d_z`` [m] and ``q_x, q_y, q_z`` (unit quaternion, w >= 0), with
+        ``d_z = 0``: how deep the face sinks follows from the force (:func:`policy_force`).
     """
     v = variation or TrialVariation()
     response = edge_response(sharpness)
@@ -154,11 +161,18 @@ def policy_xi(
     # Crossing the edge obliquely (phi away from 90 deg) the person turns the sponge with it; on
     # a flat patch the principal directions are undefined, so obliqueness only counts on edges.
     oblique = direction[:, 0] ** 2 * np.minimum(response, 1.0)
-    depth = np.maximum(0.002 + v.depth + v.gain * 0.0015 * response, MIN_DEPTH)
     offset = response * (v.offset + v.gain * 0.003)
     yaw = style.yaw + v.yaw + v.gain * np.deg2rad(6.0) * response + np.deg2rad(10.0) * oblique
     xi = np.zeros((len(response), 6))
     xi[:, :2] = offset[:, None] * direction
-    xi[:, 2] = depth
     xi[:, 5] = np.sin(yaw / 2.0)
     return xi
+
+
+def policy_force(sharpness: ArrayLike, variation: TrialVariation | None = None) -> FloatArray:
+    """(n,) the normal force [N] the person presses with at each contact point: 20 N on a flat
+    face, ``20 / (1 + 0.5 r)`` over an edge of response r (:func:`edge_response`: 11-12 N over
+    the demo front edge), times the trial's force factor, within :data:`FORCE_RANGE`."""
+    v = variation or TrialVariation()
+    force = v.force * _FLAT_FORCE / (1.0 + 0.5 * edge_response(sharpness))
+    return np.clip(force, *FORCE_RANGE)

@@ -13,6 +13,7 @@ from prosip.dataset.reference import summary, xi_errors
 from prosip.geometry.curvature import Curvature
 from prosip.geometry.mesh import Mesh
 from prosip.geometry.polyline import arc_length
+from prosip.geometry.pressing import Foam
 from prosip.synth.demonstrator import sponge_on_path
 from prosip.synth.policy import SeriesStyle
 from prosip.tables.columns import XI_COLUMNS
@@ -30,14 +31,14 @@ def true_xi(
     curvature: Curvature,
     path_points: FloatArray,
     style: SeriesStyle,
-    half_width: float,
+    foam: Foam,
     projection: ProjectionConfig | None = None,
     rate_hz: float = 200.0,
-    speed: float = 0.022,
+    speed: float = 0.2,
 ) -> FloatArray:
     """xi (n, 6) the dataset stages find when the person cleans along the path's points (n, 3).
 
-    The person, with a sponge of half-width ``half_width`` [m], follows the path at ``speed``
+    The person, with the sponge ``foam``, follows the path at ``speed``
     [m/s], recorded at ``rate_hz`` [Hz] as the
     demonstrations are, and the recording is projected with the dataset's ``projection``
     settings (defaults if None); the result is interpolated back at the path's points by arc
@@ -47,13 +48,13 @@ def true_xi(
     dense_s = np.arange(0.0, s[-1], speed / rate_hz)
     dense = np.column_stack([np.interp(dense_s, s, path_points[:, k]) for k in range(3)])
     surface = mesh.closest_points(dense)
-    T_oc, xi = sponge_on_path(mesh, curvature, surface, style, half_width)
+    T_oc, xi, _ = sponge_on_path(mesh, curvature, surface, style, foam)
     tool = table_from_poses(T_oc @ transform_from_xi(xi), "tool")
     tool.insert(0, "t", np.arange(len(tool)) / rate_hz)
     tool.insert(0, "part", 0)
     tool["phase"] = 0
     projected = project(tool, mesh, projection or ProjectionConfig())
-    features = trial_features(projected, mesh, curvature, half_width)
+    features = trial_features(projected, mesh, curvature, 0.5 * foam.size[1])
     found_s = dense_s[features["sample"].to_numpy()]
     return np.column_stack([np.interp(s, found_s, features[c]) for c in XI_COLUMNS])
 

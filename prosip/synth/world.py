@@ -153,6 +153,8 @@ def describe(world: World) -> dict[str, Any]:
         "tool": {
             "sponge_size": list(lab.sponge_size),
             "T_body_tool": dict_from_pose(lab.T_body_tool),
+            "T_tool_sensor": dict_from_pose(lab.T_tool_sensor),
+            "foam_modulus": lab.foam_modulus,
             "marker_offsets": lab.marker_offsets.tolist(),
         },
         "sessions": {SESSION: {"T_object_tracking": dict_from_pose(lab.T_object_tracking)}},
@@ -188,4 +190,5 @@ def demo_layout(root: str | Path, trials: tuple[int, ...]) -> Layout:
         trials=pairs,
         paths=[path.key for path in DEMO_PATHS],
         transfers={path.key: path.transfer for path in DEMO_PATHS if path.transfer},
+        forces=frozenset(pairs),
     )

@@ -5,10 +5,13 @@ from __future__ import annotations
 __all__ = [
     "CURVATURE_COLUMNS",
     "FEATURE_COLUMNS",
+    "FORCE_COLUMNS",
+    "FT_COLUMNS",
     "N_JOINTS",
     "PATH_COLUMNS",
     "POSE_SUFFIXES",
     "TRAJECTORY_COLUMNS",
+    "WRENCH_COLUMNS",
     "XI_COLUMNS",
     "joint_columns",
     "pose_columns",
@@ -17,6 +20,13 @@ __all__ = [
 POSE_SUFFIXES = ("px", "py", "pz", "qw", "qx", "qy", "qz")
 XI_COLUMNS = ("d_x", "d_y", "d_z", "q_x", "q_y", "q_z")
 FEATURE_COLUMNS = ("kappa1", "kappa2", "phi")
+WRENCH_COLUMNS = ("fx", "fy", "fz", "tx", "ty", "tz")
+"""A wrench: force [N] and torque [N m]."""
+FT_COLUMNS = ("t", *WRENCH_COLUMNS)
+"""A force/torque sensor's export: time on its clock [s], and its wrench in its own frame."""
+FORCE_COLUMNS = ("f_n", "f_t")
+"""The force of an interaction sample [N]: the normal force the sponge presses with, and the
+friction force along the surface."""
 
 CURVATURE_COLUMNS: dict[str, tuple[str, str]] = {
     "object": ("kappa1", "kappa2"),

@@ -12,6 +12,8 @@ table kinds                   metadata
 raw, truth, filtered, tool    :class:`TrialMeta`: sampling rate, and the export or the truth
 segmented, projected,         :class:`ObjectTrialMeta`: a :class:`TrialMeta`, and the object
 features                      and mesh it was computed on
+wrench                        :class:`WrenchMeta`: an :class:`ObjectTrialMeta`, and how the
+                              force/torque export was brought to the tracking
 dataset                       :class:`DatasetMeta`: how many trials
 path                          :class:`PathMeta`: the path file, series, snap distances
 motion                        :data:`MotionMeta`: a baseline's is its path's
@@ -45,6 +47,7 @@ __all__ = [
     "TrackedBody",
     "TrajectoryMeta",
     "TrialMeta",
+    "WrenchMeta",
     "motion_meta_from_json",
 ]
 
@@ -73,17 +76,21 @@ class TrackedBody:
 @dataclass(frozen=True)
 class ContactTimes:
     """Where a demo-world trial's noise-free poses (its truth) come from: the simulated
-    person, who touched the surface at ``t_touch`` and left it at ``t_leave`` [s]."""
+    person, who touched the surface at ``t_touch`` and left it at ``t_leave`` [s]; the
+    force/torque sensor's clock read ``ft_clock_offset`` [s] at the tracking's zero (None: a
+    truth from before the sensor)."""
 
     t_touch: float
     t_leave: float
+    ft_clock_offset: float | None = None
 
 
 def _origin(fields: JsonFields) -> TrackedBody | ContactTimes:
     """The origin a trial's metadata names: an export's names its ``rigid_body``."""
     if fields.has("rigid_body"):
         return TrackedBody(fields.text("rigid_body"), fields.text("source"))
-    return ContactTimes(fields.number("t_touch"), fields.number("t_leave"))
+    offset = fields.number("ft_clock_offset") if fields.has("ft_clock_offset") else None
+    return ContactTimes(fields.number("t_touch"), fields.number("t_leave"), offset)
 
 
 @dataclass(frozen=True)
@@ -99,7 +106,9 @@ class TrialMeta:
     origin: TrackedBody | ContactTimes
 
     def to_json(self) -> dict[str, Any]:
-        return {"rate_hz": self.rate_hz, **dataclasses.asdict(self.origin)}
+        # a truth from before the force/torque sensor has no clock offset, and none is written
+        origin = {k: v for k, v in dataclasses.asdict(self.origin).items() if v is not None}
+        return {"rate_hz": self.rate_hz, **origin}
 
     @classmethod
     def from_json(cls, value: Any, path: str | Path) -> TrialMeta:
@@ -130,6 +139,49 @@ class ObjectTrialMeta:
     def from_json(cls, value: Any, path: str | Path) -> ObjectTrialMeta:
         fields = JsonFields.of(value, path)
         return cls(TrialMeta.from_json(value, path), fields.text("object"), fields.text("mesh"))
+
+
+@dataclass(frozen=True)
+class WrenchMeta:
+    """The metadata of a trial's wrench table (the force/torque export at the tracked samples).
+
+    Attributes:
+        trial: the samples' metadata (the segmented table's).
+        source: the force/torque export's path.
+        clock_offset: the sensor clock's time at the tracking's zero, as found [s].
+        bias: (6,) the unloaded reading removed, sensor frame [N, N m].
+        correlation: of the sensor's pressing with the tracked compression at that offset.
+        foam_modulus: the sponge foam's modulus the two imply [Pa].
+    """
+
+    trial: ObjectTrialMeta
+    source: str
+    clock_offset: float
+    bias: tuple[float, ...]
+    correlation: float
+    foam_modulus: float
+
+    def to_json(self) -> dict[str, Any]:
+        return {
+            **self.trial.to_json(),
+            "ft_source": self.source,
+            "clock_offset": self.clock_offset,
+            "bias": list(self.bias),
+            "correlation": self.correlation,
+            "foam_modulus": self.foam_modulus,
+        }
+
+    @classmethod
+    def from_json(cls, value: Any, path: str | Path) -> WrenchMeta:
+        fields = JsonFields.of(value, path)
+        return cls(
+            ObjectTrialMeta.from_json(value, path),
+            fields.text("ft_source"),
+            fields.number("clock_offset"),
+            fields.numbers("bias"),
+            fields.number("correlation"),
+            fields.number("foam_modulus"),
+        )
 
 
 @dataclass(frozen=True)

@@ -27,7 +27,7 @@ import numpy as np
 import pandas as pd
 
 from prosip.errors import InputFormatError
-from prosip.tables.columns import POSE_SUFFIXES, XI_COLUMNS, joint_columns
+from prosip.tables.columns import POSE_SUFFIXES, WRENCH_COLUMNS, XI_COLUMNS, joint_columns
 
 __all__ = [
     "ARROW_TYPES",
@@ -51,6 +51,7 @@ class TableKind(StrEnum):
     TOOL = "tool"
     SEGMENTED = "segmented"
     PROJECTED = "projected"
+    WRENCH = "wrench"
     FEATURES = "features"
     DATASET = "dataset"
     PATH = "path"
@@ -358,12 +359,24 @@ def _joints(*prefixes: str) -> Iterator[Column]:
                          -bound, bound)  # fmt: skip
 
 
+# A hand-held sponge presses with tens of N; a sensor's range is a few hundred.
+_FORCE = 1e3
+_FORCES = (
+    Column("f_n", "float", "N", "normal force the sponge presses with (from the F/T sensor)",
+           -_FORCE, _FORCE),
+    Column("f_t", "float", "N", "force along the surface (friction, from the F/T sensor)",
+           0.0, _FORCE),
+)  # fmt: skip
 _FEATURES_TABLE = (
     _SERIES, _TRIAL, _SAMPLE, _PART, _PHASE, _TRIAL_TIME, _S,
     *_XI_COLUMNS, *_FEATURES,
     *_pose("eta", "contact frame C in O", _OBJECT),
+    *_FORCES,
+    Column("ft_clock_offset", "float", "s", "the F/T sensor's clock at the tracking's zero, "
+           "as found"),
     _OBJECT_NAME,
 )  # fmt: skip
+_WITHOUT_FORCE = frozenset({"f_n", "f_t", "ft_clock_offset"})
 _CONTACT = ("sponge", "the sponge"), ("mount", "the sponge's mount"), ("link", "a robot link")
 
 
@@ -491,7 +504,9 @@ SCHEMAS = _schemas(
              Column("contact", "bool", "", "the true interaction phase"),
              *_pose("tool", "TCP in the object frame O", _TRACKING),
              *(Column(f"path_p{a}", "float", "m", "the contact point the person follows, in O "
-                      "(NaN in free motion)", -_OBJECT, _OBJECT, nan=True) for a in "xyz")),
+                      "(NaN in free motion)", -_OBJECT, _OBJECT, nan=True) for a in "xyz"),
+             *_FORCES),
+            optional=frozenset({"f_n", "f_t"}),
             extends=TableKind.RAW,
         ),
         TableSchema(
@@ -531,16 +546,30 @@ SCHEMAS = _schemas(
             ),
         ),
         TableSchema(
+            TableKind.WRENCH,
+            2,
+            "the force/torque sensor's wrench at every tracked sample: bias removed, clock "
+            "aligned, in the tool frame about the TCP",
+            (_TIME,
+             *(Column(name, "float", "N" if name[0] == "f" else "N m",
+                      f"{'force' if name[0] == 'f' else 'torque'} on the sponge, tool frame "
+                      "(NaN where the export does not reach)", -_FORCE, _FORCE, nan=True)
+               for name in WRENCH_COLUMNS)),
+        ),
+        TableSchema(
             TableKind.FEATURES,
             2,
-            "one trial's rows: one per interaction sample, xi, the features, the contact frame",
+            "one trial's rows: one per interaction sample, xi, the features, the contact frame, "
+            "the force where the trial has a force/torque export",
             _FEATURES_TABLE,
+            optional=_WITHOUT_FORCE,
         ),
         TableSchema(
             TableKind.DATASET,
             2,
             "every trial's features rows in one table (also partitioned by series and trial)",
             _FEATURES_TABLE,
+            optional=_WITHOUT_FORCE,
             extends=TableKind.FEATURES,
         ),
         TableSchema(

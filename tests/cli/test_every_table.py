@@ -86,7 +86,9 @@ def test_the_datasets_sources_are_the_exports_the_description_and_the_mesh(
     assert [f.path for f in made.sources] == [
         "demo/dataset.yaml",
         "demo/demos/front_edge_ltr/trial_00.csv",
+        "demo/demos/front_edge_ltr/trial_00.ft.csv",
         "demo/demos/front_edge_ltr/trial_01.csv",
+        "demo/demos/front_edge_ltr/trial_01.ft.csv",
         "demo/objects/sink_a.ply",
     ]
     assert set(made.settings) == {"filter", "segmentation", "projection", "surface"}

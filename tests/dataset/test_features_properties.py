@@ -56,9 +56,17 @@ SINK = dataclasses.replace(SINK_A, n_theta=160, fine_spacing=0.002, coarse_spaci
 """The training sink, meshed coarsely (26k faces; its front, :func:`front_of`, 5.6k)."""
 
 DEMO = DemoConfig(
-    trials=(1,), plan_span=np.deg2rad(8.0), hover_s=0.1, approach_s=0.4, retreat_s=0.4
+    trials=(1,),
+    speed=(0.018, 0.026),
+    plan_span=np.deg2rad(8.0),
+    hover_s=0.1,
+    approach_s=0.4,
+    retreat_s=0.4,
 )
-"""One short trial (7 s at 240 Hz, 9 cm along the front edge) of the first series."""
+"""One short, slow trial (7 s at 240 Hz, 9 cm along the front edge at about 20 mm/s) of the
+first series: slow enough that twice its speed stays within the tracking filter's band, which
+the tolerances below were measured for (the demo world's 0.15-0.25 m/s would leave it 180
+samples)."""
 
 LAB = Lab()
 FILTER = FilterConfig()
@@ -211,8 +219,11 @@ def test_features_are_invariant_to_a_rigid_motion_of_the_scene(
 # pi/2 into a cusp, and where the path turns across the principal direction (0.37 rad/mm) a
 # sample half a step (0.07 mm) from the cusp reads 0.026 rad below its peak, whatever the speed
 # (measured: 1.6e-2 rad, there): phi 3e-2 rad.
+# The depth d_z follows the person's force through the foam, and the force's 1 Hz jitter
+# makes it change faster along the path than the offsets do: measured 2.4e-5 m, so 4e-5 m.
 SPEED_ATOL = {
-    **dict.fromkeys(["d_x", "d_y", "d_z"], 2e-5),
+    **dict.fromkeys(["d_x", "d_y"], 2e-5),
+    "d_z": 4e-5,
     **dict.fromkeys(["q_x", "q_y", "q_z"], 2e-3),
     "phi": 3e-2,
     **dict.fromkeys(["kappa1", "kappa2"], 1e-3),

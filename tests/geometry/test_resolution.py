@@ -192,9 +192,9 @@ def front_edge_motion(model: ProSIPModel, mesh: Mesh, name: str) -> pd.DataFrame
     picks = front_edge(5, (250.0, 290.0), SINKS[name])
     path = annotated(mesh, picks, SurfaceConfig())
     motion = generate(model, path, aggregation="intent", series=SERIES[0].name)
-    # three trials span a narrow range: 2 of the 158 points on sink_a's 5k copy fall just
-    # outside it
-    assert motion.extrapolated.mean() < 0.05
+    # the path runs the whole 40 degrees of the front edge that the trials' spans (36-42
+    # degrees each) cover only in part: its ends lie outside (measured: 0.12 of its points)
+    assert motion.extrapolated.mean() < 0.2, motion.extrapolated.mean()
     return motion_table(path, motion.xi, motion.cov)
 
 

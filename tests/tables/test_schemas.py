@@ -15,7 +15,8 @@ def test_every_table_kind_has_one_schema_under_its_own_name() -> None:
 
 def test_a_kind_is_stored_and_shown_by_the_name_files_have_always_had() -> None:
     assert [str(kind) for kind in TableKind] == [
-        "raw", "truth", "filtered", "tool", "segmented", "projected", "features", "dataset",
+        "raw", "truth", "filtered", "tool", "segmented", "projected", "wrench", "features",
+        "dataset",
         "path", "motion", "trajectory", "run", "evaluation", "model_evaluation",
         "model_summary", "validation",
     ]  # fmt: skip

@@ -138,8 +138,10 @@ def series_input(stream):
     def files(wildcards):
         lay, series = layout(wildcards), wildcards.series
         obj = lay.series_objects[series]
+        trials = lay.series_trials(series)
         return {
-            "sources": [trial_source(lay, stream, series, t) for t in lay.series_trials(series)],
+            "sources": [trial_source(lay, stream, series, t) for t in trials],
+            "forces": [lay.data.force_export(series, t) for t in trials if (series, t) in lay.forces],
             "mesh": lay.object_files[obj],
             "surface": lay.results.curvature(obj),
             "description": lay.data.description,
@@ -159,12 +161,21 @@ def series_commands(stream):
                 "demonstration", trial_source(lay, stream, series, trial),
                 "--dataset", lay.data.description, "--series", series, "--trial", trial,
                 "--surface", surface, "--out-dir", lay.results.series(stream, series) / trial,
+                *force_options(lay, series, trial),
                 "--settings", settings("filter", "segmentation", "projection"),
             )  # fmt: skip
             for trial in lay.series_trials(series)
         )
 
     return commands
+
+
+def force_options(lay, series, trial):
+    """``--ft`` and the trial's force/torque export, when it has one (the reference stream reads
+    the same export with the noise-free poses)."""
+    if (series, trial) not in lay.forces:
+        return ()
+    return ("--ft", lay.data.force_export(series, trial))
 
 
 def series_folders(stream):

@@ -8,6 +8,7 @@ if DEMO_LAYOUT is not None:
             DEMO_LAYOUT.data.description,
             [DEMO_LAYOUT.data.mesh(o) for o in DEMO_LAYOUT.objects],
             [DEMO_LAYOUT.data.tracking_export(s, t) for s, t in DEMO_LAYOUT.trials],
+            [DEMO_LAYOUT.data.force_export(s, t) for s, t in DEMO_LAYOUT.trials],
             [DEMO_LAYOUT.data.truth(s, t) for s, t in DEMO_LAYOUT.trials],
         params:
             folder=lambda w, output: Path(output[0]).parent,

@@ -39,6 +39,18 @@ properties:
         minItems: 3
         maxItems: 3
       T_body_tool: {$ref: "#/$defs/pose"}
+      T_tool_sensor:
+        $ref: "#/$defs/pose"
+        description: >-
+          the force/torque sensor's frame in the TCP's (needed by the demonstrations' force
+          exports, demos/<series>/<trial>.ft.csv)
+      foam_modulus:
+        type: number
+        minimum: 1000
+        maximum: 10000000
+        description: >-
+          the sponge foam's compressive modulus [Pa] (kitchen sponges 1e4-1e5; a value in kPa
+          is below the minimum)
       marker_offsets:
         type: array
         items: {type: array, items: {type: number}, minItems: 3, maxItems: 3}
