@@ -179,7 +179,7 @@ def run(args: argparse.Namespace) -> list[list[str]]:
         points = geodesic_through(mesh, picks(obj, mesh))
         path = path_table(mesh, curvature, points, 0.001, window, HALF_WIDTH)
         eta = path[["eta_px", "eta_py", "eta_pz"]].to_numpy()
-        truth = true_xi(mesh, curvature, eta, STYLE, FOAM)
+        truth, _ = true_xi(mesh, curvature, eta, STYLE, FOAM)
         _, _, frames = path_frames(mesh, points, 0.005, window)
         press = np.eye(4)
         press[2, 3] = 0.003

@@ -197,7 +197,7 @@ def sink_rows(
         ref_motion, _, _ = motions(reference["sponge"])
         ref_cleaned = motions.cleaned(name, fine, ref_motion)[1]
         eta = reference["sponge"][["eta_px", "eta_py", "eta_pz"]].to_numpy()
-        xi = true_xi(fine, true_curvature(fine, HALF_WIDTH), eta, STYLE, FOAM)
+        xi, _ = true_xi(fine, true_curvature(fine, HALF_WIDTH), eta, STYLE, FOAM)
         truth = motion_table(reference["sponge"], xi, np.zeros((len(xi), 6, 6)))
     rows = []
     for label, make in meshes.items():

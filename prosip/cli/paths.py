@@ -124,7 +124,7 @@ def cmd_evaluate(args: argparse.Namespace) -> None:
     from prosip.project.pathfile import read_path_spec
     from prosip.synth.demonstrator import true_curvature
     from prosip.synth.policy import SERIES
-    from prosip.synth.truth import extrapolation_flags, motion_errors, true_xi
+    from prosip.synth.truth import extrapolation_flags, force_errors, motion_errors, true_xi
     from prosip.tables.columns import XI_COLUMNS
     from prosip.tables.metadata import ConditionedMeta, motion_meta_from_json
     from prosip.tables.schemas import TableKind
@@ -146,12 +146,13 @@ def cmd_evaluate(args: argparse.Namespace) -> None:
     curvature = true_curvature(mesh, description.sponge_half_width)
     points = path[["eta_px", "eta_py", "eta_pz"]].to_numpy()
     style = styles[spec.series]
-    truth = true_xi(mesh, curvature, points, style, _foam(description), projection)
+    truth, true_force = true_xi(mesh, curvature, points, style, _foam(description), projection)
     rows = []
     for method, _, file in methods:
         motion, meta = read_table_with_meta(file, TableKind.MOTION, motion_meta_from_json)
         conditioned = meta.conditioning if isinstance(meta, ConditionedMeta) else None
         errors = motion_errors(motion[list(XI_COLUMNS)].to_numpy(), truth, points)
+        force = motion["f_n"].to_numpy() if "f_n" in motion else None
         rows.append(
             {
                 "object": spec.object,
@@ -163,6 +164,7 @@ def cmd_evaluate(args: argparse.Namespace) -> None:
                 "out_of_range": motion["extrapolated"].mean() if "extrapolated" in motion else None,
             }
             | errors
+            | force_errors(force, true_force)
         )
     table = extrapolation_flags(pd.DataFrame(rows))
     files = [description_file(args.dataset), args.path_file, args.path]

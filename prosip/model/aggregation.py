@@ -19,7 +19,13 @@ from scipy.special import softmax
 
 from prosip.errors import ConfigError, ModelError
 from prosip.model.conditioning import condition, marginal
-from prosip.model.data import N_XI, context_mask, path_features, path_observation
+from prosip.model.data import (
+    N_XI,
+    context_mask,
+    path_features,
+    path_observation,
+    path_uncertainty,
+)
 from prosip.model.linalg import gaussian_logpdf
 from prosip.model.prosip import ProSIPModel, SubModel
 from prosip.settings import Settings, setting
@@ -64,12 +70,14 @@ class Motion:
     """The generated tool motion along a path of N_p points, from K = N + 1 sub-models.
 
     Attributes:
-        xi: (N_p, 6) pose of the TCP in the contact frame, [d (m), q_vec], |q_vec| <= 1.
+        xi: (N_p, D) pose of the TCP in the contact frame, [d (m), q_vec], |q_vec| <= 1, and
+            the normal force [N] for a model that learned it (the model's outputs).
         quat: (N_p, 4) the orientation as unit quaternion (w, x, y, z), w >= 0.
-        cov: (N_p, 6, 6) covariance of xi: the moment-matched mixture of the sub-models'.
+        cov: (N_p, D, D) covariance of the outputs: the moment-matched mixture of the
+            sub-models'.
         weights: (N_p, K) weight w_i^k of each sub-model, summing to 1 per point (0 for a
             sub-model the aggregation does not use).
-        means: (K, N_p, 6) each sub-model's conditioned mean of xi.
+        means: (K, N_p, D) each sub-model's conditioned mean of the outputs.
         used: (K,) the sub-models the aggregation weighs.
         in_range: (N_p, K) whether the point's features lie within the range of the sub-model's
             training data; beyond it the sub-model holds them at the edge of that range.
@@ -114,7 +122,7 @@ def generate(
     """
     used = used_submodels(model, aggregation, series)
     x = path_features(path, model.config.feature_map)
-    y = path_observation(path)
+    y = path_observation(path, len(model.outputs))
     parts = [_conditioned_xi(sub, x, y, observation_noise) for sub in model.submodels]
     means, covs, log_lik = (np.stack(column) for column in zip(*parts, strict=True))
     in_range = np.stack(
@@ -151,8 +159,8 @@ def aggregate(
     """Eq. 12: xi_i = sum_k w_i^k mu_xi,i^k with w_i^k proportional to exp(log_lik[k, i]).
 
     Args:
-        means: (K, N_p, 6) conditioned means of xi.
-        covs: (K, N_p, 6, 6) their covariances.
+        means: (K, N_p, D) conditioned means of the outputs (xi first).
+        covs: (K, N_p, D, D) their covariances.
         log_lik: (K, N_p) log-likelihood of each sub-model's conditioned mean; -inf for every
             point of a sub-model that is not to be used.
         in_range: (N_p, K) whether each point lies within each sub-model's training range.
@@ -164,9 +172,9 @@ def aggregate(
     cov = np.einsum("kn,knab->nab", weights, covs) + np.einsum(
         "kn,kna,knb->nab", weights, spread, spread
     )
-    q_vec, quat = unit_quaternion(xi[:, 3:])
+    q_vec, quat = unit_quaternion(xi[:, 3:N_XI])
     return Motion(
-        xi=np.concatenate([xi[:, :3], q_vec], axis=1),
+        xi=np.concatenate([xi[:, :3], q_vec, xi[:, N_XI:]], axis=1),
         quat=quat,
         cov=cov,
         weights=weights.T,
@@ -191,27 +199,30 @@ def unit_quaternion(q_vec: FloatArray) -> tuple[FloatArray, FloatArray]:
 def _conditioned_xi(
     sub: SubModel, x: FloatArray, y: FloatArray, observation_noise: bool
 ) -> tuple[FloatArray, FloatArray, FloatArray]:
-    """Sub-model's xi mean (N_p, 6), covariance (N_p, 6, 6) and eq.-12 log-likelihood (N_p,)."""
+    """Sub-model's outputs' mean (N_p, D), covariance (N_p, D, D) and eq.-12 log-likelihood
+    (N_p,)."""
     # Only a context the sub-model was trained on is conditioned on: one far outside it (a path
     # across an edge, where every demonstration ran along it) pulls the latent weights to
     # values that move the tool by decimetres; there the prediction rests on the features.
-    observed = context_mask()[None, :] & _context_in_range(sub, y)[:, None]
+    n_outputs = len(sub.summary.outputs)
+    observed = context_mask(n_outputs)[None, :] & _context_in_range(sub, y)[:, None]
+    eps_p = path_uncertainty(sub.config.eps_p, sub.summary.outputs)
     try:
-        conditioned = condition(sub.basis, sub.params, x, y, observed, np.asarray(sub.config.eps_p))
+        conditioned = condition(sub.basis, sub.params, x, y, observed, eps_p)
         mean, cov = marginal(sub.basis, sub.params, x)
         log_lik = gaussian_logpdf(conditioned.mean, mean, cov, "the marginal covariance")
     except ModelError as error:
         raise ModelError(f"sub-model {sub.index} ('{sub.name}'): {error.message}") from error
     cov_y = conditioned.cov + np.diag(sub.params.sigma_y) * observation_noise
-    return conditioned.mean[:, :N_XI], cov_y[:, :N_XI, :N_XI], log_lik
+    return conditioned.mean[:, :n_outputs], cov_y[:, :n_outputs, :n_outputs], log_lik
 
 
 def _context_in_range(sub: SubModel, y: FloatArray) -> BoolArray:
-    """(N_p,) whether the path's context entries of y (N_p, 7) lie within the range the
+    """(N_p,) whether the path's context entries of y (N_p, D + 1) lie within the range the
     sub-model was trained on (every point, for a record that predates the range)."""
     if not sub.summary.context_min:
         return np.ones(len(y), dtype=bool)
-    context = y[:, N_XI:]
+    context = y[:, len(sub.summary.outputs) :]
     low, high = np.asarray(sub.summary.context_min), np.asarray(sub.summary.context_max)
     return np.asarray(((context >= low) & (context <= high)).all(axis=1))
 

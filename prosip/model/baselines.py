@@ -28,7 +28,6 @@ from prosip.errors import ConfigError, ModelError
 from prosip.model.config import FeatureMap, ModelConfig
 from prosip.model.data import (
     CONTEXT_COLUMNS,
-    N_XI,
     TrainingData,
     path_features,
     path_observation,
@@ -53,8 +52,6 @@ __all__ = [
 ]
 
 FloatArray = NDArray[np.float64]
-
-_PAIRS = np.triu_indices(N_XI)
 
 
 @dataclass(frozen=True)
@@ -87,7 +84,7 @@ class KernelRegression:
 
     Attributes:
         inputs: (n, H + 1) standardised training inputs [features, phi].
-        outputs: (n, 6) training xi [m, -].
+        outputs: (n, D) training outputs: xi [m, -], and the normal force [N] where learned.
         offset: (H + 1,) input means used for the standardisation.
         scale: (H + 1,) input standard deviations used for the standardisation.
         features: the feature map of the inputs.
@@ -104,11 +101,11 @@ class KernelRegression:
 
 @dataclass(frozen=True)
 class Prediction:
-    """Predicted xi along a path of N_p points.
+    """Predicted outputs along a path of N_p points: xi, and the normal force where learned.
 
     Attributes:
-        xi: (N_p, 6) mean [m, -].
-        cov: (N_p, 6, 6) predictive covariance.
+        xi: (N_p, D) mean [m, -, N].
+        cov: (N_p, D, D) predictive covariance.
     """
 
     xi: FloatArray
@@ -117,12 +114,13 @@ class Prediction:
 
 @dataclass(frozen=True)
 class ConstantMotion:
-    """One pose for every point: a series' mean xi and the spread of its samples about it.
+    """One pose for every point: a series' mean xi (and force, where learned) and the spread
+    of its samples about it.
 
     Attributes:
         series: the series.
-        xi: (6,) mean xi [m, -].
-        cov: (6, 6) covariance of the series' samples.
+        xi: (D,) mean outputs [m, -, N].
+        cov: (D, D) covariance of the series' samples.
     """
 
     series: str
@@ -152,7 +150,7 @@ def constant_motion(data: TrainingData, series: str) -> ConstantMotion:
     """
     if series not in data.series:
         raise ConfigError(f"series {series!r} is not in the table (has {', '.join(data.series)})")
-    xi = data.select(data.series.index(series)).y[:, :N_XI]
+    xi = data.select(data.series.index(series)).y[:, : len(data.outputs)]
     return ConstantMotion(series, xi.mean(axis=0), np.atleast_2d(np.cov(xi, rowvar=False)))
 
 
@@ -189,7 +187,8 @@ def fit_kernel_regression(
         ModelError: bad table (as :func:`prosip.model.prosip.train`) or a constant input.
     """
     data = training_data(frame, features)
-    raw = np.concatenate([data.x, data.y[:, N_XI:]], axis=1)
+    n_outputs = len(data.outputs)
+    raw = np.concatenate([data.x, data.y[:, n_outputs:]], axis=1)
     offset, scale = raw.mean(axis=0), raw.std(axis=0)
     flat = scale <= 1e-12 * np.maximum(1.0, np.abs(offset))
     if flat.any():
@@ -200,7 +199,7 @@ def fit_kernel_regression(
         )
     return KernelRegression(
         inputs=(raw - offset) / scale,
-        outputs=data.y[:, :N_XI],
+        outputs=data.y[:, :n_outputs],
         offset=offset,
         scale=scale,
         features=features,
@@ -209,18 +208,21 @@ def fit_kernel_regression(
 
 
 def predict_kernel_regression(model: KernelRegression, path: pd.DataFrame) -> Prediction:
-    """Kernel-weighted mean and covariance of the training xi at each path point.
+    """Kernel-weighted mean and covariance of the training outputs at each path point.
 
     The weights are normalised in log space, so a point far from all training data takes the
     nearest training points instead of dividing zero by zero.
     """
+    n_outputs = model.outputs.shape[1]
     raw = np.concatenate(
-        [path_features(path, model.features), path_observation(path)[:, N_XI:]], axis=1
+        [path_features(path, model.features), path_observation(path, n_outputs)[:, n_outputs:]],
+        axis=1,
     )
     queries = (raw - model.offset) / model.scale
     centre = model.outputs.mean(axis=0)
     outputs = model.outputs - centre
-    products = outputs[:, _PAIRS[0]] * outputs[:, _PAIRS[1]]
+    pairs = np.triu_indices(n_outputs)
+    products = outputs[:, pairs[0]] * outputs[:, pairs[1]]
     norms = np.sum(model.inputs**2, axis=1)
     block = max(1, model.config.max_kernel_elements // len(model.inputs))
     means, seconds = [], []
@@ -229,10 +231,10 @@ def predict_kernel_regression(model: KernelRegression, path: pd.DataFrame) -> Pr
         means.append(weights @ outputs)
         seconds.append(weights @ products)
     mean = np.concatenate(means)
-    second = np.zeros((len(mean), N_XI, N_XI))
-    second[:, _PAIRS[0], _PAIRS[1]] = np.concatenate(seconds)
-    second[:, _PAIRS[1], _PAIRS[0]] = second[:, _PAIRS[0], _PAIRS[1]]
-    cov = second - mean[:, :, None] * mean[:, None, :] + model.config.noise * np.eye(N_XI)
+    second = np.zeros((len(mean), n_outputs, n_outputs))
+    second[:, pairs[0], pairs[1]] = np.concatenate(seconds)
+    second[:, pairs[1], pairs[0]] = second[:, pairs[0], pairs[1]]
+    cov = second - mean[:, :, None] * mean[:, None, :] + model.config.noise * np.eye(n_outputs)
     return Prediction(xi=mean + centre, cov=cov)
 
 

@@ -1,7 +1,9 @@
 """The feature table as model arrays: observations y, features x and trial segments.
 
 The table has one row per sample with columns ``series``, ``trial``, xi = ``d_x, d_y, d_z``
-[m] and ``q_x, q_y, q_z`` (vector part of a unit quaternion, w >= 0), the context ``phi``
+[m] and ``q_x, q_y, q_z`` (vector part of a unit quaternion, w >= 0), where the demonstrations
+carry it the normal force ``f_n`` [N] (learned with xi, as the paper says further signals are:
+the model's outputs are xi and the force), the context ``phi``
 [rad], the principal curvatures in the scale of the feature map (``kappa1, kappa2`` normalised
 by the object, or ``kappa1_tool, kappa2_tool`` times the sponge's half-width) and the time ``t``
 [s] since the trial's first sample. A path table has the curvatures and ``phi`` per point and
@@ -23,19 +25,25 @@ from prosip.tables.columns import XI_COLUMNS
 __all__ = [
     "CONTEXT_COLUMNS",
     "FEATURE_NAMES",
+    "FORCE_OUTPUT",
     "N_XI",
     "XI_COLUMNS",
     "Y_COLUMNS",
     "TrainingData",
     "context_mask",
+    "output_columns",
     "path_features",
     "path_observation",
+    "path_uncertainty",
     "training_data",
 ]
 
 CONTEXT_COLUMNS: tuple[str, ...] = ("phi",)
 Y_COLUMNS: tuple[str, ...] = XI_COLUMNS + CONTEXT_COLUMNS
+"""The observation of a model learned without force."""
 N_XI = len(XI_COLUMNS)
+FORCE_OUTPUT = "f_n"
+"""The force a model learns with xi, where the demonstrations carry it [N]."""
 
 FEATURE_NAMES: dict[str, tuple[str, ...]] = {
     "mean": ("mean curvature",),
@@ -53,12 +61,14 @@ class TrainingData:
 
     Attributes:
         x: (n, H) features of every point.
-        y: (n, 7) observations [d (m), q_vec (-), phi (rad)].
+        y: (n, D + 1) observations: the outputs [d (m), q_vec (-), and f_n (N) where the table
+            has it], then phi (rad).
         starts: (J,) first row of each trial.
         trial_series: (J,) index into ``series`` of each trial.
         series: (N,) series names, sorted.
         trials: (J,) trial names.
         feature_names: (H,) names of the columns of x.
+        outputs: (D,) names of the outputs, the first columns of y.
     """
 
     x: FloatArray
@@ -68,6 +78,7 @@ class TrainingData:
     series: tuple[str, ...]
     trials: tuple[str, ...]
     feature_names: tuple[str, ...]
+    outputs: tuple[str, ...] = XI_COLUMNS
 
     @property
     def n_points(self) -> int:
@@ -92,7 +103,13 @@ class TrainingData:
             series=(self.series[series_index],),
             trials=tuple(self.trials[j] for j in chosen),
             feature_names=self.feature_names,
+            outputs=self.outputs,
         )
+
+
+def output_columns(frame: pd.DataFrame) -> tuple[str, ...]:
+    """What a model learns from a feature table: xi, and the normal force where it has one."""
+    return XI_COLUMNS + ((FORCE_OUTPUT,) if FORCE_OUTPUT in frame.columns else ())
 
 
 def training_data(frame: pd.DataFrame, features: FeatureMap) -> TrainingData:
@@ -103,10 +120,12 @@ def training_data(frame: pd.DataFrame, features: FeatureMap) -> TrainingData:
             has fewer than 2 trials, or (phase) a trial has no duration.
     """
     sources = features.columns
-    _require_columns(frame, ["series", "trial", *Y_COLUMNS, *sources], "feature table")
+    outputs = output_columns(frame)
+    y_columns = [*outputs, *CONTEXT_COLUMNS]
+    _require_columns(frame, ["series", "trial", *y_columns, *sources], "feature table")
     if frame.empty:
         raise ModelError("the feature table has no rows; training needs at least 2 trials")
-    _require_finite(frame, [*Y_COLUMNS, *sources], "feature table")
+    _require_finite(frame, [*y_columns, *sources], "feature table")
     series_codes, series_names = pd.factorize(frame["series"].astype(str), sort=True)
     trial_codes, trial_names = pd.factorize(frame["trial"].astype(str), sort=True)
     key = series_codes.astype(np.int64) * len(trial_names) + trial_codes
@@ -117,7 +136,7 @@ def training_data(frame: pd.DataFrame, features: FeatureMap) -> TrainingData:
     series = tuple(str(s) for s in series_names)
     _require_two_trials(series, trial_series)
     trials = tuple(str(trial_names[k % len(trial_names)]) for k in key[starts])
-    sorted_frame = frame[[*Y_COLUMNS, *sources]].iloc[order]
+    sorted_frame = frame[[*dict.fromkeys([*y_columns, *sources])]].iloc[order]
     if features.kind == "phase":
         labels = [
             f"trial '{t}' of series '{series[k]}'"
@@ -128,12 +147,13 @@ def training_data(frame: pd.DataFrame, features: FeatureMap) -> TrainingData:
         x = _curvature_features(sorted_frame, features)
     return TrainingData(
         x=x,
-        y=sorted_frame[list(Y_COLUMNS)].to_numpy(dtype=float),
+        y=sorted_frame[y_columns].to_numpy(dtype=float),
         starts=starts,
         trial_series=trial_series,
         series=series,
         trials=trials,
         feature_names=FEATURE_NAMES[features.kind],
+        outputs=outputs,
     )
 
 
@@ -154,18 +174,27 @@ def path_features(path: pd.DataFrame, features: FeatureMap) -> FloatArray:
     return path["s"].to_numpy(dtype=float)[:, None]
 
 
-def path_observation(path: pd.DataFrame) -> FloatArray:
-    """The path's observation vectors: (N_p, 7), xi unknown (NaN), phi from the path [rad]."""
+def path_observation(path: pd.DataFrame, n_outputs: int = N_XI) -> FloatArray:
+    """The path's observation vectors: (N_p, D + 1), the ``n_outputs`` D outputs unknown
+    (NaN), phi from the path [rad]."""
     _require_columns(path, list(CONTEXT_COLUMNS), "path table")
     _require_finite(path, list(CONTEXT_COLUMNS), "path table")
-    y = np.full((len(path), len(Y_COLUMNS)), np.nan)
-    y[:, N_XI:] = path[list(CONTEXT_COLUMNS)].to_numpy(dtype=float)
+    y = np.full((len(path), n_outputs + len(CONTEXT_COLUMNS)), np.nan)
+    y[:, n_outputs:] = path[list(CONTEXT_COLUMNS)].to_numpy(dtype=float)
     return y
 
 
-def context_mask() -> NDArray[np.bool_]:
-    """(7,) the observed entries of y on a path: the context rows (phi), as in paper V-C."""
-    return np.arange(len(Y_COLUMNS)) >= N_XI
+def context_mask(n_outputs: int = N_XI) -> NDArray[np.bool_]:
+    """(D + 1,) the observed entries of y on a path: the context rows (phi), as in paper V-C."""
+    return np.arange(n_outputs + len(CONTEXT_COLUMNS)) >= n_outputs
+
+
+def path_uncertainty(eps_p: tuple[float, ...], outputs: tuple[str, ...]) -> FloatArray:
+    """(D + 1,) the path uncertainty of eq. 10 for a model of these ``outputs``: the setting's
+    (7,) entries of xi and phi, and none for the force (the path says nothing of it)."""
+    eps = np.asarray(eps_p, dtype=float)
+    force = np.zeros(len(outputs) - N_XI)
+    return np.concatenate([eps[:N_XI], force, eps[N_XI:]])
 
 
 def _curvature_features(frame: pd.DataFrame, features: FeatureMap) -> FloatArray:

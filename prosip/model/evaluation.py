@@ -7,7 +7,8 @@ held-out trial:
   [nats/point], with the covariance of a new observation (ProSIP and ProMP add each
   sub-model's Sigma_y; kernel regression's local covariance and the constant's spread of its
   series' samples hold the noise already);
-- ``rmse_xi``, ``rmse_d`` [m], ``rmse_q``: root mean square error of all of xi, of d, of q_vec.
+- ``rmse_xi``, ``rmse_d`` [m], ``rmse_q``: root mean square error of all of xi, of d, of q_vec;
+- ``rmse_f_n`` [N]: of the normal force, for models that learned it (NaN otherwise).
 """
 
 from __future__ import annotations
@@ -26,7 +27,8 @@ __all__ = ["EvaluationConfig", "per_series", "score"]
 
 FloatArray = NDArray[np.float64]
 
-_RMSE = ["rmse_xi", "rmse_d", "rmse_q"]
+_RMSE = ["rmse_xi", "rmse_d", "rmse_q", "rmse_f_n"]
+_N_XI = 6
 
 
 @dataclass(frozen=True)
@@ -49,6 +51,8 @@ def per_series(table: pd.DataFrame) -> pd.DataFrame:
     Returns:
         method, series, n_trials, n_points, log_lik (mean per point), rmse_* (over all points).
     """
+    if "rmse_f_n" not in table:  # rows from before the force was scored
+        table = table.assign(rmse_f_n=np.nan)
     weighted = table.assign(
         log_lik=table["log_lik"] * table["n_points"],
         **{c: table[c] ** 2 * table["n_points"] for c in _RMSE},
@@ -66,11 +70,19 @@ def per_series(table: pd.DataFrame) -> pd.DataFrame:
 
 
 def score(truth: FloatArray, xi: FloatArray, cov: FloatArray) -> dict[str, float]:
-    """Scores of a prediction xi: (n, 6), cov: (n, 6, 6) of the true xi: (n, 6)."""
+    """Scores of a prediction xi: (n, D), cov: (n, D, D) of the true outputs: (n, D): xi
+    (D = 6), or xi and the normal force (D = 7). The likelihood and the xi errors are of xi
+    alone, so that a model with the force scores as one without."""
     error = truth - xi
+    pose = slice(0, _N_XI)
+    likelihood = gaussian_logpdf(
+        truth[:, pose], xi[:, pose], cov[:, pose, pose], "a predictive covariance"
+    )
+    force = np.sqrt(np.mean(error[:, _N_XI] ** 2)) if xi.shape[1] > _N_XI else np.nan
     return {
-        "log_lik": float(gaussian_logpdf(truth, xi, cov, "a predictive covariance").mean()),
-        "rmse_xi": float(np.sqrt(np.mean(error**2))),
+        "log_lik": float(likelihood.mean()),
+        "rmse_xi": float(np.sqrt(np.mean(error[:, pose] ** 2))),
         "rmse_d": float(np.sqrt(np.mean(error[:, :3] ** 2))),
-        "rmse_q": float(np.sqrt(np.mean(error[:, 3:] ** 2))),
+        "rmse_q": float(np.sqrt(np.mean(error[:, 3:_N_XI] ** 2))),
+        "rmse_f_n": float(force),
     }

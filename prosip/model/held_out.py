@@ -16,7 +16,7 @@ from tqdm import tqdm
 from prosip.errors import ModelError
 from prosip.model.aggregation import ConditioningConfig
 from prosip.model.config import ModelConfig
-from prosip.model.data import XI_COLUMNS
+from prosip.model.data import output_columns
 from prosip.model.evaluation import EvaluationConfig, score
 from prosip.model.methods import MethodSettings, held_out_methods
 from prosip.model.prosip import SubModel
@@ -44,7 +44,7 @@ def leave_one_trial_out(
 
     Returns:
         one row per held-out trial and method (in registry order): method, series, trial,
-        n_points, log_lik, rmse_xi, rmse_d, rmse_q.
+        n_points, log_lik, rmse_xi, rmse_d, rmse_q, rmse_f_n (NaN without a force).
 
     Raises:
         ModelError: a series has fewer than 3 trials (2 must remain to train on), or the
@@ -57,6 +57,7 @@ def leave_one_trial_out(
         evaluation=evaluation,
     )
     trials = _held_out_trials(frame, series)
+    outputs = list(output_columns(frame))
     methods = held_out_methods()
     rows = []
     trained: dict[str, SubModel] = {}  # the other series' sub-models, trained once
@@ -64,7 +65,7 @@ def leave_one_trial_out(
     for name, trial in held_out:
         held = (frame["series"].astype(str) == name) & (frame["trial"].astype(str) == trial)
         rest, test = frame[~held], frame[held].iloc[:: evaluation.point_stride]
-        truth = test[list(XI_COLUMNS)].to_numpy(dtype=float)
+        truth = test[outputs].to_numpy(dtype=float)
         for method in methods:
             motion = method.fit(rest, settings, trained).generate(test, observation_noise=True)
             rows.append(

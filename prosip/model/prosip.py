@@ -10,8 +10,8 @@ import pandas as pd
 
 from prosip.errors import ConfigError, ModelError
 from prosip.model.basis import RBFBasis, fit_basis
-from prosip.model.config import N_Y, ModelConfig
-from prosip.model.data import N_XI, TrainingData, training_data
+from prosip.model.config import ModelConfig
+from prosip.model.data import XI_COLUMNS, TrainingData, training_data
 from prosip.model.em import FitHistory, Params, fit, trial_stats
 
 __all__ = [
@@ -44,6 +44,8 @@ class TrainingSummary:
         context_max: (C,) largest value of each context entry.
         process_speed: the demonstrations' median speed along the surface [m/s], the robot's
             default speed limit (None if it was not recorded).
+        outputs: (D,) what the sub-model predicts: xi, and the normal force ``f_n`` where the
+            demonstrations carry it.
     """
 
     series: str
@@ -55,6 +57,7 @@ class TrainingSummary:
     process_speed: float | None = None
     context_min: tuple[float, ...] = ()
     context_max: tuple[float, ...] = ()
+    outputs: tuple[str, ...] = XI_COLUMNS
 
 
 @dataclass(frozen=True)
@@ -65,7 +68,7 @@ class SubModel:
         index: k; 0 is the combined sub-model.
         config: the settings it was trained with.
         basis: its RBFs (fitted to its own data).
-        params: mu_z (N_z,), Sigma_z (N_z, N_z), diagonal Sigma_y (7,).
+        params: mu_z (N_z,), Sigma_z (N_z, N_z), diagonal Sigma_y (D + 1,).
         history: objective per EM iteration of the MLE and the MAP phase.
         summary: its training data.
     """
@@ -96,6 +99,17 @@ class ProSIPModel:
         kinds = {sub.config.features for sub in self.submodels}
         if len(kinds) != 1:
             raise ModelError(f"sub-models use different features {sorted(kinds)}; need one kind")
+        outputs = {sub.summary.outputs for sub in self.submodels}
+        if len(outputs) != 1:
+            names = " and ".join(", ".join(o) for o in sorted(outputs))
+            raise ModelError(
+                f"sub-models predict different outputs ({names}): train them all on one dataset"
+            )
+
+    @property
+    def outputs(self) -> tuple[str, ...]:
+        """What every sub-model predicts (xi, and the normal force where it was learned)."""
+        return self.submodels[0].summary.outputs
 
     @property
     def config(self) -> ModelConfig:
@@ -184,11 +198,13 @@ def train_submodel(
         ModelError: as :func:`train`, prefixed with the sub-model's index and name.
     """
     try:
-        basis = fit_basis(data.x, N_Y, config.n_basis, config.width_scale, data.feature_names)
+        n_y = data.y.shape[1]
+        basis = fit_basis(data.x, n_y, config.n_basis, config.width_scale, data.feature_names)
         stats = trial_stats(basis, data.x, data.y, data.starts)
         params, history = fit(stats, config)
     except ModelError as error:
         raise ModelError(f"sub-model {index} ('{name}'): {error.message}") from error
+    n_outputs = len(data.outputs)
     summary = TrainingSummary(
         series=name,
         n_trials=data.n_trials,
@@ -197,7 +213,8 @@ def train_submodel(
         feature_min=tuple(float(v) for v in np.min(data.x, axis=0)),
         feature_max=tuple(float(v) for v in np.max(data.x, axis=0)),
         process_speed=process_speed,
-        context_min=tuple(float(v) for v in np.min(data.y[:, N_XI:], axis=0)),
-        context_max=tuple(float(v) for v in np.max(data.y[:, N_XI:], axis=0)),
+        context_min=tuple(float(v) for v in np.min(data.y[:, n_outputs:], axis=0)),
+        context_max=tuple(float(v) for v in np.max(data.y[:, n_outputs:], axis=0)),
+        outputs=data.outputs,
     )
     return SubModel(index, config, basis, params, history, summary)

@@ -1,9 +1,11 @@
 """The sub-model file format: a sub-model as plain data (its arrays and a JSON-able
 description) and back, stored as a record of :data:`SUBMODEL_FORMAT`.
 
-The arrays are ``mu_z`` (N_z,), ``sigma_z`` (N_z, N_z) and ``sigma_y`` (7,). The description
-holds the sub-model index, the settings, the RBF basis (centres and widths, (7, G, H) each, in
-feature units), the training data summary and the objective of every EM iteration. The file
+The arrays are ``mu_z`` (N_z,), ``sigma_z`` (N_z, N_z) and ``sigma_y`` (D + 1,) (D outputs: xi,
+and the normal force where it was learned, then phi). The description holds the sub-model
+index, the settings, the RBF basis (centres and widths, (D + 1, G, H) each, in feature units),
+the training data summary (its ``outputs`` among it; a record without them predicts xi) and the
+objective of every EM iteration. The file
 layer (:mod:`prosip.io.record`) writes the pair as ``<stem>.npz`` with its ``<stem>.json``
 sidecar and checks that they belong together.
 """
@@ -21,7 +23,8 @@ from prosip.errors import ConfigError, ModelError
 from prosip.io.record import RecordFormat, read_record, write_record
 from prosip.io.sidecar import sidecar_path
 from prosip.model.basis import RBFBasis
-from prosip.model.config import N_Y, ModelConfig
+from prosip.model.config import ModelConfig
+from prosip.model.data import CONTEXT_COLUMNS, FORCE_OUTPUT, XI_COLUMNS
 from prosip.model.em import FitHistory, Params
 from prosip.model.prosip import ProSIPModel, SubModel, TrainingSummary
 from prosip.settings import dict_from_settings, settings_from_dict
@@ -116,6 +119,7 @@ def record_from_submodel(sub: SubModel) -> tuple[dict[str, FloatArray], dict[str
             "context_min": list(summary.context_min),
             "context_max": list(summary.context_max),
             "process_speed": summary.process_speed,
+            "outputs": list(summary.outputs),
         },
         "objective": {"mle": sub.history.mle.tolist(), "map": sub.history.map.tolist()},
     }
@@ -141,12 +145,14 @@ def _submodel(meta: Mapping[str, Any], arrays: Mapping[str, FloatArray]) -> SubM
         widths=np.asarray(meta["basis"]["widths"], dtype=np.float64),
     )
     n_latent = basis.n_latent
-    expected = {"mu_z": (n_latent,), "sigma_z": (n_latent, n_latent), "sigma_y": (N_Y,)}
+    training = meta["training"]
+    outputs = _outputs(training.get("outputs", XI_COLUMNS))
+    n_y = len(outputs) + len(CONTEXT_COLUMNS)
+    expected = {"mu_z": (n_latent,), "sigma_z": (n_latent, n_latent), "sigma_y": (n_y,)}
     shapes = {name: arrays[name].shape for name in ARRAY_NAMES}
     if basis.centres.ndim != 3 or basis.widths.shape != basis.centres.shape or shapes != expected:
         raise ValueError(f"array shapes {shapes} do not fit the basis {basis.centres.shape}")
-    _check_values(basis, arrays)
-    training = meta["training"]
+    _check_values(basis, arrays, outputs)
     summary = TrainingSummary(
         series=str(training["series"]),
         n_trials=int(training["n_trials"]),
@@ -157,6 +163,7 @@ def _submodel(meta: Mapping[str, Any], arrays: Mapping[str, FloatArray]) -> SubM
         process_speed=_process_speed(training.get("process_speed")),
         context_min=tuple(float(v) for v in training.get("context_min", ())),
         context_max=tuple(float(v) for v in training.get("context_max", ())),
+        outputs=outputs,
     )
     return SubModel(
         index=int(meta["index"]),
@@ -172,12 +179,27 @@ def _submodel(meta: Mapping[str, Any], arrays: Mapping[str, FloatArray]) -> SubM
 
 
 # Plausible magnitudes of a trained sub-model: xi is millimetres to centimetres and quaternion
-# components, so its RBF weights stay far below 1e3 and its variances below 1 (m^2 or 1).
+# components, so its RBF weights stay far below 1e3 and its variances below 1 (m^2 or 1); a
+# hand's force is tens of N, its noise below 100 N (1e4 N^2).
 _MAX_WEIGHT = 1e3
 _MAX_VARIANCE = 1.0
+_MAX_FORCE_VARIANCE = 1e4
 
 
-def _check_values(basis: RBFBasis, arrays: Mapping[str, FloatArray]) -> None:
+def _outputs(value: Any) -> tuple[str, ...]:
+    """The outputs a record names: xi, or xi and the normal force."""
+    outputs = tuple(str(name) for name in value)
+    if outputs not in (XI_COLUMNS, (*XI_COLUMNS, FORCE_OUTPUT)):
+        raise ValueError(
+            f"training.outputs is {list(outputs)}; it must be {list(XI_COLUMNS)}, or those and "
+            f"{FORCE_OUTPUT!r}"
+        )
+    return outputs
+
+
+def _check_values(
+    basis: RBFBasis, arrays: Mapping[str, FloatArray], outputs: tuple[str, ...]
+) -> None:
     """Refuse values no training gives: non-finite numbers, widths or variances that are not
     positive, a latent covariance that is not positive definite, implausible magnitudes.
 
@@ -196,8 +218,8 @@ def _check_values(basis: RBFBasis, arrays: Mapping[str, FloatArray]) -> None:
         (
             "sigma_y",
             arrays["sigma_y"],
-            (arrays["sigma_y"] > 0) & (arrays["sigma_y"] <= _MAX_VARIANCE),
-            f"in (0, {_MAX_VARIANCE:g}]",
+            (arrays["sigma_y"] > 0) & (arrays["sigma_y"] <= _variance_bounds(outputs)),
+            f"in (0, {_MAX_VARIANCE:g}] ({_MAX_FORCE_VARIANCE:g} N^2 for the force)",
         ),
         ("sigma_z", arrays["sigma_z"], np.isfinite(arrays["sigma_z"]), "finite"),
     )
@@ -216,6 +238,12 @@ def _check_values(basis: RBFBasis, arrays: Mapping[str, FloatArray]) -> None:
         raise ValueError("sigma_z is not positive definite") from error
     if np.diag(sigma_z).max() > _MAX_WEIGHT**2:
         raise ValueError(f"sigma_z's variances exceed {_MAX_WEIGHT**2:g}: not a trained model")
+
+
+def _variance_bounds(outputs: tuple[str, ...]) -> FloatArray:
+    """(D + 1,) the largest plausible noise variance of each entry of y."""
+    names = [*outputs, *CONTEXT_COLUMNS]
+    return np.array([_MAX_FORCE_VARIANCE if n == FORCE_OUTPUT else _MAX_VARIANCE for n in names])
 
 
 def _config(meta: Mapping[str, Any]) -> dict[str, Any]:

@@ -21,7 +21,7 @@ from prosip.tables.metadata import MOSTLY_EXTRAPOLATED
 from prosip.tables.poses import table_from_poses
 from prosip.tables.xi import transform_from_xi
 
-__all__ = ["extrapolation_flags", "motion_errors", "true_xi"]
+__all__ = ["extrapolation_flags", "force_errors", "motion_errors", "true_xi"]
 
 FloatArray = NDArray[np.float64]
 
@@ -35,8 +35,9 @@ def true_xi(
     projection: ProjectionConfig | None = None,
     rate_hz: float = 200.0,
     speed: float = 0.2,
-) -> FloatArray:
-    """xi (n, 6) the dataset stages find when the person cleans along the path's points (n, 3).
+) -> tuple[FloatArray, FloatArray]:
+    """xi (n, 6) the dataset stages find when the person cleans along the path's points (n, 3),
+    and the normal force (n,) [N] the person presses with there.
 
     The person, with the sponge ``foam``, follows the path at ``speed``
     [m/s], recorded at ``rate_hz`` [Hz] as the
@@ -48,15 +49,28 @@ def true_xi(
     dense_s = np.arange(0.0, s[-1], speed / rate_hz)
     dense = np.column_stack([np.interp(dense_s, s, path_points[:, k]) for k in range(3)])
     surface = mesh.closest_points(dense)
-    T_oc, xi, _ = sponge_on_path(mesh, curvature, surface, style, foam)
+    T_oc, xi, force = sponge_on_path(mesh, curvature, surface, style, foam)
     tool = table_from_poses(T_oc @ transform_from_xi(xi), "tool")
     tool.insert(0, "t", np.arange(len(tool)) / rate_hz)
     tool.insert(0, "part", 0)
     tool["phase"] = 0
     projected = project(tool, mesh, projection or ProjectionConfig())
     features = trial_features(projected, mesh, curvature, 0.5 * foam.size[1])
-    found_s = dense_s[features["sample"].to_numpy()]
-    return np.column_stack([np.interp(s, found_s, features[c]) for c in XI_COLUMNS])
+    sample = features["sample"].to_numpy()
+    found_s = dense_s[sample]
+    xi = np.column_stack([np.interp(s, found_s, features[c]) for c in XI_COLUMNS])
+    return xi, np.interp(s, found_s, force[sample])
+
+
+def force_errors(force: FloatArray | None, truth: FloatArray) -> dict[str, float]:
+    """How far a motion's normal force (n,) [N] (None: it has none) is from the person's (n,):
+    ``force_mean_n, true_force_mean_n, force_err_median_n, force_err_p95_n`` (NaN without)."""
+    error = np.full(len(truth), np.nan) if force is None else np.abs(force - truth)
+    return {
+        "force_mean_n": float(np.mean(force)) if force is not None else float("nan"),
+        "true_force_mean_n": float(np.mean(truth)),
+        **summary(error, "force_err", 1.0, "_n"),
+    }
 
 
 def motion_errors(xi: FloatArray, truth: FloatArray, path_points: FloatArray) -> dict[str, float]:

@@ -391,7 +391,9 @@ _SCORES = (
             ("q", "1", "the quaternion vector part q"),
         )
     ),
-)
+    Column("rmse_f_n", "float", "N", "RMSE of the normal force against the held-out trial's "
+           "(NaN: a dataset without force)", 0.0, nan=True),
+)  # fmt: skip
 _ERRORS = tuple(
     Column(f"{name}_{stat}_{unit}", "float", unit, f"{what}, {label} along the path", 0.0)
     for name, unit, what in (
@@ -419,6 +421,12 @@ _REPORT_TABLES = (
                    "largest change of xi's position between points per mm of path", 0.0),
             Column("smoothness_rot_deg_per_mm", "float", "deg/mm",
                    "largest change of xi's rotation between points per mm of path", 0.0),
+            *(Column(name, "float", "N", f"{what} (NaN: the motion has no force)", nan=True)
+              for name, what in (
+                  ("force_mean_n", "the motion's mean normal force"),
+                  ("true_force_mean_n", "the demonstrator's mean normal force on the path"),
+                  ("force_err_median_n", "median error of the normal force against the truth"),
+                  ("force_err_p95_n", "95th percentile of that error"))),
         ),
         stored_as="csv",
     ),
@@ -593,9 +601,13 @@ SCHEMAS = _schemas(
                          "sub-model k's conditioned mean of xi") for c in XI_COLUMNS),
                 Column("in_range_{k}", "bool", "", "within sub-model k's training range"),
                 Column("extrapolated", "bool", "", "outside every used sub-model's range"),
+                Column("f_n", "float", "N", "normal force to press with (models that learned "
+                       "it)", -_FORCE, _FORCE),
+                Column("var_f_n", "float", "N^2", "variance of the normal force", 0.0),
+                Column("mean_{k}_f_n", "float", "N", "sub-model k's conditioned normal force"),
                 *_pose("tool", "TCP in the object frame O", _OBJECT),
             ),
-            optional=frozenset({"extrapolated"}),
+            optional=frozenset({"extrapolated", "f_n", "var_f_n"}),
         ),
         TableSchema(
             TableKind.TRAJECTORY,

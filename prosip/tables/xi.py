@@ -10,7 +10,7 @@ import pandas as pd
 from numpy.typing import NDArray
 
 from prosip.geometry.rotations import invert_transform, pq_from_transform, transform_from_pq
-from prosip.tables.columns import XI_COLUMNS
+from prosip.tables.columns import FORCE_COLUMNS, XI_COLUMNS
 from prosip.tables.poses import poses_from_table, table_from_poses
 
 __all__ = ["motion_table", "transform_from_xi", "xi_from_transforms"]
@@ -40,16 +40,16 @@ def motion_table(
     Args:
         path: (n, ...) path table with the contact frames ``eta_*``; xi columns it already has
             are replaced.
-        xi: (n, 6) the motion [m, -].
-        cov: (n, 6, 6) its covariance; its diagonal becomes ``var_<xi column>``.
+        xi: (n, 6) the motion [m, -], or (n, 7) with the normal force [N] (``f_n``).
+        cov: (n, D, D) its covariance; its diagonal becomes ``var_<column>``.
         extra: further (n, ...) column blocks, placed before the tool pose.
 
     Returns:
         The path's columns, xi, its variances, ``extra`` and the tool pose in the object frame
         ``tool_px..tool_qz`` (``H(eta) H(xi)``, paper V-D).
     """
-    xi_columns = list(XI_COLUMNS)
-    tool = poses_from_table(path, "eta") @ transform_from_xi(xi)
+    xi_columns = list(XI_COLUMNS) + [FORCE_COLUMNS[0]] * (xi.shape[1] - len(XI_COLUMNS))
+    tool = poses_from_table(path, "eta") @ transform_from_xi(xi[:, : len(XI_COLUMNS)])
     parts = [
         path.drop(columns=[c for c in path.columns if c in xi_columns]).reset_index(drop=True),
         pd.DataFrame(xi, columns=xi_columns),

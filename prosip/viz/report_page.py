@@ -16,6 +16,7 @@ import re
 from collections.abc import Sequence
 from dataclasses import dataclass
 
+import numpy as np
 import pandas as pd
 
 __all__ = [
@@ -136,13 +137,15 @@ def figure_caption(key: str) -> tuple[str, str, str]:
 
 def dataset_summary(features: pd.DataFrame) -> pd.DataFrame:
     """One row per series of a features table (``series``, ``trial``, ``object``): its object,
-    trials and interaction samples, and a row of totals; cells as strings."""
+    trials, interaction samples and normal force (what the models learn of it), and a row of
+    totals; cells as strings."""
     rows = [
         {
             "series": str(name),
             "object": ", ".join(sorted(map(str, group["object"].unique()))),
             "trials": str(group["trial"].nunique()),
             "interaction samples": f"{len(group)}",
+            "normal force": _force_cell(group),
         }
         for name, group in features.groupby("series", sort=True)
     ]
@@ -153,9 +156,19 @@ def dataset_summary(features: pd.DataFrame) -> pd.DataFrame:
             "object": ", ".join(sorted(map(str, features["object"].unique()))),
             "trials": str(trials),
             "interaction samples": f"{len(features)}",
+            "normal force": _force_cell(features),
         }
     )
     return pd.DataFrame(rows)
+
+
+def _force_cell(rows: pd.DataFrame) -> str:
+    """The median and 5-95 % range of the rows' normal force, or why there is none."""
+    if "f_n" not in rows:
+        return "not learned: no force/torque exports"
+    force = rows["f_n"].to_numpy(dtype=float)
+    low, median, high = np.percentile(force, [5, 50, 95])
+    return f"{median:.1f} N ({low:.1f}-{high:.1f} N)"
 
 
 def report_page(

@@ -130,7 +130,7 @@ def test_the_validation_report_has_the_columns_its_schema_declares(
 
 def test_the_model_evaluation_summary_has_the_columns_its_schema_declares() -> None:
     names = [c.name for c in SCHEMAS[TableKind.MODEL_EVALUATION].columns]
-    rows = pd.DataFrame([["prosip", "ltr", "t1", 10, -1.0, 0.1, 0.1, 0.1]], columns=names)
+    rows = pd.DataFrame([["prosip", "ltr", "t1", 10, -1.0, 0.1, 0.1, 0.1, 2.0]], columns=names)
     summary = [c.name for c in SCHEMAS[TableKind.MODEL_SUMMARY].columns]
     assert [str(c) for c in per_series(rows).columns] == summary
 

@@ -79,7 +79,8 @@ def test_a_row_scores_the_models_trained_without_its_trial(
     for method, motion in motions.items():
         row = table[(table["method"] == method) & held_row(table, "S2", "T3")].iloc[0]
         expected = score(truth, motion.xi, motion.cov)
-        assert row[list(expected)].to_dict() == expected  # the sub-models taken are the same
+        # the sub-models taken are the same (the table has no force: rmse_f_n is NaN in both)
+        assert row[list(expected)].to_dict() == pytest.approx(expected, rel=0, nan_ok=True)
     predictions = {
         "kernel_regression": predict_kernel_regression(
             fit_kernel_regression(rest, FAST.feature_map), test
@@ -89,7 +90,7 @@ def test_a_row_scores_the_models_trained_without_its_trial(
     for method, prediction in predictions.items():
         row = table[(table["method"] == method) & held_row(table, "S2", "T3")].iloc[0]
         expected = score(truth, prediction.xi, prediction.cov)
-        assert row[list(expected)].to_dict() == pytest.approx(expected, rel=1e-12)
+        assert row[list(expected)].to_dict() == pytest.approx(expected, rel=1e-12, nan_ok=True)
 
 
 def test_per_series_pools_points_not_trials() -> None:

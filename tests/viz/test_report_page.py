@@ -8,6 +8,7 @@ import base64
 import io
 from pathlib import Path
 
+import numpy as np
 import pandas as pd
 import pytest
 
@@ -56,11 +57,22 @@ def test_the_dataset_summary_counts_trials_and_samples_per_series_and_in_all() -
         {"series": ["b", "a", "a", "b"], "trial": ["1", "1", "2", "1"], "object": "o"}
     )
     summary = dataset_summary(features)
+    none = "not learned: no force/torque exports"
     assert summary.to_dict("records") == [
-        {"series": "a", "object": "o", "trials": "2", "interaction samples": "2"},
-        {"series": "b", "object": "o", "trials": "1", "interaction samples": "2"},
-        {"series": "all", "object": "o", "trials": "3", "interaction samples": "4"},
-    ]
+        {"series": "a", "object": "o", "trials": "2", "interaction samples": "2",
+         "normal force": none},
+        {"series": "b", "object": "o", "trials": "1", "interaction samples": "2",
+         "normal force": none},
+        {"series": "all", "object": "o", "trials": "3", "interaction samples": "4",
+         "normal force": none},
+    ]  # fmt: skip
+
+
+def test_the_dataset_summary_gives_the_force_the_models_learn() -> None:
+    features = pd.DataFrame(
+        {"series": "a", "trial": ["1"] * 21, "object": "o", "f_n": np.linspace(10.0, 20.0, 21)}
+    )
+    assert dataset_summary(features)["normal force"].iloc[0] == "15.0 N (10.5-19.5 N)"
 
 
 def test_table_cells_appear_as_the_csv_has_them_escaped_and_numbers_right_aligned() -> None:

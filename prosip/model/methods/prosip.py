@@ -29,7 +29,6 @@ from prosip.model.methods.base import (
 )
 from prosip.model.prosip import ProSIPModel, SubModel, train
 from prosip.model.record import files_named, load_model
-from prosip.tables.columns import XI_COLUMNS
 from prosip.tables.metadata import Conditioning
 
 __all__ = ["ConditionedModel", "Prosip", "ProsipVariant"]
@@ -66,7 +65,7 @@ class ConditionedModel:
             xi=motion.xi,
             cov=motion.cov,
             described=f"sub-models {', '.join(used)} ({self.aggregation} aggregation)",
-            columns=_columns(motion),
+            columns=_columns(motion, self.model.outputs),
             conditioning=self._conditioning(motion, used, outside),
             warnings=(_extrapolation_warning(outside, used),) if warned else (),
         )
@@ -169,15 +168,15 @@ class ProsipVariant(Prosip):
         )
 
 
-def _columns(motion: Motion) -> tuple[pd.DataFrame, ...]:
-    """The motion table's columns of every sub-model k: ``w_<k>``, ``mean_<k>_<xi>``,
+def _columns(motion: Motion, outputs: tuple[str, ...]) -> tuple[pd.DataFrame, ...]:
+    """The motion table's columns of every sub-model k: ``w_<k>``, ``mean_<k>_<output>``,
     ``in_range_<k>``, and ``extrapolated``."""
     k = range(len(motion.used))
     n_points = len(motion.xi)
     means = motion.means.transpose(1, 0, 2).reshape(n_points, -1)
     return (
         pd.DataFrame(motion.weights, columns=[f"w_{i}" for i in k]),
-        pd.DataFrame(means, columns=[f"mean_{i}_{c}" for i in k for c in XI_COLUMNS]),
+        pd.DataFrame(means, columns=[f"mean_{i}_{c}" for i in k for c in outputs]),
         pd.DataFrame(motion.in_range, columns=[f"in_range_{i}" for i in k]),
         pd.DataFrame({"extrapolated": motion.extrapolated}),
     )
