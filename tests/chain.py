@@ -148,7 +148,8 @@ def _build_chain(root: Path) -> Chain:
         ok("segment", tool, *on_sink, "--out", segmented)
         ok("project", segmented, *on_sink, "--out", projected)
         wrench = str(made.stage("wrench", trial))
-        ok("forces", segmented, *on_sink, "--ft", str(made.force_export(trial)), "--out", wrench)
+        ok("forces", segmented, *on_sink, "--ft", str(made.force_export(trial)), "--raw", raw,
+           "--out", wrench)  # fmt: skip
         ok("features", projected, *on_sink, "--surface", str(made.surface), "--series", SERIES,
            "--trial", trial, "--wrench", wrench, "--out", features)  # fmt: skip
     ok("dataset", *(str(made.stage("features", t)) for t in TRIALS), "--out", str(made.features),

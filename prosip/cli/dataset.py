@@ -169,18 +169,20 @@ def _wrench(
     meta: ObjectTrialMeta,
     on: _OnObject,
     description: DatasetDescription,
-    files: tuple[str | Path, str | Path],
+    files: tuple[str | Path, ...],
     config: FilterConfig,
+    raw: pd.DataFrame | None,
 ) -> _Made[WrenchMeta]:
     """The force/torque export ``files[1]`` at the samples of the segmented table read from
-    ``files[0]``: bias removed, clock aligned, in the tool frame, low-passed as the poses are
-    (``config``)."""
-    from prosip.dataset.forces import align_wrench
+    ``files[0]`` (the raw table's path after them, if given): bias removed, clock aligned by
+    the samples that ``raw`` (the trial's raw table; None: every sample) did not fill in over
+    an occlusion, in the tool frame, low-passed as the poses are (``config``)."""
+    from prosip.dataset.forces import align_wrench, tracked
     from prosip.geometry.pressing import Foam
     from prosip.io.forcetorque import read_force_torque
     from prosip.tables.metadata import WrenchMeta
 
-    path, export = files
+    path, export, *more = files
     if description.T_tool_sensor is None:
         raise ConfigError(
             "tool has no T_tool_sensor: reading a force/torque export needs the sensor's pose "
@@ -189,9 +191,14 @@ def _wrench(
         )
     ft = read_force_torque(export)
     foam = Foam(description.sponge_size, description.foam_modulus or 1.0)
+    t = segmented["t"].to_numpy(dtype=float)
+    trusted = None
+    if raw is not None:
+        valid = raw["valid"].to_numpy(dtype=bool)
+        trusted = tracked(t, raw["t"].to_numpy(dtype=float), valid)
     with naming_file(export):
         table, found = align_wrench(
-            ft, segmented, on.mesh, foam, description.T_tool_sensor, config.cutoff_hz
+            ft, segmented, on.mesh, foam, description.T_tool_sensor, config.cutoff_hz, trusted
         )
     log(
         f"{export}: {len(ft)} readings at {ft.attrs['rate_hz']:g} Hz; sensor clock "
@@ -199,7 +206,8 @@ def _wrench(
         f"foam modulus {found.foam_modulus / 1e3:.1f} kPa as the force and the tracked "
         "compression imply"
     )
-    made = made_by("forces", [path, export, *on.files], {"filter": config}, object=on.name)
+    inputs = [path, export, *more, *on.files]
+    made = made_by("forces", inputs, {"filter": config}, object=on.name)
     wrench_meta = WrenchMeta(meta, str(export), found.clock_offset, found.bias,
                              found.correlation, found.foam_modulus)  # fmt: skip
     return _Made(table, wrench_meta, made)
@@ -312,6 +320,9 @@ def cmd_project(args: argparse.Namespace) -> None:
 def _forces_arguments(p: argparse.ArgumentParser) -> None:
     p.add_argument("input", help="the trial's segmented table (.parquet)")
     p.add_argument("--ft", required=True, help="the trial's force/torque export (.ft.csv)")
+    p.add_argument(
+        "--raw", help="the trial's raw table: its occluded frames are left out of the alignment"
+    )
     p.add_argument("--out", required=True, help="the wrench at every sample (.parquet)")
     add_object(p)
     add_settings(p, "filter")
@@ -319,7 +330,7 @@ def _forces_arguments(p: argparse.ArgumentParser) -> None:
 
 def cmd_forces(args: argparse.Namespace) -> None:
     from prosip.dataset.filtering import FilterConfig
-    from prosip.io.tables import read_table_with_meta
+    from prosip.io.tables import read_table, read_table_with_meta
     from prosip.project.description import read_description
     from prosip.tables.metadata import ObjectTrialMeta
     from prosip.tables.schemas import TableKind
@@ -329,9 +340,11 @@ def cmd_forces(args: argparse.Namespace) -> None:
     segmented, meta = read_table_with_meta(
         args.input, TableKind.SEGMENTED, ObjectTrialMeta.from_json
     )
+    raw = None if args.raw is None else read_table(args.raw, TableKind.RAW)
     on = _on_object(args.dataset, description, args.object)
     check_same_mesh(meta, on.mesh.fingerprint, args.input, args.object)
-    made = _wrench(segmented, meta, on, description, (args.input, args.ft), config)
+    files = (args.input, args.ft, *([] if args.raw is None else [args.raw]))
+    made = _wrench(segmented, meta, on, description, files, config, raw)
     made.write(args.out, TableKind.WRENCH)
 
 
@@ -523,8 +536,8 @@ def _demonstration_stages(
     on.write(table(TableKind.SEGMENTED), TableKind.SEGMENTED)
     wrench = None
     if trial.ft is not None:
-        files = (table(TableKind.SEGMENTED), trial.ft)
-        made = _wrench(on.table, on.meta, trial.on, trial.description, files, filter_config)
+        files = (table(TableKind.SEGMENTED), trial.ft, raw_path)
+        made = _wrench(on.table, on.meta, trial.on, trial.description, files, filter_config, raw)
         made.write(table(TableKind.WRENCH), TableKind.WRENCH)
         wrench = (table(TableKind.WRENCH), made.table, made.meta.clock_offset)
     on = _projected(on.table, on.meta, trial.on, projection_config, table(TableKind.SEGMENTED))

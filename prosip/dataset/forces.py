@@ -9,8 +9,9 @@ frame, at its own rate, on its own clock, with a bias. Three steps bring it to t
    say how much foam the surface compresses at every sample (:mod:`prosip.geometry.pressing`),
    to which a foam's force is proportional; the offset is where the sensor's pressing force best
    correlates with it: coarsely from the two contact onsets, then to a fraction of a
-   millisecond over the whole contact (touch-down and lift-off are its sharpest features). The
-   ratio of the two is the foam's modulus as the demonstrations show it.
+   millisecond over the whole contact (touch-down and lift-off are its sharpest features),
+   leaving out the samples the tracking filled in over an occlusion (a gap at lift-off moved the
+   offset by 5 ms). The ratio of the two is the foam's modulus as the demonstrations show it.
 3. **Frame**: the tool's calibration ``T_tool_sensor`` turns the wrench into the TCP's frame,
    about the TCP (:func:`wrench_in_tool`); the features stage turns it into the contact frame.
 """
@@ -36,6 +37,7 @@ __all__ = [
     "clock_offset",
     "contact_forces",
     "sensor_bias",
+    "tracked",
     "wrench_in_tool",
 ]
 
@@ -127,8 +129,28 @@ def _correlation(a: FloatArray, b: FloatArray) -> float:
     return float(a @ b) / norm if norm > 0.0 else 0.0
 
 
+def tracked(t: FloatArray, t_raw: FloatArray, valid: NDArray[np.bool_]) -> NDArray[np.bool_]:
+    """(n,) whether each sample at ``t`` (n,) [s] lies outside every gap of more than two
+    frames of the raw export (times ``t_raw`` (m,), ``valid`` (m,)): its pose was tracked, not
+    filled in (over a single occluded frame the filled pose is as good as a tracked one; over
+    a 75 ms gap at lift-off it moved the offset by 5 ms)."""
+    occluded = np.concatenate([[False], ~valid, [False]])
+    edges = np.flatnonzero(np.diff(occluded.astype(np.int8)))
+    starts, ends = edges[0::2], edges[1::2] - 1  # first and last occluded frame of each gap
+    long = ends - starts >= 2
+    keep = np.ones(len(t), dtype=bool)
+    for first, last in zip(starts[long], ends[long], strict=True):
+        before, after = t_raw[max(first - 1, 0)], t_raw[min(last + 1, len(t_raw) - 1)]
+        keep &= (t <= before) | (t >= after)
+    return keep
+
+
 def clock_offset(
-    t_tracking: FloatArray, compression: FloatArray, t_sensor: FloatArray, pressing: FloatArray
+    t_tracking: FloatArray,
+    compression: FloatArray,
+    t_sensor: FloatArray,
+    pressing: FloatArray,
+    trusted: NDArray[np.bool_] | None = None,
 ) -> tuple[float, float]:
     """The sensor clock's time at the tracking's zero [s], and the correlation there.
 
@@ -137,16 +159,17 @@ def clock_offset(
             (any proportional measure, e.g. its volume).
         t_sensor: (k,) the sensor's times on its clock [s]; pressing: (k,) its pressing force
             without bias [N].
+        trusted: (n,) the samples the correlation uses (default all): :func:`tracked`.
     """
     coarse = _onset(t_sensor, pressing, "force/torque export", _MIN_PRESS) - _onset(
         t_tracking, compression, "tracked sponge", 1e-12
     )
+    use = np.ones(len(t_tracking), dtype=bool) if trusted is None else trusted
+    times, reference = t_tracking[use], compression[use]
 
     def best(centre: float, half: float, step: float) -> tuple[float, float]:
         shifts = centre + np.arange(-half, half + 0.5 * step, step)
-        scores = [
-            _correlation(np.interp(t_tracking + s, t_sensor, pressing), compression) for s in shifts
-        ]
+        scores = [_correlation(np.interp(times + s, t_sensor, pressing), reference) for s in shifts]
         k = int(np.argmax(scores))
         return float(shifts[k]), float(scores[k])
 
@@ -160,6 +183,7 @@ def align_wrench(
     foam: Foam,
     T_tool_sensor: FloatArray,
     cutoff_hz: float,
+    trusted: NDArray[np.bool_] | None = None,
 ) -> tuple[pd.DataFrame, Alignment]:
     """The sensor's wrench at every tracked sample, in the tool frame, bias removed.
 
@@ -171,6 +195,8 @@ def align_wrench(
         T_tool_sensor: (4, 4) the sensor's frame in the TCP's.
         cutoff_hz: the readings are low-passed at this [Hz] before being resampled at the
             tracked samples (the poses' filter cut-off).
+        trusted: (n,) the samples whose poses were tracked (:func:`tracked`; default all),
+            the only ones the clocks are aligned by.
 
     Returns:
         ``t, fx..tz`` one row per tracked sample (tool frame, about the TCP; NaN where the
@@ -188,7 +214,7 @@ def align_wrench(
     t = tool["t"].to_numpy(dtype=float)
     volume = pressed_volume(surface_offsets(mesh, poses_from_table(tool, "tool"), foam), foam)
     pressing = _pressing(smooth, T_tool_sensor)
-    offset, correlation = clock_offset(t, volume, t_sensor, pressing)
+    offset, correlation = clock_offset(t, volume, t_sensor, pressing, trusted)
     if correlation < _MIN_CORRELATION:
         raise InputFormatError(
             f"the force/torque export's pressing correlates with the tracked sponge's by "

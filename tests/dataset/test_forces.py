@@ -8,7 +8,7 @@ import pandas as pd
 import pytest
 
 from prosip.dataset.filtering import FilterConfig, filter_trajectory
-from prosip.dataset.forces import align_wrench, contact_forces, wrench_in_tool
+from prosip.dataset.forces import align_wrench, contact_forces, tracked, wrench_in_tool
 from prosip.dataset.transform import tool_in_object
 from prosip.errors import InputFormatError
 from prosip.geometry.mesh import Mesh
@@ -28,9 +28,10 @@ def _tool(world: World, demo: Demonstration) -> pd.DataFrame:
 def _aligned(world: World, demo: Demonstration, ft: pd.DataFrame | None = None) -> tuple:
     mesh = Mesh(*world.objects[TRAINING_OBJECT])
     export = demo.wrench if ft is None else ft
-    return align_wrench(
-        export, _tool(world, demo), mesh, world.lab.foam, world.lab.T_tool_sensor, FILTER.cutoff_hz
-    )
+    tool, raw = _tool(world, demo), demo.recorded
+    trusted = tracked(tool["t"].to_numpy(), raw["t"].to_numpy(), raw["valid"].to_numpy())
+    lab = world.lab
+    return align_wrench(export, tool, mesh, lab.foam, lab.T_tool_sensor, FILTER.cutoff_hz, trusted)
 
 
 def test_a_force_along_the_sensors_axis_is_a_torque_about_the_tcp_beside_it() -> None:
@@ -60,6 +61,16 @@ def test_the_sensors_clock_is_found_within_2_ms_and_its_force_is_the_persons(
         # is its weight turning with the sponge (0.34 N) and the 12 Hz filter's lag at the steps
         error = np.abs(pressing[pressed] - truth[pressed])
         assert np.median(error) < 0.3 and len(T) == len(table)
+
+
+def test_the_clocks_are_aligned_by_tracked_samples_not_those_filled_in_over_a_gap() -> None:
+    t_raw = np.arange(100) / 100.0
+    valid = np.ones(100, dtype=bool)
+    valid[[10, 40, 41, 42, 43]] = False  # a single occluded frame, and a gap of four
+    t = np.arange(50) / 50.0
+    kept = tracked(t, t_raw, valid)
+    np.testing.assert_array_equal(np.flatnonzero(~kept), [20, 21])  # 0.40 and 0.42 s
+    assert tracked(t, t_raw, np.ones(100, dtype=bool)).all()
 
 
 def test_the_contact_frame_sees_the_sponge_pressed_along_its_z_and_rubbed_along_its_x() -> None:

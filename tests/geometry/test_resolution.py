@@ -150,7 +150,7 @@ def test_a_demonstration_on_a_decimated_copy_projects_and_reads_as_on_the_fine_m
     on_coarse = first_features(small_world, coarse[faces], SurfaceConfig())
     common = fine.index.intersection(on_coarse.index)
     # the segmentation finds the same interaction samples, to a couple at a phase's ends
-    assert len(common) > 0.999 * max(len(fine), len(on_coarse))
+    assert max(len(fine), len(on_coarse)) - len(common) <= 2
     a, b = fine.loc[common], on_coarse.loc[common]
     delta = invert_transform(poses_from_table(a, "eta")) @ poses_from_table(b, "eta")
     position = 1e3 * np.linalg.norm(delta[:, :3, 3], axis=1)
