@@ -28,8 +28,9 @@ class ValidationMetrics:
         duration_s: simulated time [s].
         steps: simulation steps.
         timestep_s: simulation timestep [s].
-        contact_fraction: fraction of the path points the centre of the pad's face passed
-            within ``contact_radius`` of while the sponge was in contact.
+        contact_fraction: fraction of the path points that, at the step the pad's face passed
+            nearest them, lay under it (within ``contact_radius`` of its plane) with the sponge
+            in contact: a stretch passed lifted off is missed.
         contact_time_fraction: fraction of the steps with the sponge in contact.
         mean_force_n, max_force_n: mean and largest normal force of the sponge over the
             steps in contact [N]; None without contact.

@@ -85,8 +85,9 @@ class ValidationConfig(Settings):
         prism_margin: faces within the sponge's half-diagonal plus this of the path become
             prisms [m].
         band_distance: the target band runs this far either side of the path [m].
-        contact_radius: a path point counts as touched when the centre of the pad's face
-            passed within this of it with the sponge in contact [m].
+        contact_radius: a path point counts as touched when, at the step the pad's face passed
+            nearest it, the sponge touched the object and the point lay under the face within
+            this of its plane [m].
         clean_spacing: the surface near the path is measured at samples no farther apart than
             this [m] (:func:`prosip.sim.cleaning.cleaning_samples`).
         clean_tolerance: a cleaned sample lies within this of the pad's face plane [m].
@@ -117,8 +118,8 @@ class ValidationConfig(Settings):
         low=0,
         low_open=True,
         doc=(
-            "a path point is in contact when the pad's centre passed within this of it in contact "
-            "[m]"
+            "a path point is in contact when, as the pad passes nearest it, the sponge touches and "
+            "the point lies under its face within this of its plane [m]"
         ),
     )
     clean_spacing: float = setting(
@@ -342,8 +343,9 @@ def validation_metrics(
         timestep_s=float(scene.model.opt.timestep),
         contact_fraction=_touched_fraction(
             transform_points(T_robot_object, path_points),
-            run.T_robot_pad[contact, :3, 3],
-            config.contact_radius,
+            run.T_robot_pad,
+            contact,
+            (*size, config.contact_radius),
         ),
         contact_time_fraction=float(contact.mean()),
         mean_force_n=float(force.mean()) if len(force) else None,
@@ -616,12 +618,23 @@ def _areas(areas: FloatArray, band: BoolArray, cleaned: BoolArray) -> tuple[floa
     return float(areas[band].sum()), float(areas[band & cleaned].sum())
 
 
-def _touched_fraction(path: FloatArray, track: FloatArray, radius: float) -> float:
-    """Fraction of the path points (n, 3) within ``radius`` of a point of ``track`` (k, 3)."""
-    if len(track) == 0:
+def _touched_fraction(
+    path: FloatArray,
+    T_pad: FloatArray,
+    contact: BoolArray,
+    face: tuple[float, float, float],
+) -> float:
+    """Fraction of the path points (n, 3) touched: at the step the pad's face (poses (k, 4, 4))
+    passes nearest them, the sponge is in contact (``contact`` (k,)) and they lie under the
+    face, its length and width ``face[:2]`` [m], within ``face[2]`` of its plane [m]. A point
+    the sponge passed lifted off is missed, whatever the steps before and after touched."""
+    if not contact.any():
         return 0.0
-    distance, _ = cKDTree(track).query(path)
-    return float(np.mean(distance <= radius))
+    _, nearest = cKDTree(T_pad[:, :3, 3]).query(path)
+    T = T_pad[nearest]
+    local = np.einsum("nji,nj->ni", T[:, :3, :3], path - T[:, :3, 3])
+    under = np.all(np.abs(local) <= 0.5 * np.array([face[0], face[1], 2.0 * face[2]]), axis=1)
+    return float(np.mean(under & contact[nearest]))
 
 
 def _first_time(t: FloatArray, happened: BoolArray) -> float | None:

@@ -222,6 +222,7 @@ def test_report_page_opens_in_chromium_with_the_csv_numbers_and_recording_comman
         "plate",
         "3",
         str(sum(n // 2 - 1 for *_, n in TRIALS)),
+        "not learned: no force/torque exports",
     ]
     assert shown["recordings"]["rows"] == [
         ["plate / stroke", "rerun results/lab/recordings/plate/stroke.rrd", "2.5"]
