@@ -469,8 +469,8 @@ properties:
         type: number
         exclusiveMinimum: 0
       contact_radius:
-        description: a path point is in contact when the pad's centre passed within this of
-          it in contact [m]
+        description: a path point is in contact when, as the pad passes nearest it, the sponge
+          touches and the point lies under its face within this of its plane [m]
         default: 0.005
         type: number
         exclusiveMinimum: 0
