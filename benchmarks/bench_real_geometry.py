@@ -9,8 +9,8 @@ the truth (the demonstrator's policy run through the projection and feature stag
 ``prosip evaluate`` does), planned and simulated. The table has one row per object and method:
 the fraction of the path outside the training range (the ProSIP motions' own flags; the
 baselines' from the default motion), the position and rotation errors (median, 95th
-percentile), and the simulation's contact fraction and cleaned fraction of the band as wide as
-the sponge.
+percentile), the mean normal force against the person's and its median error, and the
+simulation's contact fraction and cleaned fraction of the band as wide as the sponge.
 
 Run after ``make run`` (it needs ``results/demo``); it skips with a message when the real data
 folder is absent::
@@ -45,6 +45,7 @@ from prosip.model.baselines import (
     predict_kernel_regression,
 )
 from prosip.model.config import ModelConfig
+from prosip.model.data import N_XI
 from prosip.model.prosip import ProSIPModel
 from prosip.model.record import load_model
 from prosip.project.objects import load_mesh
@@ -55,7 +56,7 @@ from prosip.sim.metrics import ValidationMetrics
 from prosip.sim.validation import ValidationConfig, validate_trajectory
 from prosip.synth.demonstrator import Lab
 from prosip.synth.policy import SERIES
-from prosip.synth.truth import motion_errors, true_xi
+from prosip.synth.truth import force_errors, motion_errors, true_xi
 from prosip.tables.poses import poses_from_table
 from prosip.tables.xi import motion_table
 
@@ -116,7 +117,8 @@ def picks(obj: RealObject, mesh: Mesh) -> NDArray[np.int64]:
 def motions(
     path: pd.DataFrame, results: Path, features: pd.DataFrame, config: ModelConfig
 ) -> dict[str, tuple[FloatArray, NDArray[np.bool_] | None]]:
-    """Every method's xi (n, 6) on the path and, for ProSIP, its per-point extrapolation flags."""
+    """Every method's outputs (n, D) on the path (xi, and the normal force [N] where the models
+    learned it) and, for ProSIP, its per-point extrapolation flags."""
     out: dict[str, tuple[FloatArray, NDArray[np.bool_] | None]] = {}
     other = "object" if config.curvature == "tool" else "tool"
     models = {config.curvature: results / "models", other: results / f"models_{other}"}
@@ -156,8 +158,9 @@ def simulated_metrics(
 def simulated(
     mesh: Mesh, path: pd.DataFrame, xi: FloatArray, T_robot_object: FloatArray, speed: float
 ) -> tuple[float, float]:
-    """Contact and sponge-band cleaned fractions of the motion planned and simulated."""
-    table = motion_table(path, xi, np.tile(np.eye(6) * 1e-8, (len(xi), 1, 1)))
+    """Contact and sponge-band cleaned fractions of the motion (outputs ``xi`` (n, D)) planned
+    and simulated."""
+    table = motion_table(path, xi, np.tile(np.eye(xi.shape[1]) * 1e-8, (len(xi), 1, 1)))
     platform = build_platform(PlatformConfig())
     metrics = simulated_metrics(platform, mesh, table, T_robot_object, speed)
     return metrics.contact_fraction, metrics.sponge_band_cleaned_fraction or 0.0
@@ -179,7 +182,7 @@ def run(args: argparse.Namespace) -> list[list[str]]:
         points = geodesic_through(mesh, picks(obj, mesh))
         path = path_table(mesh, curvature, points, 0.001, window, HALF_WIDTH)
         eta = path[["eta_px", "eta_py", "eta_pz"]].to_numpy()
-        truth, _ = true_xi(mesh, curvature, eta, STYLE, FOAM)
+        truth, true_force = true_xi(mesh, curvature, eta, STYLE, FOAM)
         _, _, frames = path_frames(mesh, points, 0.005, window)
         press = np.eye(4)
         press[2, 3] = 0.003
@@ -189,7 +192,8 @@ def run(args: argparse.Namespace) -> list[list[str]]:
         generated = motions(path, results, features, config)
         default_outside = float(generated[default][1].mean())  # type: ignore[union-attr]
         for method, (xi, flags) in generated.items():
-            errors = motion_errors(xi, truth, eta)
+            force = xi[:, N_XI] if xi.shape[1] > N_XI else None
+            errors = motion_errors(xi[:, :N_XI], truth, eta) | force_errors(force, true_force)
             outside = default_outside if flags is None else float(flags.mean())
             contact, cleaned = (
                 simulated(mesh, path, xi, placement.T_robot_object, speed or 0.018)
@@ -206,6 +210,9 @@ def run(args: argparse.Namespace) -> list[list[str]]:
                     f"{errors['pos_err_p95_mm']:.2f}",
                     f"{errors['rot_err_median_deg']:.2f}",
                     f"{errors['rot_err_p95_deg']:.2f}",
+                    f"{errors['force_mean_n']:.1f}",
+                    f"{errors['true_force_mean_n']:.1f}",
+                    f"{errors['force_err_median_n']:.2f}",
                     f"{contact:.3f}",
                     f"{cleaned:.3f}",
                 ]
@@ -241,6 +248,9 @@ def main(argv: list[str] | None = None) -> None:
         "pos p95 mm",
         "rot med deg",
         "rot p95 deg",
+        "F mean N",
+        "person F mean N",
+        "F err med N",
         "contact",
         "sponge band cleaned",
     ]

@@ -118,11 +118,10 @@ def depth_for_force(offsets: ArrayLike, foam: Foam, force: ArrayLike) -> FloatAr
     under the face the depth is NaN."""
     s = np.asarray(offsets, dtype=np.float64)
     target = np.broadcast_to(np.asarray(force, dtype=np.float64), (len(s),))
-    finite = np.where(np.isfinite(s), s, np.nan)
-    with np.errstate(all="ignore"):
-        low = np.nanmin(finite, axis=1)
-        high = np.nanmax(finite, axis=1) + foam.thickness
-    missing = ~np.isfinite(low)
+    seen = np.isfinite(s)
+    low = np.where(seen, s, np.inf).min(axis=1)
+    high = np.where(seen, s, -np.inf).max(axis=1) + foam.thickness
+    missing = ~seen.any(axis=1)
     low, high = np.where(missing, 0.0, low), np.where(missing, 0.0, high)
     for _ in range(_BISECTIONS):
         middle = 0.5 * (low + high)

@@ -120,8 +120,9 @@ class GeneratedMotion:
     """A method's motion along a path of N_p points.
 
     Attributes:
-        xi: (N_p, 6) pose of the TCP in the contact frame, [d (m), q_vec].
-        cov: (N_p, 6, 6) covariance of xi.
+        xi: (N_p, D) pose of the TCP in the contact frame, [d (m), q_vec], followed by the
+            normal force [N] for a method that learned it.
+        cov: (N_p, D, D) covariance of xi.
         columns: further column blocks of the motion table, (N_p, ...) each (ProSIP's weights,
             per-sub-model means and range flags); empty for a method with none.
         conditioning: how ProSIP's sub-models were conditioned (its table's metadata adds
