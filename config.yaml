@@ -104,16 +104,25 @@ simulation:
   prism_margin: 0.03
   contact_radius: 0.005
   # the cleaned surface: samples no farther apart than clean_spacing, under the pad's face,
-  # within clean_tolerance of its plane, where a cell of the face presses clean_pressure [Pa]
+  # within clean_tolerance of a pressing cell's compressed face or between it and the
+  # uncompressed face (where the foam wraps an edge), where the cell presses clean_pressure [Pa]
   clean_spacing: 0.001
   clean_tolerance: 0.002
   clean_pressure: 50.0
   stray_margin: 0.005
   scene:
     timestep: 0.002
-    sponge_stiffness: 1500.0
-    sponge_damping: 20.0
+    # the sponge's foam [Pa]; null: dataset.yaml's tool.foam_modulus (else 40 kPa). Each of the
+    # pad's 6 x 4 columns springs back with modulus x its share of the face / the thickness.
+    foam_modulus: null
     friction: 0.5
   gains:
     translation_stiffness: [2000.0, 2000.0, 300.0]
     rotation_stiffness: [60.0, 60.0, 60.0]
+    # where the trajectory has a normal force to press with (f_n, learned from the F/T
+    # sensor): force control along the contact normal once the sponge touches
+    force:
+      touch_force: 1.0
+      touchdown_rate: 60.0
+      integral_gain: 10.0
+      friction_feedforward: 0.5

@@ -47,6 +47,7 @@ from prosip.robot.ik import IKConfig, IKProblem, solve_path, solve_pose
 from prosip.robot.kinematics import pinocchio_model
 from prosip.robot.planning import PlanConfig, plan_motion
 from prosip.robot.platform import TCP_FRAME, Platform, build_platform
+from prosip.robot.table import press_from_table, table_from_plan
 from prosip.robot.timing import TimingConfig, time_optimal
 from prosip.robot.trajectory import PATH
 from prosip.sim.validation import validate_trajectory
@@ -62,6 +63,7 @@ TOPPRA_TARGET = 5.0
 REALTIME_TARGET = 5.0
 """Simulated seconds per wall second on one core."""
 TCP_SPEED = 0.02  # m/s
+PLATE_FORCE = 12.0  # [N] the plate stroke presses with what the demo person does on a flat face
 
 
 def best_of(repeats: int, fn: Callable[[], T]) -> tuple[float, T]:
@@ -144,15 +146,15 @@ def toppra_rows(platform: Platform, q: FloatArray, repeats: int) -> list[list[st
 
 def simulation_row(platform: Platform, dataset: Path, motion: Path, plate_points: int) -> list[str]:
     """Plan and simulate the demo motion (or the plate stroke); its real-time factor."""
-    mesh, T_robot_object, T_robot_tcp, contact, label = _scene_input(dataset, motion, plate_points)
-    plan = plan_motion(platform, T_robot_tcp, PlanConfig(tcp_speed=TCP_SPEED))
-    trajectory = plan.trajectory
-    index = np.arange(len(contact), dtype=float)
-    on_path = plan.segment == PATH
-    points = np.column_stack(
-        [np.interp(plan.path_point[on_path], index, contact[:, k]) for k in range(3)]
+    mesh, T_robot_object, T_robot_tcp, contact, normals, force, label = _scene_input(
+        dataset, motion, plate_points
     )
-    m = validate_trajectory(platform, mesh, T_robot_object, trajectory, points).metrics
+    plan = plan_motion(platform, T_robot_tcp, PlanConfig(tcp_speed=TCP_SPEED))
+    table = table_from_plan(plan, contact, normals, force)
+    points = table.loc[plan.segment == PATH, ["eta_px", "eta_py", "eta_pz"]].to_numpy()
+    m = validate_trajectory(
+        platform, mesh, T_robot_object, plan.trajectory, points, press=press_from_table(table)
+    ).metrics
     rtf = m.realtime_factor
     return ["3 simulation", label, str(m.steps), f"{m.duration_s / rtf:.3f}",
             f"{rtf:.2f}x ({m.step_us:.0f} us/step, {m.prism_count} prisms)",
@@ -161,9 +163,11 @@ def simulation_row(platform: Platform, dataset: Path, motion: Path, plate_points
 
 def _scene_input(
     dataset: Path, motion: Path, plate_points: int
-) -> tuple[Mesh, FloatArray, FloatArray, FloatArray, str]:
-    """Mesh in O, T_robot_object, TCP poses in R, contact points in O, and a label; the plate
-    stroke is the middle ``plate_points`` (0.5 mm apart) of the 1,000-point stroke."""
+) -> tuple[Mesh, FloatArray, FloatArray, FloatArray, FloatArray, FloatArray | None, str]:
+    """Mesh in O, T_robot_object, TCP poses in R, contact points and normals (out of the
+    object) in O, the normal force to press with [N] (the motion's, None for a motion without
+    one; PLATE_FORCE on the plate) and a label; the plate stroke is the middle
+    ``plate_points`` (0.5 mm apart) of the 1,000-point stroke."""
     if (dataset / "dataset.yaml").is_file() and motion.is_file():
         from prosip.io.mesh import read_mesh
         from prosip.io.tables import read_table
@@ -174,15 +178,20 @@ def _scene_input(
         obj = str(table["object"].iloc[0])
         T_robot_object = description.T_robot_object(obj)
         contact = table[["eta_px", "eta_py", "eta_pz"]].to_numpy()
+        normals = -poses_from_table(table, "eta")[:, :3, 2]
+        force = table["f_n"].to_numpy() if "f_n" in table else None
         T = T_robot_object @ poses_from_table(table, "tool")
-        return Mesh(*read_mesh(description.mesh_path(obj))), T_robot_object, T, contact, obj
+        mesh = Mesh(*read_mesh(description.mesh_path(obj)))
+        return mesh, T_robot_object, T, contact, normals, force, obj
     start = 500 - (plate_points - 1) // 2  # 301 points: a 150 mm stroke, 350..650
     T = stroke(1000)[start : start + plate_points]
     vertices, faces = _plate(x=(0.38, 0.62), y=(-0.3, 0.3), z=0.104, cell=0.0025)
     T[:, :3, :3] = np.diag([-1.0, 1.0, -1.0])
     T[:, 2, 3] = 0.1
     contact = T[:, :3, 3] + np.array([0.0, 0.0, 0.004])
-    return Mesh(vertices, faces), np.eye(4), T, contact, "plate stroke"
+    normals = np.tile([0.0, 0.0, 1.0], (len(T), 1))
+    force = np.full(len(T), PLATE_FORCE)
+    return Mesh(vertices, faces), np.eye(4), T, contact, normals, force, "plate stroke"
 
 
 def _plate(

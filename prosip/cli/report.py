@@ -76,14 +76,33 @@ def cmd_report_generalization(args: argparse.Namespace) -> None:
     _write_report(table, args, TableKind.EVALUATION, markdown)
 
 
+def _validation_arguments(p: argparse.ArgumentParser) -> None:
+    _table_arguments(p)
+    p.add_argument(
+        "--truth",
+        nargs="*",
+        default=[],
+        help="the paths' evaluations (prosip evaluate, the demo world's): the person's own "
+        "force on each path is compared with the robot's",
+    )
+
+
 def cmd_report_validation(args: argparse.Namespace) -> None:
     import pandas as pd
 
+    from prosip.io.csv_tables import read_csv_table
     from prosip.io.jsonfile import read_json
     from prosip.sim.metrics import metrics_from_record
     from prosip.sim.report import validation_row
     from prosip.tables.schemas import TableKind
 
+    person: dict[tuple[str, str], float] = {}
+    for file in args.truth:
+        truth = read_csv_table(file, ["object", "path", "true_force_mean_n"], TableKind.EVALUATION)
+        person |= {
+            (str(o), str(p)): float(f)
+            for o, p, f in truth[["object", "path", "true_force_mean_n"]].itertuples(index=False)
+        }
     rows = []
     for file in args.inputs:
         record = read_json(file)
@@ -93,7 +112,12 @@ def cmd_report_validation(args: argparse.Namespace) -> None:
         metrics = metrics_from_record(record, file)
         rows.append(
             validation_row(
-                metrics, run["object"], run["path"], run["limit_ratios"], run["out_of_range"]
+                metrics,
+                run["object"],
+                run["path"],
+                run["limit_ratios"],
+                run["out_of_range"],
+                person.get((str(run["object"]), str(run["path"]))),
             )
         )
     _write_report(pd.DataFrame(rows), args, TableKind.VALIDATION)
@@ -184,7 +208,7 @@ VERBS = (
     Verb(
         "report-validation",
         "one table of all validation runs",
-        _table_arguments,
+        _validation_arguments,
         cmd_report_validation,
     ),
     Verb(

@@ -71,7 +71,7 @@ def cmd_plan(args: argparse.Namespace) -> None:
         args.motion,
         TableKind.MOTION,
         motion_meta_from_json,
-        ["object", "eta_px", "eta_py", "eta_pz", *pose_columns("tool")],
+        ["object", *pose_columns("eta"), *pose_columns("tool")],
     )
     obj = str(motion["object"].iloc[0])
     combined = load_model(args.models).submodels[0].summary if args.models else None
@@ -87,7 +87,10 @@ def cmd_plan(args: argparse.Namespace) -> None:
 
         plan = plan_motion(platform, T_robot_tcp, config, progress)
     ratios = plan_limit_ratios(platform, plan.trajectory, speed)
-    table = table_from_plan(plan, motion[["eta_px", "eta_py", "eta_pz"]].to_numpy())
+    # the contact frame's z looks into the object
+    normals = -poses_from_table(motion, "eta")[:, :3, 2]
+    force = motion["f_n"].to_numpy() if "f_n" in motion else None
+    table = table_from_plan(plan, motion[["eta_px", "eta_py", "eta_pz"]].to_numpy(), normals, force)
     info = TrajectoryMeta(meta, obj, str(args.motion), speed, config.rate_hz, ratios)
     inputs = [description_file(args.dataset), args.motion, *(args.models or ())]
     made = made_by("plan", inputs, {"robot": config})
@@ -114,12 +117,13 @@ def _simulate_arguments(p: argparse.ArgumentParser) -> None:
 
 
 def cmd_simulate(args: argparse.Namespace) -> None:
+    import dataclasses
     from pathlib import Path
 
     from prosip.io.jsonfile import write_json
     from prosip.io.tables import read_table_with_meta, write_table
     from prosip.project.description import read_description
-    from prosip.robot.table import trajectory_from_table
+    from prosip.robot.table import press_from_table, trajectory_from_table
     from prosip.robot.trajectory import PATH, check_samples
     from prosip.sim.metrics import record_from_metrics
     from prosip.sim.validation import (
@@ -133,6 +137,9 @@ def cmd_simulate(args: argparse.Namespace) -> None:
 
     description = read_description(args.dataset)
     config = settings(args, "simulation", ValidationConfig)
+    if config.scene.foam_modulus is None and description.foam_modulus is not None:
+        scene = dataclasses.replace(config.scene, foam_modulus=description.foam_modulus)
+        config = dataclasses.replace(config, scene=scene)
     table, meta = read_table_with_meta(
         args.trajectory, TableKind.TRAJECTORY, TrajectoryMeta.from_json
     )
@@ -145,6 +152,8 @@ def cmd_simulate(args: argparse.Namespace) -> None:
         )
     path_points = table.loc[on_path, ["eta_px", "eta_py", "eta_pz"]].to_numpy()
     trajectory = trajectory_from_table(table)
+    with naming_file(args.trajectory):
+        press = press_from_table(table)
     T_robot_object = description.T_robot_object(args.object)
     platform = _platform(description)
     with naming_file(args.trajectory):
@@ -160,7 +169,7 @@ def cmd_simulate(args: argparse.Namespace) -> None:
 
         with naming_file(args.trajectory):
             validation = validate_trajectory(
-                platform, mesh, T_robot_object, trajectory, path_points, config, progress
+                platform, mesh, T_robot_object, trajectory, path_points, config, progress, press
             )
     metrics = validation.metrics
     record = {

@@ -15,15 +15,10 @@ import xml.etree.ElementTree as ET
 
 from scipy.spatial.transform import Rotation
 
-from prosip.errors import ConfigError
-from prosip.robot.platform import SPONGE_LINK, Joint, Link, Origin, Platform
+from prosip.robot.platform import Joint, Link, Origin, Platform
 from prosip.robot.urdf import xml_float, xml_floats
 
-__all__ = ["SPONGE_SLIDE", "SPONGE_TRAVEL", "mjcf_from_platform"]
-
-SPONGE_SLIDE = "sponge_slide"
-SPONGE_TRAVEL = 0.015
-"""Range of the compliant sponge's slide, +- [m]."""
+__all__ = ["mjcf_from_platform"]
 
 _MJCF_JOINT = {"prismatic": "slide", "revolute": "hinge"}
 
@@ -62,24 +57,7 @@ def _joint(body: ET.Element, joint: Joint) -> None:
     )
 
 
-def _sponge_slide(body: ET.Element, stiffness: float, damping: float) -> None:
-    ET.SubElement(
-        body,
-        "joint",
-        name=SPONGE_SLIDE,
-        type="slide",
-        axis="0 0 1",
-        range=xml_floats((-SPONGE_TRAVEL, SPONGE_TRAVEL)),
-        stiffness=xml_float(stiffness),
-        springref="0",
-        damping=xml_float(damping),
-        armature="0",
-    )
-
-
-def _add_children(
-    parent: ET.Element, link: str, platform: Platform, slide: tuple[float, float] | None
-) -> None:
+def _add_children(parent: ET.Element, link: str, platform: Platform) -> None:
     """Bodies of the links hanging from ``link``, recursively, and the sites of its frames."""
     for frame in platform.frames_on(link):
         ET.SubElement(parent, "site", {"name": frame.name} | _pose(frame.origin))
@@ -87,8 +65,6 @@ def _add_children(
         body = ET.SubElement(parent, "body", {"name": joint.child} | _pose(joint.origin))
         if joint.kind != "fixed":
             _joint(body, joint)
-        elif joint.child == SPONGE_LINK and slide is not None:
-            _sponge_slide(body, *slide)
         child = platform.link(joint.child)
         ET.SubElement(
             body,
@@ -98,43 +74,17 @@ def _add_children(
             diaginertia=xml_floats(child.inertial.diagonal),
         )
         _geom(body, child)
-        _add_children(body, joint.child, platform, slide)
+        _add_children(body, joint.child, platform)
 
 
-def mjcf_from_platform(
-    platform: Platform,
-    *,
-    compliant_sponge: bool = False,
-    sponge_stiffness: float = 1500.0,
-    sponge_damping: float = 20.0,
-) -> str:
-    """MJCF text of ``platform``.
-
-    Args:
-        platform: the description.
-        compliant_sponge: hang the sponge body (and with it the ``tcp`` site) on a slide joint
-            ``sponge_slide`` along the tool z, range +- ``SPONGE_TRAVEL``, spring reference 0;
-            qpos then has one more entry, after the platform's. A rigid sponge sliding under a
-            stiff controller chattered (ROBOT.md).
-        sponge_stiffness: the slide's spring [N/m], > 0.
-        sponge_damping: the slide's damping [N s/m], >= 0.
-
-    Raises:
-        ConfigError: a compliant sponge with a stiffness <= 0 or a damping < 0.
-    """
-    slide = None
-    if compliant_sponge:
-        if not sponge_stiffness > 0 or not sponge_damping >= 0:
-            raise ConfigError(
-                f"sponge_stiffness={sponge_stiffness!r}, sponge_damping={sponge_damping!r}; "
-                "need a stiffness > 0 [N/m] and a damping >= 0 [N s/m]"
-            )
-        slide = (sponge_stiffness, sponge_damping)
+def mjcf_from_platform(platform: Platform) -> str:
+    """MJCF text of ``platform`` (the simulation's scene adds the sponge's foam, the actuators
+    and the object: :func:`prosip.sim.scene.build_scene`)."""
     mujoco = ET.Element("mujoco", model="prosip_platform")
     ET.SubElement(mujoco, "compiler", angle="radian", inertiafromgeom="false")
     ET.SubElement(mujoco, "option", gravity=xml_floats(platform.gravity))
     world = ET.SubElement(mujoco, "worldbody")
-    _add_children(world, platform.root, platform, slide)
+    _add_children(world, platform.root, platform)
     if platform.exclusions:
         contact = ET.SubElement(mujoco, "contact")
         for first, second in platform.exclusions:

@@ -10,20 +10,25 @@ import pandas as pd
 from numpy.typing import NDArray
 
 from prosip.errors import InputFormatError
-from prosip.robot.trajectory import Trajectory
+from prosip.robot.trajectory import RETREAT, Trajectory
 from prosip.tables.columns import joint_columns, pose_columns
 from prosip.tables.poses import poses_from_table, table_from_poses
 
 if TYPE_CHECKING:
     from prosip.robot.planning import Plan
 
-__all__ = ["table_from_plan", "trajectory_from_table"]
+__all__ = ["press_from_table", "table_from_plan", "trajectory_from_table"]
 
 _JOINT_SERIES = ("q", "qd", "qdd", "tau")
 """The (m, dof) arrays of a :class:`Trajectory` stored as ``<name>_0 .. <name>_8``."""
 
 
-def table_from_plan(plan: Plan, contact_points: NDArray[np.float64]) -> pd.DataFrame:
+def table_from_plan(
+    plan: Plan,
+    contact_points: NDArray[np.float64],
+    normals: NDArray[np.float64] | None = None,
+    force: NDArray[np.float64] | None = None,
+) -> pd.DataFrame:
     """The trajectory table of a plan.
 
     Args:
@@ -31,17 +36,32 @@ def table_from_plan(plan: Plan, contact_points: NDArray[np.float64]) -> pd.DataF
         contact_points: (n, 3) the surface path's points in the object frame O [m], from which
             ``eta_px, eta_py, eta_pz`` (where on the surface each sample should be, linear
             between path points) are interpolated at ``plan.path_point``.
+        normals: (n, 3) the contact normals there, out of the object, in O: ``eta_n*``
+            (interpolated and made unit again); None: none.
+        force: (n,) the normal force to press with there [N]: ``f_n``, 0 on the retreat (the
+            lift-off); None: none.
 
     Returns:
         :data:`~prosip.tables.columns.TRAJECTORY_COLUMNS` and ``eta_p*``: time [s], path
         parameter s [m], segment (0 approach, 1 path, 2 retreat), fractional path point,
-        q [m, rad], qd, qdd, tau [N, N m], the commanded TCP pose in the robot base frame R.
+        q [m, rad], qd, qdd, tau [N, N m], the commanded TCP pose in the robot base frame R;
+        and ``eta_n*``, ``f_n`` where given.
     """
     trajectory = plan.trajectory
     index = np.arange(len(contact_points), dtype=float)
-    eta = np.column_stack(
-        [np.interp(plan.path_point, index, contact_points[:, k]) for k in range(3)]
-    )
+
+    def along(values: NDArray[np.float64]) -> NDArray[np.float64]:
+        return np.column_stack([np.interp(plan.path_point, index, v) for v in values.T])
+
+    eta = along(contact_points)
+    extra = []
+    if normals is not None:
+        n = along(normals)
+        n /= np.linalg.norm(n, axis=1, keepdims=True)
+        extra.append(pd.DataFrame(n, columns=["eta_nx", "eta_ny", "eta_nz"]))
+    if force is not None:
+        pressed = np.where(plan.segment == RETREAT, 0.0, along(force[:, None])[:, 0])
+        extra.append(pd.DataFrame({"f_n": pressed}))
     parts = [
         pd.DataFrame(
             {
@@ -57,6 +77,7 @@ def table_from_plan(plan: Plan, contact_points: NDArray[np.float64]) -> pd.DataF
         ),
         table_from_poses(trajectory.T_robot_tcp, "tcp"),
         pd.DataFrame(eta, columns=["eta_px", "eta_py", "eta_pz"]),
+        *extra,
     ]
     return pd.concat(parts, axis=1)
 
@@ -95,3 +116,21 @@ def trajectory_from_table(table: pd.DataFrame) -> Trajectory:
         tau=joints("tau"),
         T_robot_tcp=poses_from_table(table, "tcp"),
     )
+
+
+def press_from_table(
+    table: pd.DataFrame,
+) -> tuple[NDArray[np.float64], NDArray[np.float64]] | None:
+    """The contact normals (m, 3) in O and the normal force (m,) [N] a trajectory table's rows
+    ask to press with (``eta_n*``, ``f_n``); None for a table without a force (the simulation
+    then holds the impedance only)."""
+    if "f_n" not in table:
+        return None
+    missing = [c for c in ("eta_nx", "eta_ny", "eta_nz") if c not in table.columns]
+    if missing:
+        raise InputFormatError(
+            f"the trajectory table has a force (f_n) but no contact normal {', '.join(missing)} "
+            "to press along; plan it again with prosip plan"
+        )
+    normals = table[["eta_nx", "eta_ny", "eta_nz"]].to_numpy(dtype=float)
+    return normals, table["f_n"].to_numpy(dtype=float)

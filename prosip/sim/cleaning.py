@@ -102,6 +102,7 @@ def cleaning_steps(
     tolerance: float = 0.002,
     min_pressure: float = 50.0,
     resolution: float = 0.0005,
+    compression: ArrayLike | None = None,
 ) -> IntArray:
     """The step at which the sponge first cleaned each sample of the surface.
 
@@ -113,14 +114,20 @@ def cleaning_steps(
 
     Args:
         points: (S, 3) surface samples in R [m].
-        T_robot_pad: (k, 4, 4) poses of the (compressed) pad's face in R at k steps; the
-            face's centre, x-y in its plane, z along its normal.
+        T_robot_pad: (k, 4, 4) poses of the pad's face in R at k steps; the face's centre, x-y
+            in its plane, z along its normal (into the object).
         pressure: (k, nx, ny) pressure on the face's cells at each step [Pa]
             (:func:`cell_pressures`).
         sponge_size: length along the face's x and width along its y [m].
         tolerance: largest distance of a cleaned sample from the face's plane [m].
         min_pressure: a cell cleans when its pressure is at least this [Pa].
         resolution: [m], >= 0 (0: every step on its own).
+        compression: (k, nx, ny) how far each cell's foam is pressed back from the face's
+            plane at each step [m], >= 0, the face's z looking into the object (None: the face
+            is a plane). A pressing cell then cleans from its pressed face (less
+            ``tolerance``) up to the uncompressed plane: the foam of a cell whose column
+            presses an edge wraps it, touching whatever of the surface lies inside its
+            uncompressed volume.
 
     Returns:
         (S,) per sample the index into the k steps of the first step at which it counts as
@@ -130,10 +137,18 @@ def cleaning_steps(
     T = np.asarray(T_robot_pad, dtype=np.float64)
     pressed = np.asarray(pressure, dtype=np.float64) >= min_pressure
     _check_cleaning_input(p, T, pressed, sponge_size, tolerance)
+    depth = np.zeros(pressed.shape) if compression is None else np.asarray(compression, np.float64)
+    if depth.shape != pressed.shape:
+        raise InputFormatError(
+            f"the compression must be {pressed.shape} like the pressure, got {depth.shape}"
+        )
     size = np.asarray(sponge_size, dtype=np.float64)
-    # A sample inside the rectangle and the tolerance slab is within this of the face centre.
-    reach = float(np.hypot(np.linalg.norm(size / 2), tolerance))
+    # A sample inside the rectangle and the slab the pressed cells span is within this of the
+    # face centre.
+    slab = tolerance + float(np.clip(depth, 0.0, None).max(initial=0.0))
+    reach = float(np.hypot(np.linalg.norm(size / 2), slab))
     steps, pressed = _grouped(T, pressed, reach, resolution)
+    depth = depth[steps]
     first = np.full(len(p), len(T), dtype=np.int64)  # later than every step
     if len(steps) == 0 or len(p) == 0:
         return np.full(len(p), NEVER_CLEANED, dtype=np.int64)
@@ -152,12 +167,12 @@ def cleaning_steps(
         near = np.asarray(tree.query_ball_point(middle[:3, 3], reach + spread), dtype=np.int64)
         near = near[first[near] == len(T)]
         height = np.abs((p[near] - middle[:3, 3]) @ middle[:3, 2])
-        near = near[height <= tolerance + spread + 2.0 * reach * tilt]
+        near = near[height <= slab + spread + 2.0 * reach * tilt]
         row = np.repeat(rows, len(near))
         sample = np.tile(near, len(rows))
         for start in range(0, len(row), _CHUNK):
             r, c = row[start : start + _CHUNK], sample[start : start + _CHUNK]
-            done = _pressed_under(p[c], T[steps[r]], pressed, r, size, tolerance)
+            done = _pressed_under(p[c], T[steps[r]], pressed, depth, r, size, tolerance)
             np.minimum.at(first, c[done], steps[r[done]])
     first[first == len(T)] = NEVER_CLEANED
     return first
@@ -194,15 +209,24 @@ def _pressed_under(
     points: FloatArray,
     T: FloatArray,
     pressed: BoolArray,
+    depth: FloatArray,
     rows: IntArray,
     size: FloatArray,
     tolerance: float,
 ) -> BoolArray:
-    """(q,) whether each sample (points (q, 3)) lies in the slab and rectangle of the face at
-    T (q, 4, 4), in a cell that presses (pressed (g, nx, ny), at rows (q,) of it)."""
+    """(q,) whether each sample (points (q, 3)) lies in the rectangle of the face at T
+    (q, 4, 4), in a cell that presses (pressed (g, nx, ny), at rows (q,) of it), within
+    ``tolerance`` of that cell's pressed face (``depth`` (g, nx, ny) behind the plane) or
+    between it and the plane."""
     local = np.einsum("qji,qj->qi", T[:, :3, :3], points - T[:, :3, 3])
-    inside = (np.abs(local[:, 2]) <= tolerance) & (np.abs(local[:, :2]) <= size / 2).all(axis=1)
     cell = _cell(local[:, :2], size, np.asarray(pressed.shape[1:]))
+    face = -depth[rows, cell[:, 0], cell[:, 1]]
+    height = local[:, 2]
+    inside = (
+        (height >= face - tolerance)
+        & (height <= np.maximum(face + tolerance, 0.0))
+        & (np.abs(local[:, :2]) <= size / 2).all(axis=1)
+    )
     return inside & pressed[rows, cell[:, 0], cell[:, 1]]
 
 

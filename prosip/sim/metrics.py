@@ -32,8 +32,22 @@ class ValidationMetrics:
             nearest them, lay under it (within ``contact_radius`` of its plane) with the sponge
             in contact: a stretch passed lifted off is missed.
         contact_time_fraction: fraction of the steps with the sponge in contact.
-        mean_force_n, max_force_n: mean and largest normal force of the sponge over the
-            steps in contact [N]; None without contact.
+        mean_force_n, max_force_n: mean and largest normal force of the sponge (along the
+            contact normal, as its force sensor reads it) over the steps in contact [N]; None
+            without contact.
+        above_60n_s: time the normal force spent above 60 N [s] (robosuite's Wipe task
+            penalises more).
+        wiping_speed_mps: median speed of the pad's face over the steps in contact [m/s].
+        force_reference_mean_n: mean of the normal force the trajectory asked for over the
+            steps it asked for one [N]; None without a force (the impedance only).
+        force_err_median_n, force_err_p95_n: median and 95th percentile of the distance of
+            the normal force from the one asked for, over the steps the force was controlled
+            and its command had reached the reference (the touchdown's ramp and the lift-off
+            left out) [N]; None without.
+        force_err_median_pct, force_err_p95_pct: the same relative to the reference [%].
+        touchdown_overshoot_pct: how far the normal force rose above the reference at the
+            touchdown (from the touch to 0.5 s after the command reached the reference),
+            relative to it [%], 0 without overshoot; None without a force.
         mount_collisions, link_collisions: steps with the mounting plate, with another robot
             geom (not the sponge) touching the object's faces near the path.
         mount_collision_first_s, link_collision_first_s: time of the first such step [s];
@@ -64,8 +78,8 @@ class ValidationMetrics:
         torque_saturated_steps: steps with an arm torque command beyond its joint's limit.
         joint_limit_steps: steps with a joint at or beyond its range (a trajectory the robot
             cannot follow).
-        initial_pad_retraction_mm: how far the pad was pushed back along its slide at the
-            start to leave an object it started inside [mm].
+        initial_pad_retraction_mm: how far the deepest foam column was pushed in at the start
+            to leave an object it started inside [mm].
         mujoco_warnings: MuJoCo's warnings by name, with their counts; empty for a clean run.
         prism_count: faces simulated as prisms.
         degenerate_faces_skipped: faces near the path too small to make a prism.
@@ -82,6 +96,14 @@ class ValidationMetrics:
     contact_time_fraction: float
     mean_force_n: float | None
     max_force_n: float | None
+    above_60n_s: float
+    wiping_speed_mps: float | None
+    force_reference_mean_n: float | None
+    force_err_median_n: float | None
+    force_err_p95_n: float | None
+    force_err_median_pct: float | None
+    force_err_p95_pct: float | None
+    touchdown_overshoot_pct: float | None
     mount_collisions: int
     mount_collision_first_s: float | None
     link_collisions: int

@@ -11,17 +11,19 @@ Contacts are only computed between the robot and the object: robot geoms have co
 conaffinity 0, object prisms contype 0 and conaffinity 1, so neither the robot's own links nor
 neighbouring prisms are tested against each other.
 
-The sponge hangs on the spring-loaded slide ``sponge_slide``. Its cleaning face collides as a
-bed of touching spheres: a box sliding over the prisms caught on their seams (force spikes of
-20 N and more at 1.3 N pressing), where a sphere over a seam is pushed nearly along the face
-normal. Those contacts are frictionless in MuJoCo, and :class:`SpongeFriction` adds Coulomb
-friction as a force on the pad. With MuJoCo's own friction
-on it, the light pad (20 g), pressed by its spring while the heavy arm dragged it sideways, lost
-and regained contact 40 to 60 times a second (the force swinging 0 to 2 N around 1.3 N, the
-contact broken 10 % of the time); no cone, impratio, solver, solref or timestep setting tried
-removed it, a frictionless contact did. The site ``tcp`` rides on the pad (the centre of the
-compressed face), the site ``tcp_rigid`` added here stays where ``tcp`` is with the slide at
-rest: the frame the task-space controller holds.
+The sponge is foam: its cleaning face collides as a bed of touching spheres, each on a slide
+of its own along the tool z with a spring of the foam column it stands for, E A / h (E the
+foam's modulus, A the sphere's share of the face, h the sponge's thickness; 40 kPa over a
+15 x 15 mm cell of a 30 mm sponge is 300 N/m, the face pressed flat 7.2 N/mm), so that the
+pressing force spreads over the face as the surface under it decides: flat on a flat face, on
+the columns over an edge. Spheres, not a box: a box sliding over the prisms caught on their
+seams (force spikes of 20 N and more at 1.3 N pressing), where a sphere over a seam is pushed
+nearly along the face normal. Friction is MuJoCo's own (``condim`` 3, elliptic cones) at each
+sphere's contact. A column's slide carries inertia of its own (armature), 30 g at 300 N/m, so
+that it filters the contacts' step-to-step swings (:data:`_COLUMN_OMEGA_DT`) and its spring
+stays well inside what the explicit step integrates. The site ``tcp`` is the centre of the
+uncompressed face (on the rigid holder, as ``tcp_rigid``, the frame the task-space controller
+holds); each column's compression is its slide's travel into the sponge.
 
 Actuators: a position actuator on each linear axis (``axis_x``, ``axis_y``: stiffness and
 damping of the servo) plus a force actuator on each for the acceleration feed-forward; a torque
@@ -41,20 +43,21 @@ from numpy.typing import NDArray
 from prosip.errors import ConfigError, SettingError
 from prosip.geometry.mesh import Mesh
 from prosip.geometry.rotations import transform_points
-from prosip.robot.mjcf import SPONGE_SLIDE, mjcf_from_platform
+from prosip.robot.mjcf import mjcf_from_platform
 from prosip.robot.platform import SPONGE_LINK, TCP_FRAME, Platform
 from prosip.settings import Settings, setting
 
 __all__ = [
     "ARM_JOINTS",
     "AXIS_JOINTS",
+    "DEFAULT_FOAM_MODULUS",
     "MOUNT_PLATE",
     "RIGID_TCP_SITE",
     "GeomRole",
     "Scene",
     "SceneConfig",
-    "SpongeFriction",
     "build_scene",
+    "pad_column_name",
 ]
 
 FloatArray = NDArray[np.float64]
@@ -65,7 +68,15 @@ ARM_JOINTS = tuple(f"iiwa_joint_{k}" for k in range(1, 8))
 MOUNT_PLATE = "mount_plate"
 RIGID_TCP_SITE = "tcp_rigid"
 
+DEFAULT_FOAM_MODULUS = 40e3
+"""The foam's modulus without one declared [Pa]: the demo world's sponge."""
+
 _ROBOT_CONTYPE, _ROBOT_CONAFFINITY = 1, 0
+_COLUMN_OMEGA_DT = 0.2
+"""A foam column's natural frequency times the step (16 Hz at 2 ms): its slide's inertia keeps
+it this. A column sliding over the seam between two prisms has its contact's force shared
+between them afresh each step (the contacts' sum swinging by a third at 12 N); a column this
+slow passes on a twentieth of it (at omega dt = 0.5 a fifth)."""
 _OBJECT_CONTYPE, _OBJECT_CONAFFINITY = 0, 1
 _OBJECT_GROUP = 3  # a visual group of its own, so that viewers can hide the prisms
 
@@ -86,10 +97,15 @@ class SceneConfig(Settings):
     Attributes:
         timestep: simulation step [s]; at most half the contacts' time constant
             (``contact_solref[0]``), below which MuJoCo's soft contacts are stable.
-        sponge_stiffness: spring of the sponge's slide [N/m].
-        sponge_damping: damping of the sponge's slide [N s/m].
-        friction: Coulomb friction coefficient of the sponge on the object (applied by
-            :class:`SpongeFriction`) and MuJoCo's sliding friction of the other robot geoms [-].
+        foam_modulus: the sponge foam's compressive modulus [Pa] (kitchen sponges: about
+            10-100 kPa); None: what dataset.yaml declares (``tool.foam_modulus``), else
+            :data:`DEFAULT_FOAM_MODULUS`.
+        foam_damping: the damping of the whole face [N s/m], each column its share: foam is
+            lossy, and at 800 N s/m the arm (10-25 kg of task-space inertia) pressed on the
+            face flat (7.2 N/mm) is critically to over-damped; the columns damped only against
+            their own inertia let it bounce off the surface at an 18 mm/s touchdown.
+        friction: MuJoCo's Coulomb friction coefficient of the robot's geoms, the sponge's
+            included, on the object [-].
         prism_depth: how far each face is extruded inwards [m].
         pad_spheres: the sponge's cleaning face collides as a bed of touching spheres, this
             many along the tool x and y (see the module's docstring).
@@ -107,11 +123,21 @@ class SceneConfig(Settings):
     timestep: float = setting(
         0.002, low=0, low_open=True, doc="simulation step [s]; at most half contact_solref[0]"
     )
-    sponge_stiffness: float = setting(
-        1500.0, low=0, low_open=True, doc="spring of the sponge's slide [N/m]"
+    foam_modulus: float | None = setting(
+        None,
+        low=1e3,
+        high=1e7,
+        doc=(
+            "the sponge foam's compressive modulus [Pa]; null: dataset.yaml's "
+            "tool.foam_modulus, else 40 kPa"
+        ),
     )
-    sponge_damping: float = setting(20.0, low=0, doc="damping of the sponge's slide [N s/m]")
-    friction: float = setting(0.5, low=0, doc="Coulomb friction of the sponge on the object [-]")
+    foam_damping: float = setting(
+        800.0, low=0, doc="damping of the whole face, each foam column its share [N s/m]"
+    )
+    friction: float = setting(
+        0.5, low=0, high=2.0, doc="Coulomb friction of the sponge on the object [-]"
+    )
     prism_depth: float = setting(
         0.004,
         low=0,
@@ -161,13 +187,17 @@ class Scene:
         qpos_axes, qpos_arm: (2,), (7,) qpos addresses of the axes and the iiwa joints; in the
             order of q, ``concatenate([qpos_axes, qpos_arm])`` addresses q (9,).
         dof_axes, dof_arm: (2,), (7,) dof addresses of the same joints.
-        qpos_slide, dof_slide: address of the sponge's slide in qpos and in qvel.
+        qpos_pad, dof_pad: (nx, ny) qpos and qvel addresses of the foam columns' slides, by
+            cell of the face (x along the tool x); a slide's position is minus its column's
+            compression [m].
+        geom_pad: (nx, ny) the columns' sphere geoms.
+        pad_stiffness: each column's spring [N/m].
+        pad_damping: each column's damping [N s/m].
         actuator_axis_position, actuator_axis_force: (2,) actuator ids on the axes.
         actuator_arm: (7,) torque actuator ids of the iiwa joints.
         site_rigid_tcp: site id of ``tcp_rigid`` (the controlled frame).
-        site_pad_face: site id of ``tcp`` (the centre of the compressed pad's face).
-        body_sponge: body id of the sponge (the pad).
-        friction: Coulomb coefficient of the sponge on the object [-].
+        site_pad_face: site id of ``tcp`` (the centre of the uncompressed face).
+        body_sponge: body id of the sponge's rigid holder.
         sponge_size: (3,) the sponge box's full lengths along tool x, y, z [m].
         compile_seconds: wall time of building and compiling the model [s].
     """
@@ -180,15 +210,17 @@ class Scene:
     qpos_arm: IntArray
     dof_axes: IntArray
     dof_arm: IntArray
-    qpos_slide: int
-    dof_slide: int
+    qpos_pad: IntArray
+    dof_pad: IntArray
+    geom_pad: IntArray
+    pad_stiffness: float
+    pad_damping: float
     actuator_axis_position: IntArray
     actuator_axis_force: IntArray
     actuator_arm: IntArray
     site_rigid_tcp: int
     site_pad_face: int
     body_sponge: int
-    friction: float
     sponge_size: FloatArray
     compile_seconds: float
 
@@ -201,68 +233,6 @@ class Scene:
     def dof_q(self) -> IntArray:
         """(9,) dof addresses of the platform's q."""
         return np.concatenate([self.dof_axes, self.dof_arm])
-
-
-class SpongeFriction:
-    """Coulomb friction of the sponge on the object, as one force at the centre of the pad's
-    face.
-
-    After ``mj_step2``, :meth:`measure` takes the normal force of the sponge's contacts (their
-    sum) and their force-weighted mean normal; after the next ``mj_step1``, :meth:`apply` pushes
-    against the face centre's sliding velocity in the plane of that normal with
-    ``scene.friction`` times that force, or less where that would stop a ``stop_mass`` body
-    within one step: slower than that the friction is viscous, and being explicit it can then
-    never reverse the sliding of the arm (whose task-space inertia at the pad is 5 kg and more).
-
-    Args:
-        scene: the scene; ``scene.model.opt.timestep`` is the step.
-        stop_mass: [kg].
-    """
-
-    def __init__(self, scene: Scene, stop_mass: float = 1.0) -> None:
-        self.scene = scene
-        self._viscous = stop_mass / scene.model.opt.timestep
-        self._force = 0.0
-        self._normal = np.zeros(3)
-        self._velocity = np.zeros(6)
-        self._push = np.zeros(3)
-        self._zero = np.zeros(3)
-
-    def measure(self, data: mujoco.MjData, contacts: IntArray) -> FloatArray:
-        """(c,) normal force [N] of each of the sponge's ``contacts`` (ids into
-        ``data.contact``)."""
-        # frictionless (condim 1): one constraint row per contact, its force the normal force
-        force: FloatArray = data.efc_force[data.contact.efc_address[contacts]]
-        self._force = float(force.sum())
-        self._normal = force @ data.contact.frame[contacts, :3]
-        return force
-
-    def apply(self, data: mujoco.MjData) -> None:
-        """Write the friction of the last measured contact into ``data.qfrc_applied``."""
-        data.qfrc_applied[:] = 0.0
-        length = np.linalg.norm(self._normal)
-        if self._force <= 0 or length == 0:
-            return
-        scene = self.scene
-        normal = self._normal / length
-        mujoco.mj_objectVelocity(
-            scene.model, data, mujoco.mjtObj.mjOBJ_SITE, scene.site_pad_face, self._velocity, 0
-        )
-        sliding = self._velocity[3:] - (self._velocity[3:] @ normal) * normal
-        speed = float(np.linalg.norm(sliding))
-        if speed == 0:
-            return
-        magnitude = min(scene.friction * self._force, self._viscous * speed)
-        self._push[:] = -magnitude / speed * sliding
-        mujoco.mj_applyFT(
-            scene.model,
-            data,
-            self._push,
-            self._zero,
-            data.site_xpos[scene.site_pad_face],
-            scene.body_sponge,
-            data.qfrc_applied,
-        )
 
 
 def build_scene(
@@ -286,18 +256,18 @@ def build_scene(
         ConfigError: more prisms than ``config.max_prisms``, or face ids out of range.
     """
     start = time.perf_counter()
-    xml = mjcf_from_platform(
-        platform,
-        compliant_sponge=True,
-        sponge_stiffness=config.sponge_stiffness,
-        sponge_damping=config.sponge_damping,
-    )
-    spec = mujoco.MjSpec.from_string(xml)
+    spec = mujoco.MjSpec.from_string(mjcf_from_platform(platform))
     spec.option.timestep = config.timestep
     # implicit in the joint damping and the servos' velocity gains: stiff axes at 2 ms
     spec.option.integrator = mujoco.mjtIntegrator.mjINT_IMPLICITFAST
+    # the contact's force is then (normal, tangent, tangent) in its frame, and the friction
+    # a true cone
+    spec.option.cone = mujoco.mjtCone.mjCONE_ELLIPTIC
+    # the foam columns' slides make the tree 33 dofs, each contact's Jacobian row mostly zeros:
+    # sparse, a sixth of a step faster than dense (MuJoCo's own choice below 60 dofs)
+    spec.option.jacobian = mujoco.mjtJacobian.mjJAC_SPARSE
     _make_the_object_static(spec)
-    _add_pad_spheres(spec, config.pad_spheres)
+    stiffness = _add_foam_columns(spec, config)
     _configure_robot_geoms(spec, config)
     _add_rigid_tcp_site(spec)
     _add_actuators(spec, config)
@@ -306,7 +276,9 @@ def build_scene(
     if mesh is not None:
         prism_faces, degenerate = _add_prisms(spec, mesh, T_robot_object, face_ids, config)
     model = spec.compile()
-    return _indexed(model, platform, config, prism_faces, degenerate, time.perf_counter() - start)
+    return _indexed(
+        model, platform, config, stiffness, prism_faces, degenerate, time.perf_counter() - start
+    )
 
 
 def _make_the_object_static(spec: mujoco.MjSpec) -> None:
@@ -321,17 +293,23 @@ def _make_the_object_static(spec: mujoco.MjSpec) -> None:
     spec.worldbody.first_body().sleep = mujoco.mjtSleepPolicy.mjSLEEP_NEVER
 
 
-def _add_pad_spheres(spec: mujoco.MjSpec, counts: tuple[int, int]) -> None:
-    """Make the sponge's cleaning face a bed of touching spheres, their lowest points on the
-    face, and cut the box back to the spheres' centre plane.
+def pad_column_name(i: int, j: int) -> str:
+    """The body, slide and sphere geom of the foam column at cell (i, j) of the face."""
+    return f"{SPONGE_LINK}_column_{i}_{j}"
 
-    A box sliding over the prisms caught on every seam between them: where a new prism comes
-    under its leading edge, the least penetration is sideways, and the contact pushed the pad
-    back (force spikes of 20 N and more at 1.3 N pressing). A sphere over a seam is pushed
-    along the line from the seam's edge to its centre, nearly along the face normal.
+
+def _add_foam_columns(spec: mujoco.MjSpec, config: SceneConfig) -> float:
+    """Make the sponge's cleaning face a bed of touching spheres on sprung slides (the module's
+    docstring), their lowest points on the face, cut the box back to the spheres' centre plane,
+    and return each column's spring [N/m].
+
+    Half the sponge's mass moves with the columns (a compressed column's moving part), the
+    other half stays with the holder.
     """
     box = spec.geom(SPONGE_LINK)
+    sponge = spec.body(SPONGE_LINK)
     half = np.asarray(box.size, dtype=np.float64)
+    counts = config.pad_spheres
     face = float(box.pos[2] + half[2])
     radius = min(half[0] / counts[0], half[1] / counts[1])
     if radius >= 2.0 * half[2]:
@@ -339,26 +317,45 @@ def _add_pad_spheres(spec: mujoco.MjSpec, counts: tuple[int, int]) -> None:
             f"pad spheres of radius {radius} m do not fit the sponge's height {2 * half[2]} m; "
             "use more spheres"
         )
+    cell_area = 4.0 * half[0] * half[1] / (counts[0] * counts[1])
+    modulus = DEFAULT_FOAM_MODULUS if config.foam_modulus is None else config.foam_modulus
+    stiffness = modulus * cell_area / (2.0 * half[2])
+    mass = 0.5 * sponge.mass / (counts[0] * counts[1])
+    inertia = max(stiffness * (config.timestep / _COLUMN_OMEGA_DT) ** 2, mass)
+    damping = config.foam_damping / (counts[0] * counts[1])
     x = -half[0] + half[0] / counts[0] * (2 * np.arange(counts[0]) + 1)
     y = -half[1] + half[1] / counts[1] * (2 * np.arange(counts[1]) + 1)
-    for i, (cx, cy) in enumerate(np.array(np.meshgrid(x, y)).reshape(2, -1).T):
-        box.parent.add_geom(
-            name=f"{SPONGE_LINK}_pad_{i}",
-            type=mujoco.mjtGeom.mjGEOM_SPHERE,
-            size=[radius, 0.0, 0.0],
-            pos=[cx, cy, face - radius],
-        )
+    for i, cx in enumerate(x):
+        for j, cy in enumerate(y):
+            name = pad_column_name(i, j)
+            column = sponge.add_body(name=name, pos=[cx, cy, face - radius])
+            column.mass = mass
+            column.inertia = [0.4 * mass * radius**2] * 3
+            column.explicitinertial = True
+            column.add_joint(
+                name=name,
+                type=mujoco.mjtJoint.mjJNT_SLIDE,
+                axis=[0.0, 0.0, 1.0],
+                stiffness=stiffness,
+                damping=damping,
+                armature=inertia - mass,
+                range=[-2.0 * half[2], 2.0 * half[2]],
+                limited=mujoco.mjtLimited.mjLIMITED_TRUE,
+            )
+            column.add_geom(name=name, type=mujoco.mjtGeom.mjGEOM_SPHERE, size=[radius, 0, 0])
+    sponge.mass = 0.5 * sponge.mass
     top = float(box.pos[2] - half[2])
     box.size = [half[0], half[1], 0.5 * (face - radius - top)]
     box.pos = [box.pos[0], box.pos[1], 0.5 * (face - radius + top)]
+    return float(stiffness)
 
 
 def _configure_robot_geoms(spec: mujoco.MjSpec, config: SceneConfig) -> None:
-    """Contact flags of the robot; the sponge's contacts are frictionless (condim 1: a
-    contact takes the larger condim of its two geoms, and the prisms have 1)."""
+    """Contact flags and friction of the robot (a contact takes the larger condim of its two
+    geoms, and the prisms have 1)."""
     for geom in spec.geoms:
         geom.contype, geom.conaffinity = _ROBOT_CONTYPE, _ROBOT_CONAFFINITY
-        _set_contact(geom, config, 1 if geom.parent.name == SPONGE_LINK else 3)
+        _set_contact(geom, config, 3)
 
 
 def _set_contact(geom: mujoco.MjsGeom, config: SceneConfig, condim: int) -> None:
@@ -370,7 +367,7 @@ def _set_contact(geom: mujoco.MjsGeom, config: SceneConfig, condim: int) -> None
 
 
 def _add_rigid_tcp_site(spec: mujoco.MjSpec) -> None:
-    """A site on the mounting plate where the ``tcp`` site is with the slide at rest."""
+    """A site on the mounting plate where the ``tcp`` site is."""
     sponge = spec.body(SPONGE_LINK)
     tcp = spec.site(TCP_FRAME)
     pos, quat = np.zeros(3), np.zeros(4)
@@ -448,6 +445,7 @@ def _indexed(
     model: mujoco.MjModel,
     platform: Platform,
     config: SceneConfig,
+    pad_stiffness: float,
     prism_faces: IntArray,
     degenerate: IntArray,
     seconds: float,
@@ -455,7 +453,11 @@ def _indexed(
     joint = mujoco.mjtObj.mjOBJ_JOINT
     actuator = mujoco.mjtObj.mjOBJ_ACTUATOR
     axes, arm = _ids(model, joint, AXIS_JOINTS), _ids(model, joint, ARM_JOINTS)
-    slide = mujoco.mj_name2id(model, joint, SPONGE_SLIDE)
+    nx, ny = config.pad_spheres
+    columns = np.array(
+        [[model.joint(pad_column_name(i, j)).id for j in range(ny)] for i in range(nx)]
+    )
+    geoms = [[model.geom(pad_column_name(i, j)).id for j in range(ny)] for i in range(nx)]
     return Scene(
         model=model,
         geom_role=_geom_roles(model),
@@ -465,15 +467,17 @@ def _indexed(
         qpos_arm=model.jnt_qposadr[arm].astype(np.int64),
         dof_axes=model.jnt_dofadr[axes].astype(np.int64),
         dof_arm=model.jnt_dofadr[arm].astype(np.int64),
-        qpos_slide=int(model.jnt_qposadr[slide]),
-        dof_slide=int(model.jnt_dofadr[slide]),
+        qpos_pad=model.jnt_qposadr[columns].astype(np.int64),
+        dof_pad=model.jnt_dofadr[columns].astype(np.int64),
+        geom_pad=np.array(geoms, dtype=np.int64),
+        pad_stiffness=pad_stiffness,
+        pad_damping=config.foam_damping / columns.size,
         actuator_axis_position=_ids(model, actuator, tuple(f"{j}_position" for j in AXIS_JOINTS)),
         actuator_axis_force=_ids(model, actuator, tuple(f"{j}_force" for j in AXIS_JOINTS)),
         actuator_arm=_ids(model, actuator, tuple(f"{j}_torque" for j in ARM_JOINTS)),
         site_rigid_tcp=mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_SITE, RIGID_TCP_SITE),
         site_pad_face=mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_SITE, TCP_FRAME),
         body_sponge=model.body(SPONGE_LINK).id,
-        friction=config.friction,
         sponge_size=np.asarray(platform.link(SPONGE_LINK).collision.size, dtype=np.float64),
         compile_seconds=seconds,
     )
@@ -485,6 +489,7 @@ def _geom_roles(model: mujoco.MjModel) -> IntArray:
     role = np.full(model.ngeom, GeomRole.LINK, dtype=np.int64)
     body = model.geom_bodyid
     role[body == 0] = GeomRole.OBJECT
-    role[body == model.body(SPONGE_LINK).id] = GeomRole.SPONGE
+    sponge = model.body(SPONGE_LINK).id
+    role[(body == sponge) | (model.body_parentid[body] == sponge)] = GeomRole.SPONGE
     role[body == model.body(MOUNT_PLATE).id] = GeomRole.MOUNT
     return role

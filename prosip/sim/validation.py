@@ -51,7 +51,7 @@ from prosip.sim.controller import (
     reference_at_steps,
 )
 from prosip.sim.metrics import ValidationMetrics
-from prosip.sim.scene import GeomRole, Scene, SceneConfig, SpongeFriction, build_scene
+from prosip.sim.scene import GeomRole, Scene, SceneConfig, build_scene
 from prosip.tables.columns import joint_columns
 from prosip.tables.poses import table_from_poses
 
@@ -154,14 +154,20 @@ class SimulationRun:
         t: (n,) step times [s].
         q: (n, 9) simulated joints [m, rad].
         T_robot_tcp: (n, 4, 4) simulated rigid TCP (``tcp_rigid``) in R.
-        T_robot_pad: (n, 4, 4) centre of the compressed pad's face (``tcp``) in R.
-        sponge_contact, mount_contact, link_contact: (n,) whether the sponge, the mounting
-            plate, any other robot geom touches the object.
-        normal_force: (n,) sum of the normal forces of the sponge's contacts [N].
+        T_robot_pad: (n, 4, 4) the compressed pad's face in R: the TCP moved along its z by
+            the mean compression of the columns that touch (the TCP where none does).
+        compression: (n, nx, ny) each foam column's compression [m].
+        sponge_contact, mount_contact, link_contact: (n,) whether the sponge (one of its
+            foam columns pressed), the mounting plate, any other robot geom touches the
+            object.
+        normal_force: (n,) the force the sponge presses the object with along the contact
+            normal [N] (the opposite of the object's push on it, along the reference's normal).
+        force_command: (n,) the normal force commanded (0 where none is).
+        pressing: (n,) whether the normal was force-controlled.
         contact_steps, contact_points, contact_forces: every contact of the sponge with the
             object: (c,) its step, (c, 3) where in R [m], (c,) its normal force [N].
         torque_saturated: (n,) whether an arm torque command exceeded its joint's limit.
-        initial_retraction: how far the pad was pushed back along its slide at the start to
+        initial_retraction: how far the deepest foam column was pushed in at the start to
             leave an object it started inside [m].
         warnings: MuJoCo's warnings during the run and how often each was raised (e.g.
             ``mjWARN_BADQACC``: the simulation went unstable and MuJoCo reset its state).
@@ -172,10 +178,13 @@ class SimulationRun:
     q: FloatArray
     T_robot_tcp: FloatArray
     T_robot_pad: FloatArray
+    compression: FloatArray
     sponge_contact: BoolArray
     mount_contact: BoolArray
     link_contact: BoolArray
     normal_force: FloatArray
+    force_command: FloatArray
+    pressing: BoolArray
     contact_steps: IntArray
     contact_points: FloatArray
     contact_forces: FloatArray
@@ -229,6 +238,7 @@ def validate_trajectory(
     path_points: ArrayLike,
     config: ValidationConfig = ValidationConfig(),
     progress: Progress | None = None,
+    press: tuple[ArrayLike, ArrayLike] | None = None,
 ) -> Validation:
     """Simulate a planned trajectory against the object and measure it.
 
@@ -241,6 +251,9 @@ def validate_trajectory(
         path_points: (n, 3) the surface path in O [m].
         config: settings.
         progress: called with the number of steps done since its last call.
+        press: the contact normal (m, 3) in O, out of the object, and the normal force (m,)
+            [N] to press with at the trajectory's samples (:class:`ForceGains`); None: the
+            impedance only, along the commanded tool's -z.
     """
     T_ro = np.asarray(T_robot_object, dtype=np.float64)
     path = np.asarray(path_points, dtype=np.float64)
@@ -248,8 +261,16 @@ def validate_trajectory(
     radius = 0.5 * float(np.hypot(sponge[0], sponge[1])) + config.prism_margin
     faces = faces_near_path(mesh.vertices, mesh.faces, path, radius)
     scene = build_scene(platform, mesh, T_ro, faces, config.scene)
+    normal, force = (None, None) if press is None else press
     reference = reference_at_steps(
-        scene, trajectory.t, trajectory.q, trajectory.qd, trajectory.qdd, trajectory.T_robot_tcp
+        scene,
+        trajectory.t,
+        trajectory.q,
+        trajectory.qd,
+        trajectory.qdd,
+        trajectory.T_robot_tcp,
+        None if normal is None else np.asarray(normal, dtype=np.float64) @ T_ro[:3, :3].T,
+        force,
     )
     run = simulate(scene, reference, config.gains, progress, config.progress_every)
     hits = link_hits(platform, run.q, transform_points(T_ro, mesh.vertices))
@@ -267,9 +288,9 @@ def simulate(
 ) -> SimulationRun:
     """Run the controller (default gains if None) along ``reference``.
 
-    The robot starts at q[0], qd[0]. If the pad starts inside the object, it is pushed back
-    along its slide until it is outside (or the slide's travel is used up), as if the sponge
-    had been pressed there.
+    The robot starts at q[0], qd[0]. If the pad starts inside the object, its foam columns are
+    pushed in until they are outside (or their travel is used up), as if the sponge had been
+    pressed there.
 
     Raises:
         SimulationError: MuJoCo found the state diverging (it resets it: what follows is no
@@ -281,20 +302,21 @@ def simulate(
     data.qvel[scene.dof_q] = reference.qd[0]
     retraction = _retract_pad(scene, data)
     controller = TaskSpaceImpedance(scene, ControllerGains() if gains is None else gains)
-    friction = SpongeFriction(scene)
     n = len(reference.t)
     record = _Recorder(scene, n)
     limit = model.jnt_actfrcrange[model.dof_jntid[scene.dof_arm], 1]
     reported = 0
+    failures = data.warning.number  # a view: MuJoCo's counts as they grow
     start = time.perf_counter()
     for k in range(n):
         mujoco.mj_step1(model, data)
-        friction.apply(data)
         controller.apply(data, reference, k)
         record.state(data, k, np.abs(data.ctrl[scene.actuator_arm]) > limit)
+        record.command(k, controller)
         mujoco.mj_step2(model, data)
-        _check_stable(data, float(reference.t[k]))
-        record.forces(data, k, friction.measure(data, record.sponge_contacts))
+        if failures[_FAILING].any():
+            _refuse(data, float(reference.t[k]))
+        controller.sense(record.forces(data, k, reference.normal[k]))
         if progress is not None and ((k + 1) % progress_every == 0 or k + 1 == n):
             progress(k + 1 - reported)
             reported = k + 1
@@ -350,6 +372,10 @@ def validation_metrics(
         contact_time_fraction=float(contact.mean()),
         mean_force_n=float(force.mean()) if len(force) else None,
         max_force_n=float(force.max()) if len(force) else None,
+        above_60n_s=float(np.count_nonzero(run.normal_force > _FORCE_LIMIT))
+        * scene.model.opt.timestep,
+        wiping_speed_mps=_wiping_speed(run),
+        **_force_tracking(run, reference),
         mount_collisions=int(run.mount_contact.sum()),
         mount_collision_first_s=_first_time(run.t, run.mount_contact),
         link_collisions=int(run.link_contact.sum()),
@@ -398,7 +424,7 @@ def run_cleaning(
     samples = cleaning_samples(mesh, scene.prism_faces, config.clean_spacing)
     size = (float(scene.sponge_size[0]), float(scene.sponge_size[1]))
     pressure = cell_pressures(
-        run.T_robot_pad,
+        run.T_robot_tcp,
         run.contact_steps,
         run.contact_points,
         run.contact_forces,
@@ -407,11 +433,12 @@ def run_cleaning(
     )
     steps = cleaning_steps(
         transform_points(T_robot_object, samples.points),
-        run.T_robot_pad,
+        run.T_robot_tcp,
         pressure,
         size,
         config.clean_tolerance,
         config.clean_pressure,
+        compression=run.compression,
     )
     return CleanedSurface(
         samples,
@@ -444,8 +471,8 @@ def run_table(run: SimulationRun, cleaning: CleanedSurface) -> pd.DataFrame:
         ``t`` [s], the simulated joints ``q_0 .. q_8`` [m, rad], the simulated rigid TCP
         ``tcp_px .. tcp_qz`` and the pad's face ``pad_px .. pad_qz`` in R,
         ``sponge_contact, mount_contact, link_contact, torque_saturated`` (bool),
-        ``normal_force`` [N] and ``cleaned_area_m2`` (the area cleaned up to and including the
-        step [m^2]).
+        ``normal_force``, ``force_command`` [N], ``pressing`` (bool) and ``cleaned_area_m2``
+        (the area cleaned up to and including the step [m^2]).
     """
     cleaned = cleaning.cleaned
     area = np.bincount(
@@ -464,6 +491,8 @@ def run_table(run: SimulationRun, cleaning: CleanedSurface) -> pd.DataFrame:
                     "link_contact": run.link_contact,
                     "torque_saturated": run.torque_saturated,
                     "normal_force": run.normal_force,
+                    "force_command": run.force_command,
+                    "pressing": run.pressing,
                     "cleaned_area_m2": np.cumsum(area),
                 }
             ),
@@ -480,8 +509,11 @@ class _Recorder:
         self.q = np.empty((n, 9))
         self.T_tcp = np.tile(np.eye(4), (n, 1, 1))
         self.T_pad = np.tile(np.eye(4), (n, 1, 1))
+        self.compression = np.zeros((n, *scene.qpos_pad.shape))
         self.contact = np.zeros((n, 3), dtype=bool)  # sponge, mount, link
         self.force = np.zeros(n)
+        self.command_force = np.zeros(n)
+        self.pressing = np.zeros(n, dtype=bool)
         self.saturated = np.zeros(n, dtype=bool)
         self.sponge_contacts = np.zeros(0, dtype=np.int64)  # ids into data.contact, last step
         self.touches: list[tuple[int, FloatArray, FloatArray]] = []  # step, points, forces
@@ -490,25 +522,44 @@ class _Recorder:
         """Kinematics and contacts of the state at the start of step k."""
         scene = self.scene
         self.q[k] = data.qpos[scene.qpos_q]
-        for T, site in ((self.T_tcp, scene.site_rigid_tcp), (self.T_pad, scene.site_pad_face)):
-            T[k, :3, :3] = data.site_xmat[site].reshape(3, 3)
-            T[k, :3, 3] = data.site_xpos[site]
+        R = data.site_xmat[scene.site_rigid_tcp].reshape(3, 3)
+        self.T_tcp[k, :3, :3] = self.T_pad[k, :3, :3] = R
+        self.T_tcp[k, :3, 3] = data.site_xpos[scene.site_rigid_tcp]
+        compression = self.compression[k]
+        compression[:] = -data.qpos[scene.qpos_pad]
         self.saturated[k] = saturated.any()
-        self.sponge_contacts = np.zeros(0, dtype=np.int64)
+        self.sponge_contacts = _NONE
+        pressed = compression[compression > _PRESSED]
+        self.T_pad[k, :3, 3] = self.T_tcp[k, :3, 3]
+        if len(pressed):
+            self.T_pad[k, :3, 3] -= R[:, 2] * float(pressed.mean())
+            self.contact[k, 0] = True
         if data.ncon == 0:
             return
         # every contact pairs one object prism with one robot geom (see scene contype)
         robot_part = self.scene.geom_role[data.contact.geom].max(axis=1)
-        self.contact[k] = [
-            (robot_part == role).any() for role in (GeomRole.SPONGE, GeomRole.MOUNT, GeomRole.LINK)
-        ]
+        present = np.zeros(len(GeomRole) + 1, dtype=bool)
+        present[robot_part] = True
+        self.contact[k] = present[_ROBOT_ROLES]
+        self.contact[k, 0] |= len(pressed) > 0
         self.sponge_contacts = np.flatnonzero(robot_part == GeomRole.SPONGE)
 
-    def forces(self, data: mujoco.MjData, k: int, forces: FloatArray) -> None:
-        """The normal forces (c,) [N] of the sponge's contacts of step k, after its step."""
-        self.force[k] = float(forces.sum())
-        if len(forces):
-            self.touches.append((k, data.contact.pos[self.sponge_contacts].copy(), forces.copy()))
+    def command(self, k: int, controller: TaskSpaceImpedance) -> None:
+        """The controller's normal force command of step k."""
+        self.command_force[k] = controller.command
+        self.pressing[k] = controller.pressing
+
+    def forces(self, data: mujoco.MjData, k: int, normal: FloatArray) -> FloatArray:
+        """What the sponge's force sensor read over step k, after its step (:func:`sensed`);
+        records the pressing force along ``normal`` (3,) (out of the object) and each
+        contact's normal force."""
+        contacts = self.sponge_contacts
+        local = _contact_forces(data, contacts)
+        push = sensed(self.scene, data, contacts, local)
+        self.force[k] = float(push @ normal)
+        if len(contacts):
+            self.touches.append((k, data.contact.pos[contacts].copy(), local[:, 0].copy()))
+        return push
 
     def run(
         self, t: FloatArray, retraction: float, warnings: dict[str, int], wall: float
@@ -519,10 +570,13 @@ class _Recorder:
             q=self.q,
             T_robot_tcp=self.T_tcp,
             T_robot_pad=self.T_pad,
+            compression=self.compression,
             sponge_contact=self.contact[:, 0].copy(),
             mount_contact=self.contact[:, 1].copy(),
             link_contact=self.contact[:, 2].copy(),
             normal_force=self.force,
+            force_command=self.command_force,
+            pressing=self.pressing,
             contact_steps=np.concatenate([np.zeros(0, dtype=np.int64), *steps]),
             contact_points=np.concatenate([np.zeros((0, 3)), *(p for _, p, _ in self.touches)]),
             contact_forces=np.concatenate([np.zeros(0), *(f for _, _, f in self.touches)]),
@@ -541,9 +595,20 @@ _FAILURES = {
     mujoco.mjtWarning.mjWARN_CNSTRFULL: "the constraint buffer overflowed",
 }
 """MuJoCo's warnings after which a run is no result."""
+_FAILING = np.array([int(kind) for kind in _FAILURES])
 
 
-def _check_stable(data: mujoco.MjData, t: float) -> None:
+_NONE = np.zeros(0, dtype=np.int64)
+_ROWS = np.arange(3)
+_ROBOT_ROLES = np.array([GeomRole.SPONGE, GeomRole.MOUNT, GeomRole.LINK])
+_PRESSED = 1e-5
+"""[m] a foam column pressed in farther than this touches. The columns, not their contacts: at
+a light press (1.4 N over 24 columns) each sphere's contact, sliding with friction, breaks for
+a step now and then (a tenth of the steps), while its column stays pressed and decompresses
+within 30 ms of a true lift-off."""
+
+
+def _refuse(data: mujoco.MjData, t: float) -> None:
     """Refuse a run once MuJoCo raised one of :data:`_FAILURES`."""
     for kind, what in _FAILURES.items():
         if data.warning[kind].number:
@@ -562,19 +627,66 @@ def _warnings(data: mujoco.MjData) -> dict[str, int]:
     }
 
 
+def sensed(scene: Scene, data: mujoco.MjData, contacts: IntArray, local: FloatArray) -> FloatArray:
+    """(3,) the force [N] in R the object pushes the sponge with, as a force sensor between
+    the holder and the foam reads it: along the tool z what the foam columns' springs pass on,
+    in the face's plane the friction of the sponge's ``contacts`` (ids into ``data.contact``,
+    their forces ``local`` (c, 3) in their frames).
+
+    The springs, not the contacts: a column sliding over a seam between two prisms shares its
+    force between them from one step to the next (the contacts' sum swings by a third at
+    12 N), while the column itself, and a real sensor behind the foam, barely feel it. Nor the
+    columns' dampers: their share is the columns' step-to-step jitter, with no mean (at 1.4 N
+    it made the reading swing by 20 %, the springs' by 2 %).
+    """
+    R = data.site_xmat[scene.site_rigid_tcp].reshape(3, 3)
+    push = np.zeros(3)
+    if len(contacts):
+        # the frame's normal points from geom1 to geom2, and pushes geom2 along it
+        side = np.where(scene.geom_role[data.contact.geom2[contacts]] == GeomRole.SPONGE, 1.0, -1.0)
+        frames = data.contact.frame[contacts].reshape(-1, 3, 3)
+        push = R.T @ np.einsum("cj,cji->i", side[:, None] * local, frames)
+    # a column's slide is at minus its compression: its spring pushes the holder back (-z)
+    push[2] = scene.pad_stiffness * float(data.qpos[scene.qpos_pad].sum())
+    return R @ push
+
+
+def _contact_forces(data: mujoco.MjData, contacts: IntArray) -> FloatArray:
+    """(c, 3) the force of each of ``contacts`` (ids into ``data.contact``) in its own frame:
+    normal, then the two tangents [N] (elliptic cones: the constraint's rows are these)."""
+    address = data.contact.efc_address[contacts]
+    dim = data.contact.dim[contacts]
+    if (dim == 3).all():
+        full: FloatArray = data.efc_force[address[:, None] + _ROWS]
+        return full
+    rows = address[:, None] + _ROWS
+    force: FloatArray = np.where(
+        np.arange(3) < dim[:, None],
+        data.efc_force[np.minimum(rows, address[:, None] + dim[:, None] - 1)],
+        0.0,
+    )
+    return force
+
+
 def _retract_pad(scene: Scene, data: mujoco.MjData) -> float:
-    """Push the pad back along its slide until it does not penetrate the object; returns how
-    far [m]."""
+    """Push each foam column that starts inside the object in until it does not; returns how
+    far the deepest went [m]."""
     model = scene.model
-    lower = model.jnt_range[model.dof_jntid[scene.dof_slide], 0]
+    columns = scene.qpos_pad.ravel()
+    lower = model.jnt_range[model.dof_jntid[scene.dof_pad.ravel()], 0]
+    geoms = scene.geom_pad.ravel()
     for _ in range(10):
         mujoco.mj_forward(model, data)
-        sponge = scene.geom_role[data.contact.geom].max(axis=1) == GeomRole.SPONGE
-        depth = -data.contact.dist[sponge]
-        if not len(depth) or depth.max() <= 0 or data.qpos[scene.qpos_slide] <= lower:
+        depth = np.zeros(len(geoms))
+        for c in range(data.ncon):
+            for geom in (data.contact.geom1[c], data.contact.geom2[c]):
+                hit = np.flatnonzero(geoms == geom)
+                if len(hit):
+                    depth[hit] = np.maximum(depth[hit], -data.contact.dist[c])
+        if depth.max() <= 0:
             break
-        data.qpos[scene.qpos_slide] = max(lower, data.qpos[scene.qpos_slide] - depth.max())
-    return 0.0 - float(data.qpos[scene.qpos_slide])
+        data.qpos[columns] = np.maximum(lower, data.qpos[columns] - depth)
+    return float(-data.qpos[columns].min())
 
 
 def _joint_limit_steps(scene: Scene, q: FloatArray) -> int:
@@ -635,6 +747,48 @@ def _touched_fraction(
     local = np.einsum("nji,nj->ni", T[:, :3, :3], path - T[:, :3, 3])
     under = np.all(np.abs(local) <= 0.5 * np.array([face[0], face[1], 2.0 * face[2]]), axis=1)
     return float(np.mean(under & contact[nearest]))
+
+
+_FORCE_LIMIT = 60.0
+"""[N] pressing harder counts against a wipe (robosuite's Wipe task)."""
+_SETTLING = 0.5
+"""[s] after the command reaches the reference, the touchdown's overshoot is still looked for."""
+
+
+def _wiping_speed(run: SimulationRun) -> float | None:
+    """Median speed [m/s] of the pad's face over the steps in contact; None without any."""
+    speed = np.linalg.norm(np.gradient(run.T_robot_pad[:, :3, 3], run.t, axis=0), axis=1)
+    moving = speed[run.sponge_contact]
+    return float(np.median(moving)) if len(moving) else None
+
+
+def _force_tracking(run: SimulationRun, reference: Reference) -> dict[str, float | None]:
+    """How the run's normal force followed the reference's (the fields ``force_*`` and
+    ``touchdown_overshoot_pct`` of :class:`ValidationMetrics`; None each without a force in the
+    reference, or where no step was tracking)."""
+    names = ("median_n", "p95_n", "median_pct", "p95_pct")
+    empty: dict[str, float | None] = {f"force_err_{n}": None for n in names}
+    empty |= {"force_reference_mean_n": None, "touchdown_overshoot_pct": None}
+    if reference.force is None or not (reference.force > 0).any():
+        return empty
+    target = reference.force
+    out = dict(empty, force_reference_mean_n=float(target[target > 0].mean()))
+    tracking = (
+        run.pressing & np.isclose(run.force_command, target, rtol=0, atol=1e-9) & (target > 0)
+    )
+    if not tracking.any():
+        return out
+    error = np.abs(run.normal_force - target)[tracking]
+    relative = 100.0 * error / target[tracking]
+    for name, values in (("n", error), ("pct", relative)):
+        out[f"force_err_median_{name}"] = float(np.median(values))
+        out[f"force_err_p95_{name}"] = float(np.percentile(values, 95))
+    touch = int(np.argmax(run.pressing))
+    settled = run.t[int(np.argmax(tracking))] + _SETTLING
+    window = (run.t >= run.t[touch]) & (run.t <= settled) & (target > 0)
+    rise = 100.0 * (run.normal_force[window] - target[window]) / target[window]
+    out["touchdown_overshoot_pct"] = max(0.0, float(rise.max())) if window.any() else 0.0
+    return out
 
 
 def _first_time(t: FloatArray, happened: BoolArray) -> float | None:

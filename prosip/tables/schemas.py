@@ -473,6 +473,21 @@ _REPORT_TABLES = (
             Column("sponge_band_cleaned_fraction", "float", "1", "cleaned fraction of the band "
                    "as wide as the sponge along the path",
                    0.0, 1.0),
+            Column("force_reference_mean_n", "float", "N", "mean normal force asked for (empty: "
+                   "none, the impedance only)", 0.0, nan=True),
+            Column("person_force_mean_n", "float", "N", "the person's own mean normal force on "
+                   "the path (the demo world's truth; empty where unknown)", 0.0, nan=True),
+            Column("force_err_median_n", "float", "N", "median force-tracking error", 0.0,
+                   nan=True),
+            Column("force_err_p95_n", "float", "N", "95th percentile of the force-tracking "
+                   "error", 0.0, nan=True),
+            Column("force_err_median_pct", "float", "%", "median force-tracking error relative "
+                   "to the force asked for", 0.0, nan=True),
+            Column("touchdown_overshoot_pct", "float", "%", "the force's rise above the one "
+                   "asked for at the touchdown", 0.0, nan=True),
+            Column("above_60n_s", "float", "s", "time pressing harder than 60 N", 0.0),
+            Column("wiping_speed_mps", "float", "m/s", "median speed of the pad in contact", 0.0,
+                   nan=True),
             *(Column(f"{name}_ratio", "float", "1", f"peak {what} / its limit (<= 1 within)", 0.0)
               for name, what in (("velocity", "joint velocity"),
                                  ("acceleration", "joint acceleration"),
@@ -622,7 +637,12 @@ SCHEMAS = _schemas(
                 *_pose("tcp", "commanded TCP in the robot base R", _OBJECT),
                 *(Column(f"eta_p{a}", "float", "m", "the surface point cleaned, in O",
                          -_OBJECT, _OBJECT) for a in "xyz"),
+                *(Column(f"eta_n{a}", "float", "1", "the contact normal there, out of the "
+                         "object, in O", -1.0 - 1e-6, 1.0 + 1e-6) for a in "xyz"),
+                Column("f_n", "float", "N", "normal force to press with (0 on the retreat)",
+                       0.0, _FORCE),
             ),
+            optional=frozenset({"eta_nx", "eta_ny", "eta_nz", "f_n"}),
         ),
         TableSchema(
             TableKind.RUN,
@@ -636,7 +656,10 @@ SCHEMAS = _schemas(
                 *(Column(f"{name}_contact", "bool", "", f"{what} touches the object")
                   for name, what in _CONTACT),
                 Column("torque_saturated", "bool", "", "a joint torque is at its limit"),
-                Column("normal_force", "float", "N", "contact force along the surface normal"),
+                Column("normal_force", "float", "N", "force the sponge presses with along the "
+                       "contact normal"),
+                Column("force_command", "float", "N", "normal force commanded (0: none)"),
+                Column("pressing", "bool", "", "the normal force is controlled"),
                 Column("cleaned_area_m2", "float", "m^2", "surface cleaned up to this step", 0.0),
             ),
         ),

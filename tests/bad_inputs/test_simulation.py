@@ -68,7 +68,7 @@ def test_three_samples_on_the_path_are_simulated_with_both_outputs(
 def test_a_simulation_mujoco_calls_unstable_is_a_failure_not_a_result(
     chain: Chain, tmp_path: Path, capsys: pytest.CaptureFixture[str]
 ) -> None:
-    settings = '{"simulation": {"scene": {"sponge_stiffness": 1e12, "axis_stiffness": 1e14}}}'
+    settings = '{"simulation": {"scene": {"timestep": 0.05, "contact_solref": [0.1, 1.0]}}}'
     result = run(_simulate(chain, chain.trajectory, tmp_path, "--settings", settings), capsys)
     fault = r"MuJoCo stopped trusting the simulation at t = .* diverged"
     assert_refused(result, "simulate", chain.trajectory, fault, _outputs(tmp_path))
@@ -97,3 +97,14 @@ def test_a_trajectory_whose_joint_jumps_half_a_radian_is_refused_naming_the_row(
     result = run(_simulate(chain, path, tmp_path), capsys)
     fault = rf"row {k + 1}: joint 3 moves 0\.(49|50)\d* between two rows, more than 1.5 times"
     assert_refused(result, "simulate", path, fault, _outputs(tmp_path))
+
+
+def test_a_trajectory_with_a_force_but_no_contact_normal_is_refused_before_simulating(
+    chain: Chain, tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    table, meta = _trajectory(chain)
+    pressed = tmp_path / "pressed.parquet"
+    write_table(table.drop(columns=["eta_nz"], errors="ignore").assign(f_n=10.0), pressed, meta)
+    result = run(_simulate(chain, pressed, tmp_path), capsys)
+    fault = r"has a force \(f_n\) but no contact normal .*eta_nz"
+    assert_refused(result, "simulate", pressed, fault, _outputs(tmp_path))

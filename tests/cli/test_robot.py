@@ -13,10 +13,10 @@ import yaml
 
 from prosip.cli import main
 from prosip.io.mesh import write_mesh
-from prosip.io.tables import read_table_with_meta, write_table
+from prosip.io.tables import read_table, read_table_with_meta, write_table
 from prosip.project.description import dict_from_pose
 from prosip.project.pathfile import format_path_spec
-from prosip.robot.trajectory import PATH
+from prosip.robot.trajectory import PATH, RETREAT
 from prosip.tables.metadata import PathMeta, TrajectoryMeta
 from prosip.tables.poses import table_from_poses
 from prosip.tables.schemas import TableKind
@@ -52,16 +52,21 @@ PATH_META = PathMeta("paths/plate/stroke.yaml", "ltr", ())
 """The metadata of the test motions: those of a path, as a baseline's motion has."""
 
 
-def _motion(tmp_path: Path, obj: str = "plate", reach: float = 0.0) -> Path:
-    """A 40 mm stroke along y, tool pointing down at z = 0.1 m, 4 mm into the plate above."""
+def _motion(
+    tmp_path: Path, obj: str = "plate", reach: float = 0.0, force: float | None = None
+) -> Path:
+    """A 40 mm stroke along y, tool pointing down at z = 0.1 m, 4 mm into the plate above,
+    pressing with ``force`` [N] (None: no f_n)."""
     n = 41
     T = np.repeat(np.eye(4)[None], n, axis=0)
     T[:, :3, :3] = np.diag([-1.0, 1.0, -1.0])
     T[:, 1, 3] = np.linspace(-0.02, 0.02, n)
     T[:, 2, 3] = 0.1
     T[-5:, 0, 3] += reach
-    contact = pd.DataFrame(T[:, :3, 3] + [0.0, 0.0, 0.004], columns=["eta_px", "eta_py", "eta_pz"])
-    table = pd.concat([contact, table_from_poses(T, "tool")], axis=1).assign(object=obj)
+    eta = T.copy()  # the contact frame: its z into the plate, like the tool's
+    eta[:, 2, 3] += 0.004
+    table = pd.concat([table_from_poses(eta, "eta"), table_from_poses(T, "tool")], axis=1)
+    table = table.assign(object=obj, **({} if force is None else {"f_n": force}))
     out = tmp_path / f"{obj}_motion.parquet"
     write_table(table, out, PATH_META)
     return out
@@ -73,6 +78,23 @@ SPEED = '{"robot": {"tcp_speed": 0.02}}'
 def _plan(dataset: Path, motion: Path, out: Path, *extra: str) -> int:
     args = ["plan", "--dataset", str(dataset), "--motion", str(motion), "--out", str(out)]
     return main([*args, *extra])
+
+
+def test_plan_carries_the_motion_s_force_and_contact_normal_into_the_trajectory(
+    dataset: Path,
+) -> None:
+    out = dataset / "pressed.parquet"
+    assert _plan(dataset, _motion(dataset, force=12.0), out, "--settings", SPEED) == 0
+    table = read_table(out)
+    retreat = table["segment"] == RETREAT
+    assert (table.loc[~retreat, "f_n"] == 12.0).all() and (table.loc[retreat, "f_n"] == 0.0).all()
+    # the contact frame's z looks into the plate: the normal out of it is +z
+    np.testing.assert_allclose(
+        table[["eta_nx", "eta_ny", "eta_nz"]], [[0.0, 0.0, 1.0]] * len(table)
+    )
+    plain = dataset / "plain.parquet"
+    assert _plan(dataset, _motion(dataset), plain, "--settings", SPEED) == 0
+    assert "f_n" not in read_table(plain)
 
 
 def test_plan_writes_a_trajectory_at_the_configured_speed(dataset: Path) -> None:

@@ -13,7 +13,7 @@ from numpy.typing import NDArray
 
 from prosip.errors import ConfigError
 from prosip.robot.kinematics import TCP_FRAME, frame_pose, pinocchio_model, tcp_pose
-from prosip.robot.mjcf import SPONGE_SLIDE, SPONGE_TRAVEL, mjcf_from_platform
+from prosip.robot.mjcf import mjcf_from_platform
 from prosip.robot.platform import FLANGE_FRAME, Platform, PlatformConfig, build_platform
 from prosip.robot.urdf import urdf_from_platform
 
@@ -51,8 +51,8 @@ def random_configurations(platform: Platform, seed: int) -> NDArray[np.float64]:
     return rng.uniform(limits.lower, limits.upper, (N_CONFIGURATIONS, limits.lower.size))
 
 
-def mujoco_model(platform: Platform, **options: Any) -> mujoco.MjModel:
-    return mujoco.MjModel.from_xml_string(mjcf_from_platform(platform, **options))
+def mujoco_model(platform: Platform) -> mujoco.MjModel:
+    return mujoco.MjModel.from_xml_string(mjcf_from_platform(platform))
 
 
 def mujoco_at(model: mujoco.MjModel, q: NDArray[np.float64]) -> mujoco.MjData:
@@ -228,35 +228,6 @@ def test_no_collision_pair_overlaps_in_every_configuration_and_the_neutral_is_fr
         pairs = {(int(c.geom1), int(c.geom2)) for c in data.contact[: data.ncon]}
         always = pairs if always is None else always & pairs
     assert always == set()
-
-
-def test_the_compliant_sponge_adds_a_slide_that_carries_the_tcp_along_the_tool_z(
-    platform: Platform, mj_model: mujoco.MjModel
-) -> None:
-    compliant = mujoco_model(
-        platform, compliant_sponge=True, sponge_stiffness=1200.0, sponge_damping=15.0
-    )
-    assert compliant.nq == compliant.nv == 10
-    slide = compliant.joint(SPONGE_SLIDE)
-    assert slide.type[0] == mujoco.mjtJoint.mjJNT_SLIDE
-    assert compliant.jnt_stiffness[slide.id] == 1200.0
-    assert compliant.dof_damping[slide.dofadr[0]] == 15.0
-    np.testing.assert_array_equal(slide.range, [-SPONGE_TRAVEL, SPONGE_TRAVEL])
-    assert compliant.qpos_spring[slide.qposadr[0]] == 0.0
-    rng = np.random.default_rng(16)
-    for q in random_configurations(platform, seed=17)[:50]:
-        rigid = mujoco_pose(mj_model, mujoco_at(mj_model, q), TCP_FRAME)
-        at_rest = mujoco_pose(compliant, mujoco_at(compliant, np.append(q, 0.0)), TCP_FRAME)
-        np.testing.assert_allclose(at_rest, rigid, atol=1e-12)
-        d = rng.uniform(-SPONGE_TRAVEL, SPONGE_TRAVEL)
-        moved = mujoco_pose(compliant, mujoco_at(compliant, np.append(q, d)), TCP_FRAME)
-        np.testing.assert_allclose(moved[:3, 3] - rigid[:3, 3], d * rigid[:3, 2], atol=1e-12)
-        np.testing.assert_allclose(moved[:3, :3], rigid[:3, :3], atol=1e-12)
-
-
-def test_a_compliant_sponge_without_a_spring_is_a_config_error(platform: Platform) -> None:
-    with pytest.raises(ConfigError, match=r"sponge_stiffness=0\.0"):
-        mjcf_from_platform(platform, compliant_sponge=True, sponge_stiffness=0.0)
 
 
 def test_frame_pose_names_a_missing_frame_and_a_wrong_q(pin_model: pin.Model) -> None:

@@ -14,7 +14,12 @@ from numpy.typing import NDArray
 from prosip.errors import InputFormatError
 from prosip.robot.kinematics import pinocchio_model, tcp_pose
 from prosip.robot.platform import build_platform
-from prosip.sim.controller import ControllerGains, TaskSpaceImpedance, reference_at_steps
+from prosip.sim.controller import (
+    ControllerGains,
+    TaskSpaceImpedance,
+    _onto_row_space,
+    reference_at_steps,
+)
 from prosip.sim.scene import Scene, build_scene
 
 FloatArray = NDArray[np.float64]
@@ -167,3 +172,45 @@ def test_a_pose_whose_rotation_is_mirrored_is_refused(scene: Scene) -> None:
     mirrored[3, :3, 0] *= -1.0
     with pytest.raises(InputFormatError, match="no rotation"):
         reference_at_steps(scene, t, q, qd, qdd, mirrored)
+
+
+def test_the_reference_s_normal_defaults_to_the_tool_s_minus_z_and_its_force_is_resampled(
+    scene: Scene,
+) -> None:
+    t, q, qd, qdd, T = _blend(PLATFORM.neutral, PLATFORM.neutral, 1.0, 0.1, rate=250.0)
+    plain = reference_at_steps(scene, t, q, qd, qdd, T)
+    np.testing.assert_allclose(plain.normal, -plain.T_robot_tcp[:, :3, 2], atol=1e-12)
+    assert plain.force is None
+    force = np.linspace(0.0, 12.0, len(t))
+    pressed = reference_at_steps(scene, t, q, qd, qdd, T, 2.0 * plain.normal[::2], force)
+    assert pressed.force is not None
+    np.testing.assert_allclose(pressed.force[::2], force, atol=1e-12)
+    np.testing.assert_allclose(pressed.force[1::2], 0.5 * (force[1:] + force[:-1]), atol=1e-12)
+    np.testing.assert_allclose(np.linalg.norm(pressed.normal, axis=1), 1.0, atol=1e-12)
+
+
+def test_a_negative_or_missing_force_or_a_normal_of_no_direction_is_refused(
+    scene: Scene,
+) -> None:
+    t, q, qd, qdd, T = _blend(PLATFORM.neutral, PLATFORM.neutral, 1.0, 0.1)
+    normal = np.tile([0.0, 0.0, 1.0], (len(t), 1))
+    force = np.full(len(t), 10.0)
+    bad_force, bad_normal = force.copy(), normal.copy()
+    bad_force[4] = -1.0
+    bad_normal[6] = 0.0
+    with pytest.raises(InputFormatError, match=r"finite and >= 0 \[N\]; sample 4 is -1"):
+        reference_at_steps(scene, t, q, qd, qdd, T, normal, bad_force)
+    bad_force[4] = np.nan
+    with pytest.raises(InputFormatError, match="sample 4 is nan"):
+        reference_at_steps(scene, t, q, qd, qdd, T, normal, bad_force)
+    with pytest.raises(InputFormatError, match="normal at sample 6 has no direction"):
+        reference_at_steps(scene, t, q, qd, qdd, T, bad_normal, force)
+    with pytest.raises(InputFormatError, match=r"normal force must be \(\d+,\)"):
+        reference_at_steps(scene, t, q, qd, qdd, T, normal, force[:-1])
+
+
+def test_the_null_space_projection_is_the_pseudoinverse_s_also_where_j_loses_rank() -> None:
+    rng = np.random.default_rng(3)
+    for J in (rng.normal(size=(6, 7)), np.vstack([rng.normal(size=(5, 7)), np.zeros((1, 7))])):
+        v = rng.normal(size=7)
+        np.testing.assert_allclose(_onto_row_space(J, v), np.linalg.pinv(J) @ J @ v, atol=1e-12)

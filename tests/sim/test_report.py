@@ -17,12 +17,15 @@ def test_the_row_has_the_table_columns_and_the_metrics_values() -> None:
         "object", "path", "duration_s", "contact_fraction", "mean_force_n", "max_force_n",
         "mount_collisions", "link_collisions", "link_object_hits", "stray_contact_steps",
         "tracking_err_mm", "tracking_err_max_mm", "cleaned_area_m2", "band_cleaned_fraction",
-        "sponge_band_cleaned_fraction", "velocity_ratio", "acceleration_ratio", "torque_ratio",
-        "tcp_speed_ratio", "out_of_range", "shortfall",
+        "sponge_band_cleaned_fraction", "force_reference_mean_n", "person_force_mean_n",
+        "force_err_median_n", "force_err_p95_n", "force_err_median_pct",
+        "touchdown_overshoot_pct", "above_60n_s", "wiping_speed_mps", "velocity_ratio",
+        "acceleration_ratio", "torque_ratio", "tcp_speed_ratio", "out_of_range", "shortfall",
     ]  # fmt: skip
     assert (row["object"], row["path"]) == ("sink", "edge")
-    for column in list(row)[2:15]:
+    for column in [*list(row)[2:16], *list(row)[17:23]]:
         assert row[column] == getattr(metrics, column)
+    assert row["person_force_mean_n"] is None
     assert row["acceleration_ratio"] == 1.2
 
 
@@ -72,3 +75,29 @@ def test_a_motion_mostly_out_of_range_is_a_shortfall_in_words() -> None:
 def test_a_motion_that_says_nothing_of_its_range_has_no_fraction() -> None:
     row = validation_row(clean_metrics(), "sink", "edge")
     assert np.isnan(row["out_of_range"]) and row["shortfall"] == ""
+
+
+def test_a_force_controlled_run_is_held_to_the_force_targets_and_the_person_s_force() -> None:
+    clean = validation_row(clean_metrics(), "sink", "edge", person_force=12.5)
+    assert clean["person_force_mean_n"] == 12.5 and clean["shortfall"] == ""
+    missed = clean_metrics(
+        mean_force_n=4.0,
+        force_err_median_n=1.5,
+        force_err_median_pct=12.5,
+        touchdown_overshoot_pct=40.0,
+        above_60n_s=0.01,
+        wiping_speed_mps=0.07,
+    )
+    assert validation_row(missed, "sink", "edge", person_force=12.5)["shortfall"] == (
+        "above 60 N for 0.010 s; "
+        "mean_force_n 4.00 < 5 N; "
+        "mean_force_n 4.00 is -68 % of the person's 12.50 N (more than 20 %); "
+        "force_err_median_n 1.50 N (12.5 %) > 1 N and 10 %; "
+        "touchdown_overshoot_pct 40.0 > 30; "
+        "wiping_speed_mps 0.070 < 0.1"
+    )
+    # within 1 N or within 10 % is tracked; a run without a force has no force target
+    within = clean_metrics(force_err_median_n=1.5, force_err_median_pct=8.0)
+    assert validation_row(within, "sink", "edge")["shortfall"] == ""
+    unforced = clean_metrics(force_reference_mean_n=None, mean_force_n=1.3, wiping_speed_mps=0.02)
+    assert validation_row(unforced, "sink", "edge")["shortfall"] == ""

@@ -138,6 +138,22 @@ class _PressedStroke:
     trajectory: Trajectory
 
 
+FORCE = 12.0  # [N] the force-controlled stroke's
+
+
+@pytest.fixture(scope="module")
+def forced_stroke() -> Validation:
+    """The pressed stroke with a normal force of FORCE to press with along the plate's normal,
+    released on the way up."""
+    trajectory, T_robot_object = _stroke(DEPTH)
+    m = len(trajectory.t)
+    force = np.where(trajectory.t < 3.0, FORCE, 0.0)
+    normal = np.tile([0.0, 0.0, 1.0], (m, 1))
+    return validate_trajectory(
+        PLATFORM, _meshes(_plate()), T_robot_object, trajectory, PATH, press=(normal, force)
+    )
+
+
 @pytest.fixture(scope="module")
 def pressed_stroke() -> _PressedStroke:
     trajectory, T_robot_object = _stroke(DEPTH)
@@ -211,14 +227,16 @@ def test_the_normal_force_is_the_series_stiffness_times_the_commanded_depth(
 ) -> None:
     validation = pressed_stroke.validation
     k_task = ValidationConfig().gains.translation_stiffness[2]
-    k_sponge = ValidationConfig().scene.sponge_stiffness
-    expected = DEPTH * k_task * k_sponge / (k_task + k_sponge)  # 1.25 N
+    scene = validation.scene
+    k_sponge = scene.pad_stiffness * scene.qpos_pad.size  # the foam pressed flat
+    expected = DEPTH * k_task * k_sponge / (k_task + k_sponge)  # 1.44 N
     assert validation.metrics.mean_force_n == pytest.approx(expected, rel=0.15)
     # once settled on the plate the force is steady: no chatter
     run = validation.run
     stroke = (run.t > 1.0) & (run.t < 2.6)
     assert run.sponge_contact[stroke].all()
-    assert np.ptp(run.normal_force[stroke]) < 0.1 * expected
+    assert np.std(run.normal_force[stroke]) < 0.05 * expected
+    assert not run.pressing.any() and validation.metrics.force_err_median_n is None
 
 
 def test_the_sponge_drags_the_tcp_back_by_friction_over_the_lateral_stiffness(
@@ -309,3 +327,40 @@ def test_a_scene_with_more_prisms_than_allowed_is_refused_with_what_to_do() -> N
     vertices, faces = _plate()
     with pytest.raises(ConfigError, match="shrink the prism radius"):
         build_scene(PLATFORM, Mesh(vertices, faces), config=SceneConfig(max_prisms=100))
+
+
+def test_a_force_controlled_stroke_presses_with_the_force_asked_for(
+    forced_stroke: Validation,
+) -> None:
+    metrics, run = forced_stroke.metrics, forced_stroke.run
+    stroke = (run.t > 1.0) & (run.t < 2.6)
+    assert run.pressing[stroke].all()
+    assert np.mean(run.normal_force[stroke]) == pytest.approx(FORCE, rel=0.02)
+    assert metrics.force_reference_mean_n == pytest.approx(FORCE)
+    assert metrics.force_err_median_n is not None and metrics.force_err_median_n < 0.3
+    assert metrics.force_err_p95_pct is not None and metrics.force_err_p95_pct < 10.0
+    assert metrics.touchdown_overshoot_pct is not None and metrics.touchdown_overshoot_pct < 30.0
+    assert metrics.above_60n_s == 0.0
+    # the foam pressed flat: FORCE over every column's spring
+    scene = forced_stroke.scene
+    flat = FORCE / (scene.pad_stiffness * scene.qpos_pad.size)
+    np.testing.assert_allclose(run.compression[stroke].mean(), flat, rtol=0.05)
+    # the friction's feed-forward keeps the TCP on its path
+    assert metrics.tracking_err_max_mm < 1.0
+    assert metrics.contact_fraction > 0.95
+    assert metrics.sponge_band_cleaned_fraction is not None
+    assert metrics.sponge_band_cleaned_fraction > 0.98
+
+
+def test_the_force_command_rises_and_falls_at_the_touchdown_rate(forced_stroke: Validation) -> None:
+    run = forced_stroke.run
+    rate = ValidationConfig().gains.force.touchdown_rate
+    dt = run.t[1] - run.t[0]
+    touch = int(np.argmax(run.pressing))
+    # from the touch force on, at the touch
+    touched = ValidationConfig().gains.force.touch_force
+    assert touched < run.force_command[touch] <= touched + rate * dt + 1e-9
+    assert np.abs(np.diff(run.force_command[touch:])).max() <= rate * dt + 1e-9
+    # released after t = 3 s: the command falls to nothing, the sponge lifts off
+    assert run.force_command[-1] == 0.0 and not run.pressing[-1]
+    assert not run.sponge_contact[-1]

@@ -35,7 +35,9 @@ rule generalization:
 
 rule validation:
     input:
-        [RESULTS.validation(o, p) for o, p in PATHS],
+        runs=[RESULTS.validation(o, p) for o, p in PATHS],
+        # the demo world's truth: the person's own force on each path
+        truth=[RESULTS.evaluation(o, p) for o, p in PATHS] if GENERATED else [],
     output:
         table=report(
             RESULTS.report("validation.csv"),
@@ -49,7 +51,7 @@ rule validation:
     benchmark:
         benchfile("validation", "validation")
     shell:
-        "prosip report-validation {input} --out {output.table} --markdown {output.markdown} > {log} 2>&1"
+        "prosip report-validation {input.runs} --truth {input.truth} --out {output.table} --markdown {output.markdown} > {log} 2>&1"
 
 
 if GENERATED:

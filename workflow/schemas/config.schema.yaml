@@ -359,14 +359,16 @@ properties:
             default: 0.002
             type: number
             exclusiveMinimum: 0
-          sponge_stiffness:
-            description: spring of the sponge's slide [N/m]
-            default: 1500.0
-            type: number
-            exclusiveMinimum: 0
-          sponge_damping:
-            description: damping of the sponge's slide [N s/m]
-            default: 20.0
+          foam_modulus:
+            description: 'the sponge foam''s compressive modulus [Pa]; null: dataset.yaml''s
+              tool.foam_modulus, else 40 kPa'
+            default: null
+            type: [number, 'null']
+            minimum: 1000.0
+            maximum: 10000000.0
+          foam_damping:
+            description: damping of the whole face, each foam column its share [N s/m]
+            default: 800.0
             type: number
             minimum: 0
           friction:
@@ -374,6 +376,7 @@ properties:
             default: 0.5
             type: number
             minimum: 0
+            maximum: 2.0
           prism_depth:
             description: how far each face near the path is extruded inwards into a prism
               [m]
@@ -457,6 +460,55 @@ properties:
             description: add M qdd of the commanded motion to the torques
             default: true
             type: boolean
+          force:
+            description: force control along the contact normal, with a force to press
+            default: {}
+            type: object
+            additionalProperties: false
+            properties:
+              touch_force:
+                description: the sponge touches once it presses with this [N]
+                default: 1.0
+                type: number
+                exclusiveMinimum: 0
+              touchdown_rate:
+                description: the force command moves at most this fast [N/s]
+                default: 60.0
+                type: number
+                exclusiveMinimum: 0
+              integral_gain:
+                description: integral gain of the force error [1/s]
+                default: 10.0
+                type: number
+                minimum: 0
+              integral_limit:
+                description: largest correction of the force integral [N]
+                default: 10.0
+                type: number
+                minimum: 0
+              damping_ratio:
+                description: damping along the normal, against the pressed foam [-]
+                default: 1.0
+                type: number
+                exclusiveMinimum: 0
+              reach:
+                description: past the commanded pose by this, the force law hands over to
+                  the impedance [m]
+                default: 0.01
+                type: number
+                exclusiveMinimum: 0
+              filter_hz:
+                description: low-pass corner of the sensed force [Hz]
+                default: 50.0
+                type: number
+                exclusiveMinimum: 0
+              friction_feedforward:
+                description: push along the commanded sliding with this times the force command
+                  [-]
+                default: 0.5
+                type: number
+                minimum: 0
+                maximum: 2.0
       prism_margin:
         description: faces within the sponge's half-diagonal plus this of the path are collidable
           prisms [m]
