@@ -52,6 +52,7 @@ from prosip.project.objects import load_mesh
 from prosip.robot.placement import propose_placement
 from prosip.robot.planning import PlanConfig, plan_motion
 from prosip.robot.platform import Platform, PlatformConfig, build_platform
+from prosip.robot.table import press_from_table, table_from_plan
 from prosip.sim.metrics import ValidationMetrics
 from prosip.sim.validation import ValidationConfig, validate_trajectory
 from prosip.synth.demonstrator import Lab
@@ -144,14 +145,18 @@ def simulated_metrics(
     config: ValidationConfig | None = None,
 ) -> ValidationMetrics:
     """A motion table on ``mesh`` planned at ``speed`` [m/s] and simulated, as ``prosip plan``
-    and ``prosip simulate`` do (with the simulation settings ``config``)."""
+    and ``prosip simulate`` do (with the simulation settings ``config``), pressing with the
+    motion's force where it has one."""
     plan = plan_motion(
         platform, T_robot_object @ poses_from_table(motion, "tool"), PlanConfig(tcp_speed=speed)
     )
     points = motion[["eta_px", "eta_py", "eta_pz"]].to_numpy()
+    normals = -poses_from_table(motion, "eta")[:, :3, 2]
+    force = motion["f_n"].to_numpy() if "f_n" in motion else None
+    press = press_from_table(table_from_plan(plan, points, normals, force))
     settings = config or ValidationConfig()
     return validate_trajectory(
-        platform, mesh, T_robot_object, plan.trajectory, points, settings
+        platform, mesh, T_robot_object, plan.trajectory, points, settings, press=press
     ).metrics
 
 

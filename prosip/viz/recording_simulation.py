@@ -47,7 +47,8 @@ def record_simulation(
     Args:
         stream: the recording.
         run: the run table (n steps, ``prosip simulate --run-out``): ``t``, ``pad_*``,
-            ``normal_force``, ``cleaned_area_m2`` and the contact flags.
+            ``normal_force``, ``cleaned_area_m2`` and the contact flags, and the
+            ``force_command`` it was force-controlled with if any.
         s: (n,) the path position at each step.
         cleaned: the cleaned surface's points (m, 3) in O [m] and the step at which each was
             first cleaned (:class:`~prosip.tables.metadata.RunMeta`).
@@ -58,8 +59,11 @@ def record_simulation(
     stream.log(f"{PAD}/sponge", sponge_box(sponge_size, SIMULATED_PAD), static=True)
     stream.send_columns(PAD, indexes=indexes, columns=transform_columns(run, "pad"))
     force = run["normal_force"].to_numpy(dtype=np.float64)
-    lines = rr.SeriesLines(names=["normal force [N]"])
-    send_series(stream, f"{SIMULATION}/force", force, indexes, lines)
+    names = ["normal force [N]"]
+    if "force_command" in run and run["force_command"].any():  # force-controlled
+        force = np.column_stack([force, run["force_command"].to_numpy(dtype=np.float64)])
+        names.append("force commanded [N]")
+    send_series(stream, f"{SIMULATION}/force", force, indexes, rr.SeriesLines(names=names))
     for part, column in _CONTACTS:
         if column in run:
             flags = run[column].to_numpy(dtype=np.float64)
