@@ -114,9 +114,14 @@ def test_workflow_turns_the_demo_world_into_a_dataset_models_and_motions(demo_ru
     assert (validation[[c for c in validation if c.endswith("_ratio")]] <= 1.0).all().all()
     edge = validation[(validation["object"] == "sink_a") & (validation["path"] == "front_edge_ltr")]
     assert edge["band_cleaned_fraction"].iloc[0] >= 0.9
-    # the flat pad at about 1 N cleans the rim's crest, not the sponge's whole width (measured
-    # 0.28): the physics the sponge-wide fraction exists to show
-    assert 0.15 < edge["sponge_band_cleaned_fraction"].iloc[0] < 0.5
+    # the foam pressed with the learned force (about 12 N) wraps the rim's crest, not the band
+    # the sponge's whole width wraps round the edge (measured 0.56; 0.28 for the flat pad at
+    # 1 N): the physics the sponge-wide fraction exists to show
+    assert 0.4 < edge["sponge_band_cleaned_fraction"].iloc[0] < 0.75
+    # the robot presses with the learned force and follows it
+    assert edge["mean_force_n"].iloc[0] > 5.0
+    assert edge["force_err_median_n"].iloc[0] < 1.0
+    assert (validation["above_60n_s"] == 0.0).all()
     assert (validation["stray_contact_steps"] == 0).all()
     assert edge["mount_collisions"].iloc[0] == 0
 
