@@ -110,9 +110,11 @@ class SceneConfig(Settings):
         pad_spheres: the sponge's cleaning face collides as a bed of touching spheres, this
             many along the tool x and y (see the module's docstring).
         contact_solref: MuJoCo's (time constant [s], damping ratio [-]) of every contact.
-            Overdamped: at MuJoCo's default (0.02, 1) the light pad, pressed by its spring,
-            bounced on the surface in a limit cycle (8 Hz, the force swinging 0 to 2 N at a
-            1.3 N mean); at (0.01, 2) it rests, the force steady to 1 mN.
+            Stiff: a soft contact lets each foam column's sphere sink into the surface, and on
+            a finely tessellated sink it then overlaps about five prisms, each a contact of
+            its own; at (0.004, 1) half as many (61 contacts a step on the demo training edge
+            at 12 N, against 120 at (0.01, 2)), the simulation 1.5x faster and the force on a
+            plate steadier (std 0.03 N at 12 N, against 0.06-0.12).
         max_prisms: refuse scenes with more prisms than this; compiling takes about 0.2 ms a
             prism (24k prisms: 5 s), and each step about 2 ns a prism in the broad phase
             (measured on this machine; the message says what to do instead).
@@ -153,7 +155,7 @@ class SceneConfig(Settings):
         doc="the sponge's cleaning face collides as this bed of spheres (along tool x, y)",
     )
     contact_solref: tuple[float, float] = setting(
-        (0.01, 2.0),
+        (0.004, 1.0),
         low=0,
         low_open=True,
         doc="MuJoCo's contact (time constant [s], damping ratio [-])",

@@ -400,7 +400,7 @@ properties:
             maxItems: 2
           contact_solref:
             description: MuJoCo's contact (time constant [s], damping ratio [-])
-            default: [0.01, 2.0]
+            default: [0.004, 1.0]
             type: array
             items:
               type: number
