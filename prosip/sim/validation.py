@@ -533,16 +533,14 @@ class _Recorder:
         self.T_pad[k, :3, 3] = self.T_tcp[k, :3, 3]
         if len(pressed):
             self.T_pad[k, :3, 3] -= R[:, 2] * float(pressed.mean())
-            self.contact[k, 0] = True
-        if data.ncon == 0:
-            return
-        # every contact pairs one object prism with one robot geom (see scene contype)
-        robot_part = self.scene.geom_role[data.contact.geom].max(axis=1)
-        present = np.zeros(len(GeomRole) + 1, dtype=bool)
-        present[robot_part] = True
-        self.contact[k] = present[_ROBOT_ROLES]
+        if data.ncon:
+            # every contact pairs one object prism with one robot geom (see scene contype)
+            robot_part = self.scene.geom_role[data.contact.geom].max(axis=1)
+            present = np.zeros(len(GeomRole) + 1, dtype=bool)
+            present[robot_part] = True
+            self.contact[k] = present[_ROBOT_ROLES]
+            self.sponge_contacts = np.flatnonzero(robot_part == GeomRole.SPONGE)
         self.contact[k, 0] |= len(pressed) > 0
-        self.sponge_contacts = np.flatnonzero(robot_part == GeomRole.SPONGE)
 
     def command(self, k: int, controller: TaskSpaceImpedance) -> None:
         """The controller's normal force command of step k."""
@@ -550,12 +548,12 @@ class _Recorder:
         self.pressing[k] = controller.pressing
 
     def forces(self, data: mujoco.MjData, k: int, normal: FloatArray) -> FloatArray:
-        """What the sponge's force sensor read over step k, after its step (:func:`sensed`);
+        """What the sponge's force sensor read over step k, after its step (:func:`_sensed`);
         records the pressing force along ``normal`` (3,) (out of the object) and each
         contact's normal force."""
         contacts = self.sponge_contacts
         local = _contact_forces(data, contacts)
-        push = sensed(self.scene, data, contacts, local)
+        push = _sensed(self.scene, data, contacts, local)
         self.force[k] = float(push @ normal)
         if len(contacts):
             self.touches.append((k, data.contact.pos[contacts].copy(), local[:, 0].copy()))
@@ -627,7 +625,7 @@ def _warnings(data: mujoco.MjData) -> dict[str, int]:
     }
 
 
-def sensed(scene: Scene, data: mujoco.MjData, contacts: IntArray, local: FloatArray) -> FloatArray:
+def _sensed(scene: Scene, data: mujoco.MjData, contacts: IntArray, local: FloatArray) -> FloatArray:
     """(3,) the force [N] in R the object pushes the sponge with, as a force sensor between
     the holder and the foam reads it: along the tool z what the foam columns' springs pass on,
     in the face's plane the friction of the sponge's ``contacts`` (ids into ``data.contact``,
