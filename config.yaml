@@ -96,6 +96,10 @@ robot:
   rate_hz: 500.0
   margin: 0.0
   max_joint_jump: 0.25
+  # ripples of the tool's rotation a few mm long stop the timing at every one: smoothed out
+  rotation_smoothing: 0.005
+  # the linear axes (1 m/s^2) follow the TCP path smoothed over this; the arm takes the bends
+  axes_smoothing: 0.1
 
 # The MuJoCo validation of every trajectory: compliant sponge, task-space impedance in the tool
 # frame (soft along its z), the object's faces near the path as prisms.

@@ -53,6 +53,7 @@ def _plan_arguments(p: argparse.ArgumentParser) -> None:
 
 def cmd_plan(args: argparse.Namespace) -> None:
     import dataclasses
+    import math
 
     from prosip.dataset.speed import tcp_speed_limit
     from prosip.io.tables import read_table_with_meta, write_table
@@ -99,7 +100,10 @@ def cmd_plan(args: argparse.Namespace) -> None:
         f"{args.motion}: {len(plan.waypoints)} poses, {plan.trajectory.duration:.2f} s at "
         f"<= {speed * 1e3:.1f} mm/s; peak / limit: "
         + ", ".join(f"{k} {v:.3f}" for k, v in ratios.items())
+        + f"; the tool's rotation smoothed by at most {math.degrees(plan.rotation_change):.2f} deg"
     )
+    if not plan.axes_followed and config.axes_smoothing > 0:
+        log(f"warning: {args.motion}: {plan.axes_note}")
 
 
 def _simulate_arguments(p: argparse.ArgumentParser) -> None:

@@ -147,7 +147,7 @@ def solve_pose(problem: IKProblem, T_robot_tcp: ArrayLike, q_start: ArrayLike) -
     config = problem.config
     rng = np.random.default_rng(config.seed)
     q = _vector(q_start, problem.model.nq, "q_start")
-    return _solve(problem, T, q, rng, config.restarts, "the pose")
+    return _solve(problem, T, q, rng, config.restarts, "the pose", (problem.lower, problem.upper))
 
 
 def solve_path(
@@ -155,6 +155,7 @@ def solve_path(
     T_robot_tcp: ArrayLike,
     q_start: ArrayLike,
     progress: Callable[[int], None] | None = None,
+    held: ArrayLike | None = None,
 ) -> FloatArray:
     """Joint values along a path of TCP poses, each warm-started from the one before.
 
@@ -166,6 +167,8 @@ def solve_path(
         T_robot_tcp: (n, 4, 4) target poses of the TCP in the base frame R [m].
         q_start: (dof,) first guess for point 0 [rad, m].
         progress: called with the number of points solved so far after each point.
+        held: (n, dof) the value a joint is held at for each point [rad, m], NaN where it is
+            free: the other joints reach the pose. Held values must lie within the limits.
 
     Returns:
         (n, dof) joint values [rad, m], within the limits, every pose reached.
@@ -180,9 +183,11 @@ def solve_path(
     rng = np.random.default_rng(config.seed)
     q = np.empty((len(T), problem.model.nq))
     previous = _vector(q_start, problem.model.nq, "q_start")
+    lower, upper = _held_bounds(problem, held, len(T))
     for i, T_i in enumerate(T):
         restarts = config.restarts if i == 0 else 0
-        q[i] = _solve(problem, T_i, previous, rng, restarts, f"path index {i}")
+        bounds = (lower[i], upper[i])
+        q[i] = _solve(problem, T_i, previous, rng, restarts, f"path index {i}", bounds)
         if i > 0:
             _check_jump(problem, q[i - 1], q[i], T_i, i)
         previous = q[i]
@@ -198,13 +203,15 @@ def _solve(
     rng: np.random.Generator,
     restarts: int,
     where: str,
+    bounds: tuple[FloatArray, FloatArray],
 ) -> FloatArray:
-    """Joint values reaching pose T (4, 4): descents from q_start, then q_posture, then random."""
-    randoms = (rng.uniform(problem.lower, problem.upper) for _ in range(restarts))
+    """Joint values reaching pose T (4, 4) within ``bounds`` (lower, upper), each (dof,):
+    descents from q_start, then q_posture, then random starts."""
+    randoms = (rng.uniform(*bounds) for _ in range(restarts))
     residuals = []
     starts = itertools.chain([q_start, problem.q_posture], randoms)
     for start in itertools.islice(starts, restarts + 1):
-        q, residual = _descend(problem, T, start)
+        q, residual = _descend(problem, T, start, bounds)
         if _reached(residual, problem.config):
             return q
         residuals.append(residual)
@@ -213,11 +220,13 @@ def _solve(
 
 
 def _descend(
-    problem: IKProblem, T: FloatArray, q_start: FloatArray
+    problem: IKProblem, T: FloatArray, q_start: FloatArray, bounds: tuple[FloatArray, FloatArray]
 ) -> tuple[FloatArray, tuple[float, float]]:
-    """Damped least squares from q_start: (dof,) final joint values and their residual."""
+    """Damped least squares from q_start within ``bounds``: (dof,) final joint values and their
+    residual. A joint whose bounds coincide is held there."""
     config = problem.config
-    q = np.clip(q_start, problem.lower, problem.upper)
+    lower, upper = bounds
+    q = np.clip(q_start, lower, upper)
     posture_step, posture_scale, previous = np.inf, 1.0, np.inf
     for _ in range(config.max_iterations):
         error, J = _error_and_jacobian(problem, q, T)
@@ -229,8 +238,8 @@ def _descend(
             # the posture step's drift off the self-motion manifold outran the pose task
             posture_scale /= 2
         previous = sum(residual)
-        step, posture_step = _step(problem, q, error, J, posture_scale)
-        q_next = np.clip(q + step, problem.lower, problem.upper)
+        step, posture_step = _step(problem, q, error, J, posture_scale, bounds)
+        q_next = np.clip(q + step, lower, upper)
         if np.max(np.abs(q_next - q)) < _STALLED:
             return q, residual
         q = q_next
@@ -252,20 +261,26 @@ def _error_and_jacobian(
 
 
 def _step(
-    problem: IKProblem, q: FloatArray, error: FloatArray, J: FloatArray, posture_scale: float
+    problem: IKProblem,
+    q: FloatArray,
+    error: FloatArray,
+    J: FloatArray,
+    posture_scale: float,
+    bounds: tuple[FloatArray, FloatArray],
 ) -> tuple[FloatArray, float]:
     """(dof,) joint step [rad, m] and the size of its posture part (max over joints).
 
-    Joints at a limit that the step would push beyond are locked and the step solved again
-    without them, until no locked joint is left pushing.
+    Held joints (equal bounds) do not move. Joints at a bound that the step would push beyond
+    are locked and the step solved again without them, until no locked joint is left pushing.
     """
-    free = np.ones(len(q), dtype=bool)
+    lower, upper = bounds
+    free = lower < upper
     while True:
         step = np.zeros(len(q))
         task, posture = _free_step(problem, q, error, J, free, posture_scale)
         step[free] = task + posture
         step *= min(1.0, problem.config.max_step / max(float(np.max(np.abs(step))), _STALLED))
-        pushing = ((q <= problem.lower) & (step < 0)) | ((q >= problem.upper) & (step > 0))
+        pushing = ((q <= lower) & (step < 0)) | ((q >= upper) & (step > 0))
         if not pushing.any():
             posture_size = float(np.max(np.abs(posture))) if posture.size else 0.0
             return step, posture_size
@@ -291,6 +306,28 @@ def _free_step(
     V_range = Vt[:rank]
     pull = posture_scale * problem.config.posture_gain * (problem.q_posture - q)[free]
     return task, pull - V_range.T @ (V_range @ pull)
+
+
+def _held_bounds(
+    problem: IKProblem, held: ArrayLike | None, n: int
+) -> tuple[FloatArray, FloatArray]:
+    """(n, dof) lower and upper bounds of each path point: the limits, closed to the held value
+    where a joint is held; ConfigError for a held value of the wrong shape or off the limits."""
+    lower = np.broadcast_to(problem.lower, (n, problem.model.nq))
+    upper = np.broadcast_to(problem.upper, (n, problem.model.nq))
+    if held is None:
+        return lower, upper
+    values = np.asarray(held, dtype=float)
+    holding = ~np.isnan(values)
+    if values.shape != lower.shape or not (
+        np.isfinite(values[holding]).all()
+        and ((values >= lower) & (values <= upper) | ~holding).all()
+    ):
+        raise ConfigError(
+            f"held joint values have shape {values.shape} or values off the joint limits; "
+            f"expected ({n}, {problem.model.nq}) within them, NaN where a joint is free"
+        )
+    return np.where(holding, values, lower), np.where(holding, values, upper)
 
 
 def _residual(error: FloatArray) -> tuple[float, float]:

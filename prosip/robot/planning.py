@@ -16,6 +16,7 @@ from prosip.robot.kinematics import pinocchio_model
 from prosip.robot.limits import limit_report
 from prosip.robot.path_parameter import path_parameter
 from prosip.robot.platform import TCP_FRAME, Platform
+from prosip.robot.smoothing import following_axes, smoothed_rotations
 from prosip.robot.timing import TimingConfig, time_optimal
 from prosip.robot.trajectory import APPROACH, PATH, RETREAT, Trajectory
 from prosip.settings import Settings, setting
@@ -46,6 +47,11 @@ class PlanConfig(Settings):
         max_joint_jump: largest change of a joint between neighbouring poses [rad, m]: more is
             a jump to another IK branch. Round a tight corner the tool turns by up to 0.08 rad
             per 1 mm point, so the bound lies above that and below a branch flip (~1 rad).
+        rotation_smoothing: the tool's rotation is smoothed along the path over this arc
+            length (Gaussian sigma) before the IK [m]; 0 keeps it as generated
+            (:mod:`prosip.robot.smoothing` says why).
+        axes_smoothing: the linear axes follow the TCP path smoothed over this arc length
+            (Gaussian sigma) and the arm takes the rest [m]; 0 lets the IK move every joint.
     """
 
     tcp_speed: float | None = setting(
@@ -73,6 +79,22 @@ class PlanConfig(Settings):
             " [rad, m]"
         ),
     )
+    rotation_smoothing: float = setting(
+        0.005,
+        low=0,
+        doc=(
+            "the tool's rotation is smoothed along the path over this arc length (Gaussian "
+            "sigma) before the IK; 0: as generated [m]"
+        ),
+    )
+    axes_smoothing: float = setting(
+        0.1,
+        low=0,
+        doc=(
+            "the linear axes follow the TCP path smoothed over this arc length (Gaussian "
+            "sigma), the arm takes the rest; 0: the IK moves every joint [m]"
+        ),
+    )
 
 
 @dataclass(frozen=True)
@@ -85,12 +107,21 @@ class Plan:
         path_point: (m,) fractional index of each sample along the n path points (0 .. n - 1;
             clipped to the first and last point outside the path segment).
         waypoints: (k, 9) the IK solutions the trajectory runs through [m, rad].
+        rotation_change: largest angle between a path pose's rotation as given and as
+            planned, after the smoothing [rad].
+        axes_followed: whether the linear axes follow the smoothed TCP path (False: the IK
+            moved every joint, as asked or because the arm could not reach a pose with the
+            axes held on it; ``axes_note`` says which).
+        axes_note: why the axes were left free, or "".
     """
 
     trajectory: Trajectory
     segment: NDArray[np.int64]
     path_point: FloatArray
     waypoints: FloatArray
+    rotation_change: float = 0.0
+    axes_followed: bool = False
+    axes_note: str = ""
 
 
 def with_approach(
@@ -117,8 +148,12 @@ def plan_motion(
 ) -> Plan:
     """IK and timing of a path of TCP poses (n, 4, 4) in R, at most ``config.tcp_speed``.
 
-    The first pose is solved from the platform's neutral configuration, every later one from
-    its predecessor, with the null space pulled towards the neutral configuration.
+    The tool's rotation is smoothed first (``config.rotation_smoothing``). The first pose is
+    solved from the platform's neutral configuration, every later one from its predecessor,
+    with the null space pulled towards the neutral configuration. With
+    ``config.axes_smoothing``, the path is then solved again with the linear axes held on the
+    TCP path smoothed (:func:`~prosip.robot.smoothing.following_axes`); where the arm cannot
+    reach a pose that way, the first solution stands and the plan says why.
     ``progress(done, total)`` is called after each pose's IK.
 
     Raises:
@@ -131,29 +166,29 @@ def plan_motion(
         raise ConfigError("no TCP speed limit: set tcp_speed (e.g. the demonstrations' speed)")
     if T_robot_tcp.ndim != 3 or T_robot_tcp.shape[1:] != (4, 4) or len(T_robot_tcp) == 0:
         raise ConfigError(f"T_robot_tcp has shape {T_robot_tcp.shape}; expected (n, 4, 4), n >= 1")
-    poses, segment = with_approach(T_robot_tcp, config.clearance, config.spacing)
+    planned = smoothed_rotations(T_robot_tcp, config.rotation_smoothing)
+    poses, segment = with_approach(planned, config.clearance, config.spacing)
     model = pinocchio_model(platform)
     limits = platform.limits
-    try:
-        q = solve_path(
-            IKProblem(
-                model,
-                TCP_FRAME,
-                limits.lower,
-                limits.upper,
-                platform.neutral,
-                IKConfig(max_joint_jump=config.max_joint_jump),
-            ),
-            poses,
-            platform.neutral,
-            None if progress is None else lambda done: progress(done, len(poses)),
-        )
-    except ReachError as error:
-        start, n = int(np.argmax(segment == PATH)), len(T_robot_tcp)
-        raise ReachError(
-            f"{error.message} (poses 0-{start - 1} approach the path, {start}-{start + n - 1} "
-            f"are its points 0-{n - 1}, the rest retreat)"
-        ) from error
+    problem = IKProblem(
+        model,
+        TCP_FRAME,
+        limits.lower,
+        limits.upper,
+        platform.neutral,
+        IKConfig(max_joint_jump=config.max_joint_jump),
+    )
+    n, passes = len(T_robot_tcp), 2 if config.axes_smoothing > 0 else 1
+    q = _solved(problem, poses, segment, n, _pass_progress(progress, 0, passes, len(poses)))
+    followed, note = False, "the IK moves every joint (axes_smoothing 0)"
+    if passes == 2:
+        report = _pass_progress(progress, 1, passes, len(poses))
+        held = _held_axes(platform, problem, poses, q, config.axes_smoothing)
+        try:
+            q = _solved(problem, poses, segment, n, report, held)
+            followed, note = True, ""
+        except ReachError as error:
+            note = f"the axes move freely: held on the smoothed TCP path, {error.message}"
     timing = TimingConfig(tcp_speed=config.tcp_speed, rate_hz=config.rate_hz, margin=config.margin)
     trajectory = time_optimal(
         model, TCP_FRAME, q, limits.velocity, limits.acceleration, limits.effort, timing
@@ -168,7 +203,58 @@ def plan_motion(
     sample_segment = np.where(
         index < start - slack, APPROACH, np.where(index > last + slack, RETREAT, PATH)
     )
-    return Plan(trajectory, sample_segment, path_point, q)
+    change = _rotation_change(T_robot_tcp, planned)
+    return Plan(trajectory, sample_segment, path_point, q, change, followed, note)
+
+
+def _solved(
+    problem: IKProblem,
+    poses: FloatArray,
+    segment: NDArray[np.int64],
+    n: int,
+    report: Callable[[int], None] | None,
+    held: FloatArray | None = None,
+) -> FloatArray:
+    """:func:`solve_path` of the poses (approach, n path points, retreat) from the neutral
+    configuration, its ReachError naming which part of the motion a pose index is."""
+    try:
+        return solve_path(problem, poses, problem.q_posture, report, held)
+    except ReachError as error:
+        start = int(np.argmax(segment == PATH))
+        raise ReachError(
+            f"{error.message} (poses 0-{start - 1} approach the path, {start}-{start + n - 1} "
+            f"are its points 0-{n - 1}, the rest retreat)"
+        ) from error
+
+
+def _held_axes(
+    platform: Platform, problem: IKProblem, poses: FloatArray, q: FloatArray, sigma: float
+) -> FloatArray:
+    """(m, dof) the linear axes held on the smoothed TCP path within their limits, NaN for
+    the arm's joints (free)."""
+    axes = np.array([i for i, j in enumerate(platform.moving) if j.kind == "prismatic"])
+    target = following_axes(problem.model, problem.frame_id, poses, q, axes, sigma)
+    held = np.full_like(q, np.nan)
+    held[:, axes] = np.clip(target, problem.lower[axes], problem.upper[axes])
+    return held
+
+
+def _pass_progress(
+    progress: Callable[[int, int], None] | None, k: int, passes: int, m: int
+) -> Callable[[int], None] | None:
+    """The progress of IK pass k (of ``passes`` over m poses each) as ``progress(done, total)``
+    over all of them."""
+    if progress is None:
+        return None
+    callback = progress
+    return lambda done: callback(k * m + done, passes * m)
+
+
+def _rotation_change(T_given: FloatArray, T_planned: FloatArray) -> float:
+    """Largest angle between the rotations of two pose sequences (n, 4, 4) [rad]."""
+    R = np.einsum("nji,njk->nik", T_given[:, :3, :3], T_planned[:, :3, :3])
+    cosine = np.clip((np.einsum("nii->n", R) - 1.0) / 2.0, -1.0, 1.0)
+    return float(np.arccos(cosine).max())
 
 
 def plan_limit_ratios(

@@ -342,6 +342,18 @@ properties:
         default: 0.25
         type: number
         exclusiveMinimum: 0
+      rotation_smoothing:
+        description: 'the tool''s rotation is smoothed along the path over this arc length
+          (Gaussian sigma) before the IK; 0: as generated [m]'
+        default: 0.005
+        type: number
+        minimum: 0
+      axes_smoothing:
+        description: 'the linear axes follow the TCP path smoothed over this arc length (Gaussian
+          sigma), the arm takes the rest; 0: the IK moves every joint [m]'
+        default: 0.1
+        type: number
+        minimum: 0
   simulation:
     description: the MuJoCo validation of every trajectory (paper V-D, VI-B.3)
     default: {}
