@@ -124,7 +124,14 @@ def cmd_evaluate(args: argparse.Namespace) -> None:
     from prosip.project.pathfile import read_path_spec
     from prosip.synth.demonstrator import true_curvature
     from prosip.synth.policy import SERIES
-    from prosip.synth.truth import extrapolation_flags, force_errors, motion_errors, true_xi
+    from prosip.synth.truth import (
+        extrapolation_flags,
+        force_errors,
+        motion_errors,
+        observed_xi,
+        person_band_cleaned,
+        person_on_path,
+    )
     from prosip.tables.columns import XI_COLUMNS
     from prosip.tables.metadata import ConditionedMeta, motion_meta_from_json
     from prosip.tables.schemas import TableKind
@@ -146,7 +153,10 @@ def cmd_evaluate(args: argparse.Namespace) -> None:
     curvature = true_curvature(mesh, description.sponge_half_width)
     points = path[["eta_px", "eta_py", "eta_pz"]].to_numpy()
     style = styles[spec.series]
-    truth, true_force = true_xi(mesh, curvature, points, style, _foam(description), projection)
+    foam = _foam(description)
+    person = person_on_path(mesh, curvature, points, style, foam)
+    truth, true_force = observed_xi(person, mesh, curvature, points, foam, projection)
+    band = person_band_cleaned(person, mesh, points, foam)
     rows = []
     for method, _, file in methods:
         motion, meta = read_table_with_meta(file, TableKind.MOTION, motion_meta_from_json)
@@ -165,6 +175,7 @@ def cmd_evaluate(args: argparse.Namespace) -> None:
             }
             | errors
             | force_errors(force, true_force)
+            | {"true_sponge_band_cleaned": band}
         )
     table = extrapolation_flags(pd.DataFrame(rows))
     files = [description_file(args.dataset), args.path_file, args.path]

@@ -83,7 +83,7 @@ def _validation_arguments(p: argparse.ArgumentParser) -> None:
         nargs="*",
         default=[],
         help="the paths' evaluations (prosip evaluate, the demo world's): the person's own "
-        "force on each path is compared with the robot's",
+        "force on each path, and the band their sponge cleans, beside the robot's",
     )
 
 
@@ -96,12 +96,13 @@ def cmd_report_validation(args: argparse.Namespace) -> None:
     from prosip.sim.report import validation_row
     from prosip.tables.schemas import TableKind
 
-    person: dict[tuple[str, str], float] = {}
+    person: dict[tuple[str, str], tuple[float, float]] = {}
+    columns = ["object", "path", "true_force_mean_n", "true_sponge_band_cleaned"]
     for file in args.truth:
-        truth = read_csv_table(file, ["object", "path", "true_force_mean_n"], TableKind.EVALUATION)
+        truth = read_csv_table(file, columns, TableKind.EVALUATION)
         person |= {
-            (str(o), str(p)): float(f)
-            for o, p, f in truth[["object", "path", "true_force_mean_n"]].itertuples(index=False)
+            (str(o), str(p)): (float(f), float(b))
+            for o, p, f, b in truth[columns].itertuples(index=False)
         }
     rows = []
     for file in args.inputs:
@@ -117,7 +118,7 @@ def cmd_report_validation(args: argparse.Namespace) -> None:
                 run["path"],
                 run["limit_ratios"],
                 run["out_of_range"],
-                person.get((str(run["object"]), str(run["path"]))),
+                *person.get((str(run["object"]), str(run["path"])), (None, None)),
             )
         )
     _write_report(pd.DataFrame(rows), args, TableKind.VALIDATION)

@@ -22,6 +22,7 @@ from prosip.geometry.mesh import Mesh
 
 __all__ = [
     "Foam",
+    "column_compression",
     "depth_for_force",
     "pressed_volume",
     "pressing_force",
@@ -59,12 +60,18 @@ class Foam:
     @property
     def cells(self) -> FloatArray:
         """(m, 2) centres of the face's columns in the tool x-y plane [m]."""
-        counts = [max(1, round(length / self.cell)) for length in self.size[:2]]
         axes = [
             (np.arange(k) + 0.5) / k * length - 0.5 * length
-            for k, length in zip(counts, self.size[:2], strict=True)
+            for k, length in zip(self.grid, self.size[:2], strict=True)
         ]
         return np.stack(np.meshgrid(*axes, indexing="ij"), axis=-1).reshape(-1, 2)
+
+    @property
+    def grid(self) -> tuple[int, int]:
+        """How many columns the face has along its x and its y; :attr:`cells` runs over them
+        x-major."""
+        nx, ny = (max(1, round(length / self.cell)) for length in self.size[:2])
+        return nx, ny
 
     @property
     def cell_area(self) -> float:
@@ -91,16 +98,18 @@ def surface_offsets(mesh: Mesh, T_object_tool: ArrayLike, foam: Foam) -> FloatAr
     return distance.reshape(points.shape[:2]) - back
 
 
-def _compression(offsets: FloatArray, depth: ArrayLike, thickness: float) -> FloatArray:
-    """(n, m) compression of each column [m] with the sponge moved ``depth`` (n,) along z."""
+def column_compression(offsets: ArrayLike, foam: Foam, depth: ArrayLike = 0.0) -> FloatArray:
+    """(n, m) how far each column is compressed [m], with the sponge moved ``depth`` (n,) [m]
+    further along its z than the poses its ``offsets`` (n, m) were found at."""
     shift = np.asarray(depth, dtype=np.float64).reshape(-1, 1)
-    return np.clip(shift - offsets, 0.0, thickness)
+    compression: FloatArray = np.clip(shift - np.asarray(offsets, np.float64), 0.0, foam.thickness)
+    return compression
 
 
 def pressed_volume(offsets: ArrayLike, foam: Foam, depth: ArrayLike = 0.0) -> FloatArray:
     """(n,) the volume of foam compressed [m^3], with the sponge moved ``depth`` [m] further
     along its z than the poses its ``offsets`` (n, m) were found at."""
-    c = _compression(np.asarray(offsets, dtype=np.float64), depth, foam.thickness)
+    c = column_compression(offsets, foam, depth)
     volume: FloatArray = c.sum(axis=1) * foam.cell_area
     return volume
 
@@ -134,7 +143,7 @@ def depth_for_force(offsets: ArrayLike, foam: Foam, force: ArrayLike) -> FloatAr
 def pressure_centre(offsets: ArrayLike, foam: Foam) -> FloatArray:
     """(n, 2) where the pressed foam's force acts on the face, in the tool x-y plane [m]: the
     columns' centres weighted by their compression (NaN where nothing presses)."""
-    c = _compression(np.asarray(offsets, dtype=np.float64), 0.0, foam.thickness)
+    c = column_compression(offsets, foam)
     total = c.sum(axis=1, keepdims=True)
     with np.errstate(invalid="ignore", divide="ignore"):
         centre: FloatArray = (c @ foam.cells) / total

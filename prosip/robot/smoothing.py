@@ -21,30 +21,42 @@ from numpy.typing import NDArray
 
 from prosip.geometry.polyline import arc_length
 
-__all__ = ["following_axes", "gaussian_weights", "smoothed_rotations"]
+__all__ = ["following_axes", "smoothed_rotations", "smoothing_weights"]
 
 FloatArray = NDArray[np.float64]
 
 
-def gaussian_weights(s: FloatArray, sigma: float) -> FloatArray:
-    """(n, n) row-normalised Gaussian weights between positions s (n,) [m] along a path, of
-    standard deviation sigma [m] > 0; rows near the ends are normalised over what is there."""
-    w = np.exp(-0.5 * ((s[:, None] - s[None, :]) / sigma) ** 2)
-    return np.asarray(w / w.sum(axis=1, keepdims=True), dtype=np.float64)
+def smoothing_weights(s: FloatArray, sigma: float) -> FloatArray:
+    """(n, n) the local-linear Gaussian smoother between positions s (n,) [m] along a path.
+
+    Row i fits a straight line to the values around s_i, weighted by a Gaussian of standard
+    deviation sigma [m] > 0, and reads it at s_i. Rows sum to 1 and reproduce a linear trend
+    exactly, also at the path's ends, where a plain weighted mean would pull the value towards
+    the middle by most of a sigma.
+    """
+    d = s[None, :] - s[:, None]
+    w = np.exp(-0.5 * (d / sigma) ** 2)
+    s0, s1, s2 = w.sum(axis=1), (w * d).sum(axis=1), (w * d**2).sum(axis=1)
+    spread = s0 * s2 - s1**2
+    # where the neighbours hardly spread (a lone point), the line is the mean
+    line = spread > 1e-12 * s0**2 * sigma**2
+    lead = np.where(line, s2, 1.0)[:, None] - np.where(line, s1, 0.0)[:, None] * d
+    weights = w * lead
+    return np.asarray(weights / weights.sum(axis=1, keepdims=True), dtype=np.float64)
 
 
 def smoothed_rotations(T: FloatArray, sigma: float) -> FloatArray:
     """Poses (n, 4, 4) with their rotations smoothed along the positions' arc length.
 
-    Each rotation becomes the chordal mean of its neighbours' (the rotation nearest to their
-    Gaussian-weighted sum) over ``sigma`` [m]; the positions are kept. sigma = 0, or a path
+    Each rotation becomes the rotation nearest to the :func:`smoothing_weights` sum of its
+    neighbours' over ``sigma`` [m] (a chordal mean); the positions are kept. sigma = 0, or a path
     that does not advance, returns a copy.
     """
     out = np.array(T, dtype=np.float64)
     s = arc_length(out[:, :3, 3])
     if sigma <= 0.0 or s[-1] <= 0.0:
         return out
-    mixed = (gaussian_weights(s, sigma) @ out[:, :3, :3].reshape(len(out), 9)).reshape(-1, 3, 3)
+    mixed = (smoothing_weights(s, sigma) @ out[:, :3, :3].reshape(len(out), 9)).reshape(-1, 3, 3)
     U, _, Vt = np.linalg.svd(mixed)
     # the sign fix keeps a proper rotation where the neighbours spread over a half turn
     D = np.ones((len(out), 3))
@@ -82,4 +94,4 @@ def following_axes(
     s = arc_length(poses[:, :3, 3])
     if s[-1] <= 0.0:
         return np.broadcast_to(along.mean(axis=0) - offset, along.shape).copy()
-    return np.asarray(gaussian_weights(s, sigma) @ along - offset, dtype=np.float64)
+    return np.asarray(smoothing_weights(s, sigma) @ along - offset, dtype=np.float64)

@@ -40,6 +40,7 @@ def validation_row(
     limit_ratios: Mapping[str, float] | None = None,
     out_of_range: float | None = None,
     person_force: float | None = None,
+    person_band: float | None = None,
 ) -> dict[str, Any]:
     """The table row of one simulated path.
 
@@ -51,6 +52,8 @@ def validation_row(
         out_of_range: the motion's fraction outside its sub-models' training range, if known.
         person_force: the person's own mean normal force on the path [N] (the demo world's
             truth), if known.
+        person_band: the fraction of the sponge-wide band the person's own sponge cleans on
+            the path (the demo world's truth, by the same rule), if known.
 
     Returns:
         Columns: object, path, duration_s, contact_fraction, mean_force_n, max_force_n,
@@ -64,7 +67,8 @@ def validation_row(
         force_err_median_n, force_err_p95_n, force_err_median_pct, touchdown_overshoot_pct,
         above_60n_s, wiping_speed_mps (the fields of ``metrics`` of these names; the real-time
         factor, a measure of this machine rather than of the result, stays in the metrics
-        file), person_force_mean_n (``person_force``), the
+        file), person_force_mean_n (``person_force``),
+        person_sponge_band_cleaned_fraction (``person_band``), the
         trajectory's peak / limit of each limit (``<limit>_ratio``, <= 1 within the limits),
         ``out_of_range``: the fraction of the path outside the training range of every
         sub-model the motion uses (NaN when the motion does not say, a baseline's), and
@@ -89,6 +93,7 @@ def validation_row(
         "cleaned_area_m2": metrics.cleaned_area_m2,
         "band_cleaned_fraction": metrics.band_cleaned_fraction,
         "sponge_band_cleaned_fraction": metrics.sponge_band_cleaned_fraction,
+        "person_sponge_band_cleaned_fraction": person_band,
         "force_reference_mean_n": metrics.force_reference_mean_n,
         "person_force_mean_n": person_force,
         "force_err_median_n": metrics.force_err_median_n,
@@ -115,6 +120,7 @@ def _shortfalls(
     # a band of no faces has no cleaned fraction: that counts as missed, by the whole target
     missed = [
         f"{key} {row[key] or 0.0:.3f} < {target:.2f} (by {target - (row[key] or 0.0):.3f})"
+        + _persons(row, key)
         for key, target in TARGETS.items()
         if (row[key] or 0.0) < target
     ]
@@ -144,6 +150,12 @@ def _shortfalls(
     if metrics.force_reference_mean_n is not None:
         missed += _force_shortfalls(metrics, row["person_force_mean_n"])
     return missed
+
+
+def _persons(row: dict[str, Any], key: str) -> str:
+    """What the person's own sponge did on the path, beside a cleaned fraction missed."""
+    person = row.get(f"person_{key}")
+    return "" if person is None else f"; the person's own sponge {person:.3f}"
 
 
 def _force_shortfalls(metrics: ValidationMetrics, person: float | None) -> list[str]:

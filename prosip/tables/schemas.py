@@ -427,6 +427,9 @@ _REPORT_TABLES = (
                   ("true_force_mean_n", "the demonstrator's mean normal force on the path"),
                   ("force_err_median_n", "median error of the normal force against the truth"),
                   ("force_err_p95_n", "95th percentile of that error"))),
+            Column("true_sponge_band_cleaned", "float", "1",
+                   "fraction of the band as wide as the sponge along the path that the "
+                   "demonstrator's own sponge cleans (the simulation's rule)", 0.0, 1.0),
         ),
         stored_as="csv",
     ),
@@ -473,6 +476,9 @@ _REPORT_TABLES = (
             Column("sponge_band_cleaned_fraction", "float", "1", "cleaned fraction of the band "
                    "as wide as the sponge along the path",
                    0.0, 1.0),
+            Column("person_sponge_band_cleaned_fraction", "float", "1", "the same fraction "
+                   "for the person's own sponge on the path (the demo world's truth, by the same "
+                   "rule; empty where unknown)", 0.0, 1.0, nan=True),
             Column("force_reference_mean_n", "float", "N", "mean normal force asked for (empty: "
                    "none, the impedance only)", 0.0, nan=True),
             Column("person_force_mean_n", "float", "N", "the person's own mean normal force on "

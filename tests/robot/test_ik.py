@@ -190,6 +190,35 @@ def test_a_smooth_path_gives_a_continuous_solution_within_the_limits(gantry: pin
     assert (joint_steps <= 2.0 * pose_steps + CONFIG.posture_tolerance).all()
 
 
+def test_held_joints_stay_where_they_are_held_while_the_others_reach_the_path(
+    gantry: pin.Model,
+) -> None:
+    lower, upper = _limits(gantry)
+    curve = _smooth_curve(60)
+    targets = _fk(gantry, TCP, curve)
+    held = np.full_like(curve, np.nan)
+    # the axes held on a slower line than the curve's own: the arm makes up the difference
+    held[:, :2] = curve[:, :2] * 0.5 + 0.01
+    problem = IKProblem(gantry, TCP, lower, upper, NEUTRAL, CONFIG)
+    q = solve_path(problem, targets, curve[0], held=held)
+    np.testing.assert_array_equal(q[:, :2], held[:, :2])
+    errors = _pose_errors(gantry, TCP, q, targets)
+    assert errors[:, 0].max() < 1e-6
+    assert errors[:, 1].max() < 1e-5
+
+
+def test_held_values_off_the_limits_or_of_the_wrong_shape_are_refused(gantry: pin.Model) -> None:
+    lower, upper = _limits(gantry)
+    curve = _smooth_curve(5)
+    targets = _fk(gantry, TCP, curve)
+    problem = IKProblem(gantry, TCP, lower, upper, NEUTRAL, CONFIG)
+    beyond = np.full_like(curve, np.nan)
+    beyond[:, 0] = upper[0] + 0.1
+    for held in (beyond, np.full((4, 9), np.nan), np.full_like(curve, np.inf)):
+        with pytest.raises(ConfigError, match="held joint values"):
+            solve_path(problem, targets, curve[0], held=held)
+
+
 def test_progress_is_told_the_number_of_points_solved(gantry: pin.Model) -> None:
     lower, upper = _limits(gantry)
     curve = _smooth_curve(7)

@@ -17,15 +17,16 @@ def test_the_row_has_the_table_columns_and_the_metrics_values() -> None:
         "object", "path", "duration_s", "contact_fraction", "mean_force_n", "max_force_n",
         "mount_collisions", "link_collisions", "link_object_hits", "stray_contact_steps",
         "tracking_err_mm", "tracking_err_max_mm", "cleaned_area_m2", "band_cleaned_fraction",
-        "sponge_band_cleaned_fraction", "force_reference_mean_n", "person_force_mean_n",
+        "sponge_band_cleaned_fraction", "person_sponge_band_cleaned_fraction",
+        "force_reference_mean_n", "person_force_mean_n",
         "force_err_median_n", "force_err_p95_n", "force_err_median_pct",
         "touchdown_overshoot_pct", "above_60n_s", "wiping_speed_mps", "velocity_ratio",
         "acceleration_ratio", "torque_ratio", "tcp_speed_ratio", "out_of_range", "shortfall",
     ]  # fmt: skip
     assert (row["object"], row["path"]) == ("sink", "edge")
-    for column in [*list(row)[2:16], *list(row)[17:23]]:
+    for column in [*list(row)[2:15], *list(row)[16:17], *list(row)[18:24]]:
         assert row[column] == getattr(metrics, column)
-    assert row["person_force_mean_n"] is None
+    assert row["person_force_mean_n"] is None and row["person_sponge_band_cleaned_fraction"] is None
     assert row["acceleration_ratio"] == 1.2
 
 
@@ -101,3 +102,12 @@ def test_a_force_controlled_run_is_held_to_the_force_targets_and_the_person_s_fo
     assert validation_row(within, "sink", "edge")["shortfall"] == ""
     unforced = clean_metrics(force_reference_mean_n=None, mean_force_n=1.3, wiping_speed_mps=0.02)
     assert validation_row(unforced, "sink", "edge")["shortfall"] == ""
+
+
+def test_a_sponge_band_missed_is_set_beside_what_the_person_s_own_sponge_cleaned() -> None:
+    metrics = clean_metrics(sponge_band_cleaned_fraction=0.5)
+    row = validation_row(metrics, "sink", "edge", person_band=0.59)
+    assert row["person_sponge_band_cleaned_fraction"] == 0.59
+    assert row["shortfall"] == (
+        "sponge_band_cleaned_fraction 0.500 < 0.90 (by 0.400); the person's own sponge 0.590"
+    )
