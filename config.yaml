@@ -120,6 +120,9 @@ simulation:
     # pad's 6 x 4 columns springs back with modulus x its share of the face / the thickness.
     foam_modulus: null
     friction: 0.5
+    # the faces near the path collide as the same surface coarsened to within 0.2 mm (a prism
+    # each merged face): on the demo sink 31k faces become 1.4k prisms; 0: a prism per face
+    collision_tolerance: 0.0002
   gains:
     translation_stiffness: [2000.0, 2000.0, 300.0]
     rotation_stiffness: [60.0, 60.0, 60.0]

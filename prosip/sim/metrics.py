@@ -81,7 +81,7 @@ class ValidationMetrics:
         initial_pad_retraction_mm: how far the deepest foam column was pushed in at the start
             to leave an object it started inside [mm].
         mujoco_warnings: MuJoCo's warnings by name, with their counts; empty for a clean run.
-        prism_count: faces simulated as prisms.
+        prism_count: prisms the object collided as (the faces near the path, coarsened).
         degenerate_faces_skipped: faces near the path too small to make a prism.
         compile_s: wall time to compile the scene [s].
         step_us: wall time per simulation step [us].

@@ -42,6 +42,7 @@ from numpy.typing import NDArray
 
 from prosip.errors import ConfigError, SettingError
 from prosip.geometry.mesh import Mesh
+from prosip.geometry.remeshing import coarsened, submesh
 from prosip.geometry.rotations import transform_points
 from prosip.robot.mjcf import mjcf_from_platform
 from prosip.robot.platform import SPONGE_LINK, TCP_FRAME, Platform
@@ -107,6 +108,12 @@ class SceneConfig(Settings):
         friction: MuJoCo's Coulomb friction coefficient of the robot's geoms, the sponge's
             included, on the object [-].
         prism_depth: how far each face is extruded inwards [m].
+        collision_tolerance: the faces near the path collide as the same surface coarsened
+            to within this [m] (:func:`prosip.geometry.remeshing.coarsened`); 0: each face a
+            prism of its own. A foam column meets every prism its sphere overlaps, one
+            contact each: on the demo sink's finely tessellated edge, 31k faces near a path
+            made 61 contacts a step, coarsened to 0.2 mm 1.4k prisms made 24, the simulation
+            1.6x faster, the force and the cleaned band the same.
         pad_spheres: the sponge's cleaning face collides as a bed of touching spheres, this
             many along the tool x and y (see the module's docstring).
         contact_solref: MuJoCo's (time constant [s], damping ratio [-]) of every contact.
@@ -146,6 +153,15 @@ class SceneConfig(Settings):
         low_open=True,
         doc="how far each face near the path is extruded inwards into a prism [m]",
     )
+    collision_tolerance: float = setting(
+        0.0002,
+        low=0,
+        high=0.002,
+        doc=(
+            "the faces near the path collide as the same surface coarsened to within this; "
+            "0: a prism per face [m]"
+        ),
+    )
     max_prisms: int = setting(
         50000, low=1, doc="refuse scenes with more prisms (compiling takes about 0.2 ms a prism)"
     )
@@ -184,7 +200,9 @@ class Scene:
     Attributes:
         model: the compiled MuJoCo model (world frame = robot base R).
         geom_role: (ngeom,) :class:`GeomRole` of every geom.
-        prism_faces: (p,) mesh face id of each object prism, in the order of the prism geoms.
+        prism_faces: (p,) the mesh's faces the object's prisms stand for (each a prism of its
+            own without a ``collision_tolerance``, in the order of the prism geoms).
+        prism_count: how many prism geoms the object collides as.
         degenerate_faces: (d,) requested faces without a normal (zero area), left out.
         qpos_axes, qpos_arm: (2,), (7,) qpos addresses of the axes and the iiwa joints; in the
             order of q, ``concatenate([qpos_axes, qpos_arm])`` addresses q (9,).
@@ -207,6 +225,7 @@ class Scene:
     model: mujoco.MjModel
     geom_role: IntArray
     prism_faces: IntArray
+    prism_count: int
     degenerate_faces: IntArray
     qpos_axes: IntArray
     qpos_arm: IntArray
@@ -414,15 +433,18 @@ def _add_prisms(
         raise ConfigError(
             f"face ids must lie in [0, {len(mesh.faces) - 1}], found {faces.min()}..{faces.max()}"
         )
-    if len(faces) > config.max_prisms:
-        raise ConfigError(
-            f"{len(faces)} faces near the path would become prisms, more than max_prisms = "
-            f"{config.max_prisms}; shrink the prism radius around the path, simulate the path in "
-            "pieces, or remesh the object coarser where it is flat"
-        )
     usable = np.linalg.norm(mesh.face_normals[faces], axis=1) > 0
-    normals = mesh.face_normals[faces[usable]] @ T[:3, :3].T
-    top = transform_points(T, mesh.corners[faces[usable]].reshape(-1, 3)).reshape(-1, 3, 3)
+    if not usable.any():
+        return faces[usable], faces[~usable]
+    surface = _colliding(mesh, faces[usable], config.collision_tolerance)
+    if len(surface.faces) > config.max_prisms:
+        raise ConfigError(
+            f"{len(surface.faces)} faces near the path would become prisms, more than "
+            f"max_prisms = {config.max_prisms}; shrink the prism radius around the path, "
+            "simulate the path in pieces, or remesh the object coarser where it is flat"
+        )
+    normals = surface.face_normals @ T[:3, :3].T
+    top = transform_points(T, surface.corners.reshape(-1, 3)).reshape(-1, 3, 3)
     prisms = np.concatenate([top, top - config.prism_depth * normals[:, None, :]], axis=1)
     for start in range(0, len(prisms), _PRISMS_A_PART):
         part = mujoco.MjSpec()
@@ -437,6 +459,15 @@ def _add_prisms(
             geom.group = _OBJECT_GROUP
         spec.attach(part, frame=spec.worldbody.add_frame(), prefix="object_")
     return faces[usable], faces[~usable]
+
+
+def _colliding(mesh: Mesh, faces: IntArray, tolerance: float) -> Mesh:
+    """The surface of ``faces`` (k,) of ``mesh`` the object collides as: those faces, coarsened
+    to within ``tolerance`` [m] if it is > 0, without faces of no area."""
+    part = submesh(mesh, faces)
+    surface = coarsened(part, tolerance) if tolerance > 0 else part
+    keep = np.linalg.norm(surface.face_normals, axis=1) > 0
+    return Mesh(surface.vertices, surface.faces[keep])
 
 
 def _ids(model: mujoco.MjModel, kind: mujoco.mjtObj, names: tuple[str, ...]) -> IntArray:
@@ -464,6 +495,7 @@ def _indexed(
         model=model,
         geom_role=_geom_roles(model),
         prism_faces=prism_faces,
+        prism_count=int(np.count_nonzero(model.geom_bodyid == 0)),
         degenerate_faces=degenerate,
         qpos_axes=model.jnt_qposadr[axes].astype(np.int64),
         qpos_arm=model.jnt_qposadr[arm].astype(np.int64),

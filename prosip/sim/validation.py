@@ -402,7 +402,7 @@ def validation_metrics(
         joint_limit_steps=_joint_limit_steps(scene, run.q),
         initial_pad_retraction_mm=1000.0 * run.initial_retraction,
         mujoco_warnings=run.warnings,
-        prism_count=len(scene.prism_faces),
+        prism_count=scene.prism_count,
         degenerate_faces_skipped=len(scene.degenerate_faces),
         compile_s=scene.compile_seconds,
         step_us=1e6 * run.wall_seconds / len(run.t),

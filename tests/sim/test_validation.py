@@ -3,6 +3,7 @@ ridge beside the path, and a stroke whose arm holds a small box far from the pat
 
 from __future__ import annotations
 
+import dataclasses
 import json
 from dataclasses import dataclass
 
@@ -201,15 +202,38 @@ def test_the_cleaned_area_of_a_stroke_does_not_depend_on_the_plate_s_tessellatio
     pressed_stroke: _PressedStroke,
 ) -> None:
     trajectory, T_robot_object = _stroke(DEPTH)
-    coarse = validate_trajectory(
-        PLATFORM, _meshes(_plate(0.025)), T_robot_object, trajectory, PATH
-    ).metrics
     fine = pressed_stroke.validation.metrics
-    assert coarse.prism_count < fine.prism_count / 20
-    assert coarse.cleaned_area_m2 == pytest.approx(fine.cleaned_area_m2, rel=0.01)
-    assert coarse.sponge_band_cleaned_fraction == pytest.approx(
-        fine.sponge_band_cleaned_fraction, abs=0.01
+    per_face = dataclasses.replace(
+        ValidationConfig(),
+        scene=dataclasses.replace(ValidationConfig().scene, collision_tolerance=0.0),
     )
+    for config in (ValidationConfig(), per_face):
+        coarse = validate_trajectory(
+            PLATFORM, _meshes(_plate(0.025)), T_robot_object, trajectory, PATH, config=config
+        ).metrics
+        assert coarse.cleaned_area_m2 == pytest.approx(fine.cleaned_area_m2, rel=0.01)
+        assert coarse.sponge_band_cleaned_fraction == pytest.approx(
+            fine.sponge_band_cleaned_fraction, abs=0.01
+        )
+    # whether the coarse plate's faces are prisms of their own (142) or merged (4)
+    assert coarse.prism_count > 100
+
+
+def test_the_coarsened_plate_presses_and_cleans_as_its_faces_do() -> None:
+    trajectory, T_robot_object = _stroke(DEPTH)
+    mesh = _meshes(_plate())
+    per_face = dataclasses.replace(
+        ValidationConfig(),
+        scene=dataclasses.replace(ValidationConfig().scene, collision_tolerance=0.0),
+    )
+    faces, merged = (
+        validate_trajectory(PLATFORM, mesh, T_robot_object, trajectory, PATH, config=c).metrics
+        for c in (per_face, ValidationConfig())
+    )
+    assert merged.prism_count < faces.prism_count / 50
+    assert merged.mean_force_n == pytest.approx(faces.mean_force_n, rel=0.02)
+    assert merged.cleaned_area_m2 == pytest.approx(faces.cleaned_area_m2, rel=0.01)
+    assert merged.contact_fraction == faces.contact_fraction
 
 
 def test_a_contact_outside_the_commanded_face_is_a_stray_contact() -> None:
@@ -326,7 +350,11 @@ def test_an_arm_link_inside_the_object_far_from_the_path_is_counted_in_the_metri
 def test_a_scene_with_more_prisms_than_allowed_is_refused_with_what_to_do() -> None:
     vertices, faces = _plate()
     with pytest.raises(ConfigError, match="shrink the prism radius"):
-        build_scene(PLATFORM, Mesh(vertices, faces), config=SceneConfig(max_prisms=100))
+        build_scene(
+            PLATFORM,
+            Mesh(vertices, faces),
+            config=SceneConfig(max_prisms=100, collision_tolerance=0.0),
+        )
 
 
 def test_a_force_controlled_stroke_presses_with_the_force_asked_for(

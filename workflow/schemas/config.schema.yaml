@@ -395,6 +395,13 @@ properties:
             default: 0.004
             type: number
             exclusiveMinimum: 0
+          collision_tolerance:
+            description: 'the faces near the path collide as the same surface coarsened to
+              within this; 0: a prism per face [m]'
+            default: 0.0002
+            type: number
+            minimum: 0
+            maximum: 0.002
           max_prisms:
             description: refuse scenes with more prisms (compiling takes about 0.2 ms a prism)
             default: 50000
