@@ -35,6 +35,10 @@ class ValidationMetrics:
         mean_force_n, max_force_n: mean and largest normal force of the sponge (along the
             contact normal, as its force sensor reads it) over the steps in contact [N]; None
             without contact.
+        path_force_mean_n: the normal force at the step the pad's face passed nearest each
+            path point, averaged over the points [N]: a mean over the path, as the person's
+            force on a path is taken; the touchdown's ramp weighs in only where the pad
+            passed points during it. None without contact.
         above_60n_s: time the normal force spent above 60 N [s] (robosuite's Wipe task
             penalises more).
         wiping_speed_mps: median speed of the pad's face over the steps in contact [m/s].
@@ -96,6 +100,7 @@ class ValidationMetrics:
     contact_time_fraction: float
     mean_force_n: float | None
     max_force_n: float | None
+    path_force_mean_n: float | None
     above_60n_s: float
     wiping_speed_mps: float | None
     force_reference_mean_n: float | None

@@ -57,6 +57,7 @@ def validation_row(
 
     Returns:
         Columns: object, path, duration_s, contact_fraction, mean_force_n, max_force_n,
+        path_force_mean_n (compared with the person's),
         mount_collisions, link_collisions (simulation steps with contact near the path),
         link_object_hits (checked instants with a link inside the object anywhere),
         stray_contact_steps (steps with the sponge touching the object outside its commanded
@@ -84,6 +85,7 @@ def validation_row(
         "contact_fraction": metrics.contact_fraction,
         "mean_force_n": metrics.mean_force_n,
         "max_force_n": metrics.max_force_n,
+        "path_force_mean_n": metrics.path_force_mean_n,
         "mount_collisions": metrics.mount_collisions,
         "link_collisions": metrics.link_collisions,
         "link_object_hits": metrics.link_object_hits,
@@ -165,10 +167,11 @@ def _force_shortfalls(metrics: ValidationMetrics, person: float | None) -> list[
     mean = metrics.mean_force_n or 0.0
     if mean < goal["least_mean_force_n"]:
         missed.append(f"mean_force_n {mean:.2f} < {goal['least_mean_force_n']:g} N")
-    if person is not None and abs(mean - person) > goal["person_force_rel"] * person:
+    along = metrics.path_force_mean_n or 0.0
+    if person is not None and abs(along - person) > goal["person_force_rel"] * person:
         missed.append(
-            f"mean_force_n {mean:.2f} is {100 * (mean / person - 1):+.0f} % of the person's "
-            f"{person:.2f} N (more than {100 * goal['person_force_rel']:.0f} %)"
+            f"path_force_mean_n {along:.2f} is {100 * (along / person - 1):+.0f} % of the "
+            f"person's {person:.2f} N (more than {100 * goal['person_force_rel']:.0f} %)"
         )
     median, pct = metrics.force_err_median_n, metrics.force_err_median_pct
     if median is None or pct is None:

@@ -358,20 +358,20 @@ def validation_metrics(
     )
     duration = float(reference.t[-1] - reference.t[0])
     force = run.normal_force[contact]
+    path_R = transform_points(T_robot_object, path_points)
+    nearest = _nearest_steps(path_R, run.T_robot_pad)
     lateral, full, angle = _tracking_errors(reference.T_robot_tcp, run.T_robot_tcp)
     return ValidationMetrics(
         duration_s=duration,
         steps=len(run.t),
         timestep_s=float(scene.model.opt.timestep),
         contact_fraction=_touched_fraction(
-            transform_points(T_robot_object, path_points),
-            run.T_robot_pad,
-            contact,
-            (*size, config.contact_radius),
+            path_R, run.T_robot_pad, nearest, contact, (*size, config.contact_radius)
         ),
         contact_time_fraction=float(contact.mean()),
         mean_force_n=float(force.mean()) if len(force) else None,
         max_force_n=float(force.max()) if len(force) else None,
+        path_force_mean_n=float(run.normal_force[nearest].mean()) if len(force) else None,
         above_60n_s=float(np.count_nonzero(run.normal_force > _FORCE_LIMIT))
         * scene.model.opt.timestep,
         wiping_speed_mps=_wiping_speed(run),
@@ -728,19 +728,27 @@ def _areas(areas: FloatArray, band: BoolArray, cleaned: BoolArray) -> tuple[floa
     return float(areas[band].sum()), float(areas[band & cleaned].sum())
 
 
+def _nearest_steps(path: FloatArray, T_pad: FloatArray) -> IntArray:
+    """(n,) the step at which the pad's face (poses (k, 4, 4)) passed nearest each path point
+    (n, 3)."""
+    _, nearest = cKDTree(T_pad[:, :3, 3]).query(path)
+    return np.asarray(nearest, dtype=np.int64)
+
+
 def _touched_fraction(
     path: FloatArray,
     T_pad: FloatArray,
+    nearest: IntArray,
     contact: BoolArray,
     face: tuple[float, float, float],
 ) -> float:
     """Fraction of the path points (n, 3) touched: at the step the pad's face (poses (k, 4, 4))
-    passes nearest them, the sponge is in contact (``contact`` (k,)) and they lie under the
-    face, its length and width ``face[:2]`` [m], within ``face[2]`` of its plane [m]. A point
-    the sponge passed lifted off is missed, whatever the steps before and after touched."""
+    passes nearest them (``nearest`` (n,)), the sponge is in contact (``contact`` (k,)) and
+    they lie under the face, its length and width ``face[:2]`` [m], within ``face[2]`` of its
+    plane [m]. A point the sponge passed lifted off is missed, whatever the steps before and
+    after touched."""
     if not contact.any():
         return 0.0
-    _, nearest = cKDTree(T_pad[:, :3, 3]).query(path)
     T = T_pad[nearest]
     local = np.einsum("nji,nj->ni", T[:, :3, :3], path - T[:, :3, 3])
     under = np.all(np.abs(local) <= 0.5 * np.array([face[0], face[1], 2.0 * face[2]]), axis=1)

@@ -460,6 +460,8 @@ _REPORT_TABLES = (
             Column("contact_fraction", "float", "1", "fraction of the path in contact", 0.0, 1.0),
             Column("mean_force_n", "float", "N", "mean normal force in contact", 0.0),
             Column("max_force_n", "float", "N", "largest normal force", 0.0),
+            Column("path_force_mean_n", "float", "N", "the normal force where the pad passed "
+                   "each path point, averaged over the points (as the person's on the path)", 0.0),
             Column("mount_collisions", "int", "", "steps the sponge's mount touched the object",
                    0),
             Column("link_collisions", "int", "", "steps a robot link touched near the path", 0),

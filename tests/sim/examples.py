@@ -18,6 +18,7 @@ _CLEAN = ValidationMetrics(
     contact_time_fraction=0.75,
     mean_force_n=11.8,
     max_force_n=16.2,
+    path_force_mean_n=12.0,
     above_60n_s=0.0,
     wiping_speed_mps=0.16,
     force_reference_mean_n=12.1,

@@ -24,7 +24,7 @@ def test_the_record_survives_a_json_round_trip_unchanged() -> None:
 
 def test_the_record_has_one_key_per_field_in_field_order() -> None:
     record = record_from_metrics(clean_metrics())
-    assert len(record) == 46
+    assert len(record) == 47
     assert list(record)[:4] == ["duration_s", "steps", "timestep_s", "contact_fraction"]
 
 

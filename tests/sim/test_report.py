@@ -15,7 +15,8 @@ def test_the_row_has_the_table_columns_and_the_metrics_values() -> None:
     row = validation_row(metrics, "sink", "edge", RATIOS)
     assert list(row) == [
         "object", "path", "duration_s", "contact_fraction", "mean_force_n", "max_force_n",
-        "mount_collisions", "link_collisions", "link_object_hits", "stray_contact_steps",
+        "path_force_mean_n", "mount_collisions", "link_collisions", "link_object_hits",
+        "stray_contact_steps",
         "tracking_err_mm", "tracking_err_max_mm", "cleaned_area_m2", "band_cleaned_fraction",
         "sponge_band_cleaned_fraction", "person_sponge_band_cleaned_fraction",
         "force_reference_mean_n", "person_force_mean_n",
@@ -24,7 +25,7 @@ def test_the_row_has_the_table_columns_and_the_metrics_values() -> None:
         "acceleration_ratio", "torque_ratio", "tcp_speed_ratio", "out_of_range", "shortfall",
     ]  # fmt: skip
     assert (row["object"], row["path"]) == ("sink", "edge")
-    for column in [*list(row)[2:15], *list(row)[16:17], *list(row)[18:24]]:
+    for column in [*list(row)[2:16], *list(row)[17:18], *list(row)[19:25]]:
         assert row[column] == getattr(metrics, column)
     assert row["person_force_mean_n"] is None and row["person_sponge_band_cleaned_fraction"] is None
     assert row["acceleration_ratio"] == 1.2
@@ -83,6 +84,7 @@ def test_a_force_controlled_run_is_held_to_the_force_targets_and_the_person_s_fo
     assert clean["person_force_mean_n"] == 12.5 and clean["shortfall"] == ""
     missed = clean_metrics(
         mean_force_n=4.0,
+        path_force_mean_n=4.5,
         force_err_median_n=1.5,
         force_err_median_pct=12.5,
         touchdown_overshoot_pct=40.0,
@@ -92,7 +94,7 @@ def test_a_force_controlled_run_is_held_to_the_force_targets_and_the_person_s_fo
     assert validation_row(missed, "sink", "edge", person_force=12.5)["shortfall"] == (
         "above 60 N for 0.010 s; "
         "mean_force_n 4.00 < 5 N; "
-        "mean_force_n 4.00 is -68 % of the person's 12.50 N (more than 20 %); "
+        "path_force_mean_n 4.50 is -64 % of the person's 12.50 N (more than 20 %); "
         "force_err_median_n 1.50 N (12.5 %) > 1 N and 10 %; "
         "touchdown_overshoot_pct 40.0 > 30; "
         "wiping_speed_mps 0.070 < 0.1"

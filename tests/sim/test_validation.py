@@ -365,6 +365,10 @@ def test_a_force_controlled_stroke_presses_with_the_force_asked_for(
     assert run.pressing[stroke].all()
     assert np.mean(run.normal_force[stroke]) == pytest.approx(FORCE, rel=0.02)
     assert metrics.force_reference_mean_n == pytest.approx(FORCE)
+    # over the path's points the ramps weigh in only where the pad passed points during them
+    # (measured 11.90 N, the mean over the steps in contact 10.21 N)
+    assert metrics.path_force_mean_n == pytest.approx(FORCE, rel=0.02)
+    assert metrics.mean_force_n is not None and metrics.mean_force_n < metrics.path_force_mean_n
     assert metrics.force_err_median_n is not None and metrics.force_err_median_n < 0.3
     assert metrics.force_err_p95_pct is not None and metrics.force_err_p95_pct < 10.0
     assert metrics.touchdown_overshoot_pct is not None and metrics.touchdown_overshoot_pct < 30.0
