@@ -60,7 +60,7 @@ def cmd_plan(args: argparse.Namespace) -> None:
     from prosip.model.record import load_model
     from prosip.project.description import read_description
     from prosip.robot.planning import PlanConfig, plan_limit_ratios, plan_motion
-    from prosip.robot.table import table_from_plan
+    from prosip.robot.table import check_motion, table_from_plan
     from prosip.tables.columns import pose_columns
     from prosip.tables.metadata import TrajectoryMeta, motion_meta_from_json
     from prosip.tables.poses import poses_from_table
@@ -74,9 +74,11 @@ def cmd_plan(args: argparse.Namespace) -> None:
         motion_meta_from_json,
         ["object", *pose_columns("eta"), *pose_columns("tool")],
     )
+    check_motion(motion, description.sponge_size[2], args.motion)
     obj = str(motion["object"].iloc[0])
     combined = load_model(args.models).submodels[0].summary if args.models else None
-    speed = tcp_speed_limit(config.tcp_speed, combined.process_speed if combined else None)
+    with naming_file(args.models[0] if args.models else args.motion):
+        speed = tcp_speed_limit(config.tcp_speed, combined.process_speed if combined else None)
     config = dataclasses.replace(config, tcp_speed=speed)
     T_robot_tcp = description.T_robot_object(obj) @ poses_from_table(motion, "tool")
     platform = _platform(description)

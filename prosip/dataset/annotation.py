@@ -35,7 +35,7 @@ class PathsConfig(Settings):
             surface if it lies within this of it, else refused [m].
     """
 
-    spacing: float = setting(0.001, low=0, low_open=True, doc="point spacing along a new path [m]")
+    spacing: float = setting(0.001, low=0.0001, doc="point spacing along a new path [m]")
     snap_tolerance: float = setting(
         0.005,
         low=0,

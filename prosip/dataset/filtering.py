@@ -47,8 +47,10 @@ class FilterConfig(Settings):
     cutoff_hz: float = setting(
         12.0, low=0, low_open=True, doc="Butterworth cut-off [Hz]; below half the target rate"
     )
-    order: int = setting(3, low=1, doc="Butterworth order (the paper's: 3)")
-    target_rate_hz: float = setting(200.0, low=0, low_open=True, doc="rate after downsampling [Hz]")
+    order: int = setting(3, low=1, high=10, doc="Butterworth order (the paper's: 3)")
+    target_rate_hz: float = setting(
+        200.0, low=0, low_open=True, high=10000.0, doc="rate after downsampling [Hz]"
+    )
     min_part_s: float = setting(0.5, low=0, doc="shorter parts are dropped [s]")
 
     def check(self) -> None:

@@ -54,7 +54,7 @@ class ProjectionConfig(Settings):
     """
 
     radius: float = setting(0.02, low=0, low_open=True, doc="face neighbourhood radius [m]")
-    spacing: float = setting(0.0015, low=0, low_open=True, doc="neighbourhood sample spacing [m]")
+    spacing: float = setting(0.0015, low=0.0001, doc="neighbourhood sample spacing [m]")
     band: float = setting(0.001, low=0, low_open=True, doc="gap band forming the contact point [m]")
     smoothing_length: float = setting(
         0.005,

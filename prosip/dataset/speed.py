@@ -12,6 +12,9 @@ from prosip.errors import ConfigError, InputFormatError
 __all__ = ["process_speed", "tcp_speed_limit"]
 
 _CONTACT = ["eta_px", "eta_py", "eta_pz"]
+_HAND_SPEEDS = (0.001, 2.0)
+"""[m/s] what a hand wipes at, from a slow careful stroke to a fast scrub: a demonstrated speed
+outside is a unit or a sidecar gone wrong, not a speed to plan a robot at."""
 _PHASE = ["series", "trial", "part", "phase"]
 
 
@@ -52,6 +55,8 @@ def tcp_speed_limit(configured: float | None, demonstrated: float | None) -> flo
 
     Raises:
         ConfigError: neither is given.
+        InputFormatError: the demonstrated speed is not one a hand wipes at (1 mm/s to
+            2 m/s).
     """
     if configured is not None:
         return configured
@@ -59,5 +64,12 @@ def tcp_speed_limit(configured: float | None, demonstrated: float | None) -> flo
         raise ConfigError(
             "no TCP speed limit: set robot.tcp_speed, or give models that record the "
             "demonstrations' median speed"
+        )
+    low, high = _HAND_SPEEDS
+    if not low <= demonstrated <= high:
+        raise InputFormatError(
+            f"the models record the demonstrations' median speed as {demonstrated:.4g} m/s, "
+            f"outside what a hand wipes at ({low:g} to {high:g} m/s): is it in another unit? "
+            "Set robot.tcp_speed to plan at a speed of your own"
         )
     return demonstrated

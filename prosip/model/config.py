@@ -86,9 +86,11 @@ class ModelConfig(Settings):
     k0: float = setting(
         1.0, low=0, low_open=True, doc="strength of the normal-inverse-Wishart prior [-]"
     )
-    mle_max_iter: int = setting(300, low=1, doc="EM iterations at most in the MLE phase")
+    mle_max_iter: int = setting(
+        300, low=1, high=100000, doc="EM iterations at most in the MLE phase"
+    )
     map_max_iter: int = setting(
-        100, low=0, doc="EM iterations at most in the MAP phase (0 skips it)"
+        100, low=0, high=100000, doc="EM iterations at most in the MAP phase (0 skips it)"
     )
     tol: float = setting(
         1e-6, low=0, doc="stop when the objective gains less than this per point [nats]"

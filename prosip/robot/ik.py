@@ -70,14 +70,14 @@ class IKConfig(Settings):
     """
 
     damping: float = setting(0.5, low=0, low_open=True)
-    max_iterations: int = setting(200, low=1)
+    max_iterations: int = setting(200, low=1, high=100000)
     position_tolerance: float = setting(1e-7, low=0, low_open=True)
     rotation_tolerance: float = setting(1e-6, low=0, low_open=True)
     posture_gain: float = setting(0.5, low=0, high=1)
     posture_tolerance: float = setting(1e-4, low=0, low_open=True)
     max_step: float = setting(0.2, low=0, low_open=True)
     max_joint_jump: float = setting(0.05, low=0, low_open=True)
-    restarts: int = setting(20, low=0)
+    restarts: int = setting(20, low=0, high=1000)
     seed: int = 0
 
 

@@ -62,10 +62,10 @@ class PlanConfig(Settings):
     )
     clearance: float = setting(0.02, low=0, doc="approach and retreat along the tool axis [m]")
     spacing: float = setting(
-        0.001, low=0, low_open=True, doc="spacing of the approach and retreat poses [m]"
+        0.001, low=0.0001, high=0.01, doc="spacing of the approach and retreat poses [m]"
     )
     rate_hz: float = setting(
-        500.0, low=0, low_open=True, doc="control rate of the trajectories [Hz]"
+        500.0, low=10.0, high=10000.0, doc="control rate of the trajectories [Hz]"
     )
     margin: float = setting(
         0.0, low=0, high=1, high_open=True, doc="fraction taken off every limit before timing [-]"

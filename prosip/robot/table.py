@@ -3,6 +3,7 @@ control period, the data contract between planning and simulation."""
 
 from __future__ import annotations
 
+from pathlib import Path
 from typing import TYPE_CHECKING
 
 import numpy as np
@@ -17,7 +18,7 @@ from prosip.tables.poses import poses_from_table, table_from_poses
 if TYPE_CHECKING:
     from prosip.robot.planning import Plan
 
-__all__ = ["press_from_table", "table_from_plan", "trajectory_from_table"]
+__all__ = ["check_motion", "press_from_table", "table_from_plan", "trajectory_from_table"]
 
 _JOINT_SERIES = ("q", "qd", "qdd", "tau")
 """The (m, dof) arrays of a :class:`Trajectory` stored as ``<name>_0 .. <name>_8``."""
@@ -134,3 +135,35 @@ def press_from_table(
         )
     normals = table[["eta_nx", "eta_ny", "eta_nz"]].to_numpy(dtype=float)
     return normals, table["f_n"].to_numpy(dtype=float)
+
+
+def check_motion(motion: pd.DataFrame, thickness: float, source: str | Path) -> None:
+    """Refuse a motion table that cannot be a wipe, before it is planned: fewer than two rows,
+    or a tool face farther inside the object than the sponge is thick (measured along the
+    contact frame's z, into the object, from the contact point), where the holder would be
+    inside the object.
+
+    Args:
+        motion: the motion table (``tool_*`` and ``eta_*`` poses, in O).
+        thickness: the sponge's thickness [m].
+        source: the motion's file, for the message.
+
+    Raises:
+        InputFormatError: naming the file, and the first row that is that deep.
+    """
+    if len(motion) < 2:
+        raise InputFormatError(
+            f"the motion has {len(motion)} row(s): a wipe along a path needs two or more",
+            path=source,
+        )
+    tool, contact = poses_from_table(motion, "tool"), poses_from_table(motion, "eta")
+    depth = np.einsum("ni,ni->n", tool[:, :3, 3] - contact[:, :3, 3], contact[:, :3, 2])
+    deep = np.flatnonzero(depth > thickness)
+    if len(deep):
+        row = int(deep[0])
+        raise InputFormatError(
+            f"row {row + 1}: the tool's face lies {depth[row] * 1e3:.1f} mm inside the object "
+            f"from its contact point, deeper than the sponge's {thickness * 1e3:.0f} mm: the "
+            "holder would be inside the object (are the tool's poses in another frame?)",
+            path=source,
+        )

@@ -58,12 +58,12 @@ class TimingConfig(Settings):
     """
 
     tcp_speed: float = setting(low=0, low_open=True)
-    rate_hz: float = setting(500.0, low=0, low_open=True)
+    rate_hz: float = setting(500.0, low=10.0, high=10000.0)
     margin: float = setting(0.0, low=0, high=1, high_open=True)
-    grid_subdivisions: int = setting(2, low=1)
+    grid_subdivisions: int = setting(2, low=1, high=16)
     rotation_length: float = setting(0.1, low=0)
-    check_oversampling: int = setting(4, low=1)
-    max_rounds: int = setting(3, low=1)
+    check_oversampling: int = setting(4, low=1, high=64)
+    max_rounds: int = setting(3, low=1, high=20)
 
 
 def time_optimal(

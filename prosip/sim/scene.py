@@ -130,7 +130,7 @@ class SceneConfig(Settings):
     """
 
     timestep: float = setting(
-        0.002, low=0, low_open=True, doc="simulation step [s]; at most half contact_solref[0]"
+        0.002, low=0.0001, doc="simulation step [s]; at most half contact_solref[0]"
     )
     foam_modulus: float | None = setting(
         None,

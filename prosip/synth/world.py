@@ -69,7 +69,7 @@ class SynthConfig(Settings):
     trials: tuple[int, ...] = setting(
         (12, 11, 11, 11), low=1, doc="trials of each of the four demo series"
     )
-    rate_hz: float = setting(240.0, low=0, low_open=True, doc="capture rate [Hz]")
+    rate_hz: float = setting(240.0, low=10.0, high=2000.0, doc="capture rate [Hz]")
     length_units: Literal["Meters", "Centimeters", "Millimeters"] = setting(
         "Millimeters", doc="Length Units of the Motive exports"
     )

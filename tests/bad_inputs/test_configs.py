@@ -55,7 +55,7 @@ VARIANTS: list[tuple[str, Edit, str]] = [
                             "translation_stiffness: [2000.0, 300.0]"),
      r"simulation\.gains\.translation_stiffness is \[2000\.0, 300\.0\]; it must be a list of 3"),
     ("negative_rate", _replace("target_rate_hz: 200.0", "target_rate_hz: -200.0"),
-     r"filter\.target_rate_hz is -200\.0; it must be > 0"),
+     r"filter\.target_rate_hz is -200\.0; it must be in \(0, 10000\]"),
     ("negative_element", _replace("trials: [12, 11, 11, 11]", "trials: [12, 11, -1, 11]"),
      r"synth\.trials is \(12, 11, -1, 11\); each value must be >= 1"),
     ("cutoff_above_nyquist", _replace("cutoff_hz: 12.0", "cutoff_hz: 150.0"),
@@ -99,7 +99,9 @@ def test_an_override_file_after_a_whole_one_may_be_partial(tmp_path: Path) -> No
 def test_a_bad_command_line_setting_is_named_as_from_the_command_line() -> None:
     merged = yaml.safe_load(CONFIG.read_text())
     merged["filter"]["order"] = 0
-    with pytest.raises(ConfigError, match=r"^--config: filter\.order is 0; it must be >= 1$"):
+    with pytest.raises(
+        ConfigError, match=r"^--config: filter\.order is 0; it must be in \[1, 10\]$"
+    ):
         check_workflow_config(merged, CONFIG, [], {"filter": {"order": 0}})
 
 

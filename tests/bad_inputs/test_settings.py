@@ -6,6 +6,17 @@ from pathlib import Path
 
 import pytest
 
+from prosip.dataset.annotation import PathsConfig
+from prosip.dataset.filtering import FilterConfig
+from prosip.dataset.projection import ProjectionConfig
+from prosip.errors import SettingError
+from prosip.model.config import ModelConfig
+from prosip.robot.ik import IKConfig
+from prosip.robot.planning import PlanConfig
+from prosip.robot.timing import TimingConfig
+from prosip.settings import Settings, settings_from_dict
+from prosip.sim.scene import SceneConfig
+from prosip.synth.world import SynthConfig
 from tests.bad_inputs.conftest import assert_refused, run
 from tests.chain import Chain
 
@@ -13,7 +24,7 @@ FILTER = [
     ('{"filter": {"cutoff_hz": NaN}}', r"filter\.cutoff_hz is nan; it must be finite"),
     ('{"filter": {"cutoff_hz": Infinity}}', r"filter\.cutoff_hz is inf; it must be finite"),
     ('{"filter": {"cutoff_hz": true}}', r"filter\.cutoff_hz is True; it must be a number"),
-    ('{"filter": {"order": 0}}', r"filter\.order is 0; it must be >= 1"),
+    ('{"filter": {"order": 0}}', r"filter\.order is 0; it must be in \[1, 10\]"),
     ('{"filter": {"target_rate_hz": 1e400}}', r"filter\.target_rate_hz is inf"),
     ('{"filter": {"max_gap_s": [0.1]}}', r"filter\.max_gap_s is \[0\.1\]; it must be a number"),
     ('{"filter": null}', r"filter is None; it must be a mapping"),
@@ -59,3 +70,42 @@ def test_a_basis_too_large_to_allocate_is_refused_before_training(
     argv += ["--settings", '{"model": {"n_basis": 1000000000}}']
     fault = r"model\.n_basis is 1000000000; it must be in \[1, 64\]"
     assert_refused(run(argv, capsys), "train", "--settings", fault, [out])
+
+
+# Settings that size what a verb allocates or loops over: each has a bound, so a value a
+# thousand times too large (or a spacing a thousand times too fine) is refused by name before
+# anything is allocated, not met as a MemoryError or a run that never ends.
+ALLOCATING = [
+    ("robot", PlanConfig, {"rate_hz": 1e9}, r"robot\.rate_hz is 1000000000\.0; it must be in"),
+    ("robot", PlanConfig, {"spacing": 1e-9}, r"robot\.spacing is 1e-09; it must be in"),
+    ("timing", TimingConfig, {"tcp_speed": 0.1, "grid_subdivisions": 10**6}, r"grid_subdivisions"),
+    ("timing", TimingConfig, {"tcp_speed": 0.1, "check_oversampling": 10**6}, r"oversampling"),
+    ("ik", IKConfig, {"restarts": 10**6}, r"ik\.restarts is 1000000; it must be in"),
+    ("ik", IKConfig, {"max_iterations": 10**9}, r"ik\.max_iterations"),
+    ("scene", SceneConfig, {"timestep": 1e-9}, r"scene\.timestep is 1e-09; it must be >="),
+    ("model", ModelConfig, {"mle_max_iter": 10**9}, r"model\.mle_max_iter"),
+    ("projection", ProjectionConfig, {"spacing": 1e-9}, r"projection\.spacing"),
+    ("paths", PathsConfig, {"spacing": 1e-9}, r"paths\.spacing is 1e-09; it must be >="),
+    ("filter", FilterConfig, {"target_rate_hz": 1e9}, r"filter\.target_rate_hz"),
+    ("synth", SynthConfig, {"rate_hz": 1e9}, r"synth\.rate_hz"),
+]
+
+
+@pytest.mark.parametrize(
+    ("section", "cls", "values", "fault"), ALLOCATING, ids=[str(a[2]) for a in ALLOCATING]
+)
+def test_a_setting_that_sizes_an_allocation_is_bounded_and_refused_by_name(
+    section: str, cls: type[Settings], values: dict[str, float], fault: str
+) -> None:
+    with pytest.raises(SettingError, match=fault):
+        settings_from_dict(cls, values, section)
+
+
+def test_a_control_rate_too_high_to_allocate_is_refused_before_the_ik(
+    chain: Chain, tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    out = tmp_path / "trajectory.parquet"
+    argv = ["plan", "--dataset", str(chain.description), "--motion", str(chain.motion)]
+    argv += ["--out", str(out), "--settings", '{"robot": {"rate_hz": 1e9}}']
+    fault = r"robot\.rate_hz is 1000000000\.0; it must be in \[10, 10000\]"
+    assert_refused(run(argv, capsys), "plan", "--settings", fault, [out])

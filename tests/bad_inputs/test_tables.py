@@ -13,6 +13,7 @@ import pytest
 
 from prosip.io.sidecar import sidecar_path
 from prosip.io.tables import read_table_with_meta, write_table
+from prosip.tables.poses import poses_from_table
 from prosip.tables.schemas import TableKind
 from tests.bad_inputs.conftest import assert_refused, run
 from tests.chain import FAST_TRAINING, SERIES, TRIALS, Chain
@@ -108,7 +109,20 @@ MOTION: list[tuple[str, Mutation, str]] = [
      r"tool_qw, tool_qx, tool_qy, tool_qz .* norm 0"),
     ("nan_tool_position", _entry("tool_px", np.nan), r"column 'tool_px' .* nan is not a finite"),
     ("no_rows", lambda t: t.iloc[:0], r"the motion table has no rows"),
+    ("one_row", lambda t: t.iloc[:1], r"the motion has 1 row\(s\): a wipe along a path needs two"),
+    ("tool_5_cm_into_the_object", lambda t: _pushed_in(t, 0.05),
+     r"row 1: the tool's face lies 5\d\.\d mm inside the object .* deeper than the sponge's 30 mm"),
 ]  # fmt: skip
+
+
+def _pushed_in(motion: pd.DataFrame, depth: float) -> pd.DataFrame:
+    """The motion with the tool moved ``depth`` [m] further into the object, along each
+    contact frame's z."""
+    pushed = motion.copy()
+    into = poses_from_table(motion, "eta")[:, :3, 2]
+    for k, axis in enumerate("xyz"):
+        pushed[f"tool_p{axis}"] = motion[f"tool_p{axis}"] + depth * into[:, k]
+    return pushed
 
 
 @pytest.mark.parametrize(("mutate", "fault"), [v[1:] for v in MOTION], ids=[v[0] for v in MOTION])

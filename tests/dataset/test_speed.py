@@ -2,7 +2,7 @@ import numpy as np
 import pandas as pd
 import pytest
 
-from prosip.dataset.speed import process_speed
+from prosip.dataset.speed import process_speed, tcp_speed_limit
 from prosip.errors import InputFormatError
 
 
@@ -37,3 +37,11 @@ def test_process_speed_never_spans_two_trials() -> None:
 def test_process_speed_refuses_a_table_without_contact_points() -> None:
     with pytest.raises(InputFormatError, match="eta_px"):
         process_speed(_phase("t0", 0.02, 11).drop(columns="eta_px"))
+
+
+def test_a_demonstrated_speed_no_hand_wipes_at_is_refused_and_a_configured_one_wins() -> None:
+    assert tcp_speed_limit(None, 0.16) == 0.16
+    assert tcp_speed_limit(0.05, 50.0) == 0.05  # the user's own limit is taken as given
+    for wrong in (50.0, 0.0001):
+        with pytest.raises(InputFormatError, match=r"outside what a hand wipes at"):
+            tcp_speed_limit(None, wrong)

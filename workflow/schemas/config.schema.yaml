@@ -43,7 +43,8 @@ properties:
         description: capture rate [Hz]
         default: 240.0
         type: number
-        exclusiveMinimum: 0
+        minimum: 10.0
+        maximum: 2000.0
       length_units:
         description: Length Units of the Motive exports
         default: Millimeters
@@ -70,11 +71,13 @@ properties:
         default: 3
         type: integer
         minimum: 1
+        maximum: 10
       target_rate_hz:
         description: rate after downsampling [Hz]
         default: 200.0
         type: number
         exclusiveMinimum: 0
+        maximum: 10000.0
       min_part_s:
         description: shorter parts are dropped [s]
         default: 0.5
@@ -125,7 +128,7 @@ properties:
         description: neighbourhood sample spacing [m]
         default: 0.0015
         type: number
-        exclusiveMinimum: 0
+        minimum: 0.0001
       band:
         description: gap band forming the contact point [m]
         default: 0.001
@@ -190,7 +193,7 @@ properties:
         description: point spacing along a new path [m]
         default: 0.001
         type: number
-        exclusiveMinimum: 0
+        minimum: 0.0001
       snap_tolerance:
         description: a path file's picked point must lie this close to the surface of its
           object, to whose closest point it is snapped [m]
@@ -235,11 +238,13 @@ properties:
         default: 300
         type: integer
         minimum: 1
+        maximum: 100000
       map_max_iter:
         description: EM iterations at most in the MAP phase (0 skips it)
         default: 100
         type: integer
         minimum: 0
+        maximum: 100000
       tol:
         description: stop when the objective gains less than this per point [nats]
         default: 1.0e-06
@@ -324,12 +329,14 @@ properties:
         description: spacing of the approach and retreat poses [m]
         default: 0.001
         type: number
-        exclusiveMinimum: 0
+        minimum: 0.0001
+        maximum: 0.01
       rate_hz:
         description: control rate of the trajectories [Hz]
         default: 500.0
         type: number
-        exclusiveMinimum: 0
+        minimum: 10.0
+        maximum: 10000.0
       margin:
         description: fraction taken off every limit before timing [-]
         default: 0.0
@@ -370,7 +377,7 @@ properties:
             description: simulation step [s]; at most half contact_solref[0]
             default: 0.002
             type: number
-            exclusiveMinimum: 0
+            minimum: 0.0001
           foam_modulus:
             description: 'the sponge foam''s compressive modulus [Pa]; null: dataset.yaml''s
               tool.foam_modulus, else 40 kPa'
