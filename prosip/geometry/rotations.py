@@ -12,6 +12,7 @@ from numpy.typing import ArrayLike, NDArray
 from scipy.spatial.transform import Rotation
 
 __all__ = [
+    "angle_between_matrices",
     "angle_between_quats",
     "canonical_quat",
     "continuous_quats",
@@ -118,6 +119,13 @@ def angle_between_quats(a: ArrayLike, b: ArrayLike) -> FloatArray:
         np.linalg.norm(qa, axis=-1) * np.linalg.norm(qb, axis=-1)
     )
     return 2.0 * np.arccos(np.clip(dot, 0.0, 1.0))
+
+
+def angle_between_matrices(A: ArrayLike, B: ArrayLike) -> FloatArray:
+    """Rotation angle [rad] of ``A^T B``, in [0, pi], for (..., 3, 3) rotation matrices."""
+    relative = np.swapaxes(np.asarray(A, dtype=float), -1, -2) @ np.asarray(B, dtype=float)
+    cosine = (np.trace(relative, axis1=-2, axis2=-1) - 1.0) / 2.0
+    return np.asarray(np.arccos(np.clip(cosine, -1.0, 1.0)), dtype=np.float64)
 
 
 def transform_from_pq(p: ArrayLike, q: ArrayLike) -> FloatArray:

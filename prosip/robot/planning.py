@@ -11,6 +11,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from prosip.errors import ConfigError, ReachError
+from prosip.geometry.rotations import angle_between_matrices
 from prosip.robot.ik import IKConfig, IKProblem, solve_path
 from prosip.robot.kinematics import pinocchio_model
 from prosip.robot.limits import limit_report
@@ -203,7 +204,7 @@ def plan_motion(
     sample_segment = np.where(
         index < start - slack, APPROACH, np.where(index > last + slack, RETREAT, PATH)
     )
-    change = _rotation_change(T_robot_tcp, planned)
+    change = float(angle_between_matrices(T_robot_tcp[:, :3, :3], planned[:, :3, :3]).max())
     return Plan(trajectory, sample_segment, path_point, q, change, followed, note)
 
 
@@ -248,13 +249,6 @@ def _pass_progress(
         return None
     callback = progress
     return lambda done: callback(k * m + done, passes * m)
-
-
-def _rotation_change(T_given: FloatArray, T_planned: FloatArray) -> float:
-    """Largest angle between the rotations of two pose sequences (n, 4, 4) [rad]."""
-    R = np.einsum("nji,njk->nik", T_given[:, :3, :3], T_planned[:, :3, :3])
-    cosine = np.clip((np.einsum("nii->n", R) - 1.0) / 2.0, -1.0, 1.0)
-    return float(np.arccos(cosine).max())
 
 
 def plan_limit_ratios(

@@ -30,7 +30,7 @@ from scipy.spatial import cKDTree
 
 from prosip.errors import SimulationError
 from prosip.geometry.mesh import Mesh
-from prosip.geometry.rotations import transform_points
+from prosip.geometry.rotations import angle_between_matrices, transform_points
 from prosip.geometry.sampling import SurfaceSamples
 from prosip.robot.platform import SPONGE_LINK, Platform
 from prosip.robot.trajectory import Trajectory
@@ -61,6 +61,7 @@ __all__ = [
     "Validation",
     "ValidationConfig",
     "cleaned_points",
+    "faces_in_reach",
     "run_cleaning",
     "run_table",
     "simulate",
@@ -257,9 +258,7 @@ def validate_trajectory(
     """
     T_ro = np.asarray(T_robot_object, dtype=np.float64)
     path = np.asarray(path_points, dtype=np.float64)
-    sponge = platform.link(SPONGE_LINK).collision.size
-    radius = 0.5 * float(np.hypot(sponge[0], sponge[1])) + config.prism_margin
-    faces = faces_near_path(mesh.vertices, mesh.faces, path, radius)
+    faces = faces_in_reach(mesh, path, platform.link(SPONGE_LINK).collision.size, config)
     scene = build_scene(platform, mesh, T_ro, faces, config.scene)
     normal, force = (None, None) if press is None else press
     reference = reference_at_steps(
@@ -277,6 +276,16 @@ def validate_trajectory(
     cleaning = run_cleaning(scene, run, mesh, T_ro, path, config)
     metrics = validation_metrics(scene, reference, run, hits, mesh, T_ro, path, config, cleaning)
     return Validation(metrics, run, scene, cleaning)
+
+
+def faces_in_reach(
+    mesh: Mesh, path_points: FloatArray, sponge_size: ArrayLike, config: ValidationConfig
+) -> IntArray:
+    """(p,) the faces of ``mesh`` a sponge of ``sponge_size`` (length, width, ...) [m] can
+    reach along the path (n, 3) in O: within its half-diagonal plus ``config.prism_margin``."""
+    size = np.asarray(sponge_size, dtype=np.float64)
+    radius = 0.5 * float(np.hypot(size[0], size[1])) + config.prism_margin
+    return faces_near_path(mesh.vertices, mesh.faces, path_points, radius)
 
 
 def simulate(
@@ -812,6 +821,4 @@ def _tracking_errors(
     offset = np.einsum("nji,nj->ni", R_c, T_simulated[:, :3, 3] - T_commanded[:, :3, 3])
     lateral = 1000.0 * np.linalg.norm(offset[:, :2], axis=1)
     full = 1000.0 * np.linalg.norm(offset, axis=1)
-    relative = np.einsum("nji,njk->nik", R_c, T_simulated[:, :3, :3])
-    cos = np.clip((np.trace(relative, axis1=1, axis2=2) - 1.0) / 2.0, -1.0, 1.0)
-    return lateral, full, np.degrees(np.arccos(cos))
+    return lateral, full, np.degrees(angle_between_matrices(R_c, T_simulated[:, :3, :3]))

@@ -20,10 +20,9 @@ from prosip.sim.cleaning import (
     NEVER_CLEANED,
     cleaning_samples,
     cleaning_steps,
-    faces_near_path,
     in_band,
 )
-from prosip.sim.validation import ValidationConfig
+from prosip.sim.validation import ValidationConfig, faces_in_reach
 from prosip.synth.demonstrator import sponge_on_path
 from prosip.synth.policy import SeriesStyle
 from prosip.tables.columns import XI_COLUMNS
@@ -137,8 +136,7 @@ def person_band_cleaned(
     much of that band imitation can be expected to clean.
     """
     config = config or ValidationConfig()
-    reach = 0.5 * float(np.hypot(foam.size[0], foam.size[1])) + config.prism_margin
-    faces = faces_near_path(mesh.vertices, mesh.faces, path_points, reach)
+    faces = faces_in_reach(mesh, path_points, foam.size, config)
     samples = cleaning_samples(mesh, faces, config.clean_spacing)
     band = in_band(samples.points, path_points, 0.5 * foam.size[1])
     grid = (len(person.s), *foam.grid)
