@@ -1,19 +1,23 @@
 """``prosip info FILE``: what a table, report table, record or model file says about itself:
 its schema (columns, types, units, descriptions) and version, and its provenance (the stage,
 prosip version and commit, the settings and their hash, and the input and source files with
-sizes and checksums)."""
+sizes and checksums). ``--verify`` checks those claims (:mod:`prosip.io.verification`, and a
+sub-model's values as ``generate`` reads them) and exits 1 with a line per claim that does not
+hold."""
 
 from __future__ import annotations
 
 import argparse
 import json
 from collections.abc import Iterator
+from dataclasses import replace
 from typing import TYPE_CHECKING
 
-from prosip.cli.common import Verb
+from prosip.cli.common import Verb, log
 
 if TYPE_CHECKING:
     from prosip.io.fileinfo import FileInfo
+    from prosip.io.verification import Verification
     from prosip.tables.provenance import FileRecord, Provenance
 
 __all__ = ["VERBS", "info_lines"]
@@ -24,12 +28,54 @@ def _info_arguments(p: argparse.ArgumentParser) -> None:
         "file",
         help="a prosip table (.parquet), report table (.csv), JSON record or model file (.npz)",
     )
+    p.add_argument(
+        "--verify",
+        action="store_true",
+        help="check the file's claims: its provenance's checksums against the files it names "
+        "(where found from here), its table kind and units against prosip's schemas, a CSV's "
+        "sidecar against its header, a model's sidecar against its arrays; exit 1 with a line "
+        "per mismatch",
+    )
 
 
 def cmd_info(args: argparse.Namespace) -> None:
+    from prosip.errors import InputFormatError
     from prosip.io.fileinfo import describe_file
 
-    print("\n".join(info_lines(describe_file(args.file), args.file)))
+    info = describe_file(args.file)
+    print("\n".join(info_lines(info, args.file)))
+    if not args.verify:
+        claims = f"these are the file's claims (prosip info --verify {args.file})"
+        print(f"\nverified: nothing; {claims}")
+        return
+    verification = _verified(args.file, info)
+    print("", f"verified: {'; '.join(verification.checked) or 'nothing to check'}", sep="\n")
+    for line in verification.unchecked:
+        print(f"not verified: {line}")
+    for line in verification.mismatches:
+        log(f"{args.file}: mismatch: {line}")
+    if verification.mismatches:
+        count = len(verification.mismatches)
+        raise InputFormatError(
+            f"{count} of its claims do{'es' if count == 1 else ''} not hold (listed above)",
+            path=args.file,
+        )
+
+
+def _verified(path: str, info: FileInfo) -> Verification:
+    """The file's claims checked, and a sub-model's values as ``generate`` reads them."""
+    from prosip.errors import ProsipError
+    from prosip.io.verification import verify_file
+    from prosip.model.record import SUBMODEL_FORMAT, load_submodel
+
+    verification = verify_file(path)
+    if info.what != SUBMODEL_FORMAT.tag or verification.mismatches:
+        return verification
+    try:
+        load_submodel(path)
+    except ProsipError as error:
+        return replace(verification, mismatches=(error.message,))
+    return replace(verification, checked=(*verification.checked, "values of the sub-model"))
 
 
 def info_lines(info: FileInfo, name: str) -> list[str]:

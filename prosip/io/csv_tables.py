@@ -28,6 +28,7 @@ from prosip.tables.provenance import PROVENANCE_KEY, Provenance
 from prosip.tables.schemas import SCHEMAS, TableKind, require_columns
 
 __all__ = [
+    "CSVW_TYPES",
     "CSV_SCHEMA_KEY",
     "CsvColumn",
     "CsvMetadata",
@@ -40,7 +41,7 @@ CSV_SCHEMA_KEY = "prosip.schema"
 """The key of a sidecar that holds the table kind and version (its provenance is under
 :data:`~prosip.tables.provenance.PROVENANCE_KEY`)."""
 
-_CSVW_TYPES = {"float": "double", "int": "integer", "bool": "boolean", "str": "string"}
+CSVW_TYPES = {"float": "double", "int": "integer", "bool": "boolean", "str": "string"}
 """CSVW's datatype of a column of each declared kind."""
 
 
@@ -89,7 +90,7 @@ def write_csv_table(
         column = {"name": str(name), "titles": str(name)}
         if declared is not None:
             column |= {
-                "datatype": _CSVW_TYPES[declared.kind],
+                "datatype": CSVW_TYPES[declared.kind],
                 "dc:description": declared.description,
                 "schema:unitText": declared.unit,
             }

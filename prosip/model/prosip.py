@@ -86,6 +86,11 @@ class SubModel:
         return self.summary.series
 
 
+_SHARED_SETTINGS = ("features", "curvature", "n_basis")
+"""The settings every sub-model of a model shares: the basis is read on the same inputs, at the
+same curvature scale, with as many RBFs, so that their predictions may be aggregated."""
+
+
 @dataclass(frozen=True)
 class ProSIPModel:
     """The N + 1 sub-models; ``submodels[k]`` has index k."""
@@ -96,9 +101,14 @@ class ProSIPModel:
         indices = [sub.index for sub in self.submodels]
         if indices != list(range(len(self.submodels))) or not self.submodels:
             raise ModelError(f"sub-model indices are {indices}; need 0, 1, ..., N in order")
-        kinds = {sub.config.features for sub in self.submodels}
-        if len(kinds) != 1:
-            raise ModelError(f"sub-models use different features {sorted(kinds)}; need one kind")
+        for setting in _SHARED_SETTINGS:
+            values = {str(getattr(sub.config, setting)) for sub in self.submodels}
+            if len(values) != 1:
+                listed = ", ".join(sorted(values))
+                raise ModelError(
+                    f"sub-models were trained with different {setting} ({listed}): train them "
+                    "all with one configuration"
+                )
         outputs = {sub.summary.outputs for sub in self.submodels}
         if len(outputs) != 1:
             names = " and ".join(", ".join(o) for o in sorted(outputs))

@@ -24,7 +24,7 @@ from prosip.io.record import RecordFormat, read_record, write_record
 from prosip.io.sidecar import sidecar_path
 from prosip.model.basis import RBFBasis
 from prosip.model.config import ModelConfig
-from prosip.model.data import CONTEXT_COLUMNS, FORCE_OUTPUT, XI_COLUMNS
+from prosip.model.data import CONTEXT_COLUMNS, FEATURE_NAMES, FORCE_OUTPUT, XI_COLUMNS
 from prosip.model.em import FitHistory, Params
 from prosip.model.prosip import ProSIPModel, SubModel, TrainingSummary
 from prosip.settings import dict_from_settings, settings_from_dict
@@ -152,6 +152,8 @@ def _submodel(meta: Mapping[str, Any], arrays: Mapping[str, FloatArray]) -> SubM
     shapes = {name: arrays[name].shape for name in ARRAY_NAMES}
     if basis.centres.ndim != 3 or basis.widths.shape != basis.centres.shape or shapes != expected:
         raise ValueError(f"array shapes {shapes} do not fit the basis {basis.centres.shape}")
+    config = settings_from_dict(ModelConfig, _config(meta), "config")
+    _check_basis_settings(basis, config, training)
     _check_values(basis, arrays, outputs)
     summary = TrainingSummary(
         series=str(training["series"]),
@@ -167,7 +169,7 @@ def _submodel(meta: Mapping[str, Any], arrays: Mapping[str, FloatArray]) -> SubM
     )
     return SubModel(
         index=int(meta["index"]),
-        config=settings_from_dict(ModelConfig, _config(meta), "config"),
+        config=config,
         basis=basis,
         params=Params(arrays["mu_z"], arrays["sigma_z"], arrays["sigma_y"]),
         history=FitHistory(
@@ -176,6 +178,29 @@ def _submodel(meta: Mapping[str, Any], arrays: Mapping[str, FloatArray]) -> SubM
         ),
         summary=summary,
     )
+
+
+def _check_basis_settings(
+    basis: RBFBasis, config: ModelConfig, training: Mapping[str, Any]
+) -> None:
+    """Refuse a basis whose size is not what the record's settings make: n_basis RBFs on each
+    of the feature kind's inputs, named as the training summary names them.
+
+    Raises:
+        ValueError: naming the setting and the basis's shape.
+    """
+    names = FEATURE_NAMES[config.features]
+    if (basis.n_basis, basis.n_features) != (config.n_basis, len(names)):
+        raise ValueError(
+            f"the basis has {basis.n_basis} RBFs on {basis.n_features} input(s), but the "
+            f"settings say n_basis {config.n_basis} on the {len(names)} of features "
+            f"{config.features!r}"
+        )
+    if tuple(training["feature_names"]) != names:
+        raise ValueError(
+            f"training.feature_names is {list(training['feature_names'])}; features "
+            f"{config.features!r} are {list(names)}"
+        )
 
 
 # Plausible magnitudes of a trained sub-model: xi is millimetres to centimetres and quaternion

@@ -32,7 +32,11 @@ made it. A JSON record (a simulation's metrics, the reference check) and a model
 sidecar hold their provenance under the same key `prosip.provenance`, and a curvature file
 (`.npz`) in its array of that name.
 
-`prosip info FILE` prints all of it, for a table, a report table, a record or a model file. A
+`prosip info FILE` prints all of it, for a table, a report table, a record or a model file;
+`prosip info --verify FILE` checks it instead of repeating it (the checksums of the files its
+provenance names, where they are found; the table kind, version and every unit against the
+schemas below, and the values against their ranges; a CSV's sidecar against its header; a
+model's sidecar against its arrays and its values) and exits 1 with a line per mismatch. A
 stage refuses an input table whose stored schema is another kind's or another version's, or
 whose column has another type or unit, naming the file and the column; a table without a
 stored schema (your own) is checked by its values: the columns, their types and the plausible

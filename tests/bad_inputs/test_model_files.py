@@ -56,6 +56,13 @@ def _process_speed(value: float) -> Tamper:
     return tamper
 
 
+def _setting(name: str, value: object) -> Tamper:
+    def tamper(arrays: Arrays, meta: Meta) -> None:
+        meta["config"][name] = value
+
+    return tamper
+
+
 def _not_positive_definite(arrays: Arrays, meta: Meta) -> None:
     arrays["sigma_z"] = -arrays["sigma_z"]
 
@@ -79,6 +86,11 @@ TAMPERED: list[tuple[str, Tamper, str]] = [
     ("process_speed_50_m_s", _process_speed(50.0),
      r"training.process_speed is 50 m/s; it must be in \(0, 2\]"),
     ("process_speed_zero", _process_speed(0.0), r"training.process_speed is 0 m/s"),
+    ("n_basis_not_the_basis", _setting("n_basis", 5),
+     r"the basis has 8 RBFs on 1 input\(s\), but the settings say n_basis 5"),
+    ("features_not_the_basis", _setting("features", "k1k2"),
+     r"the basis has 8 RBFs on 1 input\(s\), but the settings say n_basis 8 on the 2 of "
+     r"features 'k1k2'"),
 ]  # fmt: skip
 
 
@@ -176,6 +188,21 @@ def test_a_broken_model_file_is_refused_naming_it(
     named = breakage(models[1])
     out = tmp_path / "motion.parquet"
     assert_refused(run(_generate(chain, models, out), capsys), "generate", named, fault, [out])
+
+
+def test_sub_models_trained_at_another_curvature_scale_are_refused_together(
+    chain: Chain, tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    models = _copies(chain, tmp_path / "models")
+    meta, arrays = read_record(models[1], SUBMODEL_FORMAT)
+    meta = {k: v for k, v in meta.items() if k not in ("format", "format_version", "arrays")}
+    meta["config"]["curvature"] = {"object": "tool", "tool": "object"}[meta["config"]["curvature"]]
+    write_record(models[1], SUBMODEL_FORMAT, arrays, meta)
+    out = tmp_path / "motion.parquet"
+    result = run(_generate(chain, models, out), capsys)
+    assert result.code == 1 and len(result.lines) == 1, result.lines
+    assert re.search(r"different curvature \(object, tool\): train them all", result.last)
+    assert str(models[1]) in result.last and not out.exists()
 
 
 def test_two_files_of_the_same_sub_model_are_refused(

@@ -32,10 +32,21 @@ def _scaled_column(lines: Lines, column: int, factor: float) -> Lines:
     out = lines[:FIRST]
     for line in lines[FIRST:]:
         cells = line.split(",")
-        if line:
+        if line and cells[column]:  # an occluded frame's cells stay empty
             cells[column] = f"{float(cells[column]) * factor:.6f}"
         out.append(",".join(cells))
     return out
+
+
+def _scaled_positions(lines: Lines, factor: float, frame: int | None = None) -> Lines:
+    """The rigid body's position cells (columns 6-8) times ``factor``: of one frame, or all."""
+    for column in (6, 7, 8):
+        if frame is None:
+            lines = _scaled_column(lines, column, factor)
+        else:
+            value = float(_cells(lines, frame)[column]) * factor
+            lines = _set(lines, frame, column, f"{value:.6f}")
+    return lines
 
 
 def _header(lines: Lines, old: str, new: str) -> Lines:
@@ -67,6 +78,11 @@ VARIANTS: list[tuple[str, Callable[[Lines], Lines], str]] = [
     ("cell_of_1e300_mm", lambda lines: _set(lines, 100, 6, "1e300"), r"row 108: .*beyond 50 m"),
     ("millimetres_labelled_metres", lambda lines: _header(lines, "Millimeters", "Meters"),
      r"beyond 50 m.*another unit"),
+    ("metres_labelled_millimetres", lambda lines: _scaled_positions(lines, 1e-3),
+     r"every position lies within 5 mm of the tracking origin.*Millimeters.*another unit"),
+    ("one_row_in_metres", lambda lines: _scaled_positions(lines, 1e-3, frame=60),
+     r"row 68: the position jumps .* m/s.*1000 times.*another length unit than the file's "
+     r"Millimeters"),
     ("time_in_milliseconds", lambda lines: _scaled_column(lines, 1, 1000.0),
      r"time column advances .* another unit"),
     ("duplicated_frame", _duplicated_row, r"row 18: .*strictly increasing"),

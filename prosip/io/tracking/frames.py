@@ -20,7 +20,9 @@ from prosip.tables.columns import pose_columns
 
 __all__ = [
     "LENGTH_UNITS",
+    "NEAR_ORIGIN",
     "RATES_HZ",
+    "TOP_SPEED",
     "TRACKING_COLUMNS",
     "Poses",
     "check_near_one",
@@ -48,6 +50,14 @@ wrong (millimetres read as metres)."""
 RATES_HZ = (10.0, 10_000.0)
 """The frame rates an optical tracking system records a hand-held tool at [Hz] (30-360 Hz is
 usual). Outside them the time unit is wrong (milliseconds read as seconds) or so is the rate."""
+
+TOP_SPEED = 30.0
+"""No hand moves a tool faster than this [m/s] (a pitcher's hand reaches about 20 m/s; people
+wipe at 0.1-0.3 m/s). Faster between neighbouring frames, a row is in another length unit."""
+
+NEAR_ORIGIN = 0.005
+"""A tracked tool is never within this of the tracking origin for a whole take [m]; a take
+that is has positions in metres read as millimetres (a tracking volume of 5 m becomes 5 mm)."""
 
 # The time column's step may differ from the export's frame period this much (Motive rounds its
 # times to milliseconds: a 360 Hz export steps 2.8 or 2.7 ms); more means another time unit.
@@ -81,7 +91,9 @@ def frame_table(path: Path, poses: Poses) -> pd.DataFrame:
     Raises:
         InputFormatError: naming the row: missing or non-increasing times, a frame rate
             outside :data:`RATES_HZ`, a time step that is not the frame period, a quaternion
-            that is not unit, a position beyond :data:`REACH`; or every frame occluded.
+            that is not unit, a position beyond :data:`REACH`, a step between visible frames
+            faster than :data:`TOP_SPEED`; every frame occluded, or all within
+            :data:`NEAR_ORIGIN` of the origin.
     """
     _check_time(path, poses.t, poses.first_line)
     rate_hz = float(str(poses.attrs["rate_hz"]))
@@ -95,6 +107,8 @@ def frame_table(path: Path, poses: Poses) -> pd.DataFrame:
     norms = np.linalg.norm(poses.q, axis=1)
     check_near_one(path, norms, poses.valid, poses.first_line, "quaternion norm")
     _check_reach(path, poses)
+    _check_jumps(path, poses)
+    _check_spread(path, poses)
     q = np.full_like(poses.q, np.nan)
     q[poses.valid] = continuous_quats(poses.q[poses.valid] / norms[poses.valid, None])
     p = np.where(poses.valid[:, None], poses.p, np.nan)
@@ -198,6 +212,42 @@ def _check_reach(path: Path, poses: Poses) -> None:
             f"file's length units are {units}; are the positions in another unit?",
             path=path,
             row=poses.first_line + i,
+        )
+
+
+def _check_jumps(path: Path, poses: Poses) -> None:
+    """Refuse a visible frame that lies farther from the visible frame before it than a hand
+    moves a tool in the time between them (:data:`TOP_SPEED`), naming its row."""
+    rows = np.flatnonzero(poses.valid)
+    p = poses.p[rows]
+    step = np.linalg.norm(np.diff(p, axis=0), axis=1)
+    speed = step / np.diff(poses.t[rows])
+    fast = ~(speed <= TOP_SPEED)
+    if fast.any():
+        i = _first(fast)
+        before, after = float(np.linalg.norm(p[i])), float(np.linalg.norm(p[i + 1]))
+        ratio = max(before, after) / max(min(before, after), 1e-12)
+        raise InputFormatError(
+            f"the position jumps {step[i]:.6g} m from the visible row before ({speed[i]:.4g} "
+            f"m/s, faster than a hand moves a tool, {TOP_SPEED:g} m/s); its distance from the "
+            f"origin is {ratio:.4g} times the other's: does a row hold another length unit than "
+            f"the file's {poses.attrs.get('length_units', 'metres')}?",
+            path=path,
+            row=poses.first_line + int(rows[i + 1]),
+        )
+
+
+def _check_spread(path: Path, poses: Poses) -> None:
+    """Refuse a take whose visible positions all lie within :data:`NEAR_ORIGIN` of the
+    origin."""
+    farthest = float(np.linalg.norm(poses.p[poses.valid], axis=1).max())
+    if farthest < NEAR_ORIGIN:
+        raise InputFormatError(
+            f"every position lies within {NEAR_ORIGIN * 1e3:g} mm of the tracking origin "
+            f"(the farthest {farthest * 1e3:.3g} mm): no tracked tool stays there for a whole "
+            f"take; the file's length units are {poses.attrs.get('length_units', 'metres')}: "
+            "are the positions in another unit (metres read as millimetres)?",
+            path=path,
         )
 
 
