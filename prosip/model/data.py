@@ -27,6 +27,7 @@ __all__ = [
     "FEATURE_NAMES",
     "FORCE_OUTPUT",
     "N_XI",
+    "TOUCHDOWN_TRAVEL",
     "XI_COLUMNS",
     "Y_COLUMNS",
     "TrainingData",
@@ -113,25 +114,32 @@ def output_columns(frame: pd.DataFrame) -> tuple[str, ...]:
 
 
 def training_data(frame: pd.DataFrame, features: FeatureMap) -> TrainingData:
-    """Validate the feature table and turn it into arrays of the ``features`` it maps to.
+    """Validate the feature table and turn it into arrays of the ``features`` it maps to;
+    with a force, each trial without its touchdown and lift-off (:data:`TOUCHDOWN_TRAVEL`).
 
     Raises:
-        ModelError: a column is missing, a value is not finite, the table is empty, a series
-            has fewer than 2 trials, or (phase) a trial has no duration.
+        ModelError: a column is missing (with a force, the contact point ``eta_p*`` too), a
+            value is not finite, the table is empty, a series has fewer than 2 trials, or
+            (phase) a trial has no duration.
     """
     sources = features.columns
     outputs = output_columns(frame)
     y_columns = [*outputs, *CONTEXT_COLUMNS]
-    _require_columns(frame, ["series", "trial", *y_columns, *sources], "feature table")
+    contact = _CONTACT_POINT if FORCE_OUTPUT in outputs else []
+    _require_columns(frame, ["series", "trial", *y_columns, *sources, *contact], "feature table")
     if frame.empty:
         raise ModelError("the feature table has no rows; training needs at least 2 trials")
-    _require_finite(frame, [*y_columns, *sources], "feature table")
+    _require_finite(frame, [*y_columns, *sources, *contact], "feature table")
     series_codes, series_names = pd.factorize(frame["series"].astype(str), sort=True)
     trial_codes, trial_names = pd.factorize(frame["trial"].astype(str), sort=True)
     key = series_codes.astype(np.int64) * len(trial_names) + trial_codes
     order = np.argsort(key, kind="stable")
     key = key[order]
-    starts = np.flatnonzero(np.r_[True, key[1:] != key[:-1]])
+    starts = _starts(key)
+    if contact:
+        wiping = _wiping(frame[contact].to_numpy(dtype=float)[order], starts)
+        order, key = order[wiping], key[wiping]
+        starts = _starts(key)
     trial_series = (key[starts] // len(trial_names)).astype(np.intp)
     series = tuple(str(s) for s in series_names)
     _require_two_trials(series, trial_series)
@@ -155,6 +163,38 @@ def training_data(frame: pd.DataFrame, features: FeatureMap) -> TrainingData:
         feature_names=FEATURE_NAMES[features.kind],
         outputs=outputs,
     )
+
+
+TOUCHDOWN_TRAVEL = 0.001
+"""[m] Where a trial has a force, its rows before the contact point first lies this far from
+where the sponge touched down, and after it last does from where it lifted off, are left out
+of training. There the person presses the sponge on in place (or lets go): the force ramps from
+0 N and the face sinks in at the path's first (or last) point. Learned, the ramp would pull the
+force and the depth learned at the curvature of the path's ends far below the wipe's (a
+tenth of the demo's rows, 3 N at the front edges' ends). The robot's controller makes its own
+touchdown (``simulation.controller.force.touchdown_rate``)."""
+
+_CONTACT_POINT = ["eta_px", "eta_py", "eta_pz"]
+
+
+def _starts(key: IntArray) -> IntArray:
+    """(J,) the first row of each run of equal trial keys (n,)."""
+    return np.flatnonzero(np.r_[True, key[1:] != key[:-1]])
+
+
+def _wiping(points: FloatArray, starts: IntArray) -> NDArray[np.bool_]:
+    """(n,) the rows of each trial (from ``starts``, (J,)) from the first whose contact point
+    (n, 3) [m] lies :data:`TOUCHDOWN_TRAVEL` from the trial's first to the last that lies so far
+    from its last; all of a trial that never moves so far."""
+    keep = np.ones(len(points), dtype=bool)
+    for first, end in zip(starts, np.r_[starts[1:], len(points)], strict=True):
+        trial = points[first:end]
+        left = np.linalg.norm(trial - trial[0], axis=1) > TOUCHDOWN_TRAVEL
+        before = np.linalg.norm(trial - trial[-1], axis=1) > TOUCHDOWN_TRAVEL
+        if left.any() and before.any():
+            keep[first:end] = False
+            keep[first + np.argmax(left) : end - np.argmax(before[::-1])] = True
+    return keep
 
 
 def path_features(path: pd.DataFrame, features: FeatureMap) -> FloatArray:

@@ -18,7 +18,8 @@ from prosip.model.baselines import (
     predict_constant,
     predict_kernel_regression,
 )
-from prosip.model.data import XI_COLUMNS
+from prosip.model.config import ModelConfig
+from prosip.model.data import XI_COLUMNS, training_data
 from prosip.model.evaluation import score
 from prosip.model.prosip import ProSIPModel, train
 from prosip.model.record import load_model, load_submodel, save_submodel
@@ -110,3 +111,39 @@ def test_the_sub_model_files_keep_the_force_and_refuse_a_mix(
     mixed = save_submodel(plain.submodels[1], tmp_path / "plain_1.npz")
     with pytest.raises(ModelError, match="predict different outputs"):
         load_model([files[0], mixed, files[2]])
+
+
+def with_ramps(frame: pd.DataFrame, samples: int) -> pd.DataFrame:
+    """Each trial of the table with a touchdown and a lift-off: ``samples`` rows at its first
+    (and last) row's curvature and pose, the force ramping from 0 N to that row's force."""
+    trials = []
+    for _, trial in frame.groupby(["series", "trial"], sort=False):
+        ramp = np.linspace(0.0, 1.0, samples, endpoint=False)
+        first = trial.iloc[[0] * samples].assign(f_n=trial["f_n"].iloc[0] * ramp)
+        last = trial.iloc[[-1] * samples].assign(f_n=trial["f_n"].iloc[-1] * ramp[::-1])
+        trials.append(pd.concat([first, trial, last]))
+    return pd.concat(trials, ignore_index=True)
+
+
+def test_a_trials_touchdown_and_lift_off_are_left_out_of_training(frame: pd.DataFrame) -> None:
+    ramped = with_ramps(frame, samples=30)
+    data = training_data(ramped, ModelConfig().feature_map)
+    # The rows pressed in place at each end go, and with them the rows within 1 mm of the
+    # trials' ends (the synthetic contact point moves 0.3 m over s = 0..1, a few rows a mm)
+    assert len(frame) - 0.05 * len(frame) < data.n_points < len(frame)
+    assert data.y[:, 6].min() > 0.5 * np.median(data.y[:, 6])
+    # without a force, nothing is left out
+    plain = ramped.drop(columns="f_n")
+    assert training_data(plain, ModelConfig().feature_map).n_points == len(ramped)
+
+
+def test_the_force_learned_at_a_paths_ends_is_the_wiping_force_not_the_touchdown(
+    frame: pd.DataFrame,
+) -> None:
+    model = train(with_ramps(frame, samples=40), FAST)
+    path = path_of(frame)
+    motion = generate(model, path, aggregation="intent", series=str(path["series"].iloc[0]))
+    ends = [0, len(path) - 1]
+    truth = pressing(path[["kappa1", "kappa2"]].mean(axis=1).to_numpy())[ends]
+    # measured: 0.31 N and 0.13 N off, as without ramps; with the ramps learned, 4.1 and 3.6 N low
+    assert np.abs(motion.xi[ends, 6] - truth).max() < 0.8
