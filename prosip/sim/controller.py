@@ -45,6 +45,7 @@ first contact at a few newtons.
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 
 import mujoco
@@ -293,7 +294,7 @@ class TaskSpaceImpedance:
         # the foam pressed flat: every column's spring and damper in parallel
         self._foam = scene.pad_stiffness * scene.qpos_pad.size
         self._foam_damping = scene.pad_damping * scene.qpos_pad.size
-        dt = model.opt.timestep
+        dt = self._dt = float(model.opt.timestep)
         self._smoothing = dt / (dt + 1.0 / (2.0 * np.pi * gains.force.filter_hz))
         self._sensed = np.zeros(3)  # low-passed force on the sponge, in R [N]
         self.command = 0.0
@@ -316,7 +317,7 @@ class TaskSpaceImpedance:
         R = data.site_xmat[scene.site_rigid_tcp].reshape(3, 3)
         mujoco.mj_jacSite(model, data, self._jac[:3], self._jac[3:], scene.site_rigid_tcp)
         # Jacobian and wrench in the tool frame: J^T W is the same in any frame
-        jac_tool = np.vstack([R.T @ self._jac[:3], R.T @ self._jac[3:]])
+        jac_tool = (R.T @ self._jac.reshape(2, 3, -1)).reshape(6, -1)
         J = jac_tool[:, scene.dof_arm]
         twist = jac_tool @ data.qvel
         rate = (reference.twist[k].reshape(2, 3) @ R).ravel() - twist
@@ -359,7 +360,7 @@ class TaskSpaceImpedance:
                 self.pressing = False
                 return
             self.command, self._integral = gains.touch_force, 0.0
-        dt = float(self.scene.model.opt.timestep)
+        dt = self._dt
         step = gains.touchdown_rate * dt
         previous = self.command
         self.command = min(max(target, previous - step), previous + step)
@@ -371,7 +372,7 @@ class TaskSpaceImpedance:
             integral = self._integral + gains.integral_gain * (self.command - sensed) * dt
             self._integral = min(max(integral, -gains.integral_limit), gains.integral_limit)
         inertia = float(n @ self._inertia @ n)
-        damping = 2.0 * gains.damping_ratio * np.sqrt(self._foam * inertia)
+        damping = 2.0 * gains.damping_ratio * math.sqrt(self._foam * inertia)
         # the foam pressed flat gives the command's change at this speed along -n: the damper
         # lets the arm move so, or the force lags the command by damping / stiffness (75 ms)
         lead = (self.command - previous) / dt / self._foam
@@ -386,7 +387,7 @@ class TaskSpaceImpedance:
         """(3,) the push [N] against the expected friction, along the commanded TCP velocity
         (3,) in the face's plane (normal n (3,)), both in the tool frame."""
         sliding = velocity - (velocity @ n) * n
-        speed = max(float(np.linalg.norm(sliding)), _SLIDING)
+        speed = max(math.sqrt(float(sliding @ sliding)), _SLIDING)
         push: FloatArray = self.gains.force.friction_feedforward * self.command / speed * sliding
         return push
 

@@ -525,6 +525,7 @@ class _Recorder:
         self.pressing = np.zeros(n, dtype=bool)
         self.saturated = np.zeros(n, dtype=bool)
         self.sponge_contacts = np.zeros(0, dtype=np.int64)  # ids into data.contact, last step
+        self.sponge_side = np.zeros(0)  # +1 where the sponge is geom2 of that contact, else -1
         self.touches: list[tuple[int, FloatArray, FloatArray]] = []  # step, points, forces
 
     def state(self, data: mujoco.MjData, k: int, saturated: BoolArray) -> None:
@@ -537,18 +538,21 @@ class _Recorder:
         compression = self.compression[k]
         compression[:] = -data.qpos[scene.qpos_pad]
         self.saturated[k] = saturated.any()
-        self.sponge_contacts = _NONE
+        self.sponge_contacts, self.sponge_side = _NONE, _NO_SIDE
         pressed = compression[compression > _PRESSED]
         self.T_pad[k, :3, 3] = self.T_tcp[k, :3, 3]
         if len(pressed):
             self.T_pad[k, :3, 3] -= R[:, 2] * float(pressed.mean())
         if data.ncon:
             # every contact pairs one object prism with one robot geom (see scene contype)
-            robot_part = self.scene.geom_role[data.contact.geom].max(axis=1)
+            roles = self.scene.geom_role[data.contact.geom]
+            robot_part = roles.max(axis=1)
             present = np.zeros(len(GeomRole) + 1, dtype=bool)
             present[robot_part] = True
             self.contact[k] = present[_ROBOT_ROLES]
-            self.sponge_contacts = np.flatnonzero(robot_part == GeomRole.SPONGE)
+            self.sponge_contacts = np.flatnonzero(robot_part == _SPONGE)
+            # the frame's normal points from geom1 to geom2, and pushes geom2 along it
+            self.sponge_side = np.where(roles[self.sponge_contacts, 1] == _SPONGE, 1.0, -1.0)
         self.contact[k, 0] |= len(pressed) > 0
 
     def command(self, k: int, controller: TaskSpaceImpedance) -> None:
@@ -562,7 +566,7 @@ class _Recorder:
         contact's normal force."""
         contacts = self.sponge_contacts
         local = _contact_forces(data, contacts)
-        push = _sensed(self.scene, data, contacts, local)
+        push = _sensed(self.scene, data, contacts, self.sponge_side * local.T)
         self.force[k] = float(push @ normal)
         if len(contacts):
             self.touches.append((k, data.contact.pos[contacts].copy(), local[:, 0].copy()))
@@ -606,6 +610,8 @@ _FAILING = np.array([int(kind) for kind in _FAILURES])
 
 
 _NONE = np.zeros(0, dtype=np.int64)
+_NO_SIDE = np.zeros(0)
+_SPONGE = int(GeomRole.SPONGE)  # an int: numpy compares an IntEnum member ten times slower
 _ROWS = np.arange(3)
 _ROBOT_ROLES = np.array([GeomRole.SPONGE, GeomRole.MOUNT, GeomRole.LINK])
 _PRESSED = 1e-5
@@ -634,11 +640,13 @@ def _warnings(data: mujoco.MjData) -> dict[str, int]:
     }
 
 
-def _sensed(scene: Scene, data: mujoco.MjData, contacts: IntArray, local: FloatArray) -> FloatArray:
+def _sensed(
+    scene: Scene, data: mujoco.MjData, contacts: IntArray, on_sponge: FloatArray
+) -> FloatArray:
     """(3,) the force [N] in R the object pushes the sponge with, as a force sensor between
     the holder and the foam reads it: along the tool z what the foam columns' springs pass on,
     in the face's plane the friction of the sponge's ``contacts`` (ids into ``data.contact``,
-    their forces ``local`` (c, 3) in their frames).
+    their forces on the sponge ``on_sponge`` (3, c) in their frames).
 
     The springs, not the contacts: a column sliding over a seam between two prisms shares its
     force between them from one step to the next (the contacts' sum swings by a third at
@@ -649,10 +657,8 @@ def _sensed(scene: Scene, data: mujoco.MjData, contacts: IntArray, local: FloatA
     R = data.site_xmat[scene.site_rigid_tcp].reshape(3, 3)
     push = np.zeros(3)
     if len(contacts):
-        # the frame's normal points from geom1 to geom2, and pushes geom2 along it
-        side = np.where(scene.geom_role[data.contact.geom2[contacts]] == GeomRole.SPONGE, 1.0, -1.0)
-        frames = data.contact.frame[contacts].reshape(-1, 3, 3)
-        push = R.T @ np.einsum("cj,cji->i", side[:, None] * local, frames)
+        # sum over contacts c and their axes j of force[j, c] * frame[c, j, :], one product
+        push = R.T @ (on_sponge.T.ravel() @ data.contact.frame[contacts].reshape(-1, 3))
     # a column's slide is at minus its compression: its spring pushes the holder back (-z)
     push[2] = scene.pad_stiffness * float(data.qpos[scene.qpos_pad].sum())
     return R @ push
