@@ -12,7 +12,6 @@ that was not looked at.
 from __future__ import annotations
 
 import csv
-import hashlib
 import json
 import zipfile
 from collections.abc import Callable, Iterable, Iterator, Sequence
@@ -26,14 +25,12 @@ import pyarrow.parquet as pq
 from prosip.errors import ProsipError
 from prosip.io.arrow_schema import UNIT, StoredSchema, stored_schema
 from prosip.io.csv_tables import CSVW_TYPES, read_csv_metadata
-from prosip.io.provenance import read_provenance
+from prosip.io.provenance import file_record, read_provenance
 from prosip.io.sidecar import sidecar_path
 from prosip.tables.provenance import PROVENANCE_KEY, FileRecord
 from prosip.tables.schemas import ARROW_TYPES, SCHEMAS, TableKind, TableSchema, table_kind
 
 __all__ = ["Verification", "verify_file"]
-
-_CHUNK = 1 << 20
 
 
 @dataclass(frozen=True)
@@ -105,22 +102,13 @@ def verify_file(path: str | Path) -> Verification:
 def _checksum_mismatches(files: Iterable[FileRecord]) -> Iterator[str]:
     """A line for each file whose size or SHA-256 is no longer what provenance recorded."""
     for record in files:
-        file = Path(record.path)
-        size = file.stat().st_size
-        digest = _sha256(file)
-        if (size, digest) != (record.size, record.sha256):
+        now = file_record(record.path)
+        if (now.size, now.sha256) != (record.size, record.sha256):
             yield (
                 f"{record.path}: changed since it was read: {record.size} bytes, sha256 "
-                f"{record.sha256[:16]}... recorded; {size} bytes, sha256 {digest[:16]}... now"
+                f"{record.sha256[:16]}... recorded; {now.size} bytes, sha256 "
+                f"{now.sha256[:16]}... now"
             )
-
-
-def _sha256(path: Path) -> str:
-    sha = hashlib.sha256()
-    with path.open("rb") as stream:
-        while chunk := stream.read(_CHUNK):
-            sha.update(chunk)
-    return sha.hexdigest()
 
 
 def _parquet_mismatches(path: Path) -> Iterator[str]:
@@ -181,7 +169,7 @@ def _column_mismatches(
     (``allowed`` gives the stored types of a declared kind of column)."""
     where = f"the {schema.kind} table (schema version {schema.version})"
     names = {claim.name for claim in claims}
-    for name in _required(schema):
+    for name in schema.required:
         if name not in names and name not in partitioning:
             yield f"lacks column {name!r} of {where}"
     for claim in claims:
@@ -202,16 +190,12 @@ def _column_mismatches(
             )
 
 
-def _required(schema: TableSchema) -> list[str]:
-    return [c.name for c in schema.columns if "{k}" not in c.name and c.name not in schema.optional]
-
-
 def _value_mismatches(
     schema: TableSchema, parquet: pq.ParquetFile, partitioning: Sequence[str]
 ) -> Iterator[str]:
     """The first value outside the kind's plausible range, if any."""
     table = parquet.read().to_pandas()
-    required = [name for name in _required(schema) if name not in partitioning]
+    required = [name for name in schema.required if name not in partitioning]
     try:
         schema.check(table, required=required)
     except ProsipError as error:
@@ -260,7 +244,7 @@ def _record_mismatches(path: Path) -> Iterator[str]:
     except (ValueError, KeyError, TypeError) as error:
         yield f"its sidecar {sidecar.name} does not describe its arrays ({error})"
         return
-    now = _sha256(path)
+    now = file_record(path).sha256
     if now != digest:
         yield (
             f"its sidecar {sidecar.name} records sha256 {digest[:16]}...; the archive's is "

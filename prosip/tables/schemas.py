@@ -143,6 +143,12 @@ class TableSchema:
         """Whether a table of this kind may be read where a ``kind`` table is asked for."""
         return kind in (self.kind, self.extends)
 
+    @property
+    def required(self) -> list[str]:
+        """The columns every table of this kind has: the declared ones but the optional and
+        the per-sub-model ones."""
+        return [c.name for c in self.columns if "{k}" not in c.name and c.name not in self.optional]
+
     def column(self, name: str) -> Column | None:
         """The declared column of a table column, if any."""
         return next((c for c in self.columns if c.matches(name)), None)
@@ -165,9 +171,7 @@ class TableSchema:
                 plausible range.
         """
         if required is None:
-            required = [
-                c.name for c in self.columns if "{k}" not in c.name and c.name not in self.optional
-            ]
+            required = self.required
         require_columns(table, required, path, f"is not a {self.kind} table: ")
         for name in table.columns:
             declared = self.column(str(name))

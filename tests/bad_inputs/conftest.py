@@ -6,13 +6,17 @@ from __future__ import annotations
 import re
 import subprocess
 import sys
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 from pathlib import Path
+from typing import Any
 
+import numpy as np
 import pytest
 
 from prosip.cli import main
+from prosip.io.record import read_record, write_record
+from prosip.model.record import SUBMODEL_FORMAT
 
 
 @dataclass(frozen=True)
@@ -57,3 +61,18 @@ def assert_refused(
         assert not out.exists(), f"{out} was left behind"
         if out.parent.is_dir():
             assert not list(out.parent.glob(f".{out.name}.*")), f"a temporary {out} was left"
+
+
+Tamper = Callable[[dict[str, np.ndarray], dict[str, Any]], None]
+"""An edit of a sub-model's arrays and description, in place."""
+
+
+def rewrite_submodel(npz: Path, tamper: Tamper) -> None:
+    """Write the sub-model file ``npz`` again after ``tamper``, with a valid checksum: as
+    another program (or a bug of ours) would write it, so that the values must be refused."""
+    meta, arrays = read_record(npz, SUBMODEL_FORMAT)
+    arrays = {name: np.array(value) for name, value in arrays.items()}
+    written = ("format", "format_version", "prosip_version", "arrays")  # write_record's own
+    meta = {k: v for k, v in meta.items() if k not in written}
+    tamper(arrays, meta)
+    write_record(npz, SUBMODEL_FORMAT, arrays, meta)

@@ -18,9 +18,10 @@ import pytest
 
 from prosip.cli import main
 from prosip.io.arrow_schema import SCHEMA_KEY, UNIT
-from prosip.io.record import read_record, write_record
+from prosip.io.record import read_record
 from prosip.io.sidecar import sidecar_path
 from prosip.model.record import SUBMODEL_FORMAT
+from tests.bad_inputs.conftest import rewrite_submodel
 from tests.chain import Chain, ok
 
 
@@ -210,8 +211,5 @@ def test_a_model_of_implausible_values_with_a_valid_checksum_is_caught(
     at_chain: Chain, tmp_path: Path, capsys: pytest.CaptureFixture[str]
 ) -> None:
     copy = _copied_pair(at_chain.models[0], tmp_path)
-    meta, arrays = read_record(copy, SUBMODEL_FORMAT)
-    meta = {k: v for k, v in meta.items() if k not in ("format", "format_version", "arrays")}
-    meta["training"]["process_speed"] = 50.0
-    write_record(copy, SUBMODEL_FORMAT, arrays, meta)
+    rewrite_submodel(copy, lambda arrays, meta: meta["training"].update(process_speed=50.0))
     _assert_mismatch(copy, capsys, r"training.process_speed is 50 m/s")

@@ -16,15 +16,12 @@ from typing import Any
 import numpy as np
 import pytest
 
-from prosip.io.record import read_record, write_record
 from prosip.io.sidecar import sidecar_path
-from prosip.model.record import SUBMODEL_FORMAT
-from tests.bad_inputs.conftest import assert_refused, run
+from tests.bad_inputs.conftest import Tamper, assert_refused, rewrite_submodel, run
 from tests.chain import Chain, ok
 
 Arrays = dict[str, np.ndarray]
 Meta = dict[str, Any]
-Tamper = Callable[[Arrays, Meta], None]
 
 
 def _scaled(name: str, factor: float) -> Tamper:
@@ -123,15 +120,7 @@ def test_a_tampered_model_is_refused_naming_its_file_and_the_value(
     chain: Chain, tmp_path: Path, capsys: pytest.CaptureFixture[str], tamper: Tamper, fault: str
 ) -> None:
     models = _copies(chain, tmp_path / "models")
-    meta, arrays = read_record(models[1], SUBMODEL_FORMAT)
-    arrays = {name: np.array(value) for name, value in arrays.items()}
-    meta = {
-        k: v
-        for k, v in meta.items()
-        if k not in ("format", "format_version", "prosip_version", "arrays")
-    }
-    tamper(arrays, meta)
-    write_record(models[1], SUBMODEL_FORMAT, arrays, meta)
+    rewrite_submodel(models[1], tamper)
     out = tmp_path / "motion.parquet"
     result = run(_generate(chain, models, out), capsys)
     assert_refused(result, "generate", sidecar_path(models[1]), fault, [out])
@@ -190,14 +179,15 @@ def test_a_broken_model_file_is_refused_naming_it(
     assert_refused(run(_generate(chain, models, out), capsys), "generate", named, fault, [out])
 
 
+def _other_curvature(arrays: Arrays, meta: Meta) -> None:
+    meta["config"]["curvature"] = {"object": "tool", "tool": "object"}[meta["config"]["curvature"]]
+
+
 def test_sub_models_trained_at_another_curvature_scale_are_refused_together(
     chain: Chain, tmp_path: Path, capsys: pytest.CaptureFixture[str]
 ) -> None:
     models = _copies(chain, tmp_path / "models")
-    meta, arrays = read_record(models[1], SUBMODEL_FORMAT)
-    meta = {k: v for k, v in meta.items() if k not in ("format", "format_version", "arrays")}
-    meta["config"]["curvature"] = {"object": "tool", "tool": "object"}[meta["config"]["curvature"]]
-    write_record(models[1], SUBMODEL_FORMAT, arrays, meta)
+    rewrite_submodel(models[1], _other_curvature)
     out = tmp_path / "motion.parquet"
     result = run(_generate(chain, models, out), capsys)
     assert result.code == 1 and len(result.lines) == 1, result.lines
