@@ -23,6 +23,7 @@ from prosip.geometry.mesh import Mesh
 from prosip.synth.demonstrator import DemoConfig, Lab
 from prosip.synth.world import TRAINING_OBJECT, World, build_world
 from tests.chain import Chain, build_chain
+from tests.viz.vulkan import install_vulkan
 from tests.workflow_runs import small_demo_run
 
 PROJECT_ROOT = Path(__file__).resolve().parents[1]
@@ -93,7 +94,9 @@ def realdata() -> Path:
 @pytest.fixture(scope="session")
 def demo_run(tmp_path_factory: pytest.TempPathFactory) -> Path:
     """A project copy in which the small demo world went through the workflow on two cores,
-    once per session (the slow tests: end to end, resumed, through Slurm, the benchmarks)."""
+    once per session (the slow tests: end to end, resumed, through Slurm, the benchmarks);
+    with a Vulkan driver installed first where it can be, for the paths' pictures."""
+    install_vulkan()
     return built_once(tmp_path_factory, "demo_run", small_demo_run)
 
 

@@ -1,10 +1,13 @@
 """The README's own-data commands, run as a user would in the small demo world's project
-(``demo_run``): a user's mesh in millimetres, placed, cleaned with the demo world's models."""
+(``demo_run``): a user's mesh in millimetres, placed, cleaned with the demo world's models; a
+copy of it out of reach fails alone."""
 
 from __future__ import annotations
 
+import html
 import subprocess
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 import pandas as pd
@@ -12,6 +15,7 @@ import pytest
 import yaml
 
 from prosip.io.mesh import write_mesh
+from prosip.io.viewer import vulkan_drivers
 from prosip.project.pathfile import format_path_spec
 from prosip.synth.sink import SinkSpec, make_sink, sink_profile, sink_surface_point
 from tests.workflow_runs import ROOT, run_env
@@ -61,6 +65,16 @@ def _own_dataset(root: Path) -> None:
     (root / "dataset.yaml").write_text(yaml.safe_dump(description, sort_keys=False))
 
 
+def _far_copy(root: Path, description: dict[str, Any]) -> None:
+    """A second basin 3 m further along R's x, out of the robot's reach, with the same path."""
+    description["objects"]["far"] = description["objects"]["basin"]
+    placed = description["robot"]["objects"]
+    pose = placed["basin"]
+    placed["far"] = {**pose, "position": [pose["position"][0] + 3.0, *pose["position"][1:]]}
+    (root / "paths/far").mkdir()
+    (root / "paths/far/front.yaml").write_text((root / "paths/basin/front.yaml").read_text())
+
+
 @pytest.mark.slow
 def test_the_readmes_own_data_commands_clean_a_users_object_with_the_demo_models(
     demo_run: Path,
@@ -72,6 +86,7 @@ def test_the_readmes_own_data_commands_clean_a_users_object_with_the_demo_models
     assert "reaches every point" in placed.stderr
     description = yaml.safe_load((mylab / "dataset.yaml").read_text())
     description |= yaml.safe_load(placed.stdout)  # the README: add it to dataset.yaml
+    _far_copy(mylab, description)
     (mylab / "dataset.yaml").write_text(yaml.safe_dump(description, sort_keys=False))
     run = _shell(
         _readme_command("snakemake --cores all --config dataset=data/mylab models="), demo_run
@@ -81,9 +96,21 @@ def test_the_readmes_own_data_commands_clean_a_users_object_with_the_demo_models
     motion = pd.read_parquet(results / "motions/basin/front.parquet")
     assert len(motion) > 10 and not motion["extrapolated"].all()
     assert (results / "trajectories/basin/front.parquet").is_file()
-    validation = pd.read_csv(results / "report/validation.csv")
-    assert list(validation["path"]) == ["front"]
-    assert validation["contact_fraction"].iloc[0] > 0.5
+    validation = pd.read_csv(results / "report/validation.csv", keep_default_na=False)
+    assert list(zip(validation["object"], validation["path"], strict=True)) == [
+        ("basin", "front"),
+        ("far", "front"),
+    ]
+    assert float(validation["contact_fraction"].iloc[0]) > 0.5
+    # the path out of reach fails alone: the others' results and the page name it
+    failure = validation["failure"].iloc[1]
+    assert failure.startswith("prosip plan: error: ") and "reach" in failure, failure
+    page = (results / "report/index.html").read_text()
+    assert "far / front" in page and html.escape(failure) in page
+    assert not (results / "recordings/far/front.rrd").exists()
+    if vulkan_drivers():  # the picture of the path that worked, on the page
+        assert (results / "recordings/basin/front.png").stat().st_size > 10_000
+        assert page.count("data:image/png;base64,") >= 1
     # the share of the path outside the training range, where users look: the table, the
     # report page and the console at the end of the run
     outside = f"basin/front: {validation['out_of_range'].iloc[0]:.0%} outside the training range"

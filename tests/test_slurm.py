@@ -280,14 +280,16 @@ def _job_stats(output: str) -> Counter[str]:
 def _result_files(project: Path) -> dict[str, str]:
     """SHA-256 of every file of the demo world and its results but the logs and benchmarks; a
     validation file without its timings, a Rerun recording by its name only: its bytes vary
-    from run to run while its contents do not (:func:`_same_recording` compares those)."""
+    from run to run while its contents do not (:func:`_same_recording` compares those); a
+    picture of one by its name only: the viewer renders it from those contents."""
     digests = {}
     for folder in ("data/demo", "results/demo"):
         for path in sorted((project / folder).rglob("*")):
             name = str(path.relative_to(project))
             if not path.is_file() or re.search(r"/(logs|benchmarks)/", name):
                 continue
-            content = b"" if path.suffix == ".rrd" else path.read_bytes()
+            rendered = path.suffix == ".rrd" or (path.suffix == ".png" and "/recordings/" in name)
+            content = b"" if rendered else path.read_bytes()
             if re.search(r"/validation/.*\.json$", name):
                 metrics = {k: v for k, v in json.loads(content).items() if k not in TIMING_KEYS}
                 content = json.dumps(metrics, sort_keys=True).encode()

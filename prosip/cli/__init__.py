@@ -14,8 +14,20 @@ import os
 import sys
 from collections.abc import Sequence
 
-from prosip.cli import batch, dataset, info, model, paths, record, report, robot, schema, synth
-from prosip.cli.common import Verb
+from prosip.cli import (
+    batch,
+    dataset,
+    info,
+    model,
+    paths,
+    record,
+    report,
+    robot,
+    schema,
+    snapshot,
+    synth,
+)
+from prosip.cli.common import Outcome, Verb
 from prosip.errors import ProsipError
 
 __all__ = [
@@ -27,6 +39,7 @@ __all__ = [
     "main",
     "output_options",
     "parser",
+    "run",
 ]
 
 VERBS: tuple[Verb, ...] = (
@@ -37,6 +50,7 @@ VERBS: tuple[Verb, ...] = (
     *robot.VERBS,
     *report.VERBS,
     *record.VERBS,
+    *snapshot.VERBS,
     *info.VERBS,
     *schema.VERBS,
     *batch.VERBS,
@@ -58,16 +72,21 @@ def parser() -> argparse.ArgumentParser:
 
 def main(argv: Sequence[str] | None = None) -> int:
     """Entry point of the ``prosip`` console script; returns the exit status."""
+    return run(argv).status
+
+
+def run(argv: Sequence[str] | None = None) -> Outcome:
+    """Run one verb (argparse's refusal of its arguments exits, as for the console script)."""
     args = parser().parse_args(argv)
     try:
         _check_outputs(args)
         args.run(args)
     except ProsipError as error:
-        return _fail(args.verb, str(error))
+        return _fail(args.verb, str(error), refused=True)
     except OSError as error:
         # What the checks before it missed: a file that vanished, a device that failed.
         where = f"{error.filename}: " if error.filename else ""
-        return _fail(args.verb, f"{where}{error.strerror or error}")
+        return _fail(args.verb, f"{where}{error.strerror or error}", refused=True)
     except KeyboardInterrupt:
         return _fail(args.verb, "interrupted", status=130)
     except Exception as error:
@@ -79,10 +98,12 @@ def main(argv: Sequence[str] | None = None) -> int:
             f"internal error ({type(error).__name__}: {reason}); please report it with the "
             "command, and run it with PROSIP_DEBUG=1 for the traceback",
         )
-    return 0
+    return Outcome(args.verb, 0)
 
 
-OUTPUT_FILES = ("out", "run_out", "xi_out", "weights_out", "markdown")
+OUTPUT_FILES = (
+    "out", "run_out", "xi_out", "weights_out", "markdown", "failure_record", "screenshots"
+)  # fmt: skip
 """The arguments that name a verb's output files."""
 
 OUTPUT_FOLDERS = ("out_dir", "reference_dir", "by_trial")
@@ -100,12 +121,19 @@ def _check_outputs(args: argparse.Namespace) -> None:
     from prosip.io.atomic import check_apart, check_replaceable, check_writable
 
     for name in (*OUTPUT_FILES, *OUTPUT_FOLDERS):
-        if getattr(args, name, None):
-            check_writable(getattr(args, name), folder=name in OUTPUT_FOLDERS)
+        for path in _given(getattr(args, name, None)):
+            check_writable(path, folder=name in OUTPUT_FOLDERS)
             if name in REPLACED_WHOLE:
-                check_replaceable(getattr(args, name))
+                check_replaceable(path)
     whole = {args.option_names[name] for name in REPLACED_WHOLE if name in args.option_names}
     check_apart(output_options(args), input_paths(args), whole)
+
+
+def _given(value: str | list[str] | None) -> list[str]:
+    """An output argument's paths: none, one, or a list's (``--out A.png B.png``)."""
+    if not value:
+        return []
+    return [str(v) for v in value] if isinstance(value, list) else [str(value)]
 
 
 NOT_PATHS = frozenset(
@@ -117,12 +145,17 @@ scale for ``train`` and a file for ``record-dataset``: a path when it is one).""
 
 
 def output_options(args: argparse.Namespace) -> dict[str, str]:
-    """The outputs a verb was given, by option (``--out``; a positional by its name)."""
-    return {
-        args.option_names[name]: str(getattr(args, name))
-        for name in (*OUTPUT_FILES, *OUTPUT_FOLDERS)
-        if getattr(args, name, None)
-    }
+    """The outputs a verb was given, by option (``--out``; a positional by its name; ``--out
+    [1]`` for the second of a list)."""
+    found: dict[str, str] = {}
+    for name in (*OUTPUT_FILES, *OUTPUT_FOLDERS):
+        value = getattr(args, name, None)
+        option = args.option_names.get(name, name)
+        if isinstance(value, list):
+            found |= {f"{option} [{i}]": path for i, path in enumerate(_given(value))}
+        elif value:
+            found[option] = str(value)
+    return found
 
 
 def input_paths(args: argparse.Namespace) -> dict[str, str]:
@@ -160,6 +193,7 @@ def _object_meshes(dataset: str, option: str) -> dict[str, str]:
     }
 
 
-def _fail(verb: str, message: str, status: int = 1) -> int:
-    print(f"prosip {verb}: error: {message}", file=sys.stderr)
-    return status
+def _fail(verb: str, message: str, status: int = 1, refused: bool = False) -> Outcome:
+    line = f"prosip {verb}: error: {message}"
+    print(line, file=sys.stderr)
+    return Outcome(verb, status, line, refused)

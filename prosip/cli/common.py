@@ -25,6 +25,7 @@ if TYPE_CHECKING:
 
 __all__ = [
     "SETTINGS_OPTION",
+    "Outcome",
     "Verb",
     "add_object",
     "add_settings",
@@ -51,6 +52,25 @@ class Verb:
     help: str
     arguments: Callable[[argparse.ArgumentParser], None]
     run: Callable[[argparse.Namespace], None]
+
+
+@dataclass(frozen=True)
+class Outcome:
+    """How a verb ended.
+
+    Attributes:
+        verb: the verb's name.
+        status: its exit status (0: done).
+        error: the one line it printed on stderr, None when done.
+        refused: the verb refused its input or its task (a :class:`ProsipError`, a file that
+            vanished): what a workflow may record and go on from; False for a fault of
+            prosip itself or an interruption.
+    """
+
+    verb: str
+    status: int
+    error: str | None = None
+    refused: bool = False
 
 
 def log(message: str) -> None:

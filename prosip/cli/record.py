@@ -69,7 +69,7 @@ def cmd_record_dataset(args: argparse.Namespace) -> None:
         args.out,
         f"{description.name}/dataset",
         f"{description.name}: dataset",
-        dataset_blueprint(),
+        dataset_blueprint(sorted({trial.series for trial in trials})),
         lambda stream: record_dataset(stream, dataset),
     )
     _report(args.out, start)
@@ -143,7 +143,7 @@ def cmd_record_path(args: argparse.Namespace) -> None:
         args.out,
         f"{description.name}/{args.object}/{path}",
         f"{description.name}: {args.object} / {path}",
-        path_blueprint(),
+        path_blueprint(recording),
         lambda stream: record_path(stream, recording),
     )
     _report(args.out, start)
@@ -163,7 +163,21 @@ def _report_page_arguments(p: argparse.ArgumentParser) -> None:
         "--recordings",
         nargs="*",
         default=[],
-        help="recordings (.rrd), as the page should name them: relative to the workflow's folder",
+        help="recordings (.rrd), as the page should name them: relative to the workflow's folder; "
+        "a missing one (its path failed) shows as 'no recording'",
+    )
+    p.add_argument(
+        "--pictures",
+        nargs="*",
+        default=[],
+        help="a picture of each path (.../<object>/<path>.png), shown beside its recording; a "
+        "missing file shows as 'no picture'",
+    )
+    p.add_argument(
+        "--models-from",
+        default="",
+        help="where the models came from, when not from this dataset's demonstrations (the "
+        "page says so, and what it therefore lacks)",
     )
     p.add_argument("--out", required=True, help="the page (.html)")
 
@@ -202,13 +216,48 @@ def cmd_report_page(args: argparse.Namespace) -> None:
         ReportFigure(Path(f).stem, *figure_caption(Path(f).stem), Path(f).read_bytes())
         for f in args.figures
     ]
-    recordings = [
-        RecordingLink(_recording_label(Path(f)), f"rerun {f}", Path(f).stat().st_size)
+    pictures = {_path_of(Path(f)): _picture(Path(f)) for f in args.pictures}
+    recordings = [  # a failed path has no recording: the page says so
+        RecordingLink(
+            _recording_label(Path(f)),
+            f"rerun {f}" if Path(f).is_file() else "",
+            Path(f).stat().st_size if Path(f).is_file() else 0,
+            _path_of(Path(f)) if Path(f).stem != "dataset" else None,
+            pictures.get(_path_of(Path(f))),
+        )
         for f in args.recordings
     ]
-    page = report_page(args.name, summary, tables, figures, recordings)
+    recorded = {r.path for r in recordings}
+    recordings += [
+        RecordingLink(f"{obj} / {path}", "", 0, (obj, path), png)
+        for (obj, path), png in pictures.items()
+        if (obj, path) not in recorded
+    ]
+    page = report_page(
+        args.name,
+        summary,
+        tables,
+        figures,
+        recordings,
+        pictures=bool(args.pictures),
+        models_from=args.models_from,
+    )
     write_atomic(args.out, lambda tmp: tmp.write_text(page, encoding="utf-8"))
-    log(f"{args.out}: {len(tables)} tables, {len(figures)} figures, {len(recordings)} recordings")
+    found = sum(png is not None for png in pictures.values())
+    log(
+        f"{args.out}: {len(tables)} tables, {len(figures)} figures, {len(args.recordings)} "
+        f"recordings, {found} of {len(pictures)} pictures"
+    )
+
+
+def _path_of(file: Path) -> tuple[str, str]:
+    """The ``(object, path)`` a file ``.../<object>/<path>.<ext>`` is of."""
+    return file.parent.name, file.stem
+
+
+def _picture(file: Path) -> bytes | None:
+    """A path's picture, or None where the file is missing."""
+    return file.read_bytes() if file.is_file() else None
 
 
 def _recording_label(file: Path) -> str:

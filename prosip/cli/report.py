@@ -109,6 +109,9 @@ def cmd_report_validation(args: argparse.Namespace) -> None:
         record = read_json(file)
         if not isinstance(record, dict):
             raise InputFormatError("not a validation record: the JSON is not an object", path=file)
+        if "failure" in record:
+            rows.append(_failure_row(record, file))
+            continue
         run = {key: record.pop(key, None) for key in _RUN_KEYS}
         metrics = metrics_from_record(record, file)
         rows.append(
@@ -121,7 +124,21 @@ def cmd_report_validation(args: argparse.Namespace) -> None:
                 *person.get((str(run["object"]), str(run["path"])), (None, None)),
             )
         )
-    _write_report(pd.DataFrame(rows), args, TableKind.VALIDATION)
+    table = pd.DataFrame(rows)
+    table.insert(2, "failure", table.pop("failure").fillna("") if "failure" in table else "")
+    _write_report(table, args, TableKind.VALIDATION)
+
+
+def _failure_row(record: dict[str, object], file: str) -> dict[str, object]:
+    """The validation table's row of a path whose robot stages failed (``prosip batch
+    --failure-record``): its names and its error, no measures."""
+    names = {key: record.get(key) for key in ("object", "path", "failure")}
+    if not all(isinstance(value, str) and value for value in names.values()):
+        raise InputFormatError(
+            "not a failure record: it needs the object, the path and the failure as text",
+            path=file,
+        )
+    return {**names, "shortfall": ""}
 
 
 def _summary_arguments(p: argparse.ArgumentParser) -> None:
@@ -141,10 +158,12 @@ def cmd_summary(args: argparse.Namespace) -> None:
         TableKind.VALIDATION,
         keep_default_na=False,
     )
-    missed = table[table["shortfall"] != ""]
+    failed = table["failure"] != "" if "failure" in table else pd.Series(False, table.index)
+    missed = table[(table["shortfall"] != "") & ~failed]
+    failures = f"; {failed.sum()} failed (below)" if failed.any() else ""
     print(
-        f"{len(table) - len(missed)} of {len(table)} simulated paths meet every target "
-        f"({args.validation})"
+        f"{len(table) - len(missed) - failed.sum()} of {len(table)} simulated paths meet every "
+        f"target{failures} ({args.validation})"
     )
     fractions = (
         pd.to_numeric(table["out_of_range"], errors="coerce").to_numpy(dtype=float)
@@ -155,7 +174,8 @@ def cmd_summary(args: argparse.Namespace) -> None:
         where = f"  {row['object']}/{row['path']}:"
         extrapolated = "" if np.isnan(fraction) else f" {fraction:.0%} outside the training range"
         shortfall = f"; missed: {row['shortfall']}" if row["shortfall"] else ""
-        print(where + (extrapolated or " -") + shortfall)
+        failure = f" failed: {row['failure']}" if row.get("failure") else ""
+        print(where + (failure or extrapolated or " -") + shortfall)
 
 
 def _figure_dataset_arguments(p: argparse.ArgumentParser) -> None:

@@ -148,6 +148,11 @@ class ResultsFolder:
         """The Rerun recording of a path's motion, plan and simulation (``prosip record-path``)."""
         return self.root / "recordings" / obj / f"{path}.rrd"
 
+    def picture(self, obj: str, path: str) -> Path:
+        """A picture of a path's recording, halfway through (``prosip snapshot``), for the
+        report page."""
+        return self.root / "recordings" / obj / f"{path}.png"
+
     def report(self, name: str) -> Path:
         return self.root / "report" / name
 

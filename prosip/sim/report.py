@@ -9,7 +9,7 @@ from typing import Any
 from prosip.sim.metrics import ValidationMetrics
 from prosip.tables.metadata import MOSTLY_EXTRAPOLATED
 
-__all__ = ["FORCE_TARGETS", "TARGETS", "validation_row"]
+__all__ = ["FORCE_LIMIT", "FORCE_TARGETS", "TARGETS", "validation_row"]
 
 TARGETS = {
     "contact_fraction": 0.95,
@@ -30,7 +30,10 @@ FORCE_TARGETS = {
 """Where the trajectory asks for a force: the least mean normal force [N], how far from the
 person's own force on the path it may be [-], the median force-tracking error (within one of
 1 N or 10 %), the touchdown's overshoot [%], the least median wiping speed [m/s]; people press
-10-27 N at 0.15-0.31 m/s (issue 23). No time above 60 N is allowed in any run."""
+10-27 N at 0.15-0.31 m/s (issue 23). No time above :data:`FORCE_LIMIT` is allowed in any run."""
+
+FORCE_LIMIT = 60.0
+"""[N] pressing harder counts against a wipe (robosuite's Wipe task), in any run."""
 
 
 def validation_row(
@@ -148,7 +151,7 @@ def _shortfalls(
         )
     missed += [f"{name} {value:.3f} x its limit" for name, value in ratios.items() if value > 1.0]
     if metrics.above_60n_s > 0:
-        missed.append(f"above 60 N for {metrics.above_60n_s:.3f} s")
+        missed.append(f"above {FORCE_LIMIT:g} N for {metrics.above_60n_s:.3f} s")
     if metrics.force_reference_mean_n is not None:
         missed += _force_shortfalls(metrics, row["person_force_mean_n"])
     return missed

@@ -51,6 +51,7 @@ from prosip.sim.controller import (
     reference_at_steps,
 )
 from prosip.sim.metrics import ValidationMetrics
+from prosip.sim.report import FORCE_LIMIT
 from prosip.sim.scene import GeomRole, Scene, SceneConfig, build_scene
 from prosip.tables.columns import joint_columns
 from prosip.tables.poses import table_from_poses
@@ -381,7 +382,7 @@ def validation_metrics(
         mean_force_n=float(force.mean()) if len(force) else None,
         max_force_n=float(force.max()) if len(force) else None,
         path_force_mean_n=float(run.normal_force[nearest].mean()) if len(force) else None,
-        above_60n_s=float(np.count_nonzero(run.normal_force > _FORCE_LIMIT))
+        above_60n_s=float(np.count_nonzero(run.normal_force > FORCE_LIMIT))
         * scene.model.opt.timestep,
         wiping_speed_mps=_wiping_speed(run),
         **_force_tracking(run, reference),
@@ -770,8 +771,6 @@ def _touched_fraction(
     return float(np.mean(under & contact[nearest]))
 
 
-_FORCE_LIMIT = 60.0
-"""[N] pressing harder counts against a wipe (robosuite's Wipe task)."""
 _SETTLING = 0.5
 """[s] after the command reaches the reference, the touchdown's overshoot is still looked for."""
 

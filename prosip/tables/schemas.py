@@ -18,7 +18,7 @@ from __future__ import annotations
 import math
 import re
 from collections.abc import Iterable, Iterator
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from enum import StrEnum
 from pathlib import Path
 from typing import Literal
@@ -292,6 +292,14 @@ _SAMPLE = Column("sample", "int", "", "row of the filtered trial", 0)
 _S = Column("s", "float", "1", "arc length along the contact path, 0..1", -1e-9, 1.0 + 1e-9)
 _SERIES = Column("series", "str", "", "the series (demonstration style)")
 _TRIAL = Column("trial", "str", "", "the trial")
+
+
+def _measures_or_none(columns: Iterable[Column]) -> tuple[Column, ...]:
+    """The columns of a table whose row may hold no measures (a failed path's): empty
+    allowed."""
+    return tuple(replace(column, nan=True) for column in columns)
+
+
 _OBJECT_NAME = Column("object", "str", "", "the object")
 _FACE = (
     Column("face", "int", "", "the mesh face the contact point is on", 0),
@@ -456,10 +464,14 @@ _REPORT_TABLES = (
     ),
     TableSchema(
         TableKind.VALIDATION,
-        2,
-        "what the simulation of each path's trajectory measured (report/validation.csv)",
+        3,
+        "what the simulation of each path's trajectory measured (report/validation.csv); a "
+        "path whose robot stages failed has its error in failure and no measures",
         (
             _OBJECT_NAME, Column("path", "str", "", "the path"),
+            Column("failure", "str", "", "the one-line error of the path's robot stage that "
+                   "failed (plan, simulate or record-path); empty: simulated"),
+            *_measures_or_none((
             Column("duration_s", "float", "s", "simulated time", 0.0),
             Column("contact_fraction", "float", "1", "fraction of the path in contact", 0.0, 1.0),
             Column("mean_force_n", "float", "N", "mean normal force in contact", 0.0),
@@ -507,10 +519,11 @@ _REPORT_TABLES = (
             Column("out_of_range", "float", "1", "fraction of the path outside the training "
                    "range of every sub-model the motion uses (empty: not a ProSIP motion)", 0.0,
                    1.0, nan=True),
+            )),
             Column("shortfall", "str", "", "every target missed (empty when all are met)"),
         ),
         optional=frozenset({*(f"{n}_ratio" for n in ("velocity", "acceleration", "torque",
-                                                     "tcp_speed")), "out_of_range"}),
+                                                     "tcp_speed")), "out_of_range", "failure"}),
         stored_as="csv",
     ),
 )  # fmt: skip

@@ -14,6 +14,7 @@ from matplotlib import colormaps
 from numpy.typing import NDArray
 
 __all__ = [
+    "ANNOTATED_PATH",
     "CLEANED",
     "CONTACT_PATH",
     "FREE_MOTION",
@@ -33,6 +34,9 @@ Colour = tuple[int, int, int, int]
 
 CONTACT_PATH: Colour = (255, 255, 255, 255)
 """The annotated surface path (white in paper Fig. 6)."""
+ANNOTATED_PATH: Colour = (255, 0, 255, 255)
+"""The annotated surface path in a path's recording (pure magenta: unmistakable on the grey
+mesh, beside the yellow tool path, and easy to count in a screenshot)."""
 TOOL_PATH: Colour = (255, 215, 0, 255)
 """The generated tool path (yellow)."""
 SPONGE: Colour = (40, 200, 80, 90)

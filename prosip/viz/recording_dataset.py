@@ -13,13 +13,15 @@ Entities, in the object frame O (z up):
   colour: x the colour, y lighter, z darker; static), ``contact_points`` and ``contact_frame``:
   one contact point and frame C per interaction sample, on ``t`` and ``s``;
 - ``/segmentation/distance/<series>/<trial>``: the sponge face's distance from the surface
-  [mm], and ``/segmentation/contact/...``: 1 in contact, 0 free, on ``t`` (logged where it
-  changes, drawn as steps);
+  [mm] on ``t``, and on ``s`` too within the interaction; ``/segmentation/contact/...``: 1 in
+  contact, 0 free, on ``t`` (logged where it changes, drawn as steps);
 - ``/about``: what the colours and timelines mean.
 
 Every trial's samples are on its own sample time ``t`` (all trials start at 0), and its
 interaction samples also on the path position ``s``, so that the trials can be compared
-where they are on the edge. Temporal data goes in with ``send_columns``, one chunk per entity.
+where they are on the edge. Temporal data goes in with ``send_columns``. The default blueprint
+shows one series a tab, the first in front, so that a series' few trials are not lost among
+all of them.
 """
 
 from __future__ import annotations
@@ -127,26 +129,39 @@ def record_dataset(stream: rr.RecordingStream, dataset: DatasetRecording) -> Non
     )
 
 
-def dataset_blueprint() -> rrb.Blueprint:
-    """The default layout: the 3-D scene beside the segmentation signals, playing ``t``."""
+def dataset_blueprint(series: Sequence[str]) -> rrb.Blueprint:
+    """The default layout: a tab per series (the first shown), each the 3-D scene of its
+    trials on the object beside their segmentation signals, playing ``t``; and the legend."""
     hidden = rrb.PlotLegend(visible=False)
-    return rrb.Blueprint(
-        rrb.Horizontal(
-            rrb.Spatial3DView(origin=WORLD, name="demonstrations on the training object"),
+
+    def tab(name: str) -> rrb.Horizontal:
+        part = _part(name)
+        return rrb.Horizontal(
+            rrb.Spatial3DView(
+                origin=WORLD,
+                contents=[f"+ {WORLD}/object/**", f"+ {DEMOS}/{part}/**"],
+                name=f"{name} on the training object",
+            ),
             rrb.Vertical(
                 rrb.TimeSeriesView(
-                    origin=DISTANCE, name="sponge face to surface [mm]", plot_legend=hidden
+                    origin=f"{DISTANCE}/{part}",
+                    name=f"{name}: sponge face to surface [mm]",
+                    plot_legend=hidden,
                 ),
                 rrb.TimeSeriesView(
-                    origin=CONTACT,
-                    name="in contact (1) or free (0)",
+                    origin=f"{CONTACT}/{part}",
+                    name=f"{name}: in contact (1) or free (0)",
                     plot_legend=hidden,
                     axis_y=rrb.ScalarAxis(range=(-0.05, 1.05)),
                 ),
-                rrb.TextDocumentView(origin=ABOUT, name="about this recording"),
             ),
             column_shares=[3, 2],
-        ),
+            name=name,
+        )
+
+    about = rrb.TextDocumentView(origin=ABOUT, name="about this recording")
+    return rrb.Blueprint(
+        rrb.Tabs(*(tab(name) for name in series), about, active_tab=0),
         rrb.TimePanel(timeline=TIME),
         rrb.SelectionPanel(state="collapsed"),
     )
@@ -230,7 +245,15 @@ def _record_segmentation(stream: rr.RecordingStream, trial: DemoTrial, colour: C
     t = table["t"].to_numpy(dtype=np.float64)
     millimetres = 1e3 * table["distance"].to_numpy(dtype=np.float64)
     lines = rr.SeriesLines(colors=[colour], names=[label])
-    send_series(stream, f"{DISTANCE}/{name}", millimetres, time_columns(t=t), lines)
+    # the samples within the interaction also on s, where trials compare along the edge
+    t_s, s_s = (trial.features[k].to_numpy(dtype=np.float64) for k in ("t", "s"))
+    on_path = (t >= t_s[0]) & (t <= t_s[-1]) if len(t_s) else np.zeros(len(t), dtype=bool)
+    entity = f"{DISTANCE}/{name}"
+    send_series(stream, entity, millimetres[~on_path], time_columns(t=t[~on_path]), lines)
+    indexes = time_columns(t=t[on_path], s=np.interp(t[on_path], t_s, s_s))
+    stream.send_columns(
+        entity, indexes=indexes, columns=rr.Scalars.columns(scalars=millimetres[on_path])
+    )
     contact = table["contact"].to_numpy(dtype=np.float64)
     send_steps(stream, f"{CONTACT}/{name}", contact, label, t, colour=colour)
 

@@ -6,11 +6,14 @@
 Every sample is on both timelines: ``t``, the trajectory's time (a path point at the time the
 plan passes it), and ``s``, the path position (the approach at 0, the retreat at 1). The
 default blueprint shows the scene, the cleaned surface growing, and the plots of the motion,
-the joints against their limits and the simulation, playing ``t``.
+the joints against their limits and the simulation, playing ``t``; its main 3D view looks at
+the annotated path from the robot's side, close enough that the path spans about half of the
+view's width (:func:`path_camera`), beside an overview of the whole robot and object.
 """
 
 from __future__ import annotations
 
+import math
 from collections.abc import Sequence
 from dataclasses import dataclass
 
@@ -21,16 +24,44 @@ import rerun.blueprint as rrb
 from numpy.typing import NDArray
 
 from prosip.geometry.mesh import Mesh
-from prosip.robot.platform import Platform
+from prosip.robot.platform import SPONGE_LINK, Platform
+from prosip.tables.columns import joint_columns
+from prosip.viz.archetypes import positions
 from prosip.viz.recording_motion import MOTION, TOOL, path_times, record_motion
-from prosip.viz.recording_robot import LIMITS, record_robot
+from prosip.viz.recording_robot import LIMITS, ROBOT_ENTITY, collision_entity, record_robot
 from prosip.viz.recording_simulation import CLEANED_SURFACE, PAD, SIMULATION, record_simulation
 from prosip.viz.timelines import PATH_POSITION, S_STEPS, TIME
 
-__all__ = ["PathRecording", "path_blueprint", "record_path"]
+__all__ = [
+    "CLEANED_VIEW",
+    "MAIN_VIEW",
+    "OVERVIEW_VIEW",
+    "Camera",
+    "PathRecording",
+    "path_blueprint",
+    "path_camera",
+    "record_path",
+    "robot_base_position",
+]
 
 WORLD = "/world"
 ABOUT = "/about"
+
+MAIN_VIEW = "path close-up: magenta path, yellow tool path, green model sponge, orange simulated"
+"""The name of the main 3D view (``prosip snapshot``'s default view)."""
+OVERVIEW_VIEW = "robot and object"
+CLEANED_VIEW = "cleaned surface (cyan) so far"
+
+FOV_Y = math.radians(55.0)
+"""The Rerun viewer's vertical field of view of a 3D view [rad]."""
+ASPECT = 2.0
+"""The main 3D view's width over its height in the default layout (about 1000 by 480 pixels
+in a 1920 by 1080 viewer)."""
+ELEVATION = math.radians(40.0)
+"""How far above the horizontal the main view looks down on the path [rad]."""
+MIN_DISTANCE = 0.15
+"""The closest the main view's eye comes to the path's centre [m] (a short path still shows
+the sponge around it)."""
 
 
 @dataclass(frozen=True)
@@ -90,8 +121,96 @@ def record_path(stream: rr.RecordingStream, recording: PathRecording) -> None:
     stream.log(ABOUT, rr.TextDocument(_about(recording), media_type="text/markdown"), static=True)
 
 
-def path_blueprint() -> rrb.Blueprint:
-    """The default layout of a path's recording."""
+@dataclass(frozen=True)
+class Camera:
+    """A 3D view's eye, in the robot base frame R (z up).
+
+    Attributes:
+        position: (3,) where the eye is [m].
+        look_target: (3,) the point it looks at [m].
+    """
+
+    position: NDArray[np.float64]
+    look_target: NDArray[np.float64]
+
+    def eye_controls(self) -> rrb.EyeControls3D:
+        """The blueprint's eye controls of this camera, z up."""
+        return rrb.EyeControls3D(
+            position=self.position.tolist(), look_target=self.look_target.tolist(), eye_up=(0, 0, 1)
+        )
+
+
+def path_camera(
+    points: NDArray[np.float64],
+    base: NDArray[np.float64],
+    *,
+    fill: float = 0.5,
+    fov_y: float = FOV_Y,
+    aspect: float = ASPECT,
+    elevation: float = ELEVATION,
+    min_distance: float = MIN_DISTANCE,
+) -> Camera:
+    """The eye that frames a path from the robot's side.
+
+    The eye looks at the centre of the path's bounding box, from the side of the robot base
+    (along the horizontal direction from the centre to the base; from -x if the base is
+    straight above or below it), ``elevation`` above the horizontal, from the distance at
+    which the path's extent across the view fills ``fill`` of the view's width (and its extent
+    up the view at most ``fill`` of its height), but no closer than ``min_distance``.
+
+    Args:
+        points: (n, 3) the path in R [m], n >= 1.
+        base: (3,) the robot base's position in R [m].
+        fill: the fraction of the view's width the path should span.
+        fov_y: the view's vertical field of view [rad].
+        aspect: the view's width over its height.
+        elevation: the eye's angle above the horizontal, seen from the path's centre [rad].
+        min_distance: the least distance from the eye to the path's centre [m].
+
+    Returns:
+        The camera; its distance to the centre is
+        max(width / (2 fill aspect tan(fov_y / 2)), height / (2 fill tan(fov_y / 2)),
+        min_distance), width and height the path's extents along the view's right and up axes.
+    """
+    p = np.asarray(points, dtype=np.float64).reshape(-1, 3)
+    centre = 0.5 * (p.min(axis=0) + p.max(axis=0))
+    toward = np.asarray(base, dtype=np.float64) - centre
+    toward[2] = 0.0
+    length = float(np.linalg.norm(toward))
+    toward = toward / length if length > 1e-9 else np.array([-1.0, 0.0, 0.0])
+    back = math.cos(elevation) * toward + np.array([0.0, 0.0, math.sin(elevation)])
+    forward = -back
+    right = np.cross(forward, [0.0, 0.0, 1.0])
+    right /= np.linalg.norm(right)
+    up = np.cross(right, forward)
+    width, height = (float(np.ptp(p @ axis)) for axis in (right, up))
+    tan_y = math.tan(0.5 * fov_y)
+    distance = max(width / (2 * fill * aspect * tan_y), height / (2 * fill * tan_y), min_distance)
+    return Camera(centre + distance * back, centre)
+
+
+def robot_base_position(trajectory: pd.DataFrame) -> NDArray[np.float64]:
+    """(3,) [m] where the robot stands in R while it cleans the path: its two linear axes'
+    mean position (the first two joints, ``q_*``) over the trajectory's path segment (all of it
+    if it has none), on the floor (z = 0)."""
+    on_path = trajectory["segment"].to_numpy() == 1 if "segment" in trajectory else None
+    rows = trajectory[on_path] if on_path is not None and on_path.any() else trajectory
+    axes = rows[joint_columns("q")[:2]].to_numpy(dtype=np.float64)
+    return np.array([*axes.mean(axis=0), 0.0])
+
+
+def _path_in_robot(recording: PathRecording) -> NDArray[np.float64]:
+    """(n, 3) the annotated path in R [m]."""
+    eta = positions(recording.motion, "eta")
+    T = np.asarray(recording.T_robot_object, dtype=np.float64)
+    return np.asarray(eta @ T[:3, :3].T + T[:3, 3], dtype=np.float64)
+
+
+def path_blueprint(recording: PathRecording) -> rrb.Blueprint:
+    """The default layout of a path's recording: the close-up of the path (its camera from
+    :func:`path_camera`), the overview and the cleaned surface (the close-up's camera), and
+    the plots."""
+    camera = path_camera(_path_in_robot(recording), robot_base_position(recording.trajectory))
     growing = [
         rrb.VisibleTimeRange(
             timeline,
@@ -100,37 +219,61 @@ def path_blueprint() -> rrb.Blueprint:
         )
         for timeline in (TIME, PATH_POSITION)
     ]
-    scene = rrb.Spatial3DView(
-        origin=WORLD, contents=["+ /world/**", f"- {CLEANED_SURFACE}"], name="robot cleaning"
+    scene = ["+ /world/**", f"- {CLEANED_SURFACE}"]
+    # the arm would stand between the eye and the path: of the robot, only its sponge
+    robot_sponge = collision_entity(recording.platform, SPONGE_LINK)
+    close_up = rrb.Spatial3DView(
+        origin=WORLD,
+        contents=[*scene, f"- {ROBOT_ENTITY}/collision_geometries/**", f"+ {robot_sponge}/**"],
+        name=MAIN_VIEW,
+        eye_controls=camera.eye_controls(),
     )
+    overview = rrb.Spatial3DView(origin=WORLD, contents=scene, name=OVERVIEW_VIEW)
     cleaned = rrb.Spatial3DView(
         origin=WORLD,
         contents=["+ /world/object/**", f"- {TOOL}/**", f"+ {PAD}/**"],
-        name="cleaned surface (cyan) so far",
+        name=CLEANED_VIEW,
         time_ranges=growing,
+        eye_controls=camera.eye_controls(),
     )
+    joints = f"all {len(recording.platform.moving)} joints, colours in 'about'"
     return rrb.Blueprint(
         rrb.Horizontal(
-            rrb.Vertical(scene, cleaned, row_shares=[3, 2]),
+            rrb.Vertical(close_up, rrb.Horizontal(overview, cleaned), row_shares=[3, 2]),
             rrb.Tabs(
                 _plots(
                     "motion along the path",
-                    (f"{MOTION}/position", "tool position in C (mean +- sd) [mm]", None),
-                    (f"{MOTION}/rotation", "tool rotation in C, quaternion vector [-]", None),
-                    (f"{MOTION}/weights", "sub-model weights w_k", _UNIT),
-                    (f"{MOTION}/in_range", "in sub-model k's training range (1)", _UNIT),
+                    (
+                        f"{MOTION}/position",
+                        "tool position in C (mean +- sd) [mm]: d_x red, d_y green, d_z blue",
+                        None,
+                        False,
+                    ),
+                    (
+                        f"{MOTION}/rotation",
+                        "tool rotation vector about C's axes [deg]: r_x red, r_y green, r_z blue",
+                        None,
+                        False,
+                    ),
+                    (f"{MOTION}/weights", "sub-model weights w_k", _UNIT, True),
+                    (f"{MOTION}/in_range", "in sub-model k's training range (1)", _UNIT, True),
                 ),
                 _plots(
                     "joints / limits",
-                    (f"{LIMITS}/velocity", "joint velocity / limit", None),
-                    (f"{LIMITS}/acceleration", "joint acceleration / limit", None),
-                    (f"{LIMITS}/torque", "joint torque / limit", None),
+                    (f"{LIMITS}/velocity", f"joint velocity / limit ({joints})", None, False),
+                    (
+                        f"{LIMITS}/acceleration",
+                        f"joint acceleration / limit ({joints})",
+                        None,
+                        False,
+                    ),
+                    (f"{LIMITS}/torque", f"joint torque / limit ({joints})", None, False),
                 ),
                 _plots(
                     "simulation",
-                    (f"{SIMULATION}/force", "normal force [N]", None),
-                    (f"{SIMULATION}/contact", "contact with the object (1)", _UNIT),
-                    (f"{SIMULATION}/cleaned_area", "cleaned area [cm^2]", None),
+                    (f"{SIMULATION}/force", "normal force [N]", None, True),
+                    (f"{SIMULATION}/contact", "contact with the object (1)", _UNIT, True),
+                    (f"{SIMULATION}/cleaned_area", "cleaned area [cm^2]", None, True),
                 ),
                 rrb.TextDocumentView(origin=ABOUT, name="about"),
             ),
@@ -145,16 +288,23 @@ _UNIT = (-0.05, 1.05)
 """The vertical range of a plot of flags or weights."""
 
 
-def _plots(name: str, *views: tuple[str, str, tuple[float, float] | None]) -> rrb.Vertical:
-    """A column of time-series views (origin, title, vertical range or None: automatic)."""
+_Plot = tuple[str, str, tuple[float, float] | None, bool]
+"""A time-series view: its origin, its title, its vertical range (None: automatic) and whether
+it shows its legend (not where the title, or the recording's "about", names the colours: a
+legend of nine series covers the data)."""
+
+
+def _plots(name: str, *views: _Plot) -> rrb.Vertical:
+    """A column of time-series views, legends in the top right corner."""
     return rrb.Vertical(
         *(
             rrb.TimeSeriesView(
                 origin=origin,
                 name=title,
                 axis_y=None if limits is None else rrb.ScalarAxis(range=limits),
+                plot_legend=rrb.PlotLegend(corner="RightTop", visible=legend),
             )
-            for origin, title, limits in views
+            for origin, title, limits, legend in views
         ),
         name=name,
     )
@@ -167,6 +317,19 @@ def _path_position(trajectory: pd.DataFrame, s_points: NDArray[np.float64]) -> N
     return np.interp(point, np.arange(len(s_points), dtype=np.float64), s_points)
 
 
+_PALETTE_NAMES = (
+    "blue", "orange", "green", "red", "purple", "brown", "pink", "grey", "olive", "cyan"
+)  # fmt: skip
+"""The names of :func:`~prosip.viz.colours.indexed_colours`' colours (matplotlib's tab10)."""
+
+
+def _joint_colours(platform: Platform) -> str:
+    """Which colour is which joint in the joint plots, in words."""
+    names = [joint.name for joint in platform.moving]
+    pairs = (f"`{n}` {_PALETTE_NAMES[k % len(_PALETTE_NAMES)]}" for k, n in enumerate(names))
+    return f"all {len(names)} joints: " + ", ".join(pairs)
+
+
 def _about(recording: PathRecording) -> str:
     """The recording's legend, in Markdown."""
     duration = float(np.ptp(recording.trajectory["t"].to_numpy(dtype=np.float64)))
@@ -176,16 +339,27 @@ def _about(recording: PathRecording) -> str:
 {len(recording.motion)} path points, a {duration:.1f} s trajectory, {cleaned:.0f} cm^2 cleaned
 in the simulation.
 
-**Scene** (robot base frame R): the object; white, the annotated path and its contact frames
-C (x red along the path, y green, z blue into the surface); yellow, the generated tool path,
-its frames and its uncertainty (ellipsoids of two standard deviations of the TCP position);
-green, the sponge on the generated TCP; the robot (its collision shapes) on the planned
-joints; orange, the simulated sponge; cyan dots, the surface the simulated sponge cleaned
-(where its face pressed).
+**Scene** (robot base frame R; the close-up looks at the path from the robot's side, the
+overview shows the whole robot and object; the close-up hides the arm, which would stand
+between the eye and the path): the object; **magenta**, the annotated path (1 mm
+above the surface) and its contact frames C (x red along the path, y green, z blue into the
+surface); **yellow**, the generated tool path, its frames and its uncertainty (ellipsoids of
+two standard deviations of the TCP position), drawn where the sponge's face meets the surface
+(the generated TCP itself is pressed a few mm into it).
 
-**Plots**: xi along the path with plus / minus one standard deviation, the sub-models'
-weights (paper Fig. 7, 8) and training-range flags; every joint's velocity, acceleration and
-torque as a fraction of its limit; the simulated normal force, contacts and cleaned area.
+Three sponges overlap:
+- **green** (`tool/model_sponge`), the model's: on the generated TCP;
+- **grey outline** (the robot's `sponge` link), the robot's collision shape: where the
+  planned joints put it;
+- **orange** (`simulation/pad/simulated_sponge`), the simulated one: where the physics put it.
+
+**cyan** dots, the surface the simulated sponge cleaned (where its face pressed).
+
+**Plots**: xi along the path with plus / minus one standard deviation (position [mm],
+rotation as a rotation vector about C's axes [deg]), the sub-models' weights (paper Fig. 7, 8)
+and training-range flags; every joint's velocity, acceleration and torque as a fraction of its
+limit (grey: +-1), {_joint_colours(recording.platform)}; the simulated normal force, contacts
+and cleaned area.
 
 **Timelines**: `t`, the trajectory's time [s]; `s`, the position along the path in
 {S_STEPS:,} steps from 0 (start) to 1 (end).

@@ -28,10 +28,13 @@ from prosip.viz.colours import indexed_colours
 from prosip.viz.signals import send_series
 from prosip.viz.timelines import time_columns
 
-__all__ = ["LIMITS", "ROBOT_PREFIX", "record_robot"]
+__all__ = ["LIMITS", "ROBOT_ENTITY", "ROBOT_PREFIX", "collision_entity", "record_robot"]
 
 ROBOT_PREFIX = "world"
 """The URDF tree's entities are under ``/world/<robot name>``."""
+ROBOT_ENTITY = f"/{ROBOT_PREFIX}/prosip_platform"
+"""The URDF tree's root entity (the robot's name that
+:func:`~prosip.robot.urdf.urdf_from_platform` writes)."""
 LIMITS = "/robot"
 _KINDS = (("velocity", "qd"), ("acceleration", "qdd"), ("torque", "tau"))
 _LIMIT_COLOUR = (200, 200, 200, 255)
@@ -70,6 +73,12 @@ def record_robot(
         columns = urdf_joint.compute_transform_columns(q[:, k].tolist(), clamp=False)
         stream.send_columns(entity, indexes, columns)
     _record_limits(stream, platform, trajectory, indexes, s)
+
+
+def collision_entity(platform: Platform, link: str) -> str:
+    """The entity of a link's collision shape (the robot's sponge: ``.../box/sponge``)."""
+    shape = platform.link(link).collision.shape
+    return f"{ROBOT_ENTITY}/collision_geometries/{shape}/{link}"
 
 
 def _record_limits(

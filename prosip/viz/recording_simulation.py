@@ -3,7 +3,8 @@ the contact force, the contacts, and the cleaned surface growing over time.
 
 Entities, on ``t`` and ``s``:
 
-- ``/world/simulation/pad``: the simulated pad's face in R, with ``pad/sponge`` (orange);
+- ``/world/simulation/pad``: the simulated pad's face in R, with ``pad/simulated_sponge``
+  (orange: where the physics put the sponge, beside the model's green one);
 - ``/world/object/cleaned``: the cleaned surface (cyan dots, paper Fig. 6, one a 2 mm cube),
   each logged once, at the step at which it was first cleaned: a view whose visible time range
   runs from the start to the cursor shows the cleaned surface grow;
@@ -27,9 +28,11 @@ from prosip.viz.recording_motion import OBJECT
 from prosip.viz.signals import send_series, send_steps
 from prosip.viz.timelines import time_columns
 
-__all__ = ["CLEANED_SURFACE", "PAD", "SIMULATION", "record_simulation"]
+__all__ = ["CLEANED_SURFACE", "PAD", "SIMULATED_SPONGE", "SIMULATION", "record_simulation"]
 
 PAD = "/world/simulation/pad"
+SIMULATED_SPONGE = f"{PAD}/simulated_sponge"
+"""The simulated sponge (orange)."""
 CLEANED_SURFACE = f"{OBJECT}/cleaned"
 SIMULATION = "/simulation"
 _CONTACTS = (("sponge", "sponge_contact"), ("mount", "mount_contact"), ("link", "link_contact"))
@@ -56,7 +59,7 @@ def record_simulation(
     """
     t = run["t"].to_numpy(dtype=np.float64)
     indexes = time_columns(t=t, s=s)
-    stream.log(f"{PAD}/sponge", sponge_box(sponge_size, SIMULATED_PAD), static=True)
+    stream.log(SIMULATED_SPONGE, sponge_box(sponge_size, SIMULATED_PAD), static=True)
     stream.send_columns(PAD, indexes=indexes, columns=transform_columns(run, "pad"))
     force = run["normal_force"].to_numpy(dtype=np.float64)
     names = ["normal force [N]"]

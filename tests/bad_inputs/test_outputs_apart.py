@@ -96,9 +96,10 @@ def test_an_output_given_an_inputs_path_is_refused_and_the_input_kept(
     file.write_bytes(b"a user's table, not to be lost\n")
     before = _digest(file)
     result = run(_argv(verb, tmp_path, {given: str(file), output: str(file)}), capsys)
-    listed = " [0]" if actions[given].nargs in ("+", "*") else ""
-    fault = rf"{re.escape(_name(actions[output]))} (names|holds) the file given as "
-    assert_refused(result, verb, file, fault + re.escape(_name(actions[given]) + listed))
+    listed = {dest: " [0]" if actions[dest].nargs in ("+", "*") else "" for dest in (given, output)}
+    named = re.escape(_name(actions[output]) + listed[output])
+    fault = rf"{named} (names|holds) the file given as "
+    assert_refused(result, verb, file, fault + re.escape(_name(actions[given]) + listed[given]))
     assert _digest(file) == before
 
 

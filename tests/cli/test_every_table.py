@@ -6,11 +6,13 @@ SHA-256), and so does every model file."""
 from __future__ import annotations
 
 import hashlib
+import json
 from pathlib import Path
 
 import pandas as pd
 import pytest
 
+from prosip.cli import main
 from prosip.io.fileinfo import describe_file
 from prosip.io.provenance import recorded_path
 from prosip.model.evaluation import per_series
@@ -149,3 +151,33 @@ def test_the_summary_prints_each_paths_share_outside_the_training_range(
         printed[1].startswith("  sink_a/")
         and f"{fraction:.0%} outside the training range" in (printed[1])
     )
+
+
+def test_a_failed_path_is_a_row_with_its_error_and_no_measures(
+    chain: Chain, tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    failure = tmp_path / "failed.json"
+    error = "prosip plan: error: the path is out of reach"
+    failure.write_text(json.dumps({"object": "sink_b", "path": "far", "failure": error}))
+    out, markdown = tmp_path / "validation.csv", tmp_path / "validation.md"
+    runs = [str(chain.simulation), str(failure)]
+    ok("report-validation", *runs, "--out", str(out), "--markdown", str(markdown))
+    table = pd.read_csv(out, keep_default_na=False, na_values=[""])
+    assert table["failure"].fillna("").tolist() == ["", error]
+    assert table.loc[1, ["duration_s", "mean_force_n"]].isna().all()
+    assert table.loc[0, "duration_s"] > 0
+    ok("info", "--verify", str(out))
+    capsys.readouterr()
+    ok("summary", str(out))
+    printed = capsys.readouterr().out.splitlines()
+    met = int(table.loc[0, "shortfall"] == "")
+    assert printed[0].startswith(f"{met} of 2 simulated paths meet every target; 1 failed (below)")
+    assert printed[2] == f"  sink_b/far: failed: {error}"
+
+
+def test_a_failure_record_without_its_path_is_refused(chain: Chain, tmp_path: Path) -> None:
+    failure = tmp_path / "failed.json"
+    failure.write_text(json.dumps({"object": "sink_b", "failure": "prosip plan: error: x"}))
+    out, markdown = tmp_path / "validation.csv", tmp_path / "validation.md"
+    run = ["report-validation", str(failure), "--out", str(out), "--markdown", str(markdown)]
+    assert main(run) == 1 and not out.exists()

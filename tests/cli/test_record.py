@@ -240,3 +240,32 @@ def test_report_page_takes_at_most_one_dataset(
     )
     assert "--features takes one dataset" in capsys.readouterr().err
     assert not out.exists()
+
+
+def test_report_page_shows_each_path_s_picture_beside_its_recording_or_says_there_is_none(
+    lab: Path,
+) -> None:
+    # a path that failed has neither recording nor picture: the page says so and is written
+    recordings = [Path(f"results/lab/recordings/plate/{p}.rrd") for p in ("stroke", "back")]
+    recordings[0].parent.mkdir(parents=True)
+    for file in recordings:
+        file.write_bytes(b"\0" * 1000)
+    picture = Path("pictures/plate/stroke.png")
+    picture.parent.mkdir(parents=True)
+    picture.write_bytes(PNG)
+    page = Path("index.html")
+    failed = "results/lab/recordings/plate/failed.rrd"
+    args = ["report-page", "--name", "lab", "--recordings", *map(str, recordings), failed]
+    args += ["--pictures", str(picture), "pictures/plate/back.png", "--models-from", "lab2"]
+    assert main([*args, "--out", str(page)]) == 0
+    text = page.read_text(encoding="utf-8")
+    cards = text.split('<figure class="card">')[1:]
+    assert [c[c.index("<b>") + 3 : c.index("</b>")] for c in cards] == [
+        "plate / stroke", "plate / back", "plate / failed"
+    ]  # fmt: skip
+    assert f"data:image/png;base64,{base64.b64encode(PNG).decode()}" in cards[0]
+    assert "<code>rerun results/lab/recordings/plate/stroke.rrd</code>" in cards[0]
+    assert "no picture" in cards[1] and "no picture" not in cards[0]
+    assert "no picture" in cards[2] and "no recording" in cards[2] and "<code>" not in cards[2]
+    assert "The models of this run came from lab2" in text
+    assert load_page(chromium_or_skip(), page).problems == []

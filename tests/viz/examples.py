@@ -42,14 +42,15 @@ PLATFORM = build_platform()
 
 @dataclass(frozen=True)
 class Contents:
-    """What a recording holds: per entity its temporal rows and timelines, the static
-    entities, and the number of blueprints."""
+    """What a recording holds: per entity its temporal rows and timelines (and its rows on
+    each timeline), the static entities, and the number of blueprints."""
 
     rows: dict[str, int]
     timelines: dict[str, set[str]]
     static: set[str]
     blueprints: int
     recording_ids: list[str]
+    rows_on: dict[tuple[str, str], int]
 
 
 def read_recording(path: Path) -> Contents:
@@ -58,14 +59,18 @@ def read_recording(path: Path) -> Contents:
     rows: dict[str, int] = defaultdict(int)
     timelines: dict[str, set[str]] = defaultdict(set)
     static: set[str] = set()
+    rows_on: dict[tuple[str, str], int] = defaultdict(int)
     for chunk in reader.stream():
         if chunk.is_static:
             static.add(chunk.entity_path)
             continue
         rows[chunk.entity_path] += chunk.num_rows
         timelines[chunk.entity_path] |= set(chunk.timeline_names)
+        for timeline in chunk.timeline_names:
+            rows_on[chunk.entity_path, timeline] += chunk.num_rows
     ids = [entry.recording_id for entry in reader.recordings()]
-    return Contents(dict(rows), dict(timelines), static, len(reader.blueprints()), ids)
+    blueprints = len(reader.blueprints())
+    return Contents(dict(rows), dict(timelines), static, blueprints, ids, dict(rows_on))
 
 
 def verify(path: Path) -> subprocess.CompletedProcess[str]:

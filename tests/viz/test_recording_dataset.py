@@ -27,7 +27,7 @@ def _write(path: Path) -> Path:
         path,
         "lab/dataset",
         "lab: dataset",
-        dataset_blueprint(),
+        dataset_blueprint(sorted({t.series for t in TRIALS})),
         lambda s: record_dataset(s, dataset),
     )
 
@@ -84,6 +84,27 @@ def test_the_segmentation_has_the_distance_per_sample_and_the_contact_where_it_c
     assert contents.rows[f"/segmentation/contact/{name}"] == 4
 
 
+def test_the_distance_is_on_s_within_the_interaction_and_on_t_throughout(
+    contents: Contents,
+) -> None:
+    for trial in TRIALS:
+        entity = f"/segmentation/distance/{trial.series}/{trial.trial}"
+        t = trial.segmented["t"].to_numpy()
+        inside = (t >= trial.features["t"].min()) & (t <= trial.features["t"].max())
+        assert 0 < inside.sum() < len(t)
+        assert contents.rows_on[entity, "s"] == inside.sum()
+        assert contents.rows_on[entity, "t"] == len(t)
+
+
+def test_the_blueprint_shows_one_series_a_tab_the_first_in_front() -> None:
+    blueprint = dataset_blueprint(["front edge", "rtl"])
+    tabs = blueprint.root_container
+    assert [tab.name for tab in tabs.contents] == ["front edge", "rtl", "about this recording"]
+    assert tabs.active_tab == 0
+    scene = tabs.contents[0].contents[0]
+    assert scene.contents == ["+ /world/object/**", "+ /world/demos/front\\ edge/**"]
+
+
 def test_the_object_is_logged_once_with_a_colour_per_vertex(recording: Path) -> None:
     from rerun.chunk import RrdReader
 
@@ -107,5 +128,5 @@ def test_a_recording_that_fails_while_logging_leaves_no_file(tmp_path: Path) -> 
 
     out = tmp_path / "broken.rrd"
     with pytest.raises(RuntimeError, match="boom"):
-        write_recording(out, "lab/x", "x", dataset_blueprint(), fail)
+        write_recording(out, "lab/x", "x", dataset_blueprint(["ltr"]), fail)
     assert list(tmp_path.iterdir()) == []

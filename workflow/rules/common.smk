@@ -329,9 +329,16 @@ def record_path_command(obj, path):
 
 
 def path_robot_commands(wildcards):
-    """The robot stages of a path, in the order they depend on each other."""
+    """The robot stages of a path, in the order they depend on each other; the first that
+    refuses the path writes its failure record in place of the validation record."""
     key = (wildcards.object, wildcards.path)
-    return batch_options([plan_command(*key), simulate_command(*key), record_path_command(*key)])
+    commands = batch_options([plan_command(*key), simulate_command(*key), record_path_command(*key)])
+    # the page's picture needs a renderer (a Vulkan driver): without one, a warning
+    picture = command_line("snapshot", RESULTS.recording(*key), "--at", "0.5", "--out", RESULTS.picture(*key))
+    commands += f" -t {shlex.quote(picture)}"
+    failure = ["--failure-record", RESULTS.validation(*key)]
+    labels = ["--label", f"object={key[0]}", "--label", f"path={key[1]}"]
+    return f"{commands} {shlex.join(map(str, [*failure, *labels]))}"
 
 
 # ----------------------------------------------------------------------------- the report
@@ -350,11 +357,30 @@ def report_page_input():
             *([RESULTS.report("dataset.png")] if RECORDED else []),
             *([RESULTS.report(f"motion_{f}.png") for f in ("xi", "weights")] if GENERATED else []),
         ],
-        "recordings": [
-            *([RESULTS.dataset_recording] if RECORDED else []),
-            *(RESULTS.recording(o, p) for o, p in PATHS),
-        ],
+        "recordings": [RESULTS.dataset_recording] if RECORDED else [],
+        # what the robot jobs made beside their validation records (a failed path has none)
+        "validations": [RESULTS.validation(o, p) for o, p in PATHS],
     }
+
+
+def path_recordings():
+    """Every path's recording, which its robot job wrote unless the path failed."""
+    return [RESULTS.recording(o, p) for o, p in PATHS]
+
+
+def path_pictures():
+    """Every path's picture, which its robot job made unless the path failed or the machine
+    cannot render."""
+    return [RESULTS.picture(o, p) for o, p in PATHS]
+
+
+def models_from():
+    """Where the run's models came from, for a report page without their training."""
+    if TRAINED_HERE:
+        return ""
+    if SOURCE.layout is not None:
+        return f"trained in this run on the demonstrations of {SOURCE.layout.data.root}"
+    return f"the sub-model files in {SOURCE.folder}"
 
 
 def final_targets():
@@ -368,6 +394,6 @@ def final_targets():
         *([DATA.mesh(o) for o in OBJECTS] if GENERATED else []),
         *([RESULTS.reference_check] if GENERATED else []),
         *([RESULTS.dataset_recording] if RECORDED else []),
-        *(RESULTS.recording(o, p) for o, p in PATHS),
+        *(RESULTS.validation(o, p) for o, p in PATHS),
         RESULTS.report("index.html"),
     ]

@@ -2,7 +2,7 @@
 # baselines generate on them and, in the demo world, their errors against the demonstrator's own
 # motion; then every configured motion planned for the 9-DoF platform (IK, TOPP-RA), checked in
 # a MuJoCo simulation of the robot cleaning the object, and recorded. Two jobs a path, so that a
-# path the robot cannot follow keeps its motions (Snakemake deletes a failed job's outputs).
+# path the robot cannot follow keeps its motions; its robot job records the failure.
 
 
 rule path_motions:
@@ -21,16 +21,16 @@ rule path_motions:
 
 
 rule path_robot:
+    # The path's validation record, or the record of the stage that refused it (a path out of
+    # reach): the other paths go on, and the report names this one. The trajectory, the run
+    # table and the recording are the job's own files beside it (none when it failed).
     input:
         motion=RESULTS.motion("{object}", "{path}"),
         models=SOURCE.files(),
         description=DATA.description,
         mesh=target_mesh,
     output:
-        RESULTS.trajectory("{object}", "{path}"),
         RESULTS.validation("{object}", "{path}"),
-        RESULTS.simulation_run("{object}", "{path}"),
-        RESULTS.recording("{object}", "{path}"),
     params:
         commands=path_robot_commands,
     log:

@@ -31,9 +31,12 @@ rule report_page:
         report(RESULTS.report("index.html"), caption="../report/index.rst", category="Report page"),
     params:
         name=DATA.name,
+        paths=path_recordings(),
+        pictures=path_pictures(),
+        models_from=models_from(),
     log:
         logfile("report_page", "report_page"),
     benchmark:
         benchfile("report_page", "report_page")
     shell:
-        "prosip report-page --name {params.name} --features {input.features} --tables {input.tables} --figures {input.figures} --recordings {input.recordings} --out {output} > {log} 2>&1"
+        "prosip report-page --name {params.name} --features {input.features} --tables {input.tables} --figures {input.figures} --recordings {input.recordings} {params.paths} --pictures {params.pictures} --models-from {params.models_from:q} --out {output} > {log} 2>&1"
