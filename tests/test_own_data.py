@@ -113,7 +113,8 @@ def test_the_readmes_own_data_commands_clean_a_users_object_with_the_demo_models
         assert page.count("data:image/png;base64,") >= 1
     # the share of the path outside the training range, where users look: the table, the
     # report page and the console at the end of the run
-    outside = f"basin/front: {validation['out_of_range'].iloc[0]:.0%} outside the training range"
+    fraction = float(validation["out_of_range"].iloc[0])
+    outside = f"basin/front: {fraction:.0%} outside the training range"
     assert outside in run.stdout + run.stderr, run.stdout[-2000:]
     assert "<th>out_of_range</th>" in (results / "report/index.html").read_text()
     assert not (demo_run / "results/mylab/dataset").exists()  # nothing was trained on mylab

@@ -199,7 +199,7 @@ def _save_all(
             seconds = (start + shot.fraction * (end - start)) * 1e-9
             try:
                 client.set_time(timeline, duration=seconds, play_state="paused")
-                client.save_screenshot(str(tmp.resolve()), view_id=views[view])
+                _save_view(client, tmp, view)
             except Exception as error:  # the bindings raise plain exceptions
                 raise OutputError(
                     f"the Rerun viewer did not save the view {view!r} at {shot.fraction:g} of "
@@ -210,6 +210,25 @@ def _save_all(
                 raise OutputError(
                     f"the Rerun viewer saved an empty screenshot of {recording}", path=shot.out
                 )
+
+
+def _save_view(client: ViewerClient, png: Path, view: str) -> None:
+    """Save the view named ``view`` as ``png``, asking the viewer for its id each try: just
+    after loading, the viewer can list a view whose id it does not know yet (1 run in 10 of
+    the demo's paths here: "View ... not found")."""
+    for attempt in range(_SAVE_TRIES):
+        ids = {v.name: v.view_id for v in client.get_state().views}
+        try:
+            client.save_screenshot(str(png.resolve()), view_id=ids[view])
+            return
+        except Exception:  # the bindings raise plain exceptions
+            if attempt + 1 == _SAVE_TRIES:
+                raise
+            time.sleep(_SAVE_PAUSE)
+
+
+_SAVE_TRIES = 5
+_SAVE_PAUSE = 0.5  # [s] between two tries
 
 
 def _loaded(client: ViewerClient, recording: Path, timeline: str, timeout: float) -> ViewerState:
