@@ -4,11 +4,14 @@ fresh runs set against it and the README's own-data commands have modules of the
 from __future__ import annotations
 
 import json
+import shlex
+from collections import Counter
 from pathlib import Path
 
 import pandas as pd
 import pytest
 
+from prosip.cli import parser
 from prosip.io.fileinfo import describe_file
 from prosip.tables.columns import XI_COLUMNS, pose_columns
 from tests.workflow_runs import SMALL, TARGETS, snakemake
@@ -54,6 +57,25 @@ def test_dry_run_of_the_default_config_plans_one_job_a_series_and_two_a_path(
     assert counts["path_motions"] == counts["path_robot"] == 10
     assert counts["total"] == 65
     assert not (tmp_path / "data").exists()
+
+
+def test_every_planned_command_line_of_the_default_config_parses(tmp_path: Path) -> None:
+    """What the rules' shell lines make of their params (an empty ``--models-from``, quoted
+    paths) is a command prosip takes."""
+    result = snakemake(tmp_path, "-n", "-p", "--cores", "1")
+    assert result.returncode == 0, result.stderr
+    lines = [
+        line
+        for line in result.stdout.splitlines()
+        if line.startswith("Shell command: ") and line != "Shell command: None"  # rule all
+    ]
+    verbs: Counter[str] = Counter()
+    for line in lines:
+        argv = shlex.split(line.removeprefix("Shell command: ").partition(" > ")[0])
+        assert argv[0] == "prosip", line
+        args = parser().parse_args(argv[1:])  # exits (status 2) on a command it refuses
+        verbs[args.verb] += 1
+    assert verbs["report-page"] == 1 and verbs["batch"] >= 20, verbs
 
 
 @pytest.mark.slow

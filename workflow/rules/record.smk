@@ -39,4 +39,4 @@ rule report_page:
     benchmark:
         benchfile("report_page", "report_page")
     shell:
-        "prosip report-page --name {params.name} --features {input.features} --tables {input.tables} --figures {input.figures} --recordings {input.recordings} {params.paths} --pictures {params.pictures} --models-from {params.models_from:q} --out {output} > {log} 2>&1"
+        "prosip report-page --name {params.name} --features {input.features} --tables {input.tables} --figures {input.figures} --recordings {input.recordings} {params.paths} --pictures {params.pictures} --models-from={params.models_from:q} --out {output} > {log} 2>&1"
