@@ -4,8 +4,9 @@ along the motion, xi and the sub-model weights along the path, and the out-of-ra
 
 Entities (``/world/object`` is the object frame O, placed in the robot base frame R):
 
-- ``/world/object/mesh`` (static); ``path`` (magenta, lifted 1 mm out of the surface) and
-  ``path_frames`` (contact frames C, x red, y green, z blue, every few millimetres), static;
+- ``/world/object/mesh`` (static); ``path`` (magenta, lifted 3 mm out of the surface, above
+  the tool path) and ``path_frames`` (contact frames C, x red, y green, z blue, every few
+  millimetres), static;
   ``tool_path`` (yellow), ``tool_frames`` and ``uncertainty`` (the ellipsoids of two standard
   deviations of the TCP position, in C's axes, at the same points), static. The generated TCP
   is pressed into the surface (its d_z, the pressing depth, is a few millimetres): the tool
@@ -52,7 +53,9 @@ __all__ = [
     "MODEL_SPONGE",
     "MOTION",
     "OBJECT",
+    "PATH_FRAMES",
     "TOOL",
+    "TOOL_FRAMES",
     "on_surface",
     "path_times",
     "record_motion",
@@ -61,6 +64,8 @@ __all__ = [
 ]
 
 OBJECT = "/world/object"
+PATH_FRAMES = f"{OBJECT}/path_frames"
+TOOL_FRAMES = f"{OBJECT}/tool_frames"
 TOOL = "/world/object/tool"
 MODEL_SPONGE = f"{TOOL}/model_sponge"
 """The model's sponge on the generated TCP (green)."""
@@ -149,8 +154,10 @@ def on_surface(motion: pd.DataFrame, prefix: str, lift: float) -> NDArray[np.flo
 def _record_paths(stream: rr.RecordingStream, motion: pd.DataFrame) -> None:
     """The annotated path and the tool path, with frames and uncertainty every few mm, drawn
     out of the surface (:func:`on_surface`)."""
-    eta = on_surface(motion, "eta", LIFT)
-    tool = on_surface(motion, "tool", 2.5 * LIFT)
+    # the annotated path above the tool path: on an edge in range the two nearly coincide,
+    # and the path is what a reviewer looks for first
+    eta = on_surface(motion, "eta", 3.0 * LIFT)
+    tool = on_surface(motion, "tool", 2.0 * LIFT)
     stream.log(
         f"{OBJECT}/path", rr.LineStrips3D([eta], colors=[ANNOTATED_PATH], radii=LIFT), static=True
     )
@@ -160,10 +167,10 @@ def _record_paths(stream: rr.RecordingStream, motion: pd.DataFrame) -> None:
         static=True,
     )
     every = spaced(eta, _FRAME_SPACING)
-    stream.log(f"{OBJECT}/path_frames", frame_arrows(motion.iloc[every], "eta", _AXES), static=True)
+    stream.log(PATH_FRAMES, frame_arrows(motion.iloc[every], "eta", _AXES), static=True)
     shown = motion.iloc[every].copy()
     shown[["tool_px", "tool_py", "tool_pz"]] = tool[every]
-    stream.log(f"{OBJECT}/tool_frames", frame_arrows(shown, "tool", _AXES), static=True)
+    stream.log(TOOL_FRAMES, frame_arrows(shown, "tool", _AXES), static=True)
     sd = np.sqrt(motion[[f"var_{c}" for c in XI_COLUMNS[:3]]].to_numpy(dtype=np.float64))
     ellipsoids = rr.Ellipsoids3D(
         centers=tool[every],

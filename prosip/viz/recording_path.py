@@ -24,12 +24,26 @@ import rerun.blueprint as rrb
 from numpy.typing import NDArray
 
 from prosip.geometry.mesh import Mesh
-from prosip.robot.platform import SPONGE_LINK, Platform
+from prosip.robot.platform import Platform
 from prosip.tables.columns import joint_columns
 from prosip.viz.archetypes import positions
-from prosip.viz.recording_motion import MOTION, TOOL, path_times, record_motion
-from prosip.viz.recording_robot import LIMITS, ROBOT_ENTITY, collision_entity, record_robot
-from prosip.viz.recording_simulation import CLEANED_SURFACE, PAD, SIMULATION, record_simulation
+from prosip.viz.recording_motion import (
+    MODEL_SPONGE,
+    MOTION,
+    PATH_FRAMES,
+    TOOL,
+    TOOL_FRAMES,
+    path_times,
+    record_motion,
+)
+from prosip.viz.recording_robot import LIMITS, ROBOT_ENTITY, record_robot
+from prosip.viz.recording_simulation import (
+    CLEANED_SURFACE,
+    PAD,
+    SIMULATED_SPONGE,
+    SIMULATION,
+    record_simulation,
+)
 from prosip.viz.timelines import PATH_POSITION, S_STEPS, TIME
 
 __all__ = [
@@ -154,23 +168,23 @@ def path_camera(
 
     The eye looks at the centre of the path's bounding box, from the side of the robot base
     (along the horizontal direction from the centre to the base; from -x if the base is
-    straight above or below it), ``elevation`` above the horizontal, from the distance at
-    which the path's extent across the view fills ``fill`` of the view's width (and its extent
-    up the view at most ``fill`` of its height), but no closer than ``min_distance``.
+    straight above or below it), ``elevation`` above the horizontal, from the least distance
+    at which, in perspective, every point of the path lies within ``fill`` of the view's
+    half-width and half-height from its centre, but no closer than ``min_distance``.
 
     Args:
         points: (n, 3) the path in R [m], n >= 1.
         base: (3,) the robot base's position in R [m].
-        fill: the fraction of the view's width the path should span.
+        fill: the fraction of the view the path may take, across and up.
         fov_y: the view's vertical field of view [rad].
         aspect: the view's width over its height.
         elevation: the eye's angle above the horizontal, seen from the path's centre [rad].
         min_distance: the least distance from the eye to the path's centre [m].
 
     Returns:
-        The camera; its distance to the centre is
-        max(width / (2 fill aspect tan(fov_y / 2)), height / (2 fill tan(fov_y / 2)),
-        min_distance), width and height the path's extents along the view's right and up axes.
+        The camera; its distance to the centre is max(min_distance, max_i(max(|r_i| / (fill
+        aspect tan(fov_y / 2)), |u_i| / (fill tan(fov_y / 2))) - f_i)), (r_i, u_i, f_i) each
+        point's offset from the centre along the view's right, up and forward axes.
     """
     p = np.asarray(points, dtype=np.float64).reshape(-1, 3)
     centre = 0.5 * (p.min(axis=0) + p.max(axis=0))
@@ -183,9 +197,13 @@ def path_camera(
     right = np.cross(forward, [0.0, 0.0, 1.0])
     right /= np.linalg.norm(right)
     up = np.cross(right, forward)
-    width, height = (float(np.ptp(p @ axis)) for axis in (right, up))
+    # in perspective, a point at offset o from the centre lies within the framed part of the
+    # view once the eye is at least max(|o.right| / a, |o.up| / b) - o.forward away
+    offset = p - centre
     tan_y = math.tan(0.5 * fov_y)
-    distance = max(width / (2 * fill * aspect * tan_y), height / (2 * fill * tan_y), min_distance)
+    across = np.abs(offset @ right) / (fill * aspect * tan_y)
+    along = np.abs(offset @ up) / (fill * tan_y)
+    distance = max(float(np.max(np.maximum(across, along) - offset @ forward)), min_distance)
     return Camera(centre + distance * back, centre)
 
 
@@ -220,13 +238,15 @@ def path_blueprint(recording: PathRecording) -> rrb.Blueprint:
         for timeline in (TIME, PATH_POSITION)
     ]
     scene = ["+ /world/**", f"- {CLEANED_SURFACE}"]
-    # the arm would stand between the eye and the path: of the robot, only its sponge
-    robot_sponge = collision_entity(recording.platform, SPONGE_LINK)
+    # the arm would stand between the eye and the path, and the frames' x arrows lie on it
+    # the sponges as outlines here, so that the path under them shows in its own colour
+    outline = rr.Boxes3D.from_fields(fill_mode="majorwireframe")
     close_up = rrb.Spatial3DView(
         origin=WORLD,
-        contents=[*scene, f"- {ROBOT_ENTITY}/collision_geometries/**", f"+ {robot_sponge}/**"],
+        contents=[*scene, f"- {ROBOT_ENTITY}/**", f"- {TOOL_FRAMES}", f"- {PATH_FRAMES}"],
         name=MAIN_VIEW,
         eye_controls=camera.eye_controls(),
+        overrides={MODEL_SPONGE: outline, SIMULATED_SPONGE: outline},
     )
     overview = rrb.Spatial3DView(origin=WORLD, contents=scene, name=OVERVIEW_VIEW)
     cleaned = rrb.Spatial3DView(
@@ -341,7 +361,8 @@ in the simulation.
 
 **Scene** (robot base frame R; the close-up looks at the path from the robot's side, the
 overview shows the whole robot and object; the close-up hides the arm, which would stand
-between the eye and the path): the object; **magenta**, the annotated path (1 mm
+between the eye and the path, the frames' arrows and the robot's sponge, and draws the other
+sponges as outlines, so that the path shows): the object; **magenta**, the annotated path (3 mm
 above the surface) and its contact frames C (x red along the path, y green, z blue into the
 surface); **yellow**, the generated tool path, its frames and its uncertainty (ellipsoids of
 two standard deviations of the TCP position), drawn where the sponge's face meets the surface

@@ -172,6 +172,20 @@ def test_a_wider_view_brings_the_camera_closer_down_to_its_least_distance() -> N
     assert np.linalg.norm(floor.position - centre) == pytest.approx(0.2)
 
 
+def test_a_path_towards_the_eye_ends_at_the_fill_of_the_views_height() -> None:
+    # a path from the robot outwards looks larger at its near end: in perspective, that end
+    # right at the framed part's edge, every other point within it
+    points = np.stack([np.linspace(0.3, 0.7, 21), np.zeros(21), np.full(21, 0.1)], 1)
+    fov = np.radians(55)
+    camera = path_camera(points, np.zeros(3), fill=0.5, fov_y=fov, min_distance=0.01)
+    axis = camera.look_target - camera.position
+    axis /= np.linalg.norm(axis)
+    rays = points - camera.position
+    off = np.arccos(np.clip(rays @ axis / np.linalg.norm(rays, axis=1), -1.0, 1.0))
+    assert off.max() == pytest.approx(np.arctan(0.5 * np.tan(0.5 * fov)), rel=1e-9)
+    assert np.argmax(off) in (0, len(points) - 1)
+
+
 def test_the_camera_looks_from_the_side_the_robot_stands_on() -> None:
     # the base on +y of the path: the eye on +y, above; a base right below: from -x
     side = path_camera(_along_y(), np.array([0.55, 1.0, 0.0]), elevation=np.radians(40))
