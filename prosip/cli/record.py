@@ -16,6 +16,7 @@ if TYPE_CHECKING:
 
     from prosip.project.description import DatasetDescription
     from prosip.viz.recording_dataset import DemoTrial
+    from prosip.viz.report_page import RecordingLink
 
 __all__ = ["VERBS"]
 
@@ -217,19 +218,10 @@ def cmd_report_page(args: argparse.Namespace) -> None:
         for f in args.figures
     ]
     pictures = {_path_of(Path(f)): _picture(Path(f)) for f in args.pictures}
-    recordings = [  # a failed path has no recording: the page says so
-        RecordingLink(
-            _recording_label(Path(f)),
-            f"rerun {f}" if Path(f).is_file() else "",
-            Path(f).stat().st_size if Path(f).is_file() else 0,
-            _path_of(Path(f)) if Path(f).stem != "dataset" else None,
-            pictures.get(_path_of(Path(f))),
-        )
-        for f in args.recordings
-    ]
+    recordings = [_recording_link(f, pictures) for f in args.recordings]
     recorded = {r.path for r in recordings}
     recordings += [
-        RecordingLink(f"{obj} / {path}", "", 0, (obj, path), png)
+        RecordingLink(_recording_label(Path(obj, f"{path}.png")), "", 0, (obj, path), png)
         for (obj, path), png in pictures.items()
         if (obj, path) not in recorded
     ]
@@ -247,6 +239,21 @@ def cmd_report_page(args: argparse.Namespace) -> None:
     log(
         f"{args.out}: {len(tables)} tables, {len(figures)} figures, {len(args.recordings)} "
         f"recordings, {found} of {len(pictures)} pictures"
+    )
+
+
+def _recording_link(file: str, pictures: dict[tuple[str, str], bytes | None]) -> RecordingLink:
+    """A recording's entry on the page; a failed path has no recording, and the page says so."""
+    from prosip.viz.report_page import RecordingLink
+
+    there = Path(file).is_file()
+    path = _path_of(Path(file)) if Path(file).stem != "dataset" else None
+    return RecordingLink(
+        _recording_label(Path(file)),
+        f"rerun {file}" if there else "",
+        Path(file).stat().st_size if there else 0,
+        path,
+        pictures.get(path) if path is not None else None,
     )
 
 

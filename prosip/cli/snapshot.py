@@ -74,7 +74,7 @@ def cmd_snapshot(args: argparse.Namespace) -> None:
     """
     import time
 
-    from prosip.io.viewer import Screenshot, check_recording_file, screenshots
+    from prosip.io.viewer import Screenshot, screenshots
     from prosip.viz.recording_path import MAIN_VIEW
 
     start = time.perf_counter()
@@ -89,7 +89,6 @@ def cmd_snapshot(args: argparse.Namespace) -> None:
     for i, out in enumerate(outs):
         if out.suffix.lower() != ".png":
             raise ConfigError(f"--out [{i}] is not a .png file: the viewer saves PNGs", path=out)
-    check_recording_file(recording)
     shots = [Screenshot(f, out) for f, out in zip(fractions, outs, strict=True)]
     view = args.view or MAIN_VIEW
     screenshots(recording, shots, view)
